@@ -1,0 +1,19 @@
+//! `inerter-lab bench-suite`: native benchmark figures (the wasm side is measured by
+//! `./lab bench` in Node with the same workloads, see `inerter_lab::benchmarks`).
+use super::{table, CliError, Report};
+use inerter_lab::benchmarks;
+use serde_json::json;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Scale of the workloads (1 = the standard sizes)
+    #[arg(long, default_value_t = 1.0)]
+    scale: f64,
+}
+
+pub fn run(a: Args) -> Result<Report, CliError> {
+    let results = benchmarks::run_all(a.scale);
+    let rows: Vec<(String, String, String)> =
+        results.iter().map(|r| (r.name.clone(), format!("{:.3e}", r.per_second), format!("{}/s  ({} in {:.3} s)", r.unit, r.count, r.seconds))).collect();
+    Ok(Report { json: json!({ "target": "native", "results": results }), table: table(&rows) })
+}

@@ -1,0 +1,26 @@
+//! `inerter-lab fit` and `inerter-lab diagnose` (SPEC). Owned by the identification work.
+use super::{CliError, Report};
+
+#[derive(clap::Args)]
+pub struct FitArgs {
+    /// Measurement CSV files (one bench test each)
+    #[arg(required = true)]
+    files: Vec<std::path::PathBuf>,
+    /// Effects of the model (ids or `paper`, comma separated)
+    #[arg(long, default_value = "paper")]
+    effects: String,
+}
+
+#[derive(clap::Args)]
+pub struct DiagnoseArgs {
+    #[command(flatten)]
+    fit: FitArgs,
+}
+
+pub fn run_fit(_a: FitArgs) -> Result<Report, CliError> {
+    Err(CliError::Other("fit: not built yet".into()))
+}
+
+pub fn run_diagnose(_a: DiagnoseArgs) -> Result<Report, CliError> {
+    Err(CliError::Other("diagnose: not built yet".into()))
+}

@@ -1,0 +1,34 @@
+//! `coulomb`: seal friction between piston rod and cylinder, F = f0·sign(ẋ) (eq. 8).
+//! sign is regularised as tanh(ẋ/v_s), v_s = 1e-4 m/s ([`super::smooth_sign`]).
+use super::{smooth_sign, Effect, EffectInfo, Kinematics, ParamSpec};
+use crate::inerter::Derived;
+
+pub struct Coulomb;
+
+/// Friction amplitude measured in Fig. 4 (0.1 Hz triangle wave).
+pub const PAPER_F0: f64 = 400.0;
+
+static INFO: EffectInfo = EffectInfo {
+    id: "coulomb",
+    title: "Coulomb friction (seals)",
+    params: &[ParamSpec { name: "f0", unit: "N", description: "friction amplitude", lower: 0.0, upper: 1.0e5 }],
+    explanation: "The piston and rod seals rub on the cylinder with a force of constant size that always opposes \
+        the sliding (eq. 8). The paper reads f0 = 400 N from the square-wave force of a slow triangle test (Fig. 4). \
+        The lab smooths sign(ẋ) as tanh(ẋ/0.1 mm/s).",
+    fingerprint: "A jump of 2·f0 at each velocity reversal: a rectangle in the force–displacement loop, a step \
+        through the origin in the force–velocity loop; dominant in the slow tests.",
+    reference: "Shen et al. 2016, eq. 8 and Fig. 4.",
+    replaces: None,
+};
+
+impl Effect for Coulomb {
+    fn info(&self) -> &'static EffectInfo {
+        &INFO
+    }
+    fn prior(&self, _d: &Derived) -> Vec<f64> {
+        vec![PAPER_F0]
+    }
+    fn force(&self, p: &[f64], k: &Kinematics) -> f64 {
+        p[0] * smooth_sign(k.v)
+    }
+}

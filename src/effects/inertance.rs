@@ -1,0 +1,30 @@
+//! `inertance`: the fluid flywheel in the helical channel, F = b·ẍ (eqs. 1–6).
+use super::{Effect, EffectInfo, Kinematics, ParamSpec};
+use crate::inerter::Derived;
+
+pub struct Inertance;
+
+static INFO: EffectInfo = EffectInfo {
+    id: "inertance",
+    title: "Inertance (fluid flywheel)",
+    params: &[ParamSpec { name: "b", unit: "kg", description: "inertance", lower: 0.0, upper: 1.0e5 }],
+    explanation: "Oil pushed by the piston must run round the helical channel at S1/S2 times the piston \
+        speed, so a small mass of fluid behaves like a large mass at the terminals: b = m/(1+(h/2πr4)²)·(S1/S2)² (eq. 2). \
+        The force is proportional to the relative acceleration of the terminals (eq. 1).",
+    fingerprint: "For a sine the force is in antiphase with x: a straight line of slope −b·ω² in the \
+        force–displacement loop; it grows with the square of frequency and dominates the high-frequency tests.",
+    reference: "Shen et al. 2016, eqs. 1–2; Swift et al., Int. J. Control 86 (2013) 2035.",
+    replaces: None,
+};
+
+impl Effect for Inertance {
+    fn info(&self) -> &'static EffectInfo {
+        &INFO
+    }
+    fn prior(&self, d: &Derived) -> Vec<f64> {
+        vec![d.b]
+    }
+    fn force(&self, p: &[f64], k: &Kinematics) -> f64 {
+        p[0] * k.a
+    }
+}

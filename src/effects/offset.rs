@@ -1,0 +1,28 @@
+//! `offset`: load-cell zero offset, a constant force (always fitted).
+use super::{Effect, EffectInfo, Kinematics, ParamSpec};
+use crate::inerter::Derived;
+
+pub struct Offset;
+
+static INFO: EffectInfo = EffectInfo {
+    id: "offset",
+    title: "Load-cell offset",
+    params: &[ParamSpec { name: "f_off", unit: "N", description: "constant force offset", lower: -1.0e5, upper: 1.0e5 }],
+    explanation: "A load cell rarely reads exactly zero at rest (tare, preload of the fixture, gravity on the rod). \
+        A constant is always fitted so it is not mistaken for a physical effect.",
+    fingerprint: "The whole loop shifted up or down; mean force over a cycle not zero.",
+    reference: "Standard practice in bench identification.",
+    replaces: None,
+};
+
+impl Effect for Offset {
+    fn info(&self) -> &'static EffectInfo {
+        &INFO
+    }
+    fn prior(&self, _d: &Derived) -> Vec<f64> {
+        vec![0.0]
+    }
+    fn force(&self, p: &[f64], _k: &Kinematics) -> f64 {
+        p[0]
+    }
+}

@@ -1,0 +1,31 @@
+//! `quadratic_as_printed`: eq. 14 taken literally, F = C1·ẋ². Not a physical effect: it is
+//! here so the page can show why it is wrong (its mean over a cycle is C1·⟨ẋ²⟩ ≠ 0).
+//! It replaces `quadratic` when chosen and is never suggested by the diagnosis.
+use super::{Effect, EffectInfo, Kinematics};
+use crate::inerter::Derived;
+
+pub struct QuadraticAsPrinted;
+
+static INFO: EffectInfo = EffectInfo {
+    id: "quadratic_as_printed",
+    title: "Quadratic as printed in eq. 14 (C1·ẋ², unphysical)",
+    params: super::quadratic::PARAMS,
+    explanation: "Eq. 14 prints C1·ẋ². Because ẋ² ≥ 0 this force pushes the same way on both strokes: over a sine \
+        cycle of speed amplitude V it adds a mean force C1·V²/2 and does no net dissipation. A minor loss must oppose \
+        the flow, so the physical form is C1·ẋ·|ẋ|.",
+    fingerprint: "The force–velocity loop is a parabola symmetric about ẋ = 0; the whole force record is lifted by C1·V²/2.",
+    reference: "Shen et al. 2016, eq. 14 (as printed).",
+    replaces: Some("quadratic"),
+};
+
+impl Effect for QuadraticAsPrinted {
+    fn info(&self) -> &'static EffectInfo {
+        &INFO
+    }
+    fn prior(&self, d: &Derived) -> Vec<f64> {
+        vec![d.c1]
+    }
+    fn force(&self, p: &[f64], k: &Kinematics) -> f64 {
+        p[0] * k.v * k.v
+    }
+}

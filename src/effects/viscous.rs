@@ -1,0 +1,29 @@
+//! `viscous`: laminar Hagen–Poiseuille loss in the channel, F = C2·ẋ (eqs. 9–13).
+use super::{Effect, EffectInfo, Kinematics, ParamSpec};
+use crate::inerter::Derived;
+
+pub struct Viscous;
+
+static INFO: EffectInfo = EffectInfo {
+    id: "viscous",
+    title: "Viscous (laminar channel loss)",
+    params: &[ParamSpec { name: "c2", unit: "N·s/m", description: "viscous damping coefficient C2", lower: 0.0, upper: 1.0e6 }],
+    explanation: "In laminar flow the pressure drop along the channel is proportional to the flow (Hagen–Poiseuille, eq. 9). \
+        Acting on the piston area S1 it gives a force proportional to piston speed: C2 = 8μlS1²/(r3²S2) (eq. 13).",
+    fingerprint: "An ellipse in the force–displacement loop whose height grows with ω·X; a straight line through \
+        the origin in the force–velocity loop.",
+    reference: "Shen et al. 2016, eqs. 9–10, 13.",
+    replaces: None,
+};
+
+impl Effect for Viscous {
+    fn info(&self) -> &'static EffectInfo {
+        &INFO
+    }
+    fn prior(&self, d: &Derived) -> Vec<f64> {
+        vec![d.c2]
+    }
+    fn force(&self, p: &[f64], k: &Kinematics) -> f64 {
+        p[0] * k.v
+    }
+}
