@@ -102,7 +102,9 @@ impl Scenario {
             return (Scenario::default(), notices);
         }
         if frag.len() > MAX_FRAGMENT_LEN {
-            notices.push(Notice { message: format!("The link is {} characters long (limit {MAX_FRAGMENT_LEN}); defaults opened.", frag.len()) });
+            notices.push(Notice {
+                message: format!("The link is {} characters long (limit {MAX_FRAGMENT_LEN}); defaults opened.", frag.len()),
+            });
             return (Scenario::default(), notices);
         }
         let mut value = serde_json::to_value(Scenario::default()).expect("default serialises");
@@ -201,7 +203,11 @@ fn set_path(root: &mut Value, path: &str, text: &str) -> Result<(), String> {
                 .filter(|s| !s.is_empty())
                 .map(|s| {
                     if elem_is_num {
-                        s.parse::<f64>().ok().and_then(serde_json::Number::from_f64).map(Value::Number).ok_or_else(|| "not a list of numbers".to_string())
+                        s.parse::<f64>()
+                            .ok()
+                            .and_then(serde_json::Number::from_f64)
+                            .map(Value::Number)
+                            .ok_or_else(|| "not a list of numbers".to_string())
                     } else {
                         Ok(Value::String(s.to_string()))
                     }
@@ -282,8 +288,8 @@ mod tests {
     fn hostile_or_damaged_fragments_open_defaults_with_a_notice() {
         for frag in [
             "#v=1&geometry.r3=<script>alert(1)</script>",
-            "#v=1&geometry.r1=0.5",                 // impossible: r1 > r2
-            "#v=1&section=%3Cimg%20src%3Dx%3E",      // not a section
+            "#v=1&geometry.r1=0.5",             // impossible: r1 > r2
+            "#v=1&section=%3Cimg%20src%3Dx%3E", // not a section
             "#v=1&geometry.r3=1e999",
             "#v=1&geometry=3",
             "#v=1&nonsense.deep.path=1",

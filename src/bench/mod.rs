@@ -75,7 +75,10 @@ impl BenchTest {
             return Err(InputError::new("duration", "must be zero (automatic) or positive"));
         }
         if self.rate < 8.0 * self.freq {
-            return Err(InputError::new("rate", format!("{} Hz is too slow for a {} Hz test (need ≥ 8 samples per period)", self.rate, self.freq)));
+            return Err(InputError::new(
+                "rate",
+                format!("{} Hz is too slow for a {} Hz test (need ≥ 8 samples per period)", self.rate, self.freq),
+            ));
         }
         if self.samples() > MAX_SAMPLES {
             return Err(InputError::new("duration", format!("{} samples is more than the limit of {MAX_SAMPLES}", self.samples())));
@@ -189,7 +192,13 @@ pub struct BenchRecord {
 pub fn simulate(test: &BenchTest, model: &Model, params: &[f64], noise: &Noise) -> Result<BenchRecord, InputError> {
     test.validate()?;
     let n = test.samples();
-    let mut rec = BenchRecord { t: Vec::with_capacity(n), x: Vec::with_capacity(n), v: Vec::with_capacity(n), a: Vec::with_capacity(n), force: vec![0.0; n] };
+    let mut rec = BenchRecord {
+        t: Vec::with_capacity(n),
+        x: Vec::with_capacity(n),
+        v: Vec::with_capacity(n),
+        a: Vec::with_capacity(n),
+        force: vec![0.0; n],
+    };
     for i in 0..n {
         let t = i as f64 / test.rate;
         let (x, v, a) = test.kinematics(t);
@@ -280,7 +289,11 @@ mod tests {
             if (rec.v[i].abs() - v).abs() < 1e-12 && rec.a[i] == 0.0 {
                 let want = level * rec.v[i].signum();
                 assert!((rec.force[i] - want).abs() < 1e-6, "t={} F={} want {want}", rec.t[i], rec.force[i]);
-                if want > 0.0 { n_up += 1 } else { n_down += 1 }
+                if want > 0.0 {
+                    n_up += 1
+                } else {
+                    n_down += 1
+                }
             }
         }
         assert!(n_up > 8000 && n_down > 8000);

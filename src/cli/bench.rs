@@ -81,7 +81,8 @@ pub fn run(a: Args) -> Result<Report, CliError> {
         }
         None => {}
     }
-    let params_json: serde_json::Map<String, serde_json::Value> = names.iter().zip(&params).map(|(n, v)| (n.to_string(), json!(v))).collect();
+    let params_json: serde_json::Map<String, serde_json::Value> =
+        names.iter().zip(&params).map(|(n, v)| (n.to_string(), json!(v))).collect();
     let json = json!({
         "samples": rec.t.len(), "duration": test.effective_duration(), "rate": test.rate,
         "force_amplitude": amplitude, "peak_speed": test.peak_speed(),

@@ -13,7 +13,9 @@ pub struct Args {
 
 pub fn run(a: Args) -> Result<Report, CliError> {
     let results = benchmarks::run_all(a.scale);
-    let rows: Vec<(String, String, String)> =
-        results.iter().map(|r| (r.name.clone(), format!("{:.3e}", r.per_second), format!("{}/s  ({} in {:.3} s)", r.unit, r.count, r.seconds))).collect();
+    let rows: Vec<(String, String, String)> = results
+        .iter()
+        .map(|r| (r.name.clone(), format!("{:.3e}", r.per_second), format!("{}/s  ({} in {:.3} s)", r.unit, r.count, r.seconds)))
+        .collect();
     Ok(Report { json: json!({ "target": "native", "results": results }), table: table(&rows) })
 }

@@ -24,3 +24,16 @@ pub fn run_fit(_a: FitArgs) -> Result<Report, CliError> {
 pub fn run_diagnose(_a: DiagnoseArgs) -> Result<Report, CliError> {
     Err(CliError::Other("diagnose: not built yet".into()))
 }
+
+#[derive(clap::Args)]
+pub struct CampaignArgs {
+    /// Sample campaign name (omit to list them)
+    name: Option<String>,
+    /// Folder to write the CSV files into
+    #[arg(long)]
+    out: Option<std::path::PathBuf>,
+}
+
+pub fn run_campaign(_a: CampaignArgs) -> Result<Report, CliError> {
+    Err(CliError::Other("campaign: not built yet".into()))
+}

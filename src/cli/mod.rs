@@ -10,7 +10,11 @@ mod identify;
 mod optimize;
 
 #[derive(Parser)]
-#[command(name = "inerter-lab", version, about = "Nonlinear fluid inerter lab (Shen et al. 2016): designer, bench, identification, full car, optimisation")]
+#[command(
+    name = "inerter-lab",
+    version,
+    about = "Nonlinear fluid inerter lab (Shen et al. 2016): designer, bench, identification, full car, optimisation"
+)]
 struct Cli {
     /// Print exactly one JSON object on stdout instead of a table.
     #[arg(long, global = true)]
@@ -31,6 +35,8 @@ enum Cmd {
     Diagnose(identify::DiagnoseArgs),
     /// Full-car model on a random road (eqs. 15–20, 25).
     Car(car::Args),
+    /// Write a built-in synthetic sample campaign (one CSV per bench test) to a folder.
+    Campaign(identify::CampaignArgs),
     /// Optimise k1, k2, c (eqs. 21–24).
     Optimize(optimize::Args),
     /// Benchmarks: samples/s of the bench simulator and force model, and more.
@@ -74,6 +80,7 @@ pub fn main() -> i32 {
         Cmd::Bench(a) => bench::run(a),
         Cmd::Fit(a) => identify::run_fit(a),
         Cmd::Diagnose(a) => identify::run_diagnose(a),
+        Cmd::Campaign(a) => identify::run_campaign(a),
         Cmd::Car(a) => car::run(a),
         Cmd::Optimize(a) => optimize::run(a),
         Cmd::BenchSuite(a) => bench_suite::run(a),

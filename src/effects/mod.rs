@@ -109,10 +109,7 @@ impl Model {
                 ids.push(lookup(raw).unwrap().info().id);
             } else {
                 let known: Vec<&str> = REGISTRY.iter().map(|e| e.info().id).collect();
-                return Err(InputError::new(
-                    "effects",
-                    format!("unknown effect '{raw}' (known: paper, {})", known.join(", ")),
-                ));
+                return Err(InputError::new("effects", format!("unknown effect '{raw}' (known: paper, {})", known.join(", "))));
             }
         }
         if !ids.contains(&"offset") {

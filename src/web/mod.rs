@@ -1,0 +1,1 @@
+//! Browser layer (wasm32 only): page, worker, plots.
