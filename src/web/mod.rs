@@ -1,1 +1,42 @@
-//! Browser layer (wasm32 only): page, worker, plots.
+//! Browser layer (wasm32 only). One wasm module serves both the page and the Web Worker:
+//! `start` branches on the global object (Window → page, DedicatedWorkerGlobalScope →
+//! worker, anything else — Node tests — does nothing). The worker protocol is one serde
+//! enum pair ([`protocol::Request`], [`protocol::Response`]); the page only draws.
+use wasm_bindgen::prelude::*;
+
+pub mod page;
+pub mod plot;
+pub mod protocol;
+pub mod worker;
+
+#[wasm_bindgen(start)]
+pub fn start() {
+    console_error_panic_hook::set_once();
+    let global = js_sys::global();
+    if global.is_instance_of::<web_sys::DedicatedWorkerGlobalScope>() {
+        worker::start();
+    } else if global.is_instance_of::<web_sys::Window>() {
+        page::start();
+    }
+}
+
+/// The worker protocol's request handler, exported for tests and tools: takes a
+/// [`protocol::Request`] as a JS value, returns the [`protocol::Response`] as a JS value.
+#[wasm_bindgen]
+pub fn handle_request(request: JsValue) -> Result<JsValue, JsValue> {
+    let req: protocol::Request = serde_wasm_bindgen::from_value(request).map_err(|e| JsValue::from_str(&e.to_string()))?;
+    let resp = protocol::handle(req, &mut |_, _| {});
+    protocol::to_js(&resp)
+}
+
+/// Benchmark workloads of [`crate::benchmarks`] for `./lab bench` in Node: returns the count;
+/// the caller times the call.
+#[wasm_bindgen]
+pub fn benchmark_workload(index: usize, scale: f64) -> f64 {
+    crate::benchmarks::workloads().get(index).map(|w| (w.2)(scale)).unwrap_or(f64::NAN)
+}
+
+#[wasm_bindgen]
+pub fn benchmark_names() -> Vec<String> {
+    crate::benchmarks::workloads().iter().map(|w| format!("{}|{}", w.0, w.1)).collect()
+}

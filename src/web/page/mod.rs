@@ -1,0 +1,224 @@
+//! The page: reads the scenario from the URL fragment, binds the controls, sends work to the
+//! Web Worker and draws what comes back. No physics here: only the library's public types.
+use crate::scenario::{Scenario, Section};
+use crate::web::protocol::{Request, Response};
+use std::cell::RefCell;
+use std::collections::HashMap;
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+use web_sys::{MessageEvent, Worker, WorkerOptions, WorkerType};
+
+mod bench;
+mod designer;
+pub mod dom;
+pub mod export;
+
+pub struct App {
+    pub scenario: Scenario,
+    worker: Option<Worker>,
+    ready: bool,
+    queue: Vec<Request>,
+    next_id: u32,
+    /// Latest request id per kind of job: older answers are dropped.
+    latest: HashMap<&'static str, u32>,
+    pub bench: Option<crate::web::protocol::BenchResult>,
+    /// The fragment this page last wrote, to tell our own `hashchange` from the user's.
+    written_fragment: String,
+}
+
+thread_local! {
+    static APP: RefCell<Option<App>> = const { RefCell::new(None) };
+}
+
+pub fn with_app<R>(f: impl FnOnce(&mut App) -> R) -> R {
+    APP.with(|a| f(a.borrow_mut().as_mut().expect("app started")))
+}
+
+const SECTIONS: [(Section, &str); 2] = [(Section::Designer, "designer"), (Section::Bench, "bench")];
+
+pub fn start() {
+    let hash = web_sys::window().and_then(|w| w.location().hash().ok()).unwrap_or_default();
+    let (scenario, notices) = Scenario::from_fragment(&hash);
+    APP.with(|a| {
+        *a.borrow_mut() = Some(App {
+            scenario,
+            worker: None,
+            ready: false,
+            queue: Vec::new(),
+            next_id: 1,
+            latest: HashMap::new(),
+            bench: None,
+            written_fragment: String::new(),
+        })
+    });
+    show_notices(&notices.iter().map(|n| n.message.clone()).collect::<Vec<_>>());
+    spawn_worker();
+    for (section, name) in SECTIONS {
+        dom::on(&format!("tab-{name}"), "click", move |_| {
+            with_app(|app| app.scenario.section = section);
+            show_section();
+            scenario_changed();
+        });
+    }
+    designer::bind();
+    bench::bind();
+    bind_share();
+    load_scenario_into_page();
+    dom::on_element(&web_sys::window().unwrap().unchecked_into(), "hashchange", |_| {
+        let hash = web_sys::window().and_then(|w| w.location().hash().ok()).unwrap_or_default();
+        let ours = with_app(|app| app.written_fragment == hash.trim_start_matches('#'));
+        if !ours {
+            let (s, notices) = Scenario::from_fragment(&hash);
+            show_notices(&notices.iter().map(|n| n.message.clone()).collect::<Vec<_>>());
+            with_app(|app| app.scenario = s);
+            load_scenario_into_page();
+        }
+    });
+    dom::set_attr("app", "data-ready", "1");
+}
+
+/// Puts the scenario into every control and recomputes.
+fn load_scenario_into_page() {
+    show_section();
+    designer::load();
+    bench::load();
+    designer::recompute();
+    bench::run();
+    scenario_changed();
+}
+
+fn show_section() {
+    let current = with_app(|app| app.scenario.section);
+    for (section, name) in SECTIONS {
+        let on = section == current;
+        dom::set_hidden(&format!("section-{name}"), !on);
+        dom::set_attr(&format!("tab-{name}"), "aria-selected", if on { "true" } else { "false" });
+    }
+}
+
+pub fn show_notices(messages: &[String]) {
+    dom::clear("notice");
+    dom::set_hidden("notice", messages.is_empty());
+    if let Some(box_) = dom::by_id("notice") {
+        for m in messages {
+            let _ = box_.append_child(&dom::element("p", m));
+        }
+    }
+}
+
+/// Writes the scenario to the URL fragment and the share link.
+pub fn scenario_changed() {
+    let frag = with_app(|app| {
+        let f = app.scenario.to_fragment();
+        app.written_fragment = f.clone();
+        f
+    });
+    if let Some(w) = web_sys::window() {
+        if let Ok(h) = w.history() {
+            let _ = h.replace_state_with_url(&JsValue::NULL, "", Some(&format!("#{frag}")));
+        }
+        let href = w.location().href().unwrap_or_default();
+        dom::set_value("share-url", &href);
+    }
+}
+
+fn bind_share() {
+    dom::on("share-link", "click", |_| {
+        let href = web_sys::window().and_then(|w| w.location().href().ok()).unwrap_or_default();
+        dom::set_value("share-url", &href);
+        if let Some(i) = dom::input("share-url") {
+            i.select();
+        }
+        let copied = web_sys::window().map(|w| w.navigator().clipboard()).map(|c| c.write_text(&href)).is_some();
+        dom::set_text("share-status", if copied { "Link copied to the clipboard." } else { "Select the link above and copy it." });
+    });
+}
+
+fn spawn_worker() {
+    let opts = WorkerOptions::new();
+    opts.set_type(WorkerType::Module);
+    let worker = match Worker::new_with_options("./worker.js", &opts) {
+        Ok(w) => w,
+        Err(e) => {
+            show_notices(&[format!("The computation worker could not start: {e:?}")]);
+            return;
+        }
+    };
+    let onmessage = Closure::<dyn FnMut(MessageEvent)>::new(|ev: MessageEvent| match serde_wasm_bindgen::from_value::<Response>(ev.data()) {
+        Ok(resp) => on_response(resp),
+        Err(e) => web_sys::console::error_1(&format!("page: bad response: {e}").into()),
+    });
+    worker.set_onmessage(Some(onmessage.as_ref().unchecked_ref()));
+    onmessage.forget();
+    let onerror = Closure::<dyn FnMut(web_sys::Event)>::new(|_ev: web_sys::Event| {
+        show_notices(&["The computation worker stopped unexpectedly; it was restarted. Run the last job again.".into()]);
+        with_app(|app| {
+            if let Some(w) = app.worker.take() {
+                w.terminate();
+            }
+            app.ready = false;
+        });
+        spawn_worker();
+    });
+    worker.set_onerror(Some(onerror.as_ref().unchecked_ref()));
+    onerror.forget();
+    with_app(|app| app.worker = Some(worker));
+}
+
+/// Sends a request of `kind`; an older request of the same kind still running is superseded.
+pub fn send(kind: &'static str, make: impl FnOnce(u32) -> Request) {
+    with_app(|app| {
+        let id = app.next_id;
+        app.next_id += 1;
+        app.latest.insert(kind, id);
+        let req = make(id);
+        if app.ready {
+            post(app, &req);
+        } else {
+            app.queue.push(req);
+        }
+    });
+}
+
+fn post(app: &App, req: &Request) {
+    if let (Some(w), Ok(v)) = (&app.worker, crate::web::protocol::to_js(req)) {
+        let _ = w.post_message(&v);
+    }
+}
+
+fn is_latest(kind: &str, id: u32) -> bool {
+    with_app(|app| app.latest.get(kind) == Some(&id))
+}
+
+fn on_response(resp: Response) {
+    match resp {
+        Response::Ready => with_app(|app| {
+            app.ready = true;
+            for req in std::mem::take(&mut app.queue) {
+                post(app, &req);
+            }
+        }),
+        Response::Progress { id, fraction, message } => {
+            if is_latest("bench", id) {
+                bench::progress(fraction, &message);
+            }
+        }
+        Response::Error { id, error } => {
+            if is_latest("geometry", id) {
+                designer::show_error(&error);
+            } else if is_latest("bench", id) {
+                bench::show_error(&error);
+            }
+        }
+        Response::Geometry { id, derived, flow } => {
+            if is_latest("geometry", id) {
+                designer::show(&derived, &flow);
+            }
+        }
+        Response::Bench { id, result } => {
+            if is_latest("bench", id) {
+                bench::show(result);
+            }
+        }
+    }
+}

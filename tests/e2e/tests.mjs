@@ -1,0 +1,113 @@
+// The end-to-end checks. Each gets a fresh browser profile; `open(hash)` loads the page and
+// waits until the app has started. Numbers are checked against the native CLI's output
+// where one exists (passed in by ./lab test through INERTER_CLI_*), else against physics.
+import { execFileSync } from 'node:child_process';
+
+const cli = process.env.INERTER_CLI || 'target/debug/inerter-lab';
+const cliJson = (...args) => JSON.parse(execFileSync(cli, [...args, '--json'], { encoding: 'utf8' }));
+
+function assert(cond, msg) { if (!cond) throw new Error(msg); }
+const num = async (page, testid) => Number((await page.getByTestId(testid).textContent()).trim());
+async function waitNum(page, testid, pred, what) {
+  const deadline = Date.now() + 15000;
+  let v;
+  while (Date.now() < deadline) {
+    v = await num(page, testid);
+    if (Number.isFinite(v) && pred(v)) return v;
+    await page.waitForTimeout(50);
+  }
+  throw new Error(`${testid} = ${v}: expected ${what}`);
+}
+const close = (a, b, rel) => Math.abs(a - b) <= rel * Math.abs(b);
+
+export const tests = [
+  {
+    name: 'designer shows Table 1 b, C1, C2',
+    async run({ open }) {
+      const page = await open();
+      await waitNum(page, 'geometry-b', (v) => close(v, 370.4, 1e-3), 'b ≈ 370.4');
+      await waitNum(page, 'geometry-c1', (v) => close(v, 790.6, 1e-3), 'C1 ≈ 790.6');
+      await waitNum(page, 'geometry-c2', (v) => close(v, 4001.6, 1e-3), 'C2 ≈ 4001.6');
+    },
+  },
+  {
+    name: 'editing r3 changes b to the CLI value',
+    async run({ open }) {
+      const page = await open();
+      await waitNum(page, 'geometry-b', (v) => close(v, 370.4, 1e-3), 'b ≈ 370.4');
+      const want = cliJson('geometry', '--r3', '0.004');
+      await page.getByTestId('geometry-input-r3').fill('0.004');
+      await waitNum(page, 'geometry-b', (v) => close(v, want.b, 1e-4), `b ≈ ${want.b}`);
+      await waitNum(page, 'geometry-c2', (v) => close(v, want.c2, 1e-4), `C2 ≈ ${want.c2}`);
+      assert(page.url().includes('geometry.r3=0.004'), 'URL fragment holds r3: ' + page.url());
+    },
+  },
+  {
+    name: 'impossible geometry is refused next to the field, last result kept',
+    async run({ open }) {
+      const page = await open();
+      const b0 = await waitNum(page, 'geometry-b', (v) => close(v, 370.4, 1e-3), 'b ≈ 370.4');
+      await page.getByTestId('geometry-input-r1').fill('0.03');
+      await page.waitForFunction(() => document.getElementById('g-r1-err').textContent.includes('smaller'));
+      assert((await num(page, 'geometry-b')) === b0, 'b kept');
+      assert((await page.getAttribute('#g-r1', 'aria-invalid')) === 'true', 'field marked invalid');
+    },
+  },
+  {
+    name: 'bench test draws the three plots',
+    async run({ open }) {
+      const page = await open('v=1&section=bench');
+      await page.selectOption('[data-testid="bench-test"]', 'sine-12hz');
+      for (const id of ['bench-plot-time', 'bench-plot-fx', 'bench-plot-fv']) {
+        await page.waitForSelector(`[data-testid="${id}"][data-drawn="1"]`, { timeout: 15000 });
+      }
+      // The canvas really has ink: count non-white pixels of the force-time plot.
+      const ink = await page.evaluate(() => {
+        const c = document.getElementById('bench-plot-time');
+        const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+        let n = 0;
+        for (let i = 0; i < d.length; i += 4) if (d[i] < 200 || d[i + 1] < 200 || d[i + 2] < 200) n++;
+        return { n, w: c.width, cssW: c.clientWidth };
+      });
+      assert(ink.n > 2000, `canvas has ${ink.n} drawn pixels`);
+      assert(ink.w >= 2 * ink.cssW - 2, `canvas backing store scaled for DPR 2: ${ink.w} vs ${ink.cssW}`);
+      // Amplitude matches the native simulator.
+      const want = cliJson('bench', '--freq', '12', '--amp', '0.005', '--duration', '1');
+      const amp = await waitNum(page, 'bench-amp-model', (v) => v > 0, 'amplitude');
+      assert(Math.abs(amp - want.force_amplitude) < 0.1 + 1e-3 * want.force_amplitude, `amplitude ${amp} vs CLI ${want.force_amplitude}`);
+      assert(page.url().includes('bench.test=sine-12hz'), 'test in URL');
+    },
+  },
+  {
+    name: 'reload with the fragment restores the scenario',
+    async run({ open, freshContext }) {
+      const page = await open();
+      await page.getByTestId('geometry-input-r3').fill('0.0045');
+      await page.click('#tab-bench');
+      await page.selectOption('[data-testid="bench-test"]', 'sine-3hz');
+      await page.waitForFunction(() => location.hash.includes('bench.test=sine-3hz'));
+      const b = await waitNum(page, 'geometry-b', (v) => !close(v, 370.4, 1e-3), 'b changed');
+      const url = page.url();
+      const { ctx } = await freshContext();
+      try {
+        const p2 = await ctx.newPage();
+        await p2.goto(url);
+        await p2.waitForSelector('#app[data-ready="1"]');
+        assert((await p2.getByTestId('geometry-input-r3').inputValue()) === '0.0045', 'r3 restored');
+        assert(await p2.isVisible('#section-bench'), 'bench section open');
+        assert((await p2.inputValue('[data-testid="bench-test"]')) === 'sine-3hz', 'test restored');
+        await waitNum(p2, 'geometry-b', (v) => v === b, `b = ${b}`);
+      } finally { await ctx.close(); }
+    },
+  },
+  {
+    name: 'hostile fragment opens defaults with a notice and runs no script',
+    async run({ open }) {
+      const page = await open('v=1&geometry.r3=%3Cimg%20src%3Dx%20onerror%3Dwindow.__pwned%3D1%3E&section=%3Cscript%3Ewindow.__pwned%3D2%3C%2Fscript%3E');
+      await page.waitForSelector('#notice:not([hidden])');
+      assert(!(await page.evaluate(() => window.__pwned)), 'no script ran');
+      assert((await page.locator('#notice img, #notice script').count()) === 0, 'no markup injected');
+      await waitNum(page, 'geometry-b', (v) => close(v, 370.4, 1e-3), 'defaults');
+    },
+  },
+];

@@ -1,0 +1,82 @@
+//! The wasm API in headless Node (wasm-bindgen-test): the worker protocol's handler, the
+//! geometry, the bench simulator and the scenario URL round trip, compiled to wasm32.
+#![cfg(target_arch = "wasm32")]
+use inerter_lab::scenario::{Scenario, Section};
+use inerter_lab::web::protocol::{handle, Request, Response};
+use wasm_bindgen_test::*;
+
+#[wasm_bindgen_test]
+fn geometry_request_gives_table1_values() {
+    let req = Request::Geometry { id: 7, geometry: Default::default(), test: Default::default() };
+    match handle(req, &mut |_, _| {}) {
+        Response::Geometry { id, derived, flow } => {
+            assert_eq!(id, 7);
+            assert!((derived.b - 370.4).abs() / 370.4 < 1e-3, "b {}", derived.b);
+            assert!((derived.c1 - 790.6).abs() / 790.6 < 1e-3);
+            assert!((derived.c2 - 4001.6).abs() / 4001.6 < 1e-3);
+            assert!(flow.reynolds > 0.0);
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+}
+
+#[wasm_bindgen_test]
+fn bad_geometry_is_an_error_naming_the_input() {
+    let mut g = inerter_lab::inerter::Geometry::default();
+    g.r1 = 0.05;
+    match handle(Request::Geometry { id: 1, geometry: g, test: Default::default() }, &mut |_, _| {}) {
+        Response::Error { error, .. } => assert_eq!(error.input, "r1"),
+        other => panic!("unexpected {other:?}"),
+    }
+}
+
+#[wasm_bindgen_test]
+fn bench_request_simulates_with_progress_and_decimates() {
+    let mut s = Scenario::default();
+    s.bench.test = "triangle-0.1hz".into();
+    let mut calls = 0;
+    let resp = handle(Request::Bench { id: 3, scenario: s }, &mut |f, _| {
+        assert!((0.0..=1.0).contains(&f));
+        calls += 1;
+    });
+    assert!(calls >= 2);
+    match resp {
+        Response::Bench { result, .. } => {
+            assert!(result.t.len() <= inerter_lab::web::protocol::MAX_PLOT_POINTS + 1);
+            // Fig. 4: a square wave of about ±416 N on the plateaux (98 % of the record; the
+            // rounded corners add b·ẍ on top, so the median |F| is the plateau level).
+            let mut f: Vec<f64> = result.force_model.iter().map(|f| f.abs()).collect();
+            f.sort_by(f64::total_cmp);
+            let median = f[f.len() / 2];
+            assert!((median - 416.3).abs() < 0.5, "median |F| {median}");
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+}
+
+#[wasm_bindgen_test]
+fn as_printed_quadratic_lifts_the_mean_force() {
+    let mut s = Scenario::default();
+    s.bench.test = "sine-15hz".into();
+    s.bench.as_printed = true;
+    let Response::Bench { result, .. } = handle(Request::Bench { id: 1, scenario: s.clone() }, &mut |_, _| {}) else { panic!() };
+    // C1·⟨ẋ²⟩ = C1·V²/2 with V = 2π·15·0.005 m/s.
+    let v = 2.0 * std::f64::consts::PI * 15.0 * 0.005;
+    let expect = 790.6 * v * v / 2.0;
+    assert!((result.mean_force_model - expect).abs() < 0.05 * expect, "{} vs {expect}", result.mean_force_model);
+    s.bench.as_printed = false;
+    let Response::Bench { result, .. } = handle(Request::Bench { id: 2, scenario: s }, &mut |_, _| {}) else { panic!() };
+    assert!(result.mean_force_model.abs() < 0.05 * expect);
+}
+
+#[wasm_bindgen_test]
+fn scenario_round_trips_through_the_url_in_wasm() {
+    let mut s = Scenario::default();
+    s.section = Section::Bench;
+    s.geometry.r4 = 0.12;
+    s.bench.test = "custom".into();
+    s.bench.freq = 7.5;
+    let (back, notices) = Scenario::from_fragment(&format!("#{}", s.to_fragment()));
+    assert!(notices.is_empty());
+    assert_eq!(back, s);
+}
