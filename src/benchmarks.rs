@@ -58,11 +58,71 @@ pub fn bench_force_model(n: usize) -> f64 {
     n as f64
 }
 
+/// One serial optimiser run on a cheap test function (solver + runner + cache cost per
+/// design, no physics): pop 100, 200·scale generations; returns designs asked for.
+pub fn bench_optimizer(algo: crate::optimize::Algo, scale: f64) -> f64 {
+    use crate::optimize::{functions::TestFunction, Control, OptimizeSettings, Problem, Progress, Serial};
+    let f = TestFunction::rastrigin(3);
+    let s = OptimizeSettings { algo, gens: (200.0 * scale).ceil() as usize, ..Default::default() };
+    let mut runner = s.runner(&f.bounds()).unwrap();
+    let r = runner.run(&f, &Serial, &mut |_: &Progress| Control::Continue, &|| 0.0);
+    std::hint::black_box(r.objective);
+    r.requested as f64
+}
+
+/// A serial QGA run on the car problem (eqs. 23–24; pop 20, 10·scale generations, 5-s
+/// record): returns the car evaluations actually run (cache misses).
+pub fn bench_car_optimization(scale: f64) -> f64 {
+    use crate::optimize::{car_problem::CarProblem, Control, OptimizeSettings, Problem, Progress, Serial};
+    let mut sc = crate::car::CarScenario::default();
+    sc.duration = 5.0;
+    let p = CarProblem::new(&sc).unwrap();
+    let s = OptimizeSettings { pop: 20, gens: (10.0 * scale).ceil() as usize, ..Default::default() };
+    let mut runner = s.runner(&p.bounds()).unwrap();
+    let r = runner.run(&p, &Serial, &mut |_: &Progress| Control::Continue, &|| 0.0);
+    std::hint::black_box(r.objective);
+    r.evaluations as f64
+}
+
+/// Full car, nonlinear (paper inerter, stick–slip), initial design, literal road: RK4 steps of
+/// 40·scale 25-s evaluations on one road (generated once per call, ≈ 1 % of the time).
+pub fn bench_car_steps(scale: f64) -> f64 {
+    let sc = crate::car::CarScenario::default();
+    let road = crate::car::Road::generate(&sc);
+    let n = (40.0 * scale).ceil() as usize;
+    let mut steps = 0u64;
+    for _ in 0..n {
+        let m = crate::car::evaluate(&sc, &road, &crate::car::SuspensionDesign::INITIAL).unwrap();
+        std::hint::black_box(m.rms.heave);
+        steps += m.steps;
+    }
+    steps as f64
+}
+
+/// One 25-s evaluation of the nonlinear car, road generation included; returns evaluations.
+pub fn bench_car_evaluation(scale: f64) -> f64 {
+    let n = (20.0 * scale).ceil() as usize;
+    for k in 0..n {
+        let mut sc = crate::car::CarScenario::default();
+        sc.road.seed = k as u64;
+        let road = crate::car::Road::generate(&sc);
+        let m = crate::car::evaluate(&sc, &road, &crate::car::SuspensionDesign::INITIAL).unwrap();
+        std::hint::black_box(m.rms.heave);
+    }
+    n as f64
+}
+
 /// Workload list: (name, unit, function of scale → count).
 pub fn workloads() -> Vec<(&'static str, &'static str, fn(f64) -> f64)> {
     vec![
         ("bench simulator, paper protocol", "samples", |s| bench_protocol((5.0 * s).ceil() as usize)),
         ("force model, eq. 14", "evaluations", |s| bench_force_model((5.0e6 * s) as usize)),
+        ("full car, nonlinear, RK4 steps", "steps", bench_car_steps),
+        ("full car, one 25-s evaluation (road included)", "evaluations", bench_car_evaluation),
+        ("QGA ask/tell overhead, Rastrigin 3-D, pop 100", "designs", |s| bench_optimizer(crate::optimize::Algo::Qga, s)),
+        ("GA ask/tell overhead, Rastrigin 3-D, pop 100", "designs", |s| bench_optimizer(crate::optimize::Algo::Ga, s)),
+        ("DE ask/tell overhead, Rastrigin 3-D, pop 100", "designs", |s| bench_optimizer(crate::optimize::Algo::De, s)),
+        ("QGA car optimisation, pop 20, 5-s road, serial", "car evaluations", bench_car_optimization),
     ]
 }
 

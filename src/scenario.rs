@@ -21,11 +21,22 @@ pub struct Scenario {
     pub section: Section,
     pub geometry: Geometry,
     pub bench: BenchScenario,
+    pub measure: MeasureScenario,
+    pub car: CarSettings,
+    pub optimize: OptimizeScenario,
 }
 
 impl Default for Scenario {
     fn default() -> Self {
-        Self { v: VERSION, section: Section::Designer, geometry: Geometry::default(), bench: BenchScenario::default() }
+        Self {
+            v: VERSION,
+            section: Section::Designer,
+            geometry: Geometry::default(),
+            bench: BenchScenario::default(),
+            measure: MeasureScenario::default(),
+            car: CarSettings::default(),
+            optimize: OptimizeScenario::default(),
+        }
     }
 }
 
@@ -69,6 +80,111 @@ impl BenchScenario {
     }
 }
 
+/// Measurement section: which data and which model. User files are not in the URL, only
+/// their names (so a reopened link can say what to load again).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MeasureScenario {
+    /// A built-in sample campaign, by name (empty: none).
+    pub sample: String,
+    /// The current model, as for `--effects` (empty: the paper's model).
+    pub effects: String,
+    /// Names of user files that were loaded when the link was made.
+    pub files: Vec<String>,
+}
+
+/// Suspension section: the design, the vehicle, the inerter and the road (SPEC "Full car").
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CarSettings {
+    /// Main spring k1, N/m.
+    pub k1: f64,
+    /// Deputy spring k2, N/m.
+    pub k2: f64,
+    /// Damper c, N·s/m.
+    pub c: f64,
+    pub vehicle: crate::car::Vehicle,
+    /// `paper` (b, C1, C2, f0 of the bench inerter), `ideal` (b only) or `identified` (the
+    /// measurement section's fit, when there is one).
+    pub inerter: String,
+    /// Vehicle speed V, m/s.
+    pub speed: f64,
+    /// Road gain (1 = eq. 25 literally).
+    pub gain: f64,
+    /// `independent`, `identical` or `four`.
+    pub tracks: String,
+    pub seed: u64,
+    /// Record length, s.
+    pub duration: f64,
+}
+
+impl Default for CarSettings {
+    fn default() -> Self {
+        let d = crate::car::SuspensionDesign::INITIAL;
+        Self {
+            k1: d.k1,
+            k2: d.k2,
+            c: d.c,
+            vehicle: crate::car::Vehicle::default(),
+            inerter: "paper".into(),
+            speed: 20.0,
+            gain: 1.0,
+            tracks: "independent".into(),
+            seed: 1,
+            duration: 25.0,
+        }
+    }
+}
+
+impl CarSettings {
+    pub fn design(&self) -> crate::car::SuspensionDesign {
+        crate::car::SuspensionDesign { k1: self.k1, k2: self.k2, c: self.c }
+    }
+
+    /// The car scenario these settings describe, with `inerter` as the car's inerter.
+    pub fn car_scenario(&self, inerter: crate::car::InerterLaw) -> Result<crate::car::CarScenario, crate::InputError> {
+        let mut sc = crate::car::CarScenario { inerter, vehicle: self.vehicle, duration: self.duration, ..Default::default() };
+        sc.road.speed = self.speed;
+        sc.road.gain = self.gain;
+        sc.road.tracks = crate::car::Tracks::parse(&self.tracks)?;
+        sc.road.seed = self.seed;
+        sc.validate()?;
+        self.design().validate()?;
+        Ok(sc)
+    }
+}
+
+/// Optimiser section (eqs. 21–24). The road is the Suspension section's (gain, tracks, speed,
+/// duration); its seed is `seed`, as in `inerter-lab optimize --seed`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct OptimizeScenario {
+    /// `qga`, `ga` or `de`.
+    pub algo: String,
+    pub pop: usize,
+    pub gens: usize,
+    pub seed: u64,
+    /// Fresh roads the best design is re-checked on.
+    pub recheck: usize,
+}
+
+impl Default for OptimizeScenario {
+    fn default() -> Self {
+        Self { algo: "qga".into(), pop: 100, gens: 200, seed: 1, recheck: 5 }
+    }
+}
+
+impl OptimizeScenario {
+    pub fn settings(&self) -> Result<crate::optimize::OptimizeSettings, crate::InputError> {
+        let s = crate::optimize::OptimizeSettings { algo: self.algo.parse()?, pop: self.pop, gens: self.gens, seed: self.seed, ..Default::default() };
+        s.validate()?;
+        if self.recheck > 100 {
+            return Err(crate::InputError::new("recheck", "at most 100 fresh roads"));
+        }
+        Ok(s)
+    }
+}
+
 /// What went wrong reading a fragment; the page shows it and opens what it could.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Notice {
@@ -81,6 +197,17 @@ impl Scenario {
         self.geometry.validate()?;
         self.bench.bench_test().validate()?;
         crate::effects::Model::parse(&self.bench.effects)?;
+        if !self.measure.effects.is_empty() {
+            crate::effects::Model::parse(&self.measure.effects)?;
+        }
+        if !["paper", "ideal", "identified"].contains(&self.car.inerter.as_str()) {
+            return Err(crate::InputError::new("car.inerter", "must be paper, ideal or identified"));
+        }
+        self.car.car_scenario(crate::car::InerterLaw::paper())?;
+        self.optimize.settings()?;
+        if !self.measure.sample.is_empty() && !crate::identify::samples::list().iter().any(|s| s.name == self.measure.sample) {
+            return Err(crate::InputError::new("measure.sample", format!("no built-in campaign named '{}'", self.measure.sample)));
+        }
         Ok(())
     }
 
@@ -183,6 +310,11 @@ fn set_path(root: &mut Value, path: &str, text: &str) -> Result<(), String> {
         };
     }
     *slot = match &*slot {
+        Value::Number(n) if n.is_u64() || n.is_i64() => {
+            // Whole-number settings (seeds, population sizes) stay whole numbers.
+            let x: u64 = text.trim().parse().map_err(|_| "not a whole number ≥ 0".to_string())?;
+            Value::Number(x.into())
+        }
         Value::Number(_) => {
             let x: f64 = text.trim().parse().map_err(|_| "not a number".to_string())?;
             if !x.is_finite() {
@@ -302,6 +434,15 @@ mod tests {
         }
         let long = format!("#v=1&{}", "a".repeat(MAX_FRAGMENT_LEN + 1));
         assert_eq!(Scenario::from_fragment(&long).0, Scenario::default());
+    }
+
+    #[test]
+    fn whole_number_settings_read_from_a_link() {
+        let (s, n) = Scenario::from_fragment("#v=1&optimize.pop=10&optimize.gens=5&car.seed=7&car.duration=5");
+        assert!(n.is_empty(), "{n:?}");
+        assert_eq!((s.optimize.pop, s.optimize.gens, s.car.seed, s.car.duration), (10, 5, 7, 5.0));
+        let (_, n) = Scenario::from_fragment("#v=1&optimize.pop=2.5");
+        assert!(n[0].message.contains("whole number"), "{n:?}");
     }
 
     #[test]

@@ -2,7 +2,11 @@
 //! geometry, the bench simulator and the scenario URL round trip, compiled to wasm32.
 #![cfg(target_arch = "wasm32")]
 use inerter_lab::scenario::{Scenario, Section};
-use inerter_lab::web::protocol::{handle, Request, Response};
+use inerter_lab::web::protocol::{Request, Response, WorkerState};
+
+fn handle(req: Request, progress: &mut dyn FnMut(f64, &str)) -> Response {
+    inerter_lab::web::protocol::handle(&mut WorkerState::default(), req, progress)
+}
 use wasm_bindgen_test::*;
 
 #[wasm_bindgen_test]

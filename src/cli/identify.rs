@@ -1,5 +1,9 @@
-//! `inerter-lab fit` and `inerter-lab diagnose` (SPEC). Owned by the identification work.
-use super::{CliError, Report};
+//! `inerter-lab fit`, `diagnose` and `campaign` (SPEC "Command line").
+use super::{table, CliError, Report};
+use inerter_lab::effects::Model;
+use inerter_lab::identify::{self, samples, Campaign, FitReport};
+use inerter_lab::InputError;
+use serde_json::{json, Map, Value};
 
 #[derive(clap::Args)]
 pub struct FitArgs {
@@ -17,12 +21,126 @@ pub struct DiagnoseArgs {
     fit: FitArgs,
 }
 
-pub fn run_fit(_a: FitArgs) -> Result<Report, CliError> {
-    Err(CliError::Other("fit: not built yet".into()))
+fn load(files: &[std::path::PathBuf]) -> Result<Campaign, CliError> {
+    let mut c = Campaign::default();
+    for path in files {
+        let name = path.display().to_string();
+        let meta = std::fs::metadata(path).map_err(|e| InputError::new(&name, format!("cannot read: {e}")))?;
+        if meta.len() as usize > identify::MAX_FILE_BYTES {
+            return Err(InputError::new(&name, format!("file is over the limit of {} MiB for one test", identify::MAX_FILE_BYTES >> 20)).into());
+        }
+        let bytes = std::fs::read(path).map_err(|e| InputError::new(&name, format!("cannot read: {e}")))?;
+        if c.tests.iter().any(|t| t.file == name) {
+            return Err(InputError::new(&name, "given twice").into());
+        }
+        c.add(identify::parse_measurement_bytes(&name, &bytes)?);
+    }
+    Ok(c)
 }
 
-pub fn run_diagnose(_a: DiagnoseArgs) -> Result<Report, CliError> {
-    Err(CliError::Other("diagnose: not built yet".into()))
+fn fit_json(r: &FitReport) -> Value {
+    let params: Map<String, Value> = r.params.iter().map(|p| (p.name.clone(), json!(p.value))).collect();
+    let se: Map<String, Value> = r.params.iter().map(|p| (p.name.clone(), json!(finite(p.std_error)))).collect();
+    let prior: Map<String, Value> = r.params.iter().map(|p| (p.name.clone(), json!(p.prior))).collect();
+    let tests: Vec<Value> = r
+        .tests
+        .iter()
+        .map(|t| {
+            json!({"file": t.file, "nrmse": t.nrmse, "amplitude_error": t.amplitude_error, "freq": t.freq,
+                   "rms_residual": t.rms_residual, "samples": t.samples})
+        })
+        .collect();
+    json!({"effects": r.effects, "params": params, "std_errors": se, "priors": prior, "nrmse": r.nrmse, "tests": tests,
+           "warnings": r.warnings, "samples": r.samples})
+}
+
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+fn fit_rows(r: &FitReport) -> Vec<(String, String, String)> {
+    let mut rows = vec![("effects".to_string(), r.effects.join(","), String::new())];
+    for p in &r.params {
+        rows.push((
+            format!("{} ({})", p.name, p.effect),
+            format!("{:.5e} ± {:.2e}", p.value, p.std_error),
+            format!("{}  geometry {:.4e}", p.unit, p.prior),
+        ));
+    }
+    rows.push(("NRMSE".into(), format!("{:.5}", r.nrmse), String::new()));
+    for t in &r.tests {
+        rows.push((
+            format!("  {}", t.file),
+            format!("{:.5}", t.nrmse),
+            format!("NRMSE, amplitude error {:.2} %, {:.2} Hz", 100.0 * t.amplitude_error, t.freq),
+        ));
+    }
+    for w in &r.warnings {
+        rows.push(("warning".into(), String::new(), w.clone()));
+    }
+    rows
+}
+
+pub fn run_fit(a: FitArgs) -> Result<Report, CliError> {
+    let model = Model::parse(&a.effects)?;
+    let c = load(&a.files)?;
+    let r = identify::fit(&c, &model, None);
+    Ok(Report { json: fit_json(&r), table: table(&fit_rows(&r)) })
+}
+
+pub fn run_diagnose(a: DiagnoseArgs) -> Result<Report, CliError> {
+    let model = Model::parse(&a.fit.effects)?;
+    let c = load(&a.fit.files)?;
+    let quiet = std::env::args().any(|x| x == "--json");
+    let d = identify::diagnose(&c, &model, None, &mut |f, what| {
+        if !quiet {
+            eprint!("\r{:3.0} % {what:<50}", 100.0 * f);
+        }
+    });
+    if !quiet {
+        eprintln!();
+    }
+    let mut json = fit_json(&d.fit);
+    let o = json.as_object_mut().expect("object");
+    o.insert("noise_floor".into(), json!(d.noise_floor));
+    o.insert("adequate".into(), json!(d.adequate));
+    o.insert(
+        "suggestions".into(),
+        json!(d
+            .suggestions
+            .iter()
+            .map(|s| json!({"effect": s.effect, "nrmse": s.nrmse, "evidence": s.evidence, "delta_bic": s.delta_bic,
+                             "equally_good_with": s.equally_good_with}))
+            .collect::<Vec<_>>()),
+    );
+    o.insert(
+        "candidates".into(),
+        json!(d
+            .candidates
+            .iter()
+            .map(|c| json!({"effect": c.effect, "nrmse": c.nrmse, "delta_bic": c.delta_bic, "earns": c.earns}))
+            .collect::<Vec<_>>()),
+    );
+    o.insert("indistinguishable".into(), json!(d.indistinguishable));
+    o.insert("criterion".into(), json!(d.criterion));
+    o.insert("verdict".into(), json!(d.verdict));
+    let mut rows = fit_rows(&d.fit);
+    rows.push(("noise floor".into(), format!("{:.5}", d.noise_floor), "NRMSE".into()));
+    rows.push(("verdict".into(), String::new(), d.verdict.clone()));
+    for c in &d.candidates {
+        rows.push((
+            format!("+ {}", c.effect),
+            format!("{:.5}", c.nrmse),
+            format!("ΔBIC {:.0}{}", c.delta_bic, if c.earns { "  earns its parameters" } else { "" }),
+        ));
+    }
+    for s in &d.suggestions {
+        rows.push((format!("why {}", s.effect), String::new(), s.evidence.clone()));
+    }
+    for p in &d.indistinguishable {
+        rows.push(("cannot tell apart".into(), format!("{} / {}", p.a, p.b), p.why.clone()));
+    }
+    Ok(Report { json, table: table(&rows) })
 }
 
 #[derive(clap::Args)]
@@ -34,6 +152,24 @@ pub struct CampaignArgs {
     out: Option<std::path::PathBuf>,
 }
 
-pub fn run_campaign(_a: CampaignArgs) -> Result<Report, CliError> {
-    Err(CliError::Other("campaign: not built yet".into()))
+pub fn run_campaign(a: CampaignArgs) -> Result<Report, CliError> {
+    let list = samples::list();
+    let Some(name) = a.name else {
+        let rows = list.iter().map(|s| (s.name.clone(), format!("{} tests", s.tests), s.how_made.clone())).collect::<Vec<_>>();
+        return Ok(Report { json: json!({"campaigns": list}), table: table(&rows) });
+    };
+    let files = samples::files(&name).ok_or_else(|| {
+        InputError::new("name", format!("no sample campaign '{name}' (have: {})", list.iter().map(|s| s.name.as_str()).collect::<Vec<_>>().join(", ")))
+    })?;
+    let dir = a.out.unwrap_or_else(|| std::path::PathBuf::from(&name));
+    std::fs::create_dir_all(&dir).map_err(|e| InputError::new(dir.display().to_string(), e.to_string()))?;
+    let mut written = Vec::new();
+    for (f, text) in &files {
+        let p = dir.join(f);
+        std::fs::write(&p, text).map_err(|e| InputError::new(p.display().to_string(), e.to_string()))?;
+        written.push(p.display().to_string());
+    }
+    let info = list.into_iter().find(|s| s.name == name);
+    let rows = written.iter().map(|w| ("wrote".to_string(), w.clone(), String::new())).collect::<Vec<_>>();
+    Ok(Report { json: json!({"campaign": info, "files": written}), table: table(&rows) })
 }

@@ -1,7 +1,6 @@
 //! `coulomb`: seal friction between piston rod and cylinder, F = f0·sign(ẋ) (eq. 8).
 //! sign is regularised as tanh(ẋ/v_s), v_s = 1e-4 m/s ([`super::smooth_sign`]).
-use super::{smooth_sign, Effect, EffectInfo, Kinematics, ParamSpec};
-use crate::inerter::Derived;
+use super::{smooth_sign, Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec};
 
 pub struct Coulomb;
 
@@ -25,10 +24,13 @@ impl Effect for Coulomb {
     fn info(&self) -> &'static EffectInfo {
         &INFO
     }
-    fn prior(&self, _d: &Derived) -> Vec<f64> {
+    fn linear(&self) -> &'static [bool] {
+        &[true]
+    }
+    fn prior(&self, _ch: &Channel) -> Vec<f64> {
         vec![PAPER_F0]
     }
-    fn force(&self, p: &[f64], k: &Kinematics) -> f64 {
+    fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
         p[0] * smooth_sign(k.v)
     }
 }

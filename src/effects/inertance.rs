@@ -1,6 +1,5 @@
 //! `inertance`: the fluid flywheel in the helical channel, F = b·ẍ (eqs. 1–6).
-use super::{Effect, EffectInfo, Kinematics, ParamSpec};
-use crate::inerter::Derived;
+use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec};
 
 pub struct Inertance;
 
@@ -21,10 +20,13 @@ impl Effect for Inertance {
     fn info(&self) -> &'static EffectInfo {
         &INFO
     }
-    fn prior(&self, d: &Derived) -> Vec<f64> {
-        vec![d.b]
+    fn linear(&self) -> &'static [bool] {
+        &[true]
     }
-    fn force(&self, p: &[f64], k: &Kinematics) -> f64 {
+    fn prior(&self, ch: &Channel) -> Vec<f64> {
+        vec![ch.derived.b]
+    }
+    fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
         p[0] * k.a
     }
 }

@@ -5,18 +5,33 @@
 //! physical explanation and a reference. Adding an effect = adding a file and one line in
 //! [`REGISTRY`].
 //!
-//! A [`Model`] is a list of effects; its parameters are laid out flat, effect by effect, in
-//! the order of the list. [`Model::force_series`] gives the device force along a prescribed
-//! (measured or simulated) displacement history.
-use crate::inerter::Derived;
+//! Where an effect acts is its [`Stage`]:
+//! - `Device`: a force of the device terminal's motion, summed (eq. 14); may carry internal
+//!   state along the test (`thermal`: oil temperature), integrated from the test's start.
+//! - `Connection`: the link between actuator and device (`series_stiffness`, `backlash`); the
+//!   device terminal y then obeys the device law and the model is simulated along the measured
+//!   displacement x (at most one connection per model: a new one replaces the old).
+//! - `Measurement`: what the load cell adds (`offset`) or how the force channel is skewed (`delay`).
+//!
+//! A [`Model`] is a list of effects plus the channel geometry some laws need (Re, De, heat
+//! capacity); its parameters are laid out flat, effect by effect, in the order of the list.
+//! [`Model::force_series`] gives the measured force along a displacement history.
+use crate::inerter::{Derived, Geometry};
 use crate::InputError;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
+pub mod backlash;
 pub mod coulomb;
+pub mod dean;
+pub mod delay;
 pub mod inertance;
 pub mod offset;
 pub mod quadratic;
 pub mod quadratic_as_printed;
+pub mod series_stiffness;
+pub mod stribeck;
+pub mod thermal;
+pub mod turbulent;
 pub mod viscous;
 
 /// One parameter of an effect.
@@ -29,6 +44,15 @@ pub struct ParamSpec {
     /// Bounds the fitter respects.
     pub lower: f64,
     pub upper: f64,
+}
+
+/// Where an effect acts (see the module doc).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Stage {
+    Device,
+    Connection,
+    Measurement,
 }
 
 /// What an effect is, for people: shown in the page and the CLI.
@@ -59,13 +83,102 @@ pub struct Kinematics {
     pub a: f64,
 }
 
+/// Channel constants some force laws need (from the geometry, eqs. 2–6, 12–13).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Channel {
+    pub geometry: Geometry,
+    pub derived: Derived,
+    /// Heat capacity of the oil in the channel, J/K: fluid mass × c_p (c_p = [`OIL_SPECIFIC_HEAT`]).
+    pub heat_capacity: f64,
+}
+
+/// Specific heat of mineral oil, J/(kg·K).
+pub const OIL_SPECIFIC_HEAT: f64 = 1900.0;
+/// Bulk modulus of mineral oil, Pa (used for the `series_stiffness` prior).
+pub const OIL_BULK_MODULUS: f64 = 1.5e9;
+
+impl Channel {
+    /// Channel of `g`; Table 1 if `g` cannot be built.
+    pub fn new(g: &Geometry) -> Channel {
+        let (geometry, derived) = match g.derive() {
+            Ok(d) => (*g, d),
+            Err(_) => (Geometry::default(), Geometry::default().derive().expect("Table 1 geometry is valid")),
+        };
+        Channel { geometry, derived, heat_capacity: derived.fluid_mass * OIL_SPECIFIC_HEAT }
+    }
+
+    /// Reynolds number of the channel flow at piston speed `v`: Re = ρ·(S1/S2)·|ẋ|·2r3/μ (eq. 12).
+    pub fn reynolds(&self, v: f64) -> f64 {
+        let g = &self.geometry;
+        g.rho * self.derived.velocity_ratio * v.abs() * 2.0 * g.r3 / g.mu
+    }
+
+    /// Piston speed at which the channel flow reaches Reynolds number `re`.
+    pub fn speed_at_reynolds(&self, re: f64) -> f64 {
+        re / self.reynolds(1.0)
+    }
+
+    /// Force on the piston of a channel pressure drop with Darcy friction factor `f` at piston
+    /// speed `v` (sign of v): S1·f·(l/2r3)·ρu²/2, u = (S1/S2)·ẋ.
+    pub fn darcy_force(&self, f: f64, v: f64) -> f64 {
+        let g = &self.geometry;
+        let u = self.derived.velocity_ratio * v;
+        self.derived.s1 * f * self.derived.channel_length / (2.0 * g.r3) * 0.5 * g.rho * u * u.abs()
+    }
+}
+
+impl Default for Channel {
+    fn default() -> Self {
+        Channel::new(&Geometry::default())
+    }
+}
+
+/// What a force law may look at besides its own parameters.
+pub struct Ctx<'a> {
+    pub channel: &'a Channel,
+    /// Values of the parameters named by [`Effect::reads`] (0 when the model lacks them).
+    pub dep: &'a [f64],
+    /// This effect's internal state at this sample (see [`Effect::state_series`]).
+    pub state: f64,
+}
+
 /// One named physical effect.
 pub trait Effect: Sync + Send {
     fn info(&self) -> &'static EffectInfo;
     /// Parameter values the channel geometry predicts (same order as `info().params`).
-    fn prior(&self, derived: &Derived) -> Vec<f64>;
-    /// Force contribution at one sample, N, for a memoryless effect; `p` are this effect's params.
-    fn force(&self, p: &[f64], k: &Kinematics) -> f64;
+    fn prior(&self, channel: &Channel) -> Vec<f64>;
+    /// Force contribution at one sample, N (`Device` and additive `Measurement` effects).
+    fn force(&self, p: &[f64], k: &Kinematics, cx: &Ctx) -> f64;
+    fn stage(&self) -> Stage {
+        Stage::Device
+    }
+    /// Which parameters the force is linear in, jointly and without a constant term (the
+    /// fitter solves those by linear least squares). Empty = none.
+    fn linear(&self) -> &'static [bool] {
+        &[]
+    }
+    /// Names of other effects' parameters this law reads (e.g. `thermal` reads `c2`).
+    fn reads(&self) -> &'static [&'static str] {
+        &[]
+    }
+    /// Whether the effect has internal state along a test.
+    fn has_state(&self) -> bool {
+        false
+    }
+    /// Internal state along a test (reset at its start), from the actuator motion; `out[i]` is
+    /// passed back as `Ctx::state` at sample i.
+    fn state_series(&self, _p: &[f64], _cx: &Ctx, _t: &[f64], _v: &[f64], out: &mut [f64]) {
+        out.fill(0.0);
+    }
+    /// `Connection` effects: force through the link at deflection e = x − y and rate ė, with
+    /// ∂F/∂e and ∂F/∂ė; `mass` is the device's inertance (for contact damping).
+    fn connection(&self, _p: &[f64], _e: f64, _ed: f64, _mass: f64) -> (f64, f64, f64) {
+        (0.0, 0.0, 0.0)
+    }
+    /// `Measurement` effects: lag of the force channel behind the displacement channel, s.
+    fn delay(&self, _p: &[f64]) -> f64 {
+        0.0
+    }
 }
 
 /// Every effect the lab knows, by id.
@@ -75,20 +188,36 @@ pub static REGISTRY: &[&dyn Effect] = &[
     &quadratic::Quadratic,
     &coulomb::Coulomb,
     &offset::Offset,
+    &stribeck::Stribeck,
+    &series_stiffness::SeriesStiffness,
+    &backlash::Backlash,
+    &turbulent::Turbulent,
+    &thermal::Thermal,
+    &dean::Dean,
+    &delay::Delay,
     &quadratic_as_printed::QuadraticAsPrinted,
 ];
 
 /// The paper's model, eq. 14, with the load-cell offset.
 pub const PAPER: [&str; 5] = ["inertance", "viscous", "quadratic", "coulomb", "offset"];
 
+/// Effects the diagnosis never suggests (not physics).
+pub const NOT_CANDIDATES: [&str; 2] = ["quadratic_as_printed", "offset"];
+
 pub fn lookup(id: &str) -> Option<&'static dyn Effect> {
     REGISTRY.iter().copied().find(|e| e.info().id == id)
 }
 
-/// A device model: an ordered list of effects and the flat layout of their parameters.
+/// A device model: an ordered list of effects, the flat layout of their parameters and the
+/// channel geometry the laws see.
 #[derive(Clone)]
 pub struct Model {
     effects: Vec<&'static dyn Effect>,
+    /// Per effect, flat index of each parameter it reads (None when absent).
+    deps: Vec<Vec<Option<usize>>>,
+    /// Per effect, offset of its parameters in the flat vector.
+    offs: Vec<usize>,
+    channel: Channel,
 }
 
 impl std::fmt::Debug for Model {
@@ -105,8 +234,8 @@ impl Model {
         for raw in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
             if raw == "paper" {
                 ids.extend(PAPER);
-            } else if lookup(raw).is_some() {
-                ids.push(lookup(raw).unwrap().info().id);
+            } else if let Some(e) = lookup(raw) {
+                ids.push(e.info().id);
             } else {
                 let known: Vec<&str> = REGISTRY.iter().map(|e| e.info().id).collect();
                 return Err(InputError::new("effects", format!("unknown effect '{raw}' (known: paper, {})", known.join(", "))));
@@ -118,7 +247,8 @@ impl Model {
         Ok(Model::from_ids(&ids))
     }
 
-    /// Builds a model from known ids (unknown ids are skipped), applying `replaces`.
+    /// Builds a model from known ids (unknown ids are skipped), applying `replaces`; a second
+    /// `Connection` effect replaces the first. Table 1 geometry.
     pub fn from_ids(ids: &[&str]) -> Model {
         let mut effects: Vec<&'static dyn Effect> = Vec::new();
         for id in ids {
@@ -132,16 +262,51 @@ impl Model {
             if effects.iter().any(|f| f.info().replaces == Some(e.info().id)) {
                 continue; // already replaced by a later refinement
             }
+            if e.stage() == Stage::Connection {
+                effects.retain(|f| f.stage() != Stage::Connection);
+            }
             effects.push(e);
         }
-        Model { effects }
+        let mut m = Model { effects, deps: Vec::new(), offs: Vec::new(), channel: Channel::default() };
+        m.resolve_deps();
+        m
+    }
+
+    fn resolve_deps(&mut self) {
+        let names = self.param_names();
+        let mut at = 0;
+        self.offs = self
+            .effects
+            .iter()
+            .map(|e| {
+                let o = at;
+                at += e.info().params.len();
+                o
+            })
+            .collect();
+        self.deps = self.effects.iter().map(|e| e.reads().iter().map(|r| names.iter().position(|n| n == r)).collect()).collect();
+    }
+
+    /// The same effects seeing geometry `g` (Re, De, heat capacity, priors).
+    pub fn with_geometry(&self, g: &Geometry) -> Model {
+        Model { channel: Channel::new(g), ..self.clone() }
+    }
+
+    pub fn channel(&self) -> &Channel {
+        &self.channel
     }
 
     /// The model with one more effect.
     pub fn with(&self, id: &str) -> Model {
         let mut ids = self.ids();
         ids.push(id);
-        Model::from_ids(&ids)
+        Model { channel: self.channel, ..Model::from_ids(&ids) }
+    }
+
+    /// The model without effect `id` (offset stays).
+    pub fn without(&self, id: &str) -> Model {
+        let ids: Vec<&str> = self.ids().into_iter().filter(|i| *i != id || *i == "offset").collect();
+        Model { channel: self.channel, ..Model::from_ids(&ids) }
     }
 
     pub fn ids(&self) -> Vec<&'static str> {
@@ -165,9 +330,16 @@ impl Model {
         self.param_specs().into_iter().map(|(_, p)| p.name).collect()
     }
 
-    /// Parameters predicted by the geometry.
+    /// Offset of each effect's parameters in the flat vector.
+    pub fn offsets(&self) -> &[usize] {
+        &self.offs
+    }
+
+    /// Parameters predicted by the geometry the model sees (argument kept for callers that
+    /// pass their own derived values: b, C1, C2 are taken from it).
     pub fn prior(&self, derived: &Derived) -> Vec<f64> {
-        self.effects.iter().flat_map(|e| e.prior(derived)).collect()
+        let ch = if *derived == self.channel.derived { self.channel } else { Channel { derived: *derived, ..self.channel } };
+        self.effects.iter().flat_map(|e| e.prior(&ch)).collect()
     }
 
     /// Sets `name` in a flat parameter vector.
@@ -184,24 +356,261 @@ impl Model {
         Ok(())
     }
 
-    /// Device force at one sample: the sum of the effects (eq. 14).
+    /// The connection effect, if any, with its parameter offset.
+    pub fn connection(&self) -> Option<(&'static dyn Effect, usize)> {
+        let offs = self.offsets().iter().copied();
+        self.effects.iter().zip(offs).find(|(e, _)| e.stage() == Stage::Connection).map(|(e, o)| (*e, o))
+    }
+
+    /// Whether the force depends on the history (state, connection or delay), not only on the
+    /// kinematics of the same sample.
+    pub fn has_memory(&self) -> bool {
+        self.effects.iter().any(|e| e.has_state() || e.stage() == Stage::Connection || e.info().id == "delay")
+    }
+
+    fn dep_values(&self, i: usize, params: &[f64], buf: &mut [f64; 4]) -> usize {
+        let d = &self.deps[i];
+        for (j, ix) in d.iter().enumerate() {
+            buf[j] = ix.map(|k| params[k]).unwrap_or(0.0);
+        }
+        d.len()
+    }
+
+    /// Memoryless device force at one sample (eq. 14 and the other `Device` laws with their
+    /// state at its initial value, plus the offset; no connection, no delay).
     pub fn force(&self, params: &[f64], k: &Kinematics) -> f64 {
         let mut at = 0;
         let mut f = 0.0;
-        for e in &self.effects {
+        let mut buf = [0.0; 4];
+        for (i, e) in self.effects.iter().enumerate() {
             let n = e.info().params.len();
-            f += e.force(&params[at..at + n], k);
+            if e.stage() != Stage::Connection {
+                let nd = self.dep_values(i, params, &mut buf);
+                f += e.force(&params[at..at + n], k, &Ctx { channel: &self.channel, dep: &buf[..nd], state: 0.0 });
+            }
             at += n;
         }
         f
     }
 
-    /// Device force along a displacement history (x, ẋ, ẍ given), written to `out`.
+    /// State series of every stateful effect for one test (None for the others).
+    pub fn states(&self, params: &[f64], t: &[f64], v: &[f64]) -> Vec<Option<Vec<f64>>> {
+        let offs = self.offsets();
+        let mut buf = [0.0; 4];
+        self.effects
+            .iter()
+            .enumerate()
+            .map(|(i, e)| {
+                if !e.has_state() {
+                    return None;
+                }
+                let n = e.info().params.len();
+                let nd = self.dep_values(i, params, &mut buf);
+                let mut out = vec![0.0; t.len()];
+                e.state_series(&params[offs[i]..offs[i] + n], &Ctx { channel: &self.channel, dep: &buf[..nd], state: 0.0 }, t, v, &mut out);
+                Some(out)
+            })
+            .collect()
+    }
+
+    /// Force of effect number `j` alone at sample `i` of a test whose states are `states`.
+    pub fn effect_force(&self, j: usize, params: &[f64], k: &Kinematics, states: &[Option<Vec<f64>>], i: usize) -> f64 {
+        let e = self.effects[j];
+        let o = self.offs[j];
+        let mut buf = [0.0; 4];
+        let nd = self.dep_values(j, params, &mut buf);
+        let state = states[j].as_ref().map(|s| s[i]).unwrap_or(0.0);
+        e.force(&params[o..o + e.info().params.len()], k, &Ctx { channel: &self.channel, dep: &buf[..nd], state })
+    }
+
+    /// Force of the `Device` effects at sample `i` of a test whose states are `states`.
+    pub fn device_force(&self, params: &[f64], k: &Kinematics, states: &[Option<Vec<f64>>], i: usize) -> f64 {
+        let mut at = 0;
+        let mut f = 0.0;
+        let mut buf = [0.0; 4];
+        for (j, e) in self.effects.iter().enumerate() {
+            let n = e.info().params.len();
+            if e.stage() == Stage::Device {
+                let nd = self.dep_values(j, params, &mut buf);
+                let state = states[j].as_ref().map(|s| s[i]).unwrap_or(0.0);
+                f += e.force(&params[at..at + n], k, &Ctx { channel: &self.channel, dep: &buf[..nd], state });
+            }
+            at += n;
+        }
+        f
+    }
+
+    /// Total delay of the force channel, s.
+    pub fn delay(&self, params: &[f64]) -> f64 {
+        let offs = self.offsets().iter().copied();
+        self.effects.iter().zip(offs).map(|(e, o)| e.delay(&params[o..o + e.info().params.len()])).sum()
+    }
+
+    /// Additive measurement force (offset), N.
+    pub fn measurement_offset(&self, params: &[f64]) -> f64 {
+        let offs = self.offsets().iter().copied();
+        let k = Kinematics::default();
+        self.effects
+            .iter()
+            .zip(offs)
+            .filter(|(e, _)| e.stage() == Stage::Measurement)
+            .map(|(e, o)| e.force(&params[o..o + e.info().params.len()], &k, &Ctx { channel: &self.channel, dep: &[], state: 0.0 }))
+            .sum()
+    }
+
+    /// Measured force along one test's displacement history (x, ẋ, ẍ given; uniform or not),
+    /// written to `out`: device laws with their states, simulated through the connection if
+    /// there is one, delayed, plus the offset. The history starts at rest state (ΔT = 0, the
+    /// connection relaxed at the first sample's force).
     pub fn force_series(&self, params: &[f64], t: &[f64], x: &[f64], v: &[f64], a: &[f64], out: &mut [f64]) {
-        for i in 0..t.len() {
-            out[i] = self.force(params, &Kinematics { t: t[i], x: x[i], v: v[i], a: a[i] });
+        let n = t.len();
+        if n == 0 {
+            return;
+        }
+        let states = self.states(params, t, v);
+        match self.connection() {
+            None => {
+                for i in 0..n {
+                    out[i] = self.device_force(params, &Kinematics { t: t[i], x: x[i], v: v[i], a: a[i] }, &states, i);
+                }
+            }
+            Some((conn, o)) => {
+                let cp = &params[o..o + conn.info().params.len()];
+                simulate_connection(self, params, &states, conn, cp, t, x, v, a, out);
+            }
+        }
+        let tau = self.delay(params);
+        if tau != 0.0 {
+            shift_in_time(t, out, tau);
+        }
+        let off = self.measurement_offset(params);
+        if off != 0.0 {
+            out.iter_mut().for_each(|f| *f += off);
         }
     }
+}
+
+/// Replaces f(t) by f(t − τ) (linear interpolation on the record's own times; held at the ends).
+pub fn shift_in_time(t: &[f64], f: &mut [f64], tau: f64) {
+    let n = t.len();
+    if n < 2 {
+        return;
+    }
+    let src = f.to_vec();
+    let mut j = 0usize;
+    for i in 0..n {
+        let ts = t[i] - tau;
+        f[i] = if ts <= t[0] {
+            src[0]
+        } else if ts >= t[n - 1] {
+            src[n - 1]
+        } else {
+            while j + 1 < n - 1 && t[j + 1] < ts {
+                j += 1;
+            }
+            while j > 0 && t[j] > ts {
+                j -= 1;
+            }
+            let w = (ts - t[j]) / (t[j + 1] - t[j]);
+            src[j] * (1.0 - w) + src[j + 1] * w
+        };
+    }
+}
+
+/// The device terminal y = x − e behind a connection: M·ÿ + G(ẏ) = F_c(e, ė), where M is the
+/// inertance (the law's coefficient of ÿ) and G the rest of the device law. Written for the
+/// deflection e with the actuator's ẋ, ẍ as input (M·ë = M·ẍ + G(ẋ − ė) − F_c), so measured
+/// displacement noise enters only through the smoothed derivatives, as in the memoryless model.
+/// BDF2 or backward Euler (both L-stable, so stiff friction and stiff contacts do not ring),
+/// Newton on ė with a bisection guard.
+#[allow(clippy::too_many_arguments)]
+fn simulate_connection(
+    m: &Model,
+    params: &[f64],
+    states: &[Option<Vec<f64>>],
+    conn: &dyn Effect,
+    cp: &[f64],
+    t: &[f64],
+    x: &[f64],
+    v: &[f64],
+    a: &[f64],
+    out: &mut [f64],
+) {
+    let n = t.len();
+    let g = |i: usize, e: f64, u: f64| m.device_force(params, &Kinematics { t: t[i], x: x[i] - e, v: v[i] - u, a: 0.0 }, states, i);
+    let mass = (m.device_force(params, &Kinematics { t: t[0], x: x[0], v: v[0], a: 1.0 }, states, 0) - g(0, 0.0, 0.0)).max(0.0);
+    // Start: device moves with the actuator; the link carries the device force (quasi-static).
+    let f0 = mass * a[0] + g(0, 0.0, 0.0);
+    let mut e0 = 0.0;
+    for _ in 0..80 {
+        let (f, fe, _) = conn.connection(cp, e0, 0.0, mass);
+        let de = (f0 - f) / fe.max(1e-3);
+        e0 += de.clamp(-1e-3, 1e-3);
+        if de.abs() < 1e-15 {
+            break;
+        }
+    }
+    let (mut e_prev, mut u_prev) = (e0, 0.0);
+    let (mut e, mut u) = (e0, 0.0);
+    out[0] = conn.connection(cp, e0, 0.0, mass).0;
+    for i in 1..n {
+        let h = t[i] - t[i - 1];
+        // BDF2 where the step resolves the link's resonance (ω·h < 0.3), backward Euler elsewhere
+        // (first step, step changes, stiff links: it damps what a step cannot resolve instead of
+        // ringing): e⁺ = E0 + β·u⁺, u⁺ = U0 + β·u̇⁺.
+        let k_link = conn.connection(cp, e, u, mass).1;
+        let resolved = mass > 0.0 && (k_link / mass).sqrt() * h < 0.3;
+        let uniform = resolved && i >= 2 && ((t[i - 1] - t[i - 2]) - h).abs() <= 1e-9 * h;
+        let (e0, u0, beta) = if !uniform { (e, u, h) } else { ((4.0 * e - e_prev) / 3.0, (4.0 * u - u_prev) / 3.0, 2.0 * h / 3.0) };
+        let resid = |un: f64| -> (f64, f64) {
+            let en = e0 + beta * un;
+            let (fc, fe, fed) = conn.connection(cp, en, un, mass);
+            let gw = g(i, en, un);
+            let du = 1e-7 * (1.0 + v[i].abs() + un.abs());
+            let gd = (gw - g(i, en, un + du)) / du; // dG/dẏ, ẏ = ẋ − ė
+            (mass * (un - u0) - beta * (mass * a[i] + gw - fc), mass + beta * (gd + beta * fe + fed))
+        };
+        let un = solve_monotone(resid, u, (v[i].abs() + u.abs()) * 2.0 + 1e-3);
+        e_prev = e;
+        u_prev = u;
+        e = e0 + beta * un;
+        u = un;
+        out[i] = conn.connection(cp, e, u, mass).0;
+    }
+}
+
+/// Root of an increasing function r(w) (value, slope): Newton from `w0`, kept inside a bracket
+/// found by expanding ±`span`, bisection when Newton leaves it.
+fn solve_monotone(r: impl Fn(f64) -> (f64, f64), w0: f64, span: f64) -> f64 {
+    let (mut lo, mut hi) = (w0 - span, w0 + span);
+    let mut k = 0;
+    while r(lo).0 > 0.0 && k < 60 {
+        lo -= span * (1u64 << k.min(40)) as f64;
+        k += 1;
+    }
+    k = 0;
+    while r(hi).0 < 0.0 && k < 60 {
+        hi += span * (1u64 << k.min(40)) as f64;
+        k += 1;
+    }
+    let mut w = w0.clamp(lo, hi);
+    for _ in 0..60 {
+        let (f, d) = r(w);
+        if f > 0.0 {
+            hi = w;
+        } else {
+            lo = w;
+        }
+        let mut next = if d > 0.0 { w - f / d } else { f64::NAN };
+        if !(next > lo && next < hi) {
+            next = 0.5 * (lo + hi);
+        }
+        if (next - w).abs() <= 1e-13 * (1.0 + w.abs()) || hi - lo <= 1e-14 * (1.0 + w.abs()) {
+            return next;
+        }
+        w = next;
+    }
+    w
 }
 
 /// sign(v) regularised as tanh(v/v_s): smooth, odd, |error| < 1e-4·f0 beyond 5·v_s.
@@ -240,6 +649,62 @@ mod tests {
     fn unknown_effect_is_refused_and_offset_always_fitted() {
         assert!(Model::parse("paper,nonsense").unwrap_err().reason.contains("nonsense"));
         assert_eq!(Model::parse("inertance").unwrap().ids(), vec!["inertance", "offset"]);
+    }
+
+    fn sine(n: usize, f: f64, amp: f64, rate: f64) -> [Vec<f64>; 4] {
+        let w = 2.0 * std::f64::consts::PI * f;
+        let t: Vec<f64> = (0..n).map(|i| i as f64 / rate).collect();
+        let x = t.iter().map(|t| amp * (w * t).sin()).collect();
+        let v = t.iter().map(|t| amp * w * (w * t).cos()).collect();
+        let a = t.iter().map(|t| -amp * w * w * (w * t).sin()).collect();
+        [t, x, v, a]
+    }
+
+    #[test]
+    fn a_very_stiff_series_spring_changes_nothing_and_a_soft_one_raises_apparent_inertance() {
+        let [t, x, v, a] = sine(3001, 10.0, 0.005, 1000.0);
+        let base = Model::parse("paper").unwrap();
+        let p = base.prior(&Geometry::default().derive().unwrap());
+        let mut f0 = vec![0.0; t.len()];
+        base.force_series(&p, &t, &x, &v, &a, &mut f0);
+        let m = base.with("series_stiffness");
+        let mut q = m.prior(&Geometry::default().derive().unwrap());
+        m.set_param(&mut q, "ks", 1e10).unwrap();
+        m.set_param(&mut q, "cs", 0.0).unwrap();
+        let mut f1 = vec![0.0; t.len()];
+        m.force_series(&q, &t, &x, &v, &a, &mut f1);
+        let amp = |f: &[f64]| f[1000..].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let rms = |f: &[f64]| (f.iter().map(|v| v * v).sum::<f64>() / f.len() as f64).sqrt();
+        let diff: Vec<f64> = f0.iter().zip(&f1).map(|(a, b)| a - b).collect();
+        // Equal but for single samples at friction reversals (the connection sticks for a step).
+        assert!(rms(&diff) < 0.02 * rms(&f0), "{} {}", rms(&diff), rms(&f0));
+        // ks = 2·b·ω²: b_eq = b/(1 − bω²/ks) ≈ 2b, the inertia force roughly doubles.
+        let b = p[0];
+        let ks = 2.0 * b * (2.0 * std::f64::consts::PI * 10.0f64).powi(2);
+        m.set_param(&mut q, "ks", ks).unwrap();
+        m.force_series(&q, &t, &x, &v, &a, &mut f1);
+        assert!(amp(&f1) > 1.5 * amp(&f0), "{} {}", amp(&f1), amp(&f0));
+    }
+
+    #[test]
+    fn delay_shifts_the_force_and_thermal_lowers_the_damping_over_a_test() {
+        let [t, x, v, a] = sine(2001, 5.0, 0.01, 1000.0);
+        let m = Model::parse("paper,delay").unwrap();
+        let mut p = m.prior(&Geometry::default().derive().unwrap());
+        let mut f0 = vec![0.0; t.len()];
+        m.force_series(&p, &t, &x, &v, &a, &mut f0);
+        m.set_param(&mut p, "tau", 0.003).unwrap();
+        let mut f1 = vec![0.0; t.len()];
+        m.force_series(&p, &t, &x, &v, &a, &mut f1);
+        for i in 10..t.len() {
+            assert!((f1[i] - f0[i - 3]).abs() < 1e-9);
+        }
+        let m = Model::parse("paper,thermal").unwrap();
+        let mut p = m.prior(&Geometry::default().derive().unwrap());
+        m.set_param(&mut p, "beta", 0.5).unwrap();
+        let st = m.states(&p, &t, &v);
+        let dt = st.iter().flatten().next().unwrap();
+        assert!(dt[0] == 0.0 && dt[2000] > dt[1000] && dt[1000] > 0.0);
     }
 
     #[test]

@@ -1,6 +1,5 @@
 //! `offset`: load-cell zero offset, a constant force (always fitted).
-use super::{Effect, EffectInfo, Kinematics, ParamSpec};
-use crate::inerter::Derived;
+use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec, Stage};
 
 pub struct Offset;
 
@@ -19,10 +18,16 @@ impl Effect for Offset {
     fn info(&self) -> &'static EffectInfo {
         &INFO
     }
-    fn prior(&self, _d: &Derived) -> Vec<f64> {
+    fn stage(&self) -> Stage {
+        Stage::Measurement
+    }
+    fn linear(&self) -> &'static [bool] {
+        &[true]
+    }
+    fn prior(&self, _ch: &Channel) -> Vec<f64> {
         vec![0.0]
     }
-    fn force(&self, p: &[f64], _k: &Kinematics) -> f64 {
+    fn force(&self, p: &[f64], _k: &Kinematics, _cx: &Ctx) -> f64 {
         p[0]
     }
 }

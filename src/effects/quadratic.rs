@@ -3,8 +3,7 @@
 //! Eq. 14 prints C1·ẋ², which is even in ẋ: it would push the same way on the in- and the
 //! out-stroke and so give the device a non-zero mean force over a cycle. A loss opposes the
 //! motion, so the lab uses C1·ẋ·|ẋ| (see `quadratic_as_printed` for the printed form).
-use super::{Effect, EffectInfo, Kinematics, ParamSpec};
-use crate::inerter::Derived;
+use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec};
 
 pub struct Quadratic;
 
@@ -28,10 +27,13 @@ impl Effect for Quadratic {
     fn info(&self) -> &'static EffectInfo {
         &INFO
     }
-    fn prior(&self, d: &Derived) -> Vec<f64> {
-        vec![d.c1]
+    fn linear(&self) -> &'static [bool] {
+        &[true]
     }
-    fn force(&self, p: &[f64], k: &Kinematics) -> f64 {
+    fn prior(&self, ch: &Channel) -> Vec<f64> {
+        vec![ch.derived.c1]
+    }
+    fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
         p[0] * k.v * k.v.abs()
     }
 }

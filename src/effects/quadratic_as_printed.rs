@@ -1,8 +1,7 @@
 //! `quadratic_as_printed`: eq. 14 taken literally, F = C1·ẋ². Not a physical effect: it is
 //! here so the page can show why it is wrong (its mean over a cycle is C1·⟨ẋ²⟩ ≠ 0).
 //! It replaces `quadratic` when chosen and is never suggested by the diagnosis.
-use super::{Effect, EffectInfo, Kinematics};
-use crate::inerter::Derived;
+use super::{Channel, Ctx, Effect, EffectInfo, Kinematics};
 
 pub struct QuadraticAsPrinted;
 
@@ -22,10 +21,13 @@ impl Effect for QuadraticAsPrinted {
     fn info(&self) -> &'static EffectInfo {
         &INFO
     }
-    fn prior(&self, d: &Derived) -> Vec<f64> {
-        vec![d.c1]
+    fn linear(&self) -> &'static [bool] {
+        &[true]
     }
-    fn force(&self, p: &[f64], k: &Kinematics) -> f64 {
+    fn prior(&self, ch: &Channel) -> Vec<f64> {
+        vec![ch.derived.c1]
+    }
+    fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
         p[0] * k.v * k.v
     }
 }

@@ -1,6 +1,5 @@
 //! `viscous`: laminar Hagen–Poiseuille loss in the channel, F = C2·ẋ (eqs. 9–13).
-use super::{Effect, EffectInfo, Kinematics, ParamSpec};
-use crate::inerter::Derived;
+use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec};
 
 pub struct Viscous;
 
@@ -20,10 +19,13 @@ impl Effect for Viscous {
     fn info(&self) -> &'static EffectInfo {
         &INFO
     }
-    fn prior(&self, d: &Derived) -> Vec<f64> {
-        vec![d.c2]
+    fn linear(&self) -> &'static [bool] {
+        &[true]
     }
-    fn force(&self, p: &[f64], k: &Kinematics) -> f64 {
+    fn prior(&self, ch: &Channel) -> Vec<f64> {
+        vec![ch.derived.c2]
+    }
+    fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
         p[0] * k.v
     }
 }

@@ -25,7 +25,7 @@ pub fn start() {
 #[wasm_bindgen]
 pub fn handle_request(request: JsValue) -> Result<JsValue, JsValue> {
     let req: protocol::Request = serde_wasm_bindgen::from_value(request).map_err(|e| JsValue::from_str(&e.to_string()))?;
-    let resp = protocol::handle(req, &mut |_, _| {});
+    let resp = protocol::handle(&mut protocol::WorkerState::default(), req, &mut |_, _| {});
     protocol::to_js(&resp)
 }
 

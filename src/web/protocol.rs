@@ -1,9 +1,13 @@
 //! The whole page ↔ worker protocol: one request enum, one response enum (serde, tagged).
 //! `handle` is pure (library calls only), so it is tested in Node by wasm-bindgen-test.
 use crate::bench::{self, BenchTest, Noise};
+use crate::car::{self, audit::Audit, CarMetrics, InerterLaw, Limits, Psd, Road, SuspensionDesign};
 use crate::effects::Model;
+use crate::optimize::car_problem::{self, CarOptimization, CarProblem};
+use crate::optimize::{Evaluation, OptResult, Problem};
+use crate::identify::{self, samples::SampleInfo, Campaign, DiagnosticPlots, Diagnosis, FitReport};
 use crate::inerter::{ChannelFlow, Derived, Geometry};
-use crate::scenario::Scenario;
+use crate::scenario::{CarSettings, Scenario};
 use crate::InputError;
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::JsValue;
@@ -18,6 +22,76 @@ pub enum Request {
     Geometry { id: u32, geometry: Geometry, test: BenchTest },
     /// Bench: simulate one test with the ideal (inertance only) and the chosen model.
     Bench { id: u32, scenario: Scenario },
+    /// Measurements: add CSV files (name, text); each is parsed on its own, a bad one is
+    /// reported and the others stay loaded.
+    MeasureFiles { id: u32, files: Vec<(String, String)> },
+    /// Measurements: replace the loaded tests by a built-in synthetic sample campaign.
+    MeasureSample { id: u32, name: String },
+    MeasureRemove { id: u32, file: String },
+    MeasureClear { id: u32 },
+    /// Fit `effects` to the loaded tests (geometry gives the prior).
+    Fit { id: u32, effects: String, geometry: Geometry },
+    /// Fit, then try each missing effect.
+    Diagnose { id: u32, effects: String, geometry: Geometry },
+    /// Suspension: the car with the chosen inerter and design, beside the ideal inerter with
+    /// the same design and the nonlinear inerter with Table 3's design (Table 4's columns).
+    /// `identified` is the measurement section's fitted model (effects, params by name).
+    Car { id: u32, settings: CarSettings, identified: Option<IdentifiedInerter> },
+    /// Suspension: Table 4 beside the lab over several road seeds, on the settings' road.
+    CarAudit { id: u32, settings: CarSettings, seeds: Vec<u64> },
+    /// Optimiser (pool worker): evaluate designs x = [k1, k2, c] of eq. 24 on the settings' road
+    /// against the initial design. The worker keeps the problem (road, A0, B0, C0) between calls
+    /// of the same `run`.
+    Evaluate { id: u32, run: u32, settings: CarSettings, identified: Option<IdentifiedInerter>, xs: Vec<Vec<f64>> },
+    /// Optimiser: the finished run's summary (best design's metrics, Table 3 beside it, the
+    /// re-check on `recheck` fresh roads).
+    OptimizeSummary { id: u32, settings: CarSettings, identified: Option<IdentifiedInerter>, result: OptResult, recheck: usize },
+}
+
+/// An inerter identified from measurements: a model and its fitted parameters.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct IdentifiedInerter {
+    pub effects: String,
+    pub params: Vec<(String, f64)>,
+}
+
+impl Request {
+    pub fn id(&self) -> u32 {
+        match self {
+            Request::Geometry { id, .. }
+            | Request::Bench { id, .. }
+            | Request::MeasureFiles { id, .. }
+            | Request::MeasureSample { id, .. }
+            | Request::MeasureRemove { id, .. }
+            | Request::MeasureClear { id }
+            | Request::Fit { id, .. }
+            | Request::Diagnose { id, .. }
+            | Request::Car { id, .. }
+            | Request::CarAudit { id, .. }
+            | Request::Evaluate { id, .. }
+            | Request::OptimizeSummary { id, .. } => *id,
+        }
+    }
+}
+
+/// What the worker keeps between requests: the loaded measurements stay in the worker, so the
+/// page never ships 100 000 samples back and forth.
+#[derive(Default)]
+pub struct WorkerState {
+    pub campaign: Campaign,
+    pub sample: Option<SampleInfo>,
+    /// The optimisation problem of the current run (road and baseline computed once).
+    pub problem: Option<(u32, CarProblem)>,
+}
+
+/// One loaded test, as the page lists it.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct TestSummary {
+    pub file: String,
+    pub samples: usize,
+    pub rate: f64,
+    pub duration: f64,
+    pub comments: Vec<String>,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -29,6 +103,35 @@ pub enum Response {
     Error { id: u32, error: InputError },
     Geometry { id: u32, derived: Derived, flow: ChannelFlow },
     Bench { id: u32, result: BenchResult },
+    /// The loaded tests after a measurement request, and the files refused.
+    Campaign { id: u32, tests: Vec<TestSummary>, errors: Vec<InputError>, sample: Option<SampleInfo> },
+    Fit { id: u32, report: FitReport, plots: DiagnosticPlots },
+    Diagnosis { id: u32, diagnosis: Diagnosis, plots: DiagnosticPlots },
+    Car { id: u32, result: CarResult },
+    CarAudit { id: u32, audit: Audit },
+    Evaluations { id: u32, run: u32, evals: Vec<Evaluation> },
+    Optimization { id: u32, summary: CarOptimization },
+}
+
+/// One configuration of the car run, decimated for plotting.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct CarColumn {
+    pub label: String,
+    pub design: SuspensionDesign,
+    pub inerter: InerterLaw,
+    pub metrics: CarMetrics,
+    pub t: Vec<f64>,
+    pub heave: Vec<f64>,
+    pub pitch: Vec<f64>,
+    pub roll: Vec<f64>,
+    pub psd: Psd,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct CarResult {
+    /// [your car, ideal inerter (same design), nonlinear inerter with Table 3's design]
+    pub columns: Vec<CarColumn>,
+    pub limits: Limits,
 }
 
 /// A simulated bench test, decimated for plotting.
@@ -55,7 +158,7 @@ pub fn to_js<T: Serialize>(v: &T) -> Result<JsValue, JsValue> {
 }
 
 /// Answers one request. `progress(fraction, message)` is called during long work.
-pub fn handle(req: Request, progress: &mut dyn FnMut(f64, &str)) -> Response {
+pub fn handle(state: &mut WorkerState, req: Request, progress: &mut dyn FnMut(f64, &str)) -> Response {
     match req {
         Request::Geometry { id, geometry, test } => match geometry.derive() {
             Ok(derived) => Response::Geometry { id, derived, flow: geometry.flow(&derived, test.peak_speed()) },
@@ -65,7 +168,110 @@ pub fn handle(req: Request, progress: &mut dyn FnMut(f64, &str)) -> Response {
             Ok(result) => Response::Bench { id, result },
             Err(error) => Response::Error { id, error },
         },
+        Request::MeasureFiles { id, files } => {
+            let mut errors = Vec::new();
+            for (name, text) in files {
+                match identify::parse_measurement(&name, &text) {
+                    Ok(m) => {
+                        state.campaign.add(m);
+                        state.sample = None; // no longer (only) the built-in sample
+                    }
+                    Err(e) => errors.push(e),
+                }
+            }
+            campaign_response(id, state, errors)
+        }
+        Request::MeasureSample { id, name } => match identify::samples::campaign(&name) {
+            Some(c) => {
+                state.campaign = c;
+                state.sample = identify::samples::list().into_iter().find(|s| s.name == name);
+                campaign_response(id, state, Vec::new())
+            }
+            None => Response::Error { id, error: InputError::new("sample", format!("no built-in campaign named '{name}'")) },
+        },
+        Request::MeasureRemove { id, file } => {
+            state.campaign.remove(&file);
+            if state.campaign.tests.is_empty() {
+                state.sample = None;
+            }
+            campaign_response(id, state, Vec::new())
+        }
+        Request::MeasureClear { id } => {
+            *state = WorkerState::default();
+            campaign_response(id, state, Vec::new())
+        }
+        Request::Fit { id, effects, geometry } => match fit_inputs(state, &effects, &geometry) {
+            Ok(model) => {
+                progress(0.1, "fitting");
+                let report = identify::fit(&state.campaign, &model, Some(&geometry));
+                progress(0.8, "computing diagnostics");
+                let plots = identify::diagnostics(&state.campaign, &model.with_geometry(&geometry), &report);
+                Response::Fit { id, report, plots }
+            }
+            Err(error) => Response::Error { id, error },
+        },
+        Request::Car { id, settings, identified } => match run_car(&settings, identified.as_ref(), progress) {
+            Ok(result) => Response::Car { id, result },
+            Err(error) => Response::Error { id, error },
+        },
+        Request::CarAudit { id, settings, seeds } => {
+            let audit = settings
+                .car_scenario(InerterLaw::paper())
+                .map_err(car::CarError::from)
+                .and_then(|base| car::audit::paper_audit(&base, &seeds, &mut |f| progress(f, "running Table 4's three configurations over the seeds")));
+            match audit {
+                Ok(audit) => Response::CarAudit { id, audit },
+                Err(e) => Response::Error { id, error: InputError::new("car", e.to_string()) },
+            }
+        }
+        Request::Evaluate { id, run, settings, identified, xs } => {
+            if state.problem.as_ref().map(|(r, _)| *r) != Some(run) {
+                match optimisation_problem(&settings, identified.as_ref()) {
+                    Ok(p) => state.problem = Some((run, p)),
+                    Err(error) => return Response::Error { id, error },
+                }
+            }
+            let problem = &state.problem.as_ref().expect("set above").1;
+            Response::Evaluations { id, run, evals: problem.evaluate_batch(&xs) }
+        }
+        Request::OptimizeSummary { id, settings, identified, result, recheck } => {
+            let summary = optimisation_problem(&settings, identified.as_ref()).and_then(|p| {
+                progress(0.2, "re-checking the best design on fresh roads");
+                car_problem::summarize(&p, result, recheck).map_err(|e| InputError::new("optimize", e.to_string()))
+            });
+            match summary {
+                Ok(summary) => Response::Optimization { id, summary },
+                Err(error) => Response::Error { id, error },
+            }
+        }
+        Request::Diagnose { id, effects, geometry } => match fit_inputs(state, &effects, &geometry) {
+            Ok(model) => {
+                let diagnosis = identify::diagnose(&state.campaign, &model, Some(&geometry), &mut |f, m| progress(0.95 * f, m));
+                progress(0.97, "computing diagnostics");
+                let plots = identify::diagnostics(&state.campaign, &model.with_geometry(&geometry), &diagnosis.fit);
+                Response::Diagnosis { id, diagnosis, plots }
+            }
+            Err(error) => Response::Error { id, error },
+        },
     }
+}
+
+fn fit_inputs(state: &WorkerState, effects: &str, geometry: &Geometry) -> Result<Model, InputError> {
+    if state.campaign.tests.is_empty() {
+        return Err(InputError::new("measurements", "no bench tests are loaded: load CSV files or a sample campaign first"));
+    }
+    geometry.validate()?;
+    Model::parse(effects)
+}
+
+fn campaign_response(id: u32, state: &WorkerState, errors: Vec<InputError>) -> Response {
+    let tests = state
+        .campaign
+        .tests
+        .iter()
+        .map(|m| TestSummary { file: m.file.clone(), samples: m.len(), rate: m.rate, duration: m.duration(), comments: m.comments.clone() })
+        .collect();
+    Response::Campaign { id, tests, errors, sample: state.sample.clone() }
 }
 
 fn run_bench(s: &Scenario, progress: &mut dyn FnMut(f64, &str)) -> Result<BenchResult, InputError> {
@@ -96,4 +302,59 @@ fn run_bench(s: &Scenario, progress: &mut dyn FnMut(f64, &str)) -> Result<BenchR
         mean_force_model,
         flow: s.geometry.flow(&derived, test.peak_speed()),
     })
+}
+
+fn chosen_inerter(settings: &CarSettings, identified: Option<&IdentifiedInerter>) -> Result<InerterLaw, InputError> {
+    match settings.inerter.as_str() {
+        "ideal" => Ok(InerterLaw::ideal(InerterLaw::paper().b)),
+        "identified" => {
+            let id = identified.ok_or_else(|| InputError::new("car.inerter", "no identified inerter: fit measurements in the Measurements section first"))?;
+            let model = Model::parse(&id.effects)?;
+            let mut p = model.prior(&Geometry::default().derive()?);
+            for (n, v) in &id.params {
+                model.set_param(&mut p, n, *v)?;
+            }
+            InerterLaw::from_model(&model, &p).map_err(|e| InputError::new("car.inerter", e.to_string()))
+        }
+        _ => Ok(InerterLaw::paper()),
+    }
+}
+
+fn run_car(settings: &CarSettings, identified: Option<&IdentifiedInerter>, progress: &mut dyn FnMut(f64, &str)) -> Result<CarResult, InputError> {
+    let chosen = chosen_inerter(settings, identified)?;
+    let base = settings.car_scenario(chosen)?;
+    let road = Road::generate(&base);
+    let runs = [
+        ("your car", base.inerter.clone(), settings.design()),
+        ("ideal inerter, same k1, k2, c", InerterLaw::ideal(base.inerter.b), settings.design()),
+        ("paper's nonlinear inerter, Table 3 k1, k2, c", InerterLaw::paper(), SuspensionDesign::TABLE3),
+    ];
+    let mut columns = Vec::new();
+    for (i, (label, inerter, design)) in runs.into_iter().enumerate() {
+        let sc = car::CarScenario { inerter: inerter.clone(), ..base.clone() };
+        let msg = format!("simulating {label}");
+        let run = car::simulate_with_progress(&sc, &road, &design, &mut |f| progress((i as f64 + f) / 3.0, &msg))
+            .map_err(|e| InputError::new("car", e.to_string()))?;
+        let step = run.series.t.len().div_ceil(MAX_PLOT_POINTS).max(1);
+        let pick = |v: &[f64]| v.iter().step_by(step).copied().collect::<Vec<f64>>();
+        columns.push(CarColumn {
+            label: label.to_string(),
+            design,
+            inerter,
+            metrics: run.metrics,
+            t: pick(&run.series.t),
+            heave: pick(&run.series.heave),
+            pitch: pick(&run.series.pitch),
+            roll: pick(&run.series.roll),
+            psd: run.psd,
+        });
+    }
+    Ok(CarResult { columns, limits: base.limits })
+}
+
+/// The car optimisation problem (eq. 24) of these settings: the CLI's scenario for the same
+/// seed, road gain, tracks, duration and speed.
+pub fn optimisation_problem(settings: &CarSettings, identified: Option<&IdentifiedInerter>) -> Result<CarProblem, InputError> {
+    let sc = settings.car_scenario(chosen_inerter(settings, identified)?)?;
+    CarProblem::new(&sc).map_err(|e| InputError::new("optimize", e.to_string()))
 }

@@ -1,5 +1,6 @@
 //! The Web Worker side: receives [`Request`]s, runs them, posts [`Response`]s and progress.
-use super::protocol::{handle, to_js, Request, Response};
+use super::protocol::{handle, to_js, Request, Response, WorkerState};
+use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
 use web_sys::{DedicatedWorkerGlobalScope, MessageEvent};
 
@@ -13,6 +14,10 @@ fn post(resp: &Response) {
     }
 }
 
+thread_local! {
+    static STATE: RefCell<WorkerState> = RefCell::new(WorkerState::default());
+}
+
 pub fn start() {
     let onmessage = Closure::<dyn FnMut(MessageEvent)>::new(|ev: MessageEvent| {
         let req: Request = match serde_wasm_bindgen::from_value(ev.data()) {
@@ -22,8 +27,10 @@ pub fn start() {
                 return;
             }
         };
-        let id = request_id(&req);
-        let resp = handle(req, &mut |fraction, message| post(&Response::Progress { id, fraction, message: message.to_string() }));
+        let id = req.id();
+        let resp = STATE.with(|s| {
+            handle(&mut s.borrow_mut(), req, &mut |fraction, message| post(&Response::Progress { id, fraction, message: message.to_string() }))
+        });
         post(&resp);
     });
     scope().set_onmessage(Some(onmessage.as_ref().unchecked_ref()));
@@ -31,8 +38,3 @@ pub fn start() {
     post(&Response::Ready);
 }
 
-fn request_id(r: &Request) -> u32 {
-    match r {
-        Request::Geometry { id, .. } | Request::Bench { id, .. } => *id,
-    }
-}

@@ -2,14 +2,17 @@
 // waits until the app has started. Numbers are checked against the native CLI's output
 // where one exists (passed in by ./lab test through INERTER_CLI_*), else against physics.
 import { execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
 
 const cli = process.env.INERTER_CLI || 'target/debug/inerter-lab';
 const cliJson = (...args) => JSON.parse(execFileSync(cli, [...args, '--json'], { encoding: 'utf8' }));
 
 function assert(cond, msg) { if (!cond) throw new Error(msg); }
 const num = async (page, testid) => Number((await page.getByTestId(testid).textContent()).trim());
-async function waitNum(page, testid, pred, what) {
-  const deadline = Date.now() + 15000;
+async function waitNum(page, testid, pred, what, timeout = 15000) {
+  const deadline = Date.now() + timeout;
   let v;
   while (Date.now() < deadline) {
     v = await num(page, testid);
@@ -108,6 +111,73 @@ export const tests = [
       assert(!(await page.evaluate(() => window.__pwned)), 'no script ran');
       assert((await page.locator('#notice img, #notice script').count()) === 0, 'no markup injected');
       await waitNum(page, 'geometry-b', (v) => close(v, 370.4, 1e-3), 'defaults');
+    },
+  },
+
+  {
+    name: 'measurements: load a campaign file by file, diagnose, add the top suggestion, NRMSE falls',
+    async run({ open }) {
+      const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'inerter-campaign-'));
+      execFileSync(cli, ['campaign', 'mystery-a', '--out', dir]);
+      const files = fs.readdirSync(dir).filter((f) => f.endsWith('.csv')).map((f) => path.join(dir, f));
+      assert(files.length >= 5, 'campaign written');
+      const page = await open('v=1&section=measure');
+      await page.getByTestId('measurements-input').setInputFiles(files);
+      const before = await waitNum(page, 'fit-nrmse', (v) => v > 0, 'a first fit', 60000);
+      await page.getByTestId('diagnose-run').click();
+      await page.waitForSelector('[data-testid="diagnose-suggestion"]', { timeout: 120000 });
+      const top = await page.getAttribute('[data-testid="diagnose-suggestion"]', 'data-effect');
+      assert(top, 'suggestion has data-effect');
+      await page.locator('[data-testid="diagnose-suggestion"]').first().getByTestId('diagnose-add').click();
+      const after = await waitNum(page, 'fit-nrmse', (v) => v < before, `NRMSE below ${before}`, 60000);
+      assert(after < 0.5 * before, `adding ${top} should at least halve the error: ${before} -> ${after}`);
+      assert(page.url().includes('measure.effects='), 'model in URL');
+      fs.rmSync(dir, { recursive: true, force: true });
+    },
+  },
+  {
+    name: 'measurements: a bad CSV shows file, line and reason and leaves loaded data alone',
+    async run({ open }) {
+      const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'inerter-bad-'));
+      const good = path.join(dir, 'good.csv');
+      execFileSync(cli, ['bench', '--freq', '3', '--amp', '0.01', '--duration', '2', '--noise', '2', '--out', good]);
+      const bad = path.join(dir, 'bad.csv');
+      fs.writeFileSync(bad, 'time_s,displacement_m,force_N\n0,0,1\n0.001,0.0001,abc\n');
+      const page = await open('v=1&section=measure');
+      await page.getByTestId('measurements-input').setInputFiles([good]);
+      await waitNum(page, 'fit-nrmse', (v) => v > 0, 'fit of the good file', 60000);
+      await page.getByTestId('measurements-input').setInputFiles([bad]);
+      await page.waitForSelector('#measure-errors:not([hidden])');
+      const err = await page.textContent('#measure-errors');
+      assert(err.includes('bad.csv') && /3/.test(err), 'error names file and line: ' + err);
+      assert((await page.locator('#measure-tests tr').count()) === 1, 'the good file is still loaded');
+      fs.rmSync(dir, { recursive: true, force: true });
+    },
+  },
+  {
+    name: 'suspension: the car run fills the table with the CLI numbers',
+    async run({ open }) {
+      const page = await open('v=1&section=car&car.duration=10');
+      await page.getByTestId('car-run').click();
+      const want = cliJson('car', '--config', 'nonlinear', '--duration', '10');
+      for (const q of ['heave', 'pitch', 'roll']) {
+        await waitNum(page, `car-rms-${q}`, (v) => close(v, want.rms[q], 2e-3), `${q} ≈ ${want.rms[q]}`, 60000);
+      }
+      await page.waitForSelector('#car-plot-heave[data-drawn="1"]');
+    },
+  },
+  {
+    name: 'optimise: progress advances and the optimum equals the native one for the seed',
+    async run({ open }) {
+      const page = await open('v=1&section=optimize&optimize.pop=8&optimize.gens=4&optimize.recheck=1&car.duration=4');
+      await page.getByTestId('optimize-run').click();
+      await page.waitForFunction(() => Number(document.querySelector('[data-testid="optimize-progress"]').dataset.generation) >= 2, null, { timeout: 60000 });
+      await page.waitForSelector('#optimize-result:not([hidden])', { timeout: 120000 });
+      const want = cliJson('optimize', '--pop', '8', '--gens', '4', '--duration', '4', '--recheck', '1', '--serial');
+      for (const k of ['k1', 'k2', 'c']) {
+        await waitNum(page, `optimize-${k}`, (v) => Math.abs(v - want.best[k]) <= 0.51 + 1e-6 * want.best[k], `${k} ≈ ${want.best[k]}`);
+      }
+      assert(Number(await page.getAttribute('[data-testid="optimize-progress"]', 'value')) === 1, 'progress complete');
     },
   },
 ];

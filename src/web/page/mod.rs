@@ -9,7 +9,10 @@ use wasm_bindgen::JsCast;
 use web_sys::{MessageEvent, Worker, WorkerOptions, WorkerType};
 
 mod bench;
+mod car;
 mod designer;
+mod measure;
+mod optimize;
 pub mod dom;
 pub mod export;
 
@@ -22,6 +25,9 @@ pub struct App {
     /// Latest request id per kind of job: older answers are dropped.
     latest: HashMap<&'static str, u32>,
     pub bench: Option<crate::web::protocol::BenchResult>,
+    pub measure: measure::MeasureUi,
+    pub car: Option<crate::web::protocol::CarResult>,
+    pub optimize_best: Option<crate::car::SuspensionDesign>,
     /// The fragment this page last wrote, to tell our own `hashchange` from the user's.
     written_fragment: String,
 }
@@ -34,7 +40,13 @@ pub fn with_app<R>(f: impl FnOnce(&mut App) -> R) -> R {
     APP.with(|a| f(a.borrow_mut().as_mut().expect("app started")))
 }
 
-const SECTIONS: [(Section, &str); 2] = [(Section::Designer, "designer"), (Section::Bench, "bench")];
+const SECTIONS: [(Section, &str); 5] = [
+    (Section::Designer, "designer"),
+    (Section::Bench, "bench"),
+    (Section::Measure, "measure"),
+    (Section::Car, "car"),
+    (Section::Optimize, "optimize"),
+];
 
 pub fn start() {
     let hash = web_sys::window().and_then(|w| w.location().hash().ok()).unwrap_or_default();
@@ -48,6 +60,9 @@ pub fn start() {
             next_id: 1,
             latest: HashMap::new(),
             bench: None,
+            measure: Default::default(),
+            car: None,
+            optimize_best: None,
             written_fragment: String::new(),
         })
     });
@@ -62,6 +77,9 @@ pub fn start() {
     }
     designer::bind();
     bench::bind();
+    measure::bind();
+    car::bind();
+    optimize::bind();
     bind_share();
     load_scenario_into_page();
     dom::on_element(&web_sys::window().unwrap().unchecked_into(), "hashchange", |_| {
@@ -82,6 +100,9 @@ fn load_scenario_into_page() {
     show_section();
     designer::load();
     bench::load();
+    measure::load();
+    car::load();
+    optimize::load();
     designer::recompute();
     bench::run();
     scenario_changed();
@@ -201,6 +222,12 @@ fn on_response(resp: Response) {
         Response::Progress { id, fraction, message } => {
             if is_latest("bench", id) {
                 bench::progress(fraction, &message);
+            } else if is_latest("fit", id) {
+                measure::progress(fraction, &message);
+            } else if is_latest("car", id) {
+                car::progress(fraction, &message);
+            } else if is_latest("optimize", id) {
+                optimize::progress(fraction, &message);
             }
         }
         Response::Error { id, error } => {
@@ -208,6 +235,12 @@ fn on_response(resp: Response) {
                 designer::show_error(&error);
             } else if is_latest("bench", id) {
                 bench::show_error(&error);
+            } else if is_latest("fit", id) || is_latest("measure", id) {
+                measure::show_error(&error);
+            } else if is_latest("car", id) {
+                car::show_error(&error);
+            } else if is_latest("optimize", id) {
+                optimize::show_error(&error);
             }
         }
         Response::Geometry { id, derived, flow } => {
@@ -218,6 +251,35 @@ fn on_response(resp: Response) {
         Response::Bench { id, result } => {
             if is_latest("bench", id) {
                 bench::show(result);
+            }
+        }
+        // Every measurement answer is the worker's true state: always show it.
+        Response::Campaign { tests, errors, sample, .. } => measure::show_campaign(tests, errors, sample),
+        Response::Fit { id, report, plots } => {
+            if is_latest("fit", id) {
+                measure::show_fit(report, plots);
+            }
+        }
+        Response::Car { id, result } => {
+            if is_latest("car", id) {
+                car::show(result);
+            }
+        }
+        Response::CarAudit { id, audit } => {
+            if is_latest("car", id) {
+                car::show_audit(audit);
+            }
+        }
+        Response::Optimization { id, summary } => {
+            if is_latest("optimize", id) {
+                optimize::show(summary);
+            }
+        }
+        // Evaluations go to the optimiser's own pool workers, never to this one.
+        Response::Evaluations { .. } => {}
+        Response::Diagnosis { id, diagnosis, plots } => {
+            if is_latest("fit", id) {
+                measure::show_diagnosis(diagnosis, plots);
             }
         }
     }

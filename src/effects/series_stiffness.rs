@@ -1,0 +1,42 @@
+//! `series_stiffness`: a spring ks parallel a damper cs between the actuator and the device:
+//! F = ks·(x − y) + cs·(ẋ − ẏ), the device terminal y obeying the device law (eq. 14).
+use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec, Stage, OIL_BULK_MODULUS};
+
+pub struct SeriesStiffness;
+
+static INFO: EffectInfo = EffectInfo {
+    id: "series_stiffness",
+    title: "Series stiffness (oil compressibility, hose and mount compliance)",
+    params: &[
+        ParamSpec { name: "ks", unit: "N/m", description: "series stiffness", lower: 1.0e4, upper: 1.0e10 },
+        ParamSpec { name: "cs", unit: "N·s/m", description: "damping parallel to the series spring", lower: 0.0, upper: 1.0e6 },
+    ],
+    explanation: "Oil is not incompressible (bulk modulus ≈ 1.5 GPa, less with entrained air), and the mounts, rod \
+        ends and load cell give a little. This compliance sits in series with the inertance: the device and the spring \
+        form a resonator, so the apparent inertance grows with frequency, b_eq ≈ b/(1 − b·ω²/ks), and above \
+        ω = sqrt(ks/b) the device would look like a spring. The prior is the oil column's stiffness K·S1²/(S2·l).",
+    fingerprint: "The inertance read from each sine test rises with frequency; the force–displacement line of the fast \
+        tests rotates further than b·ω² predicts and friction corners get rounded (the spring winds up before the seal slips).",
+    reference: "Swift et al., Int. J. Control 86 (2013) 2035 (fluid inerter compliance); Wang & Su, Vehicle System \
+        Dynamics 46 (2008) 575 (elastic effects in inerters).",
+    replaces: None,
+};
+
+impl Effect for SeriesStiffness {
+    fn info(&self) -> &'static EffectInfo {
+        &INFO
+    }
+    fn stage(&self) -> Stage {
+        Stage::Connection
+    }
+    fn prior(&self, ch: &Channel) -> Vec<f64> {
+        let d = &ch.derived;
+        vec![OIL_BULK_MODULUS * d.s1 * d.s1 / (d.s2 * d.channel_length), 0.0]
+    }
+    fn force(&self, _p: &[f64], _k: &Kinematics, _cx: &Ctx) -> f64 {
+        0.0
+    }
+    fn connection(&self, p: &[f64], e: f64, ed: f64, _mass: f64) -> (f64, f64, f64) {
+        (p[0] * e + p[1] * ed, p[0], p[1])
+    }
+}

@@ -1,0 +1,210 @@
+//! Velocity and acceleration from noisy displacement: Savitzky–Golay differentiation (local
+//! least-squares polynomial of degree [`SG_ORDER`], evaluated at the sample; shifted windows at
+//! the ends). The window is the widest (at most 2·[`SG_MAX_HALF_WIDTH`] + 1 samples) whose gain
+//! on a sine at the test frequency is within [`SG_BIAS_TOLERANCE`] of exact; that known gain is
+//! then divided out, so x, ẋ, ẍ of a sine are unbiased (the inertance read from ẍ is not
+//! shrunk) while the noise is averaged over as many samples as possible.
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+pub const SG_ORDER: usize = 4;
+pub const SG_BIAS_TOLERANCE: f64 = 0.03;
+pub const SG_MAX_HALF_WIDTH: usize = 50;
+
+/// Smoothed displacement, velocity and acceleration of one record.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct Derivatives {
+    pub x: Vec<f64>,
+    pub v: Vec<f64>,
+    pub a: Vec<f64>,
+    /// Half-width m of the window (2m + 1 samples).
+    pub half_width: usize,
+    /// Noise gain of the ẍ estimate: sd(ẍ) = gain_a · sd(x).
+    pub gain_a: f64,
+    pub gain_v: f64,
+}
+
+/// Coefficients for derivatives 0, 1, 2 at position `q` of a window of `w` samples, order `p`
+/// (per sample step h = 1).
+fn coefficients(w: usize, p: usize, q: f64) -> [Vec<f64>; 3] {
+    let a = DMatrix::from_fn(w, p + 1, |j, k| (j as f64 - q).powi(k as i32));
+    let ata = a.transpose() * &a;
+    let inv = ata.try_inverse().unwrap_or_else(|| DMatrix::identity(p + 1, p + 1));
+    let pinv = inv * a.transpose(); // (p+1) × w
+    let row = |d: usize, fact: f64| -> Vec<f64> {
+        if d > p {
+            vec![0.0; w]
+        } else {
+            (0..w).map(|j| fact * pinv[(d, j)]).collect()
+        }
+    };
+    [row(0, 1.0), row(1, 1.0), row(2, 2.0)]
+}
+
+/// Gains of the central SG smoother, first and second derivative on a sine of ω·h rad/sample,
+/// relative to exact (1 = no bias).
+pub fn sine_gains(m: usize, p: usize, wh: f64) -> [f64; 3] {
+    let c = coefficients(2 * m + 1, p, m as f64);
+    let (mut d0, mut d1, mut d2) = (0.0, 0.0, 0.0);
+    for j in 0..2 * m + 1 {
+        let s = (j as f64 - m as f64) * wh;
+        d0 += c[0][j] * s.cos();
+        d1 += c[1][j] * s.sin();
+        d2 += c[2][j] * s.cos();
+    }
+    [d0, d1 / wh, d2 / (-wh * wh)]
+}
+
+fn sine_error(m: usize, p: usize, wh: f64) -> f64 {
+    sine_gains(m, p, wh).iter().map(|g| (g - 1.0).abs()).fold(0.0, f64::max)
+}
+
+/// Half-width chosen for a test at `freq` Hz sampled at `rate` Hz with `n` samples.
+pub fn choose_half_width(rate: f64, freq: f64, n: usize) -> usize {
+    let wh = 2.0 * std::f64::consts::PI * freq / rate;
+    let cap = SG_MAX_HALF_WIDTH.min(n.saturating_sub(1) / 2).max(SG_ORDER / 2 + 1);
+    let mut best = SG_ORDER / 2 + 1;
+    for m in best..=cap {
+        if sine_error(m, SG_ORDER, wh) <= SG_BIAS_TOLERANCE {
+            best = m;
+        } else {
+            break;
+        }
+    }
+    best
+}
+
+/// Savitzky–Golay x, ẋ, ẍ of a record sampled at `rate` whose main frequency is `freq`, the
+/// window chosen by [`choose_half_width`] and the sine gain at `freq` divided out.
+pub fn derivatives(x: &[f64], rate: f64, freq: f64) -> Derivatives {
+    let m = choose_half_width(rate, freq, x.len());
+    let mut d = savitzky_golay(x, 1.0 / rate, m);
+    let g = sine_gains(d.half_width, SG_ORDER.min(2 * d.half_width), 2.0 * std::f64::consts::PI * freq / rate);
+    if g.iter().all(|g| (g - 1.0).abs() <= 2.0 * SG_BIAS_TOLERANCE) {
+        d.x.iter_mut().for_each(|v| *v /= g[0]);
+        d.v.iter_mut().for_each(|v| *v /= g[1]);
+        d.a.iter_mut().for_each(|v| *v /= g[2]);
+        d.gain_v /= g[1];
+        d.gain_a /= g[2];
+    }
+    d
+}
+
+/// Savitzky–Golay x, ẋ, ẍ of a uniformly sampled record (step `h`), half-width `m`.
+pub fn savitzky_golay(x: &[f64], h: f64, m: usize) -> Derivatives {
+    let n = x.len();
+    let m = m.min(n.saturating_sub(1) / 2).max(1);
+    let w = 2 * m + 1;
+    let p = SG_ORDER.min(w - 1);
+    let mut out = Derivatives { x: vec![0.0; n], v: vec![0.0; n], a: vec![0.0; n], half_width: m, gain_a: 0.0, gain_v: 0.0 };
+    if n < w {
+        return out;
+    }
+    let centre = coefficients(w, p, m as f64);
+    out.gain_v = centre[1].iter().map(|c| c * c).sum::<f64>().sqrt() / h;
+    out.gain_a = centre[2].iter().map(|c| c * c).sum::<f64>().sqrt() / (h * h);
+    let apply = |c: &[Vec<f64>; 3], from: usize, i: usize, out: &mut Derivatives| {
+        let (mut s0, mut s1, mut s2) = (0.0, 0.0, 0.0);
+        for j in 0..w {
+            let xv = x[from + j];
+            s0 += c[0][j] * xv;
+            s1 += c[1][j] * xv;
+            s2 += c[2][j] * xv;
+        }
+        out.x[i] = s0;
+        out.v[i] = s1 / h;
+        out.a[i] = s2 / (h * h);
+    };
+    for i in m..n - m {
+        apply(&centre, i - m, i, &mut out);
+    }
+    for q in 0..m {
+        let c = coefficients(w, p, q as f64);
+        apply(&c, 0, q, &mut out);
+        let c = coefficients(w, p, (w - 1 - q) as f64);
+        apply(&c, n - w, n - 1 - q, &mut out);
+    }
+    out
+}
+
+/// Main frequency of a record, Hz, from the spacing of its upward mean crossings (with a
+/// hysteresis of 20 % of the amplitude); a record of less than two cycles gets 1/(2·duration).
+pub fn main_frequency(t: &[f64], x: &[f64]) -> f64 {
+    let n = x.len();
+    let duration = (t[n - 1] - t[0]).max(1e-12);
+    let mean = x.iter().sum::<f64>() / n as f64;
+    let amp = x.iter().fold(0.0f64, |a, v| a.max((v - mean).abs()));
+    let band = 0.2 * amp;
+    let mut ups = Vec::new();
+    let mut armed = false;
+    for i in 0..n {
+        let d = x[i] - mean;
+        if d < -band {
+            armed = true;
+        } else if armed && d > 0.0 {
+            ups.push(t[i]);
+            armed = false;
+        }
+    }
+    if ups.len() >= 2 {
+        (ups.len() - 1) as f64 / (ups[ups.len() - 1] - ups[0])
+    } else {
+        0.5 / duration
+    }
+}
+
+/// Robust sd of white noise on a smooth record: MAD of the 4th differences (var 70·σ²), which
+/// ignores steps and the smooth signal (error ~ (ωh)⁴ of its amplitude).
+pub fn noise_sd(y: &[f64]) -> f64 {
+    if y.len() < 8 {
+        return 0.0;
+    }
+    let mut d: Vec<f64> = y.windows(5).map(|w| (w[0] - 4.0 * w[1] + 6.0 * w[2] - 4.0 * w[3] + w[4]).abs()).collect();
+    let k = d.len() / 2;
+    d.select_nth_unstable_by(k, |a, b| a.total_cmp(b));
+    1.4826 * d[k] / 70f64.sqrt()
+}
+
+/// Least-squares solve of a small dense system (used by the fitter too).
+pub fn solve_spd(a: &DMatrix<f64>, b: &DVector<f64>) -> Option<DVector<f64>> {
+    a.clone().cholesky().map(|c| c.solve(b)).or_else(|| a.clone().lu().solve(b))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exact_on_a_quartic_and_accurate_on_a_sine() {
+        let h = 1e-3;
+        let x: Vec<f64> = (0..200).map(|i| (i as f64 * h).powi(4)).collect();
+        let d = savitzky_golay(&x, h, 10);
+        for i in [0, 5, 100, 199] {
+            let t = i as f64 * h;
+            assert!((d.a[i] - 12.0 * t * t).abs() < 1e-6, "{i}: {} vs {}", d.a[i], 12.0 * t * t);
+            assert!((d.v[i] - 4.0 * t.powi(3)).abs() < 1e-8);
+        }
+        let f = 15.0;
+        let m = choose_half_width(1000.0, f, 1000);
+        assert!(m >= 16, "m = {m}");
+        let w = 2.0 * std::f64::consts::PI * f;
+        let x: Vec<f64> = (0..1000).map(|i| (w * i as f64 * h).sin()).collect();
+        let d = derivatives(&x, 1000.0, f);
+        let amp = d.a[200..800].iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        assert!((amp / (w * w) - 1.0).abs() < 1e-3, "{}", amp / (w * w));
+    }
+
+    #[test]
+    fn frequency_and_noise_estimates() {
+        let t: Vec<f64> = (0..5000).map(|i| i as f64 * 1e-3).collect();
+        let x: Vec<f64> = t.iter().map(|t| (2.0 * std::f64::consts::PI * 3.0 * t).sin()).collect();
+        assert!((main_frequency(&t, &x) - 3.0).abs() < 0.01);
+        use rand::SeedableRng;
+        use rand_distr::{Distribution, Normal};
+        let mut rng = rand::rngs::StdRng::seed_from_u64(3);
+        let nd = Normal::new(0.0, 2.0).unwrap();
+        let y: Vec<f64> = x.iter().map(|v| 1000.0 * v + 400.0 * v.signum() + nd.sample(&mut rng)).collect();
+        let s = noise_sd(&y);
+        assert!((s - 2.0).abs() < 0.15, "{s}");
+    }
+}

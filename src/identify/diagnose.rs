@@ -1,0 +1,424 @@
+//! Which effect is missing? Fit the model plus each effect it lacks, rank by BIC.
+//!
+//! Criterion: BIC = N_eff·ln(RSS/N) + k·ln(N_eff) over all samples, with N_eff the effective
+//! number of independent residuals (AR(1) correction, so coloured noise is not counted as
+//! evidence). A candidate earns its parameters when ΔBIC < −[`BIC_STRONG`] (strong evidence,
+//! Kass & Raftery 1995) and it removes at least [`MATERIAL_FRACTION`] of the residual variance.
+//! "Adequate" = none earns. Candidates whose NRMSE is within [`EQUAL_NRMSE`] of the best are
+//! presented as equally good, and pairs the data cannot separate are listed.
+use super::fit::{self, model_force, Prepared};
+use super::plots::{equivalent, Equivalent};
+use super::{merge_start, solve_from_prior, Campaign, FitReport};
+use crate::effects::{self, lookup, Model, REGISTRY};
+use crate::inerter::Geometry;
+use serde::{Deserialize, Serialize};
+
+pub const BIC_STRONG: f64 = 10.0;
+pub const MATERIAL_FRACTION: f64 = 0.02;
+pub const EQUAL_NRMSE: f64 = 0.01;
+
+/// One suggestion (SPEC `diagnose` JSON).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Suggestion {
+    pub effect: String,
+    pub nrmse: f64,
+    pub evidence: String,
+    pub delta_bic: f64,
+    /// Other candidates that fit as well (not separable on these data).
+    pub equally_good_with: Vec<String>,
+}
+
+/// Every effect tried.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Candidate {
+    pub effect: String,
+    pub title: String,
+    pub nrmse: f64,
+    pub delta_bic: f64,
+    /// Fraction of the residual variance it removes.
+    pub variance_reduction: f64,
+    pub earns: bool,
+    pub equally_good_with: Vec<String>,
+    pub evidence: String,
+    /// Per test b_eq, c_eq the model with this effect predicts (same order as the tests).
+    pub equivalent: Vec<Equivalent>,
+    pub fit: FitReport,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Indistinguishable {
+    pub a: String,
+    pub b: String,
+    pub why: String,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Diagnosis {
+    pub fit: FitReport,
+    pub noise_floor: f64,
+    pub adequate: bool,
+    /// Earning candidates, best first (empty when adequate).
+    pub suggestions: Vec<Suggestion>,
+    /// All candidates, best first.
+    pub candidates: Vec<Candidate>,
+    pub indistinguishable: Vec<Indistinguishable>,
+    pub criterion: String,
+    pub verdict: String,
+    /// Measured and current-model b_eq, c_eq per test.
+    pub equivalent: Vec<Equivalent>,
+}
+
+/// Effects the diagnosis tries on top of `model`.
+pub fn candidates_for(model: &Model) -> Vec<&'static str> {
+    REGISTRY
+        .iter()
+        .map(|e| e.info().id)
+        .filter(|id| !effects::NOT_CANDIDATES.contains(id) && !model.contains(id))
+        .filter(|id| model.with(id).ids() != model.ids())
+        .collect()
+}
+
+pub fn diagnose(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>, progress: &mut dyn FnMut(f64, &str)) -> Diagnosis {
+    let model = match geometry {
+        Some(g) => model.with_geometry(g),
+        None => model.clone(),
+    };
+    progress(0.0, "deriving velocity and acceleration");
+    let tests = fit::prepare(campaign);
+    progress(0.05, "fitting the current model");
+    let base_sol = solve_from_prior(&model, &tests);
+    let base = fit::report(&model, &tests, &base_sol);
+    let base_f = model_force(&model, &base_sol.params, &tests, true);
+    let base_eq: Vec<Equivalent> = tests.iter().zip(&base_f).map(|(s, f)| equivalent(s, f)).collect();
+    let named: Vec<(String, f64)> = base.params.iter().map(|p| (p.name.clone(), p.value)).collect();
+    let ids = candidates_for(&model);
+    let k0 = base.params.len() as f64;
+    let mut cands = Vec::new();
+    for (i, id) in ids.iter().enumerate() {
+        progress(0.1 + 0.85 * i as f64 / ids.len() as f64, &format!("fitting the model + {id}"));
+        let cm = model.with(id);
+        let start = merge_start(&cm, &named);
+        let lin = fit::linear_mask(&cm);
+        let names = cm.param_names();
+        let search: Vec<usize> = (0..names.len()).filter(|&j| !lin[j] && !named.iter().any(|(n, _)| n == names[j])).collect();
+        let sol = fit::solve(&cm, &tests, &start, &search, 30);
+        let rep = fit::report(&cm, &tests, &sol);
+        let forces = model_force(&cm, &sol.params, &tests, true);
+        let eq: Vec<Equivalent> = tests.iter().zip(&forces).map(|(s, f)| equivalent(s, f)).collect();
+        // On all samples: BIC with the candidate's effective sample count.
+        let n_eff = rep.effective_samples;
+        let dk = rep.params.len() as f64 - k0;
+        let ratio = (rep.rss / base.rss.max(1e-300)).max(1e-300);
+        let delta_bic = n_eff * ratio.ln() + dk * n_eff.ln();
+        let reduction = 1.0 - ratio;
+        let earns = delta_bic < -BIC_STRONG && reduction >= MATERIAL_FRACTION;
+        let evidence = evidence(id, &tests, &base, &rep, &base_f, &forces, &base_eq, &eq, &cm, &sol.params);
+        cands.push(Candidate {
+            effect: id.to_string(),
+            title: lookup(id).map(|e| e.info().title.to_string()).unwrap_or_default(),
+            nrmse: rep.nrmse,
+            delta_bic,
+            variance_reduction: reduction,
+            earns,
+            equally_good_with: Vec::new(),
+            evidence,
+            equivalent: eq,
+            fit: rep,
+        });
+    }
+    cands.sort_by(|a, b| a.delta_bic.total_cmp(&b.delta_bic));
+    // Equally good: earning candidates within EQUAL_NRMSE of each other.
+    let snapshot: Vec<(String, f64, bool)> = cands.iter().map(|c| (c.effect.clone(), c.nrmse, c.earns)).collect();
+    for c in cands.iter_mut() {
+        if !c.earns {
+            continue;
+        }
+        c.equally_good_with = snapshot
+            .iter()
+            .filter(|(id, n, e)| *e && *id != c.effect && (n / c.nrmse - 1.0).abs() <= EQUAL_NRMSE)
+            .map(|(id, _, _)| id.clone())
+            .collect();
+    }
+    let mut indist = Vec::new();
+    if model.contains("inertance") {
+        indist.push(Indistinguishable {
+            a: "inertance".into(),
+            b: "fixture mass".into(),
+            why: "both give a force proportional to ẍ: a moving fixture mass is counted in b".into(),
+        });
+    }
+    for c in &cands {
+        let new: Vec<String> = c.fit.params.iter().filter(|p| p.effect == c.effect).map(|p| p.name.clone()).collect();
+        for corr in &c.fit.correlations {
+            let (mine, other) = if new.contains(&corr.a) && !new.contains(&corr.b) {
+                (&corr.a, &corr.b)
+            } else if new.contains(&corr.b) && !new.contains(&corr.a) {
+                (&corr.b, &corr.a)
+            } else {
+                continue;
+            };
+            let other_eff = c.fit.params.iter().find(|p| &p.name == other).map(|p| p.effect.clone()).unwrap_or_default();
+            indist.push(Indistinguishable {
+                a: c.effect.clone(),
+                b: other_eff.clone(),
+                why: format!("with {} added, {mine} and {other} ({other_eff}) are correlated at {:+.2} on these tests", c.effect, corr.r),
+            });
+        }
+        for o in &c.equally_good_with {
+            if c.effect < *o {
+                indist.push(Indistinguishable {
+                    a: c.effect.clone(),
+                    b: o.clone(),
+                    why: format!(
+                        "both bring the NRMSE to within {:.0} % of each other; a test that separates them is needed",
+                        EQUAL_NRMSE * 100.0
+                    ),
+                });
+            }
+        }
+    }
+    let suggestions: Vec<Suggestion> = cands
+        .iter()
+        .filter(|c| c.earns)
+        .map(|c| Suggestion {
+            effect: c.effect.clone(),
+            nrmse: c.nrmse,
+            evidence: c.evidence.clone(),
+            delta_bic: c.delta_bic,
+            equally_good_with: c.equally_good_with.clone(),
+        })
+        .collect();
+    let adequate = suggestions.is_empty();
+    let verdict = if adequate {
+        format!(
+            "The model is adequate: NRMSE {:.4} against a noise floor of {:.4}; no missing effect lowers the error enough to earn its parameters (BIC).",
+            base.nrmse, base.noise_floor
+        )
+    } else {
+        let s = &suggestions[0];
+        let eq = if s.equally_good_with.is_empty() {
+            String::new()
+        } else {
+            format!(" ({} fits equally well: these data cannot tell them apart)", s.equally_good_with.join(", "))
+        };
+        format!(
+            "Something is missing: NRMSE {:.4} against a noise floor of {:.4}. Best candidate: {}{eq}, NRMSE {:.4}.",
+            base.nrmse, base.noise_floor, s.effect, s.nrmse
+        )
+    };
+    progress(1.0, "done");
+    Diagnosis {
+        noise_floor: base.noise_floor,
+        fit: base,
+        adequate,
+        suggestions,
+        candidates: cands,
+        indistinguishable: indist,
+        criterion: format!(
+            "BIC with the effective number of independent residuals; a candidate earns its parameters when BIC falls by more than {BIC_STRONG} and it removes at least {:.0} % of the residual variance",
+            MATERIAL_FRACTION * 100.0
+        ),
+        verdict,
+        equivalent: base_eq,
+    }
+}
+
+fn rms(v: impl Iterator<Item = f64>) -> f64 {
+    let (mut s, mut n) = (0.0, 0usize);
+    for x in v {
+        s += x * x;
+        n += 1;
+    }
+    if n == 0 {
+        0.0
+    } else {
+        (s / n as f64).sqrt()
+    }
+}
+
+/// Mean |residual| of the current model where `pick(test, i)` holds, and elsewhere.
+fn split_residual(tests: &[Prepared], base_f: &[Vec<f64>], pick: impl Fn(&Prepared, usize) -> bool) -> (f64, f64) {
+    let (mut a, mut na, mut b, mut nb) = (0.0, 0usize, 0.0, 0usize);
+    for (s, f) in tests.iter().zip(base_f) {
+        for i in 0..s.full.len() {
+            let r = (s.full.f[i] - f[i]).abs();
+            if pick(s, i) {
+                a += r;
+                na += 1;
+            } else {
+                b += r;
+                nb += 1;
+            }
+        }
+    }
+    (a / na.max(1) as f64, b / nb.max(1) as f64)
+}
+
+/// Words a student reads: what the data show and what the fit found, with numbers.
+#[allow(clippy::too_many_arguments)]
+fn evidence(
+    id: &str,
+    tests: &[Prepared],
+    base: &FitReport,
+    cand: &FitReport,
+    base_f: &[Vec<f64>],
+    cand_f: &[Vec<f64>],
+    base_eq: &[Equivalent],
+    cand_eq: &[Equivalent],
+    cm: &Model,
+    p: &[f64],
+) -> String {
+    let get = |n: &str| cand.param(n).unwrap_or(f64::NAN);
+    // Where the error falls most.
+    let mut gains: Vec<(String, f64, f64)> = tests
+        .iter()
+        .zip(base_f.iter().zip(cand_f))
+        .map(|(s, (b, c))| {
+            (s.file.clone(), rms(s.full.f.iter().zip(b).map(|(m, v)| m - v)), rms(s.full.f.iter().zip(c).map(|(m, v)| m - v)))
+        })
+        .collect();
+    gains.sort_by(|a, b| (b.1 - b.2).total_cmp(&(a.1 - a.2)));
+    let top: Vec<String> = gains.iter().take(2).map(|(f, a, b)| format!("{f} ({a:.1} → {b:.1} N RMS)")).collect();
+    let general = format!(
+        "Adding it lowers the NRMSE from {:.4} to {:.4} (noise floor {:.4}); the misfit it removes is mostly in {}.",
+        base.nrmse,
+        cand.nrmse,
+        base.noise_floor,
+        top.join(" and ")
+    );
+    // Sine tests sorted by frequency for b_eq/c_eq trends.
+    let mut order: Vec<usize> = (0..tests.len()).filter(|&i| base_eq[i].b_measured.is_finite()).collect();
+    order.sort_by(|&a, &b| tests[a].freq.total_cmp(&tests[b].freq));
+    let (lo, hi) = (order.first().copied(), order.last().copied());
+    let specific = match id {
+        "stribeck" => {
+            let vs = get("vs");
+            let (near, far) = split_residual(tests, base_f, |s, i| s.full.v[i].abs() < 3.0 * vs);
+            format!(
+                "Near each velocity reversal (|ẋ| < {:.1} mm/s) the current model misses by {near:.0} N on average, against {far:.0} N elsewhere: \
+                 the seal sticks. The fit finds a breakaway friction fs = {:.0} N above the sliding friction f0 = {:.0} N, fading within vs = {:.1} mm/s.",
+                3e3 * vs,
+                get("fs"),
+                get("f0"),
+                1e3 * vs
+            )
+        }
+        "series_stiffness" => match (lo, hi) {
+            (Some(l), Some(h)) if l != h => {
+                let ks = get("ks");
+                let b = cand.param("b").unwrap_or(f64::NAN);
+                format!(
+                    "Harmonic balance reads the inertance as {:.0} kg at {:.1} Hz but {:.0} kg at {:.1} Hz, while the current model gives {:.0} → {:.0} kg. \
+                     A spring ks = {:.3e} N/m in series with b makes the apparent inertance b/(1 − b·ω²/ks) rise with frequency (resonance near {:.0} Hz).",
+                    base_eq[l].b_measured,
+                    tests[l].freq,
+                    base_eq[h].b_measured,
+                    tests[h].freq,
+                    base_eq[l].b_model,
+                    base_eq[h].b_model,
+                    ks,
+                    (ks / b.max(1e-9)).sqrt() / (2.0 * std::f64::consts::PI)
+                )
+            }
+            _ => format!("The fit finds a series stiffness ks = {:.3e} N/m.", get("ks")),
+        },
+        "backlash" => {
+            let (near, far) = split_residual(tests, base_f, |s, i| {
+                let amp = s.full.f.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                (s.full.f[i]).abs() < 0.1 * amp
+            });
+            format!(
+                "Where the force passes through zero the current model misses by {near:.0} N on average, against {far:.0} N elsewhere: \
+                 the force drops out while the gap is crossed. The fit finds a free play δ = {:.3} mm with contact stiffness {:.2e} N/m.",
+                1e3 * get("delta"),
+                get("k_bl")
+            )
+        }
+        "turbulent" | "dean" => {
+            let ch = cm.channel();
+            let fastest = tests.iter().map(|s| s.full.v.iter().fold(0.0f64, |m, v| m.max(v.abs()))).fold(0.0f64, f64::max);
+            let re = ch.reynolds(fastest);
+            let trend = match (lo, hi) {
+                (Some(l), Some(h)) if l != h => format!(
+                    "The equivalent damping c_eq from harmonic balance goes from {:.0} N·s/m at {:.1} Hz to {:.0} N·s/m at {:.1} Hz; the current model gives {:.0} → {:.0}. ",
+                    base_eq[l].c_measured, tests[l].freq, base_eq[h].c_measured, tests[h].freq, base_eq[l].c_model, base_eq[h].c_model
+                ),
+                _ => String::new(),
+            };
+            if id == "turbulent" {
+                let rc = get("re_c");
+                format!(
+                    "{trend}The channel Reynolds number reaches {re:.0} in the fastest test; the fit puts the laminar–turbulent transition at Re_c = {rc:.0} \
+                     (piston speed {:.2} m/s) with {:.2}× Blasius' excess loss.",
+                    ch.speed_at_reynolds(rc),
+                    get("k_tu")
+                )
+            } else {
+                let de = re * (ch.geometry.r3 / ch.geometry.r4).sqrt();
+                format!(
+                    "{trend}The Dean number reaches {de:.0} in the fastest test, where the curved-pipe factor φ(De) = {:.2}; the fit scales White's excess loss by k_de = {:.2}.",
+                    effects::dean::white_factor(de),
+                    get("k_de")
+                )
+            }
+        }
+        "thermal" => {
+            // Test with the largest fall of measured damping from first to last cycle.
+            let mut best: Option<(String, f64, f64, f64)> = None;
+            for (s, bf) in tests.iter().zip(base_f) {
+                let cyc = super::plots::diagnostics_cycles(s, bf);
+                if cyc.len() >= 3 {
+                    let (a, b) = (cyc[0].c_eq_measured, cyc[cyc.len() - 1].c_eq_measured);
+                    let drop = (a - b) / a.abs().max(1e-9);
+                    if best.as_ref().is_none_or(|x| drop > x.3) {
+                        best = Some((s.file.clone(), a, b, drop));
+                    }
+                }
+            }
+            let states = tests.iter().map(|s| cm.states(p, &s.full.t, &s.full.v)).map(|st| st.into_iter().flatten().flat_map(|v| v.last().copied()).fold(0.0f64, f64::max)).fold(0.0f64, f64::max);
+            let drift = match best {
+                Some((f, a, b, d)) => format!(
+                    "In {f} the measured damping c_eq falls from {a:.0} N·s/m in the first cycle to {b:.0} N·s/m in the last ({:.1} %), while the current model stays the same from cycle to cycle. ",
+                    100.0 * d
+                ),
+                None => String::new(),
+            };
+            format!(
+                "{drift}The oil thins as it heats: the fit finds β = {:.3}/K and a cooling time of {:.0} s, the oil ending the hottest test {states:.2} K warmer.",
+                get("beta"),
+                get("tau_th")
+            )
+        }
+        "delay" => {
+            let tau = get("tau");
+            let fmax = tests.iter().map(|s| s.freq).fold(0.0f64, f64::max);
+            let b = cand.param("b").unwrap_or(0.0);
+            let trend = match (lo, hi) {
+                (Some(l), Some(h)) if l != h => format!(
+                    "The equivalent damping c_eq goes from {:.0} N·s/m at {:.1} Hz to {:.0} N·s/m at {:.1} Hz (model: {:.0} → {:.0}); a lag adds b·ω²·τ, which grows with the square of frequency. ",
+                    base_eq[l].c_measured, tests[l].freq, base_eq[h].c_measured, tests[h].freq, base_eq[l].c_model, base_eq[h].c_model
+                ),
+                _ => String::new(),
+            };
+            format!(
+                "{trend}The force record lags the displacement by τ = {:.2} ms: {:.1}° of phase at {fmax:.1} Hz, worth an apparent damping of {:.0} N·s/m there. \
+                 This is the acquisition, not the device.",
+                1e3 * tau,
+                360.0 * fmax * tau,
+                b * (2.0 * std::f64::consts::PI * fmax).powi(2) * tau
+            )
+        }
+        _ => {
+            let e = lookup(id);
+            let parts: Vec<String> = cand
+                .params
+                .iter()
+                .filter(|q| q.effect == id)
+                .map(|q| format!("{} = {:.4} {} (geometry: {:.4})", q.name, q.value, q.unit, q.prior))
+                .collect();
+            format!("The fit finds {}. {}", parts.join(", "), e.map(|e| e.info().fingerprint).unwrap_or(""))
+        }
+    };
+    let _ = cand_eq;
+    format!("{specific} {general}")
+}

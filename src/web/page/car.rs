@@ -1,0 +1,320 @@
+//! Suspension section: the full car (eqs. 15–20) on the random road (eq. 25), your design
+//! beside the ideal inerter and Table 3, with the paper's Table 4 alongside.
+use super::{dom, export, scenario_changed, send, with_app};
+use crate::car::audit::{Audit, PAPER_CALIBRATED_GAIN, PAPER_CALIBRATED_TRACKS, TABLE4};
+use crate::car::Vehicle;
+use crate::scenario::CarSettings;
+use crate::web::plot::{self, Axes, Series};
+use crate::web::protocol::{CarResult, IdentifiedInerter, Request};
+use crate::InputError;
+
+/// Numeric inputs: (element id suffix, settings field).
+const FIELDS: [&str; 7] = ["k1", "k2", "c", "speed", "gain", "seed", "duration"];
+
+fn get(s: &CarSettings, name: &str) -> f64 {
+    match name {
+        "k1" => s.k1,
+        "k2" => s.k2,
+        "c" => s.c,
+        "speed" => s.speed,
+        "gain" => s.gain,
+        "seed" => s.seed as f64,
+        "duration" => s.duration,
+        _ => f64::NAN,
+    }
+}
+
+fn set(s: &mut CarSettings, name: &str, v: f64) {
+    match name {
+        "k1" => s.k1 = v,
+        "k2" => s.k2 = v,
+        "c" => s.c = v,
+        "speed" => s.speed = v,
+        "gain" => s.gain = v,
+        "seed" => s.seed = v.max(0.0) as u64,
+        "duration" => s.duration = v,
+        _ => {}
+    }
+}
+
+fn vehicle_get(v: &Vehicle, name: &str) -> f64 {
+    match name {
+        "body_mass" => v.body_mass,
+        "unsprung_front" => v.unsprung_front,
+        "unsprung_rear" => v.unsprung_rear,
+        "tread" => v.tread,
+        "lf" => v.lf,
+        "lr" => v.lr,
+        "ix" => v.ix,
+        "iy" => v.iy,
+        "kt" => v.kt,
+        _ => f64::NAN,
+    }
+}
+
+fn vehicle_set(v: &mut Vehicle, name: &str, x: f64) {
+    match name {
+        "body_mass" => v.body_mass = x,
+        "unsprung_front" => v.unsprung_front = x,
+        "unsprung_rear" => v.unsprung_rear = x,
+        "tread" => v.tread = x,
+        "lf" => v.lf = x,
+        "lr" => v.lr = x,
+        "ix" => v.ix = x,
+        "iy" => v.iy = x,
+        "kt" => v.kt = x,
+        _ => {}
+    }
+}
+
+pub fn bind() {
+    if let Some(box_) = dom::by_id("car-vehicle") {
+        for (name, unit, what) in Vehicle::INPUTS {
+            let label = dom::element("label", &format!("{what} "));
+            let _ = label.set_attribute("for", &format!("car-v-{name}"));
+            let _ = label.append_child(&dom::element("span", unit));
+            let input = dom::element("input", "");
+            let _ = input.set_attribute("id", &format!("car-v-{name}"));
+            let _ = input.set_attribute("type", "number");
+            let _ = input.set_attribute("step", "any");
+            let _ = box_.append_child(&label);
+            let _ = box_.append_child(&input);
+            dom::on_element(&input, "change", |_| on_change());
+        }
+    }
+    for f in FIELDS {
+        dom::on(&format!("car-{f}"), "change", |_| on_change());
+    }
+    dom::on("car-inerter", "change", |_| on_change());
+    dom::on("car-tracks", "change", |_| on_change());
+    dom::on("car-run", "click", |_| run());
+    dom::on("car-audit", "click", |_| audit());
+    dom::on("car-preset-literal", "click", |_| preset(1.0, "independent"));
+    dom::on("car-preset-calibrated", "click", |_| preset(PAPER_CALIBRATED_GAIN, PAPER_CALIBRATED_TRACKS.as_str()));
+    dom::on("car-design-initial", "click", |_| design(crate::car::SuspensionDesign::INITIAL));
+    dom::on("car-design-table3", "click", |_| design(crate::car::SuspensionDesign::TABLE3));
+    dom::on("car-export-png", "click", |_| {
+        for id in ["car-plot-heave", "car-plot-pitch", "car-plot-roll", "car-plot-psd"] {
+            export::canvas_png(id, &format!("inerter-{id}.png"));
+        }
+    });
+    dom::on("car-export-csv", "click", |_| export_csv());
+    dom::set_text("car-calibrated-note", &format!("gain {PAPER_CALIBRATED_GAIN}, tracks {}", PAPER_CALIBRATED_TRACKS.as_str()));
+}
+
+pub fn load() {
+    let s = with_app(|app| app.scenario.car.clone());
+    for f in FIELDS {
+        dom::set_value(&format!("car-{f}"), &format!("{}", get(&s, f)));
+    }
+    for (name, _, _) in Vehicle::INPUTS {
+        dom::set_value(&format!("car-v-{name}"), &format!("{}", vehicle_get(&s.vehicle, name)));
+    }
+    dom::set_value("car-inerter", &s.inerter);
+    dom::set_value("car-tracks", &s.tracks);
+}
+
+fn preset(gain: f64, tracks: &str) {
+    with_app(|app| {
+        app.scenario.car.gain = gain;
+        app.scenario.car.tracks = tracks.to_string();
+    });
+    load();
+    scenario_changed();
+}
+
+pub fn design(d: crate::car::SuspensionDesign) {
+    with_app(|app| {
+        app.scenario.car.k1 = d.k1;
+        app.scenario.car.k2 = d.k2;
+        app.scenario.car.c = d.c;
+    });
+    load();
+    scenario_changed();
+}
+
+fn read_inputs() -> Result<CarSettings, InputError> {
+    let mut s = with_app(|app| app.scenario.car.clone());
+    let num = |id: &str, name: &str| -> Result<f64, InputError> {
+        let t = dom::input_value(id);
+        t.trim().parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| InputError::new(name, format!("'{t}' is not a number")))
+    };
+    for f in FIELDS {
+        set(&mut s, f, num(&format!("car-{f}"), f)?);
+    }
+    for (name, _, _) in Vehicle::INPUTS {
+        vehicle_set(&mut s.vehicle, name, num(&format!("car-v-{name}"), name)?);
+    }
+    s.inerter = dom::input_value("car-inerter");
+    s.tracks = dom::input_value("car-tracks");
+    s.car_scenario(crate::car::InerterLaw::paper())?;
+    Ok(s)
+}
+
+fn on_change() {
+    match read_inputs() {
+        Ok(s) => {
+            with_app(|app| app.scenario.car = s);
+            dom::set_text("car-input-error", "");
+            scenario_changed();
+        }
+        Err(e) => dom::set_text("car-input-error", &format!("Not accepted: {e}")),
+    }
+}
+
+fn identified() -> Option<IdentifiedInerter> {
+    with_app(|app| {
+        app.measure.report.as_ref().map(|r| IdentifiedInerter {
+            effects: r.effects.join(","),
+            params: r.params.iter().map(|p| (p.name.clone(), p.value)).collect(),
+        })
+    })
+}
+
+pub fn run() {
+    let settings = match read_inputs() {
+        Ok(s) => s,
+        Err(e) => return dom::set_text("car-input-error", &format!("Not accepted: {e}")),
+    };
+    with_app(|app| app.scenario.car = settings.clone());
+    scenario_changed();
+    let identified = identified();
+    dom::set_hidden("car-progress", false);
+    dom::set_text("car-status", "Simulating…");
+    send("car", |id| Request::Car { id, settings, identified });
+}
+
+fn audit() {
+    let Ok(settings) = read_inputs() else { return };
+    let n: u64 = dom::input_value("car-audit-seeds").trim().parse().unwrap_or(8).clamp(2, 64);
+    let seeds: Vec<u64> = (1..=n).collect();
+    dom::set_hidden("car-progress", false);
+    dom::set_text("car-status", &format!("Auditing Table 4 over {n} road seeds…"));
+    send("car", |id| Request::CarAudit { id, settings, seeds });
+}
+
+pub fn progress(fraction: f64, message: &str) {
+    dom::set_attr("car-progress", "value", &format!("{fraction}"));
+    dom::set_text("car-status", &format!("{:.0} % — {message}", 100.0 * fraction));
+}
+
+pub fn show_error(e: &InputError) {
+    dom::set_hidden("car-progress", true);
+    dom::set_text("car-status", &format!("Not run: {e}"));
+}
+
+pub fn show(r: CarResult) {
+    dom::set_hidden("car-progress", true);
+    dom::set_text("car-status", "");
+    let cols = &r.columns;
+    let ids = [("heave", 0usize), ("pitch", 1), ("roll", 2)];
+    for (q, row) in ids {
+        for (j, c) in cols.iter().enumerate() {
+            let v = c.metrics.rms.as_array()[row];
+            let id = if j == 0 { format!("car-rms-{q}") } else { format!("car-rms-{q}-{j}") };
+            dom::set_text(&id, &format!("{v:.4}"));
+        }
+    }
+    for (j, c) in cols.iter().enumerate() {
+        let m = &c.metrics;
+        dom::set_text(&format!("car-defl-{j}"), &format!("{:.2}", m.deflection_3sigma * 100.0));
+        dom::set_text(&format!("car-tire-{j}"), &format!("{:.0}", m.tire_load_3sigma));
+        dom::set_text(&format!("car-ok-{j}"), if m.constraints_ok { "pass" } else { "FAIL" });
+        dom::set_class(&format!("car-ok-{j}"), "bad", !m.constraints_ok);
+        dom::set_text(&format!("car-head-{j}"), &c.label);
+    }
+    let labels = ["your car", "ideal inerter", "Table 3"];
+    let colors = [plot::BLUE, plot::GREY, plot::GREEN];
+    for (q, title, unit) in
+        [("heave", "Vertical body acceleration (Fig. 9)", "m/s²"), ("pitch", "Pitch angular acceleration (Fig. 10)", "rad/s²"), ("roll", "Roll angular acceleration (Fig. 11)", "rad/s²")]
+    {
+        let series: Vec<Series> = cols
+            .iter()
+            .enumerate()
+            .map(|(j, c)| Series {
+                label: labels[j],
+                x: &c.t,
+                y: match q {
+                    "heave" => &c.heave,
+                    "pitch" => &c.pitch,
+                    _ => &c.roll,
+                },
+                color: colors[j],
+                points: false,
+            })
+            .collect();
+        let id = format!("car-plot-{q}");
+        if plot::line_chart(&id, &Axes { title, x_label: "time t / s", y_label: unit }, &series).is_ok() {
+            dom::set_attr(&id, "data-drawn", "1");
+        }
+    }
+    // PSD of body vertical acceleration, log10 scale.
+    let logs: Vec<(Vec<f64>, Vec<f64>)> = cols
+        .iter()
+        .map(|c| {
+            let (f, p): (Vec<f64>, Vec<f64>) =
+                c.psd.freq.iter().zip(&c.psd.heave).filter(|(f, p)| **f > 0.0 && **f <= 30.0 && **p > 0.0).map(|(f, p)| (*f, p.log10())).unzip();
+            (f, p)
+        })
+        .collect();
+    let series: Vec<Series> =
+        logs.iter().enumerate().map(|(j, (f, p))| Series { label: labels[j], x: f, y: p, color: colors[j], points: false }).collect();
+    let _ = plot::line_chart(
+        "car-plot-psd",
+        &Axes { title: "PSD of vertical body acceleration", x_label: "frequency / Hz", y_label: "log10 PSD / ((m/s²)²/Hz)" },
+        &series,
+    );
+    with_app(|app| app.car = Some(r));
+}
+
+pub fn show_audit(a: Audit) {
+    dom::set_hidden("car-progress", true);
+    dom::set_text("car-status", "");
+    dom::clear("car-audit-rows");
+    if let Some(tb) = dom::by_id("car-audit-rows") {
+        for row in &a.rows {
+            let tr = dom::element("tr", "");
+            let _ = tr.append_child(&dom::element("td", &format!("{} ({})", row.quantity, row.unit)));
+            for c in &row.cells {
+                let _ = tr.append_child(&dom::element("td", &format!("{:.4}", c.paper)));
+                let _ = tr.append_child(&dom::element("td", &format!("{:.4} ± {:.4}", c.lab.mean, c.lab.std)));
+                let _ = tr.append_child(&dom::element("td", &format!("{:+.1} %", c.deviation_pct)));
+            }
+            let _ = tb.append_child(&tr);
+        }
+    }
+    dom::clear("car-audit-claims");
+    if let Some(ul) = dom::by_id("car-audit-claims") {
+        for c in &a.claims {
+            let verdict = match (c.direction_reproduced, c.size_reproduced) {
+                (true, true) => "reproduced",
+                (true, false) => "direction reproduced, size not",
+                _ => "not reproduced",
+            };
+            let _ = ul.append_child(&dom::element(
+                "li",
+                &format!("{}: paper {:+.1} %, lab {:+.1} ± {:.1} % — {verdict}", c.text, c.paper_pct, c.lab_pct.mean, c.lab_pct.std),
+            ));
+        }
+    }
+    dom::set_text(
+        "car-audit-road",
+        &format!("Road: gain {}, tracks {}, {} seeds, {} s records.", a.road.gain, a.road.tracks.as_str(), a.seeds.len(), a.duration),
+    );
+}
+
+fn export_csv() {
+    let Some(r) = with_app(|app| app.car.clone()) else { return };
+    let mut s = String::from("# inerter-lab full-car run (simulation)\nconfiguration,k1_N_per_m,k2_N_per_m,c_Ns_per_m,rms_heave_m_s2,rms_pitch_rad_s2,rms_roll_rad_s2,deflection_3sigma_m,tire_load_3sigma_N,constraints_ok\n");
+    for c in &r.columns {
+        let m = &c.metrics;
+        s.push_str(&format!(
+            "{},{},{},{},{},{},{},{},{},{}\n",
+            c.label, c.design.k1, c.design.k2, c.design.c, m.rms.heave, m.rms.pitch, m.rms.roll, m.deflection_3sigma, m.tire_load_3sigma, m.constraints_ok
+        ));
+    }
+    s.push_str(&format!("paper Table 4 linear,23800,8900,887,{},{},{},,,\n", TABLE4[0][0], TABLE4[1][0], TABLE4[2][0]));
+    s.push_str(&format!("paper Table 4 nonlinear,23800,8900,887,{},{},{},,,\n", TABLE4[0][1], TABLE4[1][1], TABLE4[2][1]));
+    s.push_str(&format!("paper Table 4 optimized,20100,10200,607,{},{},{},,,\n", TABLE4[0][2], TABLE4[1][2], TABLE4[2][2]));
+    export::text_file(&s, "text/csv", "inerter-car.csv");
+}

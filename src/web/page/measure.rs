@@ -1,0 +1,723 @@
+//! Measurements section: load bench data, see where the model fails, find the missing effect,
+//! add it, refit, watch the error fall. The data stay in the worker; the page lists, asks and
+//! draws.
+use super::{dom, export, scenario_changed, send, with_app};
+use crate::effects::{Model, REGISTRY};
+use crate::identify::samples::SampleInfo;
+use crate::identify::{DiagnosticPlots, Diagnosis, FitReport, MAX_FILE_BYTES};
+use crate::web::plot::{self, Axes, Series};
+use crate::web::protocol::{Request, TestSummary};
+use crate::InputError;
+use std::cell::RefCell;
+use std::rc::Rc;
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+use web_sys::{File, FileList, FileReader, HtmlElement};
+
+/// One step of the error waterfall.
+#[derive(Clone, Debug)]
+pub struct Step {
+    pub effects: String,
+    pub nrmse: f64,
+    pub params: usize,
+    /// ΔBIC the diagnosis gave for the effect added at this step (negative is better).
+    pub delta_bic: Option<f64>,
+}
+
+#[derive(Default)]
+pub struct MeasureUi {
+    pub tests: Vec<TestSummary>,
+    pub sample: Option<SampleInfo>,
+    pub report: Option<FitReport>,
+    pub plots: Option<DiagnosticPlots>,
+    pub diagnosis: Option<Diagnosis>,
+    pub waterfall: Vec<Step>,
+    /// Models before each change, for undo.
+    pub undo: Vec<String>,
+    /// ΔBIC of the suggestion being added (kept until its fit arrives).
+    pub pending_delta_bic: Option<f64>,
+}
+
+/// Effects a user may add (the printed-eq.-14 variant is only for the bench's demonstration).
+fn addable() -> Vec<&'static str> {
+    REGISTRY.iter().map(|e| e.info().id).filter(|id| *id != "quadratic_as_printed").collect()
+}
+
+fn current_effects() -> String {
+    with_app(|app| if app.scenario.measure.effects.is_empty() { "paper".to_string() } else { app.scenario.measure.effects.clone() })
+}
+
+fn model_ids(effects: &str) -> Vec<&'static str> {
+    Model::parse(effects).map(|m| m.ids()).unwrap_or_default()
+}
+
+pub fn bind() {
+    // Effect checkboxes, one per effect of the library, with its explanation as a tooltip.
+    if let Some(list) = dom::by_id("measure-effects") {
+        for id in addable() {
+            let info = crate::effects::lookup(id).unwrap().info();
+            let label = dom::element("label", "");
+            let _ = label.set_attribute("title", info.explanation);
+            let cb = dom::element("input", "");
+            let _ = cb.set_attribute("type", "checkbox");
+            let _ = cb.set_attribute("id", &format!("measure-eff-{id}"));
+            let _ = cb.set_attribute("data-effect", id);
+            if id == "offset" {
+                let _ = cb.set_attribute("disabled", "");
+            }
+            let _ = label.append_child(&cb);
+            let _ = label.append_child(&dom::element("span", &format!(" {} ({id})", info.title)));
+            let _ = list.append_child(&label);
+            dom::on_element(&cb, "change", |_| on_effects_changed());
+        }
+    }
+    if let Some(sel) = dom::select("measure-sample") {
+        for s in crate::identify::samples::list() {
+            let o = dom::element("option", &s.title);
+            let _ = o.set_attribute("value", &s.name);
+            let _ = sel.append_child(&o);
+        }
+    }
+    dom::on("measure-sample-load", "click", |_| {
+        let name = dom::input_value("measure-sample");
+        load_sample(&name);
+    });
+    dom::on("measurements-input", "change", |_| {
+        if let Some(files) = dom::input("measurements-input").and_then(|i| i.files()) {
+            read_files(&files);
+        }
+    });
+    bind_drop_zone();
+    dom::on("measure-clear", "click", |_| {
+        with_app(|app| {
+            app.measure = MeasureUi::default();
+            app.scenario.measure.sample.clear();
+            app.scenario.measure.files.clear();
+        });
+        send("measure", |id| Request::MeasureClear { id });
+        scenario_changed();
+    });
+    dom::on("fit-run", "click", |_| fit());
+    dom::on("diagnose-run", "click", |_| diagnose());
+    dom::on("measure-undo", "click", |_| undo());
+    dom::on("measure-test", "change", |_| draw_plots());
+    dom::on("measure-reveal", "click", |_| {
+        let answer = with_app(|app| app.measure.sample.as_ref().map(|s| s.answer.clone()));
+        if let Some(a) = answer {
+            dom::set_text("measure-answer", &a);
+        }
+    });
+    dom::on("measure-export-csv", "click", |_| export_csv());
+    dom::on("measure-export-png", "click", |_| {
+        for id in PLOT_IDS {
+            export::canvas_png(id, &format!("inerter-{id}.png"));
+        }
+    });
+    dom::on("measure-export-json", "click", |_| export_json());
+}
+
+pub fn load() {
+    let effects = current_effects();
+    let (sample, files) = with_app(|app| (app.scenario.measure.sample.clone(), app.scenario.measure.files.clone()));
+    let ids = model_ids(&effects);
+    for id in addable() {
+        dom::set_checked(&format!("measure-eff-{id}"), ids.contains(&id));
+    }
+    if !sample.is_empty() {
+        dom::set_value("measure-sample", &sample);
+        let loaded = with_app(|app| app.measure.sample.as_ref().map(|s| s.name == sample).unwrap_or(false));
+        if !loaded {
+            load_sample(&sample);
+        }
+    }
+    if !files.is_empty() && with_app(|app| app.measure.tests.is_empty()) {
+        dom::set_text(
+            "measure-files-note",
+            &format!("This link was made with your own files, which links do not carry. Load them again: {}.", files.join(", ")),
+        );
+    }
+}
+
+fn load_sample(name: &str) {
+    let name = name.to_string();
+    with_app(|app| {
+        app.scenario.measure.sample = name.clone();
+        app.scenario.measure.files.clear();
+        app.measure.waterfall.clear();
+        app.measure.undo.clear();
+        app.measure.diagnosis = None;
+    });
+    dom::set_text("measure-answer", "");
+    dom::set_text("measure-status", "Generating the synthetic campaign…");
+    send("measure", |id| Request::MeasureSample { id, name });
+    scenario_changed();
+}
+
+fn bind_drop_zone() {
+    let Some(zone) = dom::by_id("measure-drop") else { return };
+    for ev in ["dragenter", "dragover"] {
+        dom::on_element(&zone, ev, |e| {
+            e.prevent_default();
+            dom::set_class("measure-drop", "over", true);
+        });
+    }
+    dom::on_element(&zone, "dragleave", |_| dom::set_class("measure-drop", "over", false));
+    dom::on_element(&zone, "drop", |e| {
+        e.prevent_default();
+        dom::set_class("measure-drop", "over", false);
+        if let Some(files) = e.dyn_ref::<web_sys::DragEvent>().and_then(|d| d.data_transfer()).and_then(|dt| dt.files()) {
+            read_files(&files);
+        }
+    });
+    // Keyboard users open the file picker from the drop zone.
+    dom::on_element(&zone, "keydown", |e| {
+        if let Some(k) = e.dyn_ref::<web_sys::KeyboardEvent>() {
+            if k.key() == "Enter" || k.key() == " " {
+                e.prevent_default();
+                if let Some(i) = dom::by_id("measurements-input").and_then(|i| i.dyn_into::<HtmlElement>().ok()) {
+                    i.click();
+                }
+            }
+        }
+    });
+}
+
+/// Reads the chosen files as text (refusing oversized ones before reading) and sends them.
+fn read_files(list: &FileList) {
+    let files: Vec<File> = (0..list.length()).filter_map(|i| list.get(i)).collect();
+    if files.is_empty() {
+        return;
+    }
+    let total = files.len();
+    let collected: Rc<RefCell<(Vec<(String, String)>, Vec<InputError>, usize)>> = Rc::new(RefCell::new((Vec::new(), Vec::new(), 0)));
+    dom::set_text("measure-status", &format!("Reading {total} file(s)…"));
+    for f in files {
+        let name = f.name();
+        if f.size() > MAX_FILE_BYTES as f64 {
+            let mut c = collected.borrow_mut();
+            c.1.push(InputError::new(
+                name.clone(),
+                format!("file is {:.1} MB; the limit is {:.0} MB (one bench test per file)", f.size() / 1e6, MAX_FILE_BYTES as f64 / 1e6),
+            ));
+            c.2 += 1;
+            drop(c);
+            finish_reading(&collected, total);
+            continue;
+        }
+        let Ok(reader) = FileReader::new() else { continue };
+        let r2 = reader.clone();
+        let coll = collected.clone();
+        let onload = Closure::once(move |_e: web_sys::Event| {
+            let text = r2.result().ok().and_then(|v| v.as_string()).unwrap_or_default();
+            {
+                let mut c = coll.borrow_mut();
+                c.0.push((name, text));
+                c.2 += 1;
+            }
+            finish_reading(&coll, total);
+        });
+        let coll_err = collected.clone();
+        let fname = f.name();
+        let onerror = Closure::once(move |_e: web_sys::Event| {
+            {
+                let mut c = coll_err.borrow_mut();
+                c.1.push(InputError::new(fname, "the browser could not read the file"));
+                c.2 += 1;
+            }
+            finish_reading(&coll_err, total);
+        });
+        reader.set_onload(Some(onload.as_ref().unchecked_ref()));
+        reader.set_onerror(Some(onerror.as_ref().unchecked_ref()));
+        onload.forget();
+        onerror.forget();
+        let _ = reader.read_as_text(&f);
+    }
+}
+
+thread_local! {
+    static READ_ERRORS: RefCell<Vec<InputError>> = const { RefCell::new(Vec::new()) };
+}
+
+fn finish_reading(c: &Rc<RefCell<(Vec<(String, String)>, Vec<InputError>, usize)>>, total: usize) {
+    if c.borrow().2 < total {
+        return;
+    }
+    let (files, errors, _) = std::mem::take(&mut *c.borrow_mut());
+    READ_ERRORS.with(|r| *r.borrow_mut() = errors);
+    with_app(|app| {
+        app.scenario.measure.sample.clear();
+        for (n, _) in &files {
+            if !app.scenario.measure.files.contains(n) {
+                app.scenario.measure.files.push(n.clone());
+            }
+        }
+    });
+    dom::set_text("measure-files-note", "");
+    send("measure", |id| Request::MeasureFiles { id, files });
+}
+
+/// The worker's list of loaded tests (after any measurement request).
+pub fn show_campaign(tests: Vec<TestSummary>, mut errors: Vec<InputError>, sample: Option<SampleInfo>) {
+    let mut read_errors = READ_ERRORS.with(|r| std::mem::take(&mut *r.borrow_mut()));
+    read_errors.append(&mut errors);
+    let errors = read_errors;
+    // Files the worker refused are not part of the scenario.
+    with_app(|app| {
+        app.scenario.measure.files.retain(|f| tests.iter().any(|t| &t.file == f));
+    });
+    dom::clear("measure-errors");
+    if let Some(ul) = dom::by_id("measure-errors") {
+        for e in &errors {
+            let _ = ul.append_child(&dom::element("li", &e.to_string()));
+        }
+    }
+    dom::set_hidden("measure-errors", errors.is_empty());
+    dom::clear("measure-tests");
+    if let Some(tb) = dom::by_id("measure-tests") {
+        for t in &tests {
+            let tr = dom::element("tr", "");
+            for cell in [t.file.clone(), t.samples.to_string(), format!("{:.0}", t.rate), format!("{:.2}", t.duration)] {
+                let _ = tr.append_child(&dom::element("td", &cell));
+            }
+            let td = dom::element("td", "");
+            let b = dom::element("button", "remove");
+            let _ = b.set_attribute("type", "button");
+            let _ = b.set_attribute("aria-label", &format!("remove {}", t.file));
+            let file = t.file.clone();
+            dom::on_element(&b, "click", move |_| {
+                let file = file.clone();
+                with_app(|app| app.scenario.measure.files.retain(|f| f != &file));
+                send("measure", |id| Request::MeasureRemove { id, file });
+                scenario_changed();
+            });
+            let _ = td.append_child(&b);
+            let _ = tr.append_child(&td);
+            let _ = tb.append_child(&tr);
+        }
+    }
+    let samples: usize = tests.iter().map(|t| t.samples).sum();
+    dom::set_text("measure-status", &format!("{} test(s), {samples} samples loaded.", tests.len()));
+    dom::set_text("measure-sample-how", sample.as_ref().map(|s| s.how_made.as_str()).unwrap_or(""));
+    dom::set_hidden("measure-reveal", sample.as_ref().map(|s| s.hidden_effect.is_some() || s.answer.contains("no hidden")).unwrap_or(true));
+    if let Some(sel) = dom::select("measure-test") {
+        sel.set_text_content(None);
+        for t in &tests {
+            let o = dom::element("option", &t.file);
+            let _ = o.set_attribute("value", &t.file);
+            let _ = sel.append_child(&o);
+        }
+    }
+    let has = !tests.is_empty();
+    with_app(|app| {
+        app.measure.tests = tests;
+        app.measure.sample = sample;
+        app.measure.report = None;
+        app.measure.plots = None;
+    });
+    scenario_changed();
+    if has {
+        // A fresh campaign: fit the current model straight away (the first waterfall step).
+        with_app(|app| app.measure.waterfall.clear());
+        fit();
+    } else {
+        dom::set_text("fit-nrmse", "—");
+    }
+}
+
+fn on_effects_changed() {
+    let mut ids: Vec<&str> = addable().into_iter().filter(|id| dom::checked(&format!("measure-eff-{id}"))).collect();
+    if !ids.contains(&"offset") {
+        ids.push("offset");
+    }
+    let effects = normalise(&ids);
+    set_model(effects, None);
+}
+
+/// `paper,...` when the model contains the paper's four effects, else the plain list.
+fn normalise(ids: &[&str]) -> String {
+    let paper = ["inertance", "viscous", "quadratic", "coulomb"];
+    if paper.iter().all(|p| ids.contains(p)) {
+        let extra: Vec<&str> = ids.iter().copied().filter(|i| !paper.contains(i) && *i != "offset").collect();
+        if extra.is_empty() {
+            "paper".into()
+        } else {
+            format!("paper,{}", extra.join(","))
+        }
+    } else {
+        ids.iter().copied().filter(|i| *i != "offset").collect::<Vec<_>>().join(",")
+    }
+}
+
+/// Changes the model (remembering the old one for undo) and refits.
+fn set_model(effects: String, delta_bic: Option<f64>) {
+    let old = current_effects();
+    if old == effects {
+        return;
+    }
+    with_app(|app| {
+        app.measure.undo.push(old);
+        app.scenario.measure.effects = effects;
+        app.measure.pending_delta_bic = delta_bic;
+        app.measure.diagnosis = None;
+    });
+    dom::clear("diagnose-suggestions");
+    dom::clear("diagnose-indistinguishable");
+    dom::set_text("diagnose-verdict", "The model changed: run the diagnosis again to see what is still missing.");
+    load();
+    scenario_changed();
+    fit();
+}
+
+fn undo() {
+    let Some(prev) = with_app(|app| app.measure.undo.pop()) else { return };
+    with_app(|app| {
+        app.scenario.measure.effects = prev;
+        app.measure.waterfall.pop();
+        app.measure.waterfall.pop(); // the refit below adds the step back
+        app.measure.pending_delta_bic = None;
+    });
+    load();
+    scenario_changed();
+    fit();
+}
+
+fn fit() {
+    if with_app(|app| app.measure.tests.is_empty()) {
+        dom::set_text("measure-status", "Load bench tests first (your CSV files or a sample campaign).");
+        return;
+    }
+    let effects = current_effects();
+    let geometry = with_app(|app| app.scenario.geometry);
+    busy(true, "Fitting…");
+    send("fit", |id| Request::Fit { id, effects, geometry });
+}
+
+fn diagnose() {
+    if with_app(|app| app.measure.tests.is_empty()) {
+        dom::set_text("measure-status", "Load bench tests first (your CSV files or a sample campaign).");
+        return;
+    }
+    let effects = current_effects();
+    let geometry = with_app(|app| app.scenario.geometry);
+    busy(true, "Diagnosing: fitting the model plus each missing effect…");
+    dom::clear("diagnose-suggestions");
+    dom::set_text("diagnose-verdict", "");
+    send("fit", |id| Request::Diagnose { id, effects, geometry });
+}
+
+fn busy(on: bool, message: &str) {
+    dom::set_hidden("measure-progress", !on);
+    if on {
+        dom::set_attr("measure-progress", "value", "0");
+    }
+    for id in ["fit-run", "diagnose-run"] {
+        if let Some(b) = dom::by_id(id) {
+            if on {
+                let _ = b.set_attribute("disabled", "");
+            } else {
+                let _ = b.remove_attribute("disabled");
+            }
+        }
+    }
+    dom::set_text("measure-status", message);
+}
+
+pub fn progress(fraction: f64, message: &str) {
+    dom::set_attr("measure-progress", "value", &format!("{fraction}"));
+    dom::set_text("measure-status", &format!("{:.0} % — {message}", 100.0 * fraction));
+}
+
+pub fn show_error(e: &InputError) {
+    busy(false, &format!("Not run: {e}"));
+}
+
+pub fn show_fit(report: FitReport, plots: DiagnosticPlots) {
+    busy(false, "");
+    let effects = current_effects();
+    with_app(|app| {
+        let delta_bic = app.measure.pending_delta_bic.take();
+        app.measure.waterfall.push(Step { effects: effects.clone(), nrmse: report.nrmse, params: report.params.len(), delta_bic });
+    });
+    show_report(&report);
+    with_app(|app| {
+        app.measure.report = Some(report);
+        app.measure.plots = Some(plots);
+    });
+    draw_waterfall();
+    draw_plots();
+}
+
+pub fn show_diagnosis(diagnosis: Diagnosis, plots: DiagnosticPlots) {
+    busy(false, "");
+    show_report(&diagnosis.fit);
+    dom::set_text("diagnose-verdict", &diagnosis.verdict);
+    dom::set_text("diagnose-criterion", &format!("Criterion: {}", diagnosis.criterion));
+    dom::clear("diagnose-suggestions");
+    if let Some(ol) = dom::by_id("diagnose-suggestions") {
+        for s in &diagnosis.suggestions {
+            let li = dom::element("li", "");
+            let _ = li.set_attribute("data-testid", "diagnose-suggestion");
+            let _ = li.set_attribute("data-effect", &s.effect);
+            let title = crate::effects::lookup(&s.effect).map(|e| e.info().title).unwrap_or("");
+            let _ = li.append_child(&dom::element("strong", &format!("{title} ({})", s.effect)));
+            let _ = li.append_child(&dom::element("span", &format!("  NRMSE {:.4}, ΔBIC {:.0}", s.nrmse, s.delta_bic)));
+            if !s.equally_good_with.is_empty() {
+                let _ =
+                    li.append_child(&dom::element("em", &format!("  — fits as well as: {} (not separable on these data)", s.equally_good_with.join(", "))));
+            }
+            let _ = li.append_child(&dom::element("p", &s.evidence));
+            let b = dom::element("button", &format!("Add {} and refit", s.effect));
+            let _ = b.set_attribute("type", "button");
+            let _ = b.set_attribute("data-testid", "diagnose-add");
+            let (effect, dbic) = (s.effect.clone(), s.delta_bic);
+            dom::on_element(&b, "click", move |_| add_effect(&effect, Some(dbic)));
+            let _ = li.append_child(&b);
+            let _ = ol.append_child(&li);
+        }
+    }
+    dom::clear("diagnose-indistinguishable");
+    if let Some(ul) = dom::by_id("diagnose-indistinguishable") {
+        for i in &diagnosis.indistinguishable {
+            let _ = ul.append_child(&dom::element("li", &format!("{} ≈ {}: {}", i.a, i.b, i.why)));
+        }
+    }
+    // Every candidate tried, for the curious.
+    dom::clear("diagnose-candidates");
+    if let Some(tb) = dom::by_id("diagnose-candidates") {
+        for c in &diagnosis.candidates {
+            let tr = dom::element("tr", "");
+            for cell in [c.effect.clone(), format!("{:.4}", c.nrmse), format!("{:.1}", c.delta_bic), if c.earns { "yes".into() } else { "no".into() }] {
+                let _ = tr.append_child(&dom::element("td", &cell));
+            }
+            let _ = tb.append_child(&tr);
+        }
+    }
+    with_app(|app| {
+        app.measure.diagnosis = Some(diagnosis);
+        app.measure.plots = Some(plots);
+    });
+    draw_plots();
+}
+
+fn add_effect(effect: &str, delta_bic: Option<f64>) {
+    let effects = current_effects();
+    let mut ids = model_ids(&effects);
+    let Some(e) = crate::effects::lookup(effect) else { return };
+    ids.push(e.info().id);
+    let ids = Model::from_ids(&ids).ids();
+    set_model(normalise(&ids), delta_bic);
+}
+
+fn show_report(r: &FitReport) {
+    dom::set_text("fit-nrmse", &format!("{:.5}", r.nrmse));
+    dom::set_text("fit-nrmse-pct", &format!("{:.2} %", 100.0 * r.nrmse));
+    dom::set_text("fit-noise", &format!("{:.5}", r.noise_floor));
+    dom::set_text("fit-model", &r.effects.join(" + "));
+    dom::clear("fit-params");
+    if let Some(tb) = dom::by_id("fit-params") {
+        for p in &r.params {
+            let tr = dom::element("tr", "");
+            let ratio = if p.prior.abs() > 0.0 { format!("{:.2}×", p.value / p.prior) } else { String::new() };
+            let se = if p.std_error.is_finite() { format!("± {}", sig(p.std_error)) } else { "—".into() };
+            let flag = if p.at_bound { "at bound" } else { "" };
+            for cell in [p.name.clone(), sig(p.value), se, sig(p.prior), ratio, p.unit.clone(), p.effect.clone(), flag.to_string()] {
+                let _ = tr.append_child(&dom::element("td", &cell));
+            }
+            let _ = tb.append_child(&tr);
+        }
+    }
+    dom::clear("fit-tests");
+    if let Some(tb) = dom::by_id("fit-tests") {
+        for t in &r.tests {
+            let tr = dom::element("tr", "");
+            for cell in [
+                t.file.clone(),
+                format!("{:.2}", t.freq),
+                format!("{:.4}", t.nrmse),
+                format!("{:.2} %", 100.0 * t.amplitude_error),
+                format!("{:.1}", t.rms_residual),
+                format!("{:.1}", t.noise_floor),
+            ] {
+                let _ = tr.append_child(&dom::element("td", &cell));
+            }
+            let _ = tb.append_child(&tr);
+        }
+    }
+    dom::clear("fit-warnings");
+    if let Some(ul) = dom::by_id("fit-warnings") {
+        for w in &r.warnings {
+            let _ = ul.append_child(&dom::element("li", w));
+        }
+    }
+}
+
+fn sig(v: f64) -> String {
+    super::designer::sig(v, 4)
+}
+
+fn draw_waterfall() {
+    let steps = with_app(|app| app.measure.waterfall.clone());
+    dom::clear("measure-waterfall");
+    if let Some(ol) = dom::by_id("measure-waterfall") {
+        for s in &steps {
+            let crit = s.delta_bic.map(|d| format!(", ΔBIC {d:.0}")).unwrap_or_default();
+            let _ = ol.append_child(&dom::element("li", &format!("{}: NRMSE {:.4} ({} parameters{crit})", s.effects, s.nrmse, s.params)));
+        }
+    }
+    let x: Vec<f64> = (0..steps.len()).map(|i| i as f64).collect();
+    let y: Vec<f64> = steps.iter().map(|s| s.nrmse).collect();
+    let floor = with_app(|app| app.measure.report.as_ref().map(|r| r.noise_floor)).unwrap_or(f64::NAN);
+    let fy = vec![floor; x.len()];
+    let series = [
+        Series { label: "NRMSE after each step", x: &x, y: &y, color: plot::BLUE, points: true },
+        Series { label: "", x: &x, y: &y, color: plot::BLUE, points: false },
+        Series { label: "noise floor", x: &x, y: &fy, color: plot::GREY, points: false },
+    ];
+    let _ = plot::line_chart("measure-plot-waterfall", &Axes { title: "Error waterfall", x_label: "model step", y_label: "NRMSE" }, &series);
+    dom::set_attr("measure-plot-waterfall", "data-drawn", "1");
+}
+
+const PLOT_IDS: [&str; 10] = [
+    "measure-plot-overlay",
+    "measure-plot-residual",
+    "measure-plot-fx",
+    "measure-plot-fv",
+    "measure-plot-rv",
+    "measure-plot-ra",
+    "measure-plot-beq",
+    "measure-plot-ceq",
+    "measure-plot-harmonics",
+    "measure-plot-acf",
+];
+
+fn draw_plots() {
+    let Some(plots) = with_app(|app| app.measure.plots.clone()) else { return };
+    let chosen = dom::input_value("measure-test");
+    let Some(tp) = plots.tests.iter().find(|t| t.file == chosen).or(plots.tests.first()) else { return };
+    let d = |id: &str, axes: Axes, s: &[Series]| {
+        if let Err(e) = plot::line_chart(id, &axes, s) {
+            web_sys::console::error_1(&format!("plot {id}: {e}").into());
+        } else {
+            dom::set_attr(id, "data-drawn", "1");
+        }
+    };
+    let xmm: Vec<f64> = tp.x.iter().map(|x| x * 1000.0).collect();
+    let title = format!("{} ({:.2} Hz)", tp.file, tp.freq);
+    d(
+        "measure-plot-overlay",
+        Axes { title: &format!("Measured vs model — {title}"), x_label: "time t / s", y_label: "force F / N" },
+        &[
+            Series { label: "measured", x: &tp.t, y: &tp.measured, color: plot::GREY, points: false },
+            Series { label: "model", x: &tp.t, y: &tp.model, color: plot::BLUE, points: false },
+        ],
+    );
+    d(
+        "measure-plot-residual",
+        Axes { title: "Residual in time", x_label: "time t / s", y_label: "measured − model / N" },
+        &[Series { label: "", x: &tp.t, y: &tp.residual, color: plot::RED, points: false }],
+    );
+    d(
+        "measure-plot-fx",
+        Axes { title: "Force–displacement loop", x_label: "displacement x / mm", y_label: "force F / N" },
+        &[
+            Series { label: "measured", x: &xmm, y: &tp.measured, color: plot::GREY, points: true },
+            Series { label: "model", x: &xmm, y: &tp.model, color: plot::BLUE, points: false },
+        ],
+    );
+    d(
+        "measure-plot-fv",
+        Axes { title: "Force–velocity loop", x_label: "velocity ẋ / (m/s)", y_label: "force F / N" },
+        &[
+            Series { label: "measured", x: &tp.v, y: &tp.measured, color: plot::GREY, points: true },
+            Series { label: "model", x: &tp.v, y: &tp.model, color: plot::BLUE, points: false },
+        ],
+    );
+    d(
+        "measure-plot-rv",
+        Axes { title: "Residual against velocity", x_label: "velocity ẋ / (m/s)", y_label: "residual / N" },
+        &[Series { label: "", x: &tp.v, y: &tp.residual, color: plot::RED, points: true }],
+    );
+    d(
+        "measure-plot-ra",
+        Axes { title: "Residual against acceleration", x_label: "acceleration ẍ / (m/s²)", y_label: "residual / N" },
+        &[Series { label: "", x: &tp.a, y: &tp.residual, color: plot::RED, points: true }],
+    );
+    let f: Vec<f64> = plots.equivalent.iter().map(|e| e.freq).collect();
+    let bm: Vec<f64> = plots.equivalent.iter().map(|e| e.b_measured).collect();
+    let bmod: Vec<f64> = plots.equivalent.iter().map(|e| e.b_model).collect();
+    let cm: Vec<f64> = plots.equivalent.iter().map(|e| e.c_measured).collect();
+    let cmod: Vec<f64> = plots.equivalent.iter().map(|e| e.c_model).collect();
+    d(
+        "measure-plot-beq",
+        Axes { title: "Equivalent inertance b_eq(ω) (harmonic balance)", x_label: "test frequency / Hz", y_label: "b_eq / kg" },
+        &[
+            Series { label: "measured", x: &f, y: &bm, color: plot::GREY, points: true },
+            Series { label: "model", x: &f, y: &bmod, color: plot::BLUE, points: true },
+        ],
+    );
+    d(
+        "measure-plot-ceq",
+        Axes { title: "Equivalent damping c_eq(ω) (harmonic balance)", x_label: "test frequency / Hz", y_label: "c_eq / (N·s/m)" },
+        &[
+            Series { label: "measured", x: &f, y: &cm, color: plot::GREY, points: true },
+            Series { label: "model", x: &f, y: &cmod, color: plot::BLUE, points: true },
+        ],
+    );
+    let k: Vec<f64> = (1..=tp.residual_harmonics.len()).map(|k| k as f64).collect();
+    d(
+        "measure-plot-harmonics",
+        Axes { title: "Residual harmonics of the test frequency", x_label: "harmonic k", y_label: "amplitude / N" },
+        &[
+            Series { label: "", x: &k, y: &tp.residual_harmonics, color: plot::PURPLE, points: true },
+            Series { label: "", x: &k, y: &tp.residual_harmonics, color: plot::PURPLE, points: false },
+        ],
+    );
+    let lag: Vec<f64> = (0..tp.whiteness.acf.len()).map(|k| k as f64).collect();
+    let band = vec![tp.whiteness.band; lag.len()];
+    let nband: Vec<f64> = band.iter().map(|b| -b).collect();
+    d(
+        "measure-plot-acf",
+        Axes {
+            title: &format!("Residual autocorrelation ({})", if tp.whiteness.white { "white" } else { "not white: structure left" }),
+            x_label: "lag / samples",
+            y_label: "ACF",
+        },
+        &[
+            Series { label: "", x: &lag, y: &tp.whiteness.acf, color: plot::GREEN, points: false },
+            Series { label: "95 % band", x: &lag, y: &band, color: plot::GREY, points: false },
+            Series { label: "", x: &lag, y: &nband, color: plot::GREY, points: false },
+        ],
+    );
+    let tc: Vec<f64> = tp.cycles.iter().map(|c| c.t_mid).collect();
+    let rc: Vec<f64> = tp.cycles.iter().map(|c| c.rms_residual).collect();
+    d(
+        "measure-plot-drift",
+        Axes { title: "Drift over the cycles", x_label: "time of cycle / s", y_label: "RMS residual per cycle / N" },
+        &[Series { label: "", x: &tc, y: &rc, color: plot::ORANGE, points: true }],
+    );
+}
+
+fn export_csv() {
+    let Some(plots) = with_app(|app| app.measure.plots.clone()) else { return };
+    let chosen = dom::input_value("measure-test");
+    let Some(tp) = plots.tests.iter().find(|t| t.file == chosen).or(plots.tests.first()) else { return };
+    let csv = export::columns_csv(
+        &["time_s", "displacement_m", "velocity_m_per_s", "acceleration_m_per_s2", "force_measured_N", "force_model_N", "residual_N"],
+        &[&tp.t, &tp.x, &tp.v, &tp.a, &tp.measured, &tp.model, &tp.residual],
+    );
+    export::text_file(&format!("# inerter-lab fit of {} with {} (decimated for plotting)\n{csv}", tp.file, plots.effects.join(",")), "text/csv", "inerter-fit.csv");
+}
+
+fn export_json() {
+    let doc = with_app(|app| {
+        serde_json::json!({
+            "scenario": app.scenario,
+            "fit": app.measure.report,
+            "diagnosis": app.measure.diagnosis.as_ref().map(|d| serde_json::json!({
+                "adequate": d.adequate, "verdict": d.verdict, "suggestions": d.suggestions, "criterion": d.criterion,
+                "noise_floor": d.noise_floor, "indistinguishable": d.indistinguishable,
+            })),
+        })
+    });
+    export::text_file(&serde_json::to_string_pretty(&doc).unwrap_or_default(), "application/json", "inerter-fit.json");
+}

@@ -1,0 +1,157 @@
+//! The three solvers on standard test functions, the cache, determinism, serial == parallel.
+use inerter_lab::optimize::functions::{Counting, TestFunction};
+use inerter_lab::optimize::{run_native, Algo, Control, OptResult, OptimizeSettings, Problem, Progress, Serial};
+
+fn settings(algo: Algo, pop: usize, gens: usize, seed: u64) -> OptimizeSettings {
+    OptimizeSettings { algo, pop, gens, seed, ..Default::default() }
+}
+
+fn run(problem: &dyn Problem, s: &OptimizeSettings, parallel: bool) -> OptResult {
+    run_native(s, problem, parallel, &mut |_: &Progress| Control::Continue).unwrap()
+}
+
+/// Every algorithm reaches each known optimum within a tolerance, at the paper's size (100 × 200),
+/// for 3 seeds (no seed picking: all must pass). The constrained case has the loosest tolerance
+/// because the QGA stalls near the active constraint (gap up to ~8e-3 seen; GA ~6e-4, DE ~1e-11).
+#[test]
+fn solvers_find_known_optima() {
+    let cases: Vec<(TestFunction, f64)> = vec![
+        (TestFunction::sphere(3), 1e-3),
+        (TestFunction::rosenbrock(2), 1e-2),
+        (TestFunction::rastrigin(2), 1e-2),
+        (TestFunction::branin(), 1e-3),
+        (TestFunction::constrained(), 1e-2),
+    ];
+    let mut report = String::new();
+    let mut failures = Vec::new();
+    for (f, tol) in &cases {
+        for algo in Algo::ALL {
+            for seed in 1..=3 {
+                let r = run(f, &settings(algo, 100, 200, seed), false);
+                let gap = r.objective - f.optimum;
+                report.push_str(&format!(
+                    "{:12} {:4} seed {seed}: f = {:.3e} (gap {:.1e}, dist {:.1e}), feasible {}, {} evals, {} hits\n",
+                    f.name,
+                    algo.id(),
+                    r.objective,
+                    gap,
+                    f.distance_to_argmin(&r.best_design),
+                    r.feasible,
+                    r.evaluations,
+                    r.cache_hits
+                ));
+                if !(r.feasible && gap < *tol && gap > -1e-9) {
+                    failures.push(format!("{} {} seed {seed}: gap {gap:.2e}", f.name, algo.id()));
+                }
+            }
+        }
+    }
+    println!("{report}");
+    assert!(failures.is_empty(), "{failures:?}\n{report}");
+}
+
+fn same(a: &OptResult, b: &OptResult) {
+    assert_eq!(a.best_design, b.best_design);
+    assert_eq!(a.objective, b.objective);
+    assert_eq!(a.history, b.history);
+    assert_eq!(a.mean_history, b.mean_history);
+}
+
+/// A seed fixes the run; threads, the cache and the step API do not change it.
+#[test]
+fn deterministic_serial_parallel_cached() {
+    let f = TestFunction::rastrigin(3);
+    for algo in Algo::ALL {
+        let s = settings(algo, 40, 60, 7);
+        let a = run(&f, &s, false);
+        let b = run(&f, &s, false);
+        let c = run(&f, &s, true);
+        same(&a, &b);
+        same(&a, &c);
+        assert_eq!(a.evaluations, c.evaluations);
+        let nc = run(&f, &OptimizeSettings { cache: false, ..s.clone() }, true);
+        same(&a, &nc);
+        assert_eq!(nc.evaluations, 40 * 60);
+        assert_eq!(nc.cache_hits, 0);
+        assert_eq!(a.evaluations + a.cache_hits, 40 * 60);
+        assert_eq!(a.requested, 40 * 60);
+        let other = run(&f, &settings(algo, 40, 60, 8), false);
+        assert_ne!(a.history, other.history, "{} ignores its seed", algo.id());
+
+        // Step API, as a Web Worker pool drives it: ask, evaluate elsewhere, tell.
+        let mut r = s.runner(&f.bounds()).unwrap();
+        let mut gens = 0;
+        while let Some(xs) = r.ask() {
+            assert_eq!(r.ask().unwrap(), xs, "asking twice returns the same designs");
+            let evals: Vec<_> = xs.iter().map(|x| f.evaluate(x)).collect();
+            let p = r.tell(evals, 0.0).unwrap();
+            gens += 1;
+            assert_eq!(p.generation, gens);
+        }
+        same(&a, &r.result());
+    }
+}
+
+/// The cache answers repeats: the problem sees exactly `evaluations` calls, and the QGA
+/// repeats many designs as it converges.
+#[test]
+fn cache_counts() {
+    let f = Counting::new(TestFunction::branin());
+    let r = run(&f, &settings(Algo::Qga, 100, 200, 1), true);
+    assert_eq!(f.count(), r.evaluations);
+    assert_eq!(r.evaluations + r.cache_hits, 100 * 200);
+    assert!(r.cache_hits > 2000, "QGA repeats: {} hits", r.cache_hits);
+}
+
+#[test]
+fn tell_checks_lengths_and_cancel_stops() {
+    let f = TestFunction::sphere(2);
+    let mut r = settings(Algo::De, 10, 5, 1).runner(&f.bounds()).unwrap();
+    let xs = r.ask().unwrap();
+    assert!(r.tell(vec![], 0.0).is_err());
+    assert!(r.tell(xs.iter().map(|x| f.evaluate(x)).collect(), 0.0).is_ok());
+    assert!(r.tell(vec![], 0.0).is_err(), "tell without ask");
+
+    let mut seen = Vec::new();
+    let res = run_native(&settings(Algo::Qga, 20, 100, 1), &f, false, &mut |p: &Progress| {
+        seen.push(p.clone());
+        if p.generation == 7 {
+            Control::Stop
+        } else {
+            Control::Continue
+        }
+    })
+    .unwrap();
+    assert!(res.cancelled);
+    assert_eq!(res.generations, 7);
+    assert_eq!(res.history.len(), 7);
+    assert_eq!(seen.len(), 7);
+    assert!(seen.windows(2).all(|w| w[1].best_objective <= w[0].best_objective && w[1].evaluations >= w[0].evaluations));
+    assert_eq!(seen[6].generations, 100);
+}
+
+#[test]
+fn bad_settings_are_input_errors() {
+    let f = TestFunction::sphere(2);
+    assert!(settings(Algo::De, 3, 10, 1).runner(&f.bounds()).is_err());
+    assert!(settings(Algo::Qga, 10, 0, 1).runner(&f.bounds()).is_err());
+    let mut s = settings(Algo::Qga, 10, 10, 1);
+    s.qga.bits = 0;
+    assert!(s.runner(&f.bounds()).is_err());
+    assert!("pso".parse::<Algo>().is_err());
+    assert_eq!("QGA".parse::<Algo>().unwrap(), Algo::Qga);
+}
+
+/// Settings, progress and results cross the worker boundary as JSON.
+#[test]
+fn serde_round_trip() {
+    let s = OptimizeSettings::default();
+    let back: OptimizeSettings = serde_json::from_str(&serde_json::to_string(&s).unwrap()).unwrap();
+    assert_eq!(s, back);
+    let partial: OptimizeSettings = serde_json::from_str(r#"{"algo":"de","pop":30}"#).unwrap();
+    assert_eq!((partial.algo, partial.pop, partial.gens), (Algo::De, 30, 200));
+    let r = run(&TestFunction::sphere(2), &settings(Algo::Ga, 10, 5, 1), false);
+    let back: OptResult = serde_json::from_str(&serde_json::to_string(&r).unwrap()).unwrap();
+    assert_eq!(r, back);
+    let _ = Serial;
+}
