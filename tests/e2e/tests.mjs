@@ -180,4 +180,34 @@ export const tests = [
       assert(Number(await page.getAttribute('[data-testid="optimize-progress"]', 'value')) === 1, 'progress complete');
     },
   },
+
+  {
+    name: 'export gives a non-empty PNG and a CSV that parses',
+    async run({ open }) {
+      const page = await open('v=1&section=bench&bench.test=sine-3hz');
+      await page.waitForSelector('#bench-plot-time[data-drawn="1"]');
+      const [png] = await Promise.all([page.waitForEvent('download'), page.click('#bench-export-png')]);
+      const bytes = fs.readFileSync(await png.path());
+      assert(bytes.length > 5000 && bytes.subarray(1, 4).toString() === 'PNG', `PNG of ${bytes.length} bytes`);
+      const [csv] = await Promise.all([page.waitForEvent('download'), page.click('#bench-export-csv')]);
+      const lines = fs.readFileSync(await csv.path(), 'utf8').split('\n').filter((l) => l && !l.startsWith('#'));
+      const header = lines[0].split(',');
+      assert(header.includes('time_s') && header.includes('force_model_N'), 'header: ' + lines[0]);
+      const rows = lines.slice(1).map((l) => l.split(',').map(Number));
+      assert(rows.length > 100 && rows.every((r) => r.length === header.length && r.every(Number.isFinite)), 'numeric rows');
+    },
+  },
+  {
+    name: 'presets and keyboard: a preset link opens its section, arrow keys move between tabs',
+    async run({ open }) {
+      const page = await open();
+      await page.click('#presets a:has-text("Fig. 4")');
+      await page.waitForSelector('#section-bench:not([hidden])');
+      assert((await page.inputValue('[data-testid="bench-test"]')) === 'triangle-0.1hz', 'Fig. 4 is the triangle test');
+      await page.focus('#tab-bench');
+      await page.keyboard.press('ArrowRight');
+      await page.waitForSelector('#section-measure:not([hidden])');
+      assert(await page.evaluate(() => document.activeElement.id) === 'tab-measure', 'focus follows');
+    },
+  },
 ];

@@ -231,20 +231,19 @@ pub fn show(r: CarResult) {
         let series: Vec<Series> = cols
             .iter()
             .enumerate()
-            .map(|(j, c)| Series {
-                label: labels[j],
-                x: &c.t,
-                y: match q {
+            .map(|(j, c)| {
+                // The first 5 s: three overlaid 25-s records are unreadable (the table has the RMS).
+                let n = c.t.iter().position(|t| *t > 5.0).unwrap_or(c.t.len());
+                let y: &[f64] = match q {
                     "heave" => &c.heave,
                     "pitch" => &c.pitch,
                     _ => &c.roll,
-                },
-                color: colors[j],
-                points: false,
+                };
+                Series { label: labels[j], x: &c.t[..n], y: &y[..n.min(y.len())], color: colors[j], points: false }
             })
             .collect();
         let id = format!("car-plot-{q}");
-        if plot::line_chart(&id, &Axes { title, x_label: "time t / s", y_label: unit }, &series).is_ok() {
+        if plot::line_chart(&id, &Axes { title, x_label: "time t / s (first 5 s)", y_label: unit }, &series).is_ok() {
             dom::set_attr(&id, "data-drawn", "1");
         }
     }

@@ -75,6 +75,15 @@ pub fn start() {
             scenario_changed();
         });
     }
+    if let Some(list) = dom::by_id("presets") {
+        for p in crate::scenario::presets() {
+            let a = dom::element("a", p.name);
+            let _ = a.set_attribute("href", &format!("#{}", p.scenario.to_fragment()));
+            let _ = a.set_attribute("title", p.what);
+            let _ = list.append_child(&a);
+        }
+    }
+    bind_tab_keys();
     designer::bind();
     bench::bind();
     measure::bind();
@@ -88,7 +97,10 @@ pub fn start() {
         if !ours {
             let (s, notices) = Scenario::from_fragment(&hash);
             show_notices(&notices.iter().map(|n| n.message.clone()).collect::<Vec<_>>());
-            with_app(|app| app.scenario = s);
+            with_app(|app| {
+                app.scenario = s;
+                app.car = None;
+            });
             load_scenario_into_page();
         }
     });
@@ -114,6 +126,35 @@ fn show_section() {
         let on = section == current;
         dom::set_hidden(&format!("section-{name}"), !on);
         dom::set_attr(&format!("tab-{name}"), "aria-selected", if on { "true" } else { "false" });
+        dom::set_attr(&format!("tab-{name}"), "tabindex", if on { "0" } else { "-1" });
+    }
+    // The car takes well under a second: show its numbers as soon as the section opens.
+    if current == Section::Car && with_app(|app| app.car.is_none()) {
+        car::run();
+    }
+}
+
+/// Arrow keys, Home and End move between the section tabs (WAI-ARIA tabs pattern).
+fn bind_tab_keys() {
+    for (i, (_, name)) in SECTIONS.iter().enumerate() {
+        dom::on(&format!("tab-{name}"), "keydown", move |e| {
+            let Some(k) = e.dyn_ref::<web_sys::KeyboardEvent>() else { return };
+            let n = SECTIONS.len();
+            let j = match k.key().as_str() {
+                "ArrowRight" => (i + 1) % n,
+                "ArrowLeft" => (i + n - 1) % n,
+                "Home" => 0,
+                "End" => n - 1,
+                _ => return,
+            };
+            e.prevent_default();
+            with_app(|app| app.scenario.section = SECTIONS[j].0);
+            show_section();
+            scenario_changed();
+            if let Some(t) = dom::by_id(&format!("tab-{}", SECTIONS[j].1)).and_then(|t| t.dyn_into::<web_sys::HtmlElement>().ok()) {
+                let _ = t.focus();
+            }
+        });
     }
 }
 

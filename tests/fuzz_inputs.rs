@@ -1,0 +1,154 @@
+//! Property and fuzz tests of the two doors hostile input comes through: the scenario URL
+//! decoder and the measurement CSV reader. Seeded, so a failure reproduces; the inputs that
+//! once broke something are kept in `CORPUS` below.
+use inerter_lab::identify::parse_measurement;
+use inerter_lab::scenario::{Scenario, Section};
+use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
+
+/// Fragments worth keeping: each once exercised a distinct path (integer fields, percent
+/// escapes cut short, multi-byte text after '%', deep paths, enormous numbers).
+const CORPUS: &[&str] = &[
+    "#v=1&optimize.pop=2.5",
+    "#v=1&geometry.r3=%",
+    "#v=1&geometry.r3=%4",
+    "#v=1&bench.effects=%E2%82%AC%",
+    "#v=1&section=%C3%A9",
+    "#v=1&car.vehicle.kt=-1",
+    "#v=1&car.seed=18446744073709551616",
+    "#v=1&geometry.r3.deeper=1",
+    "#v=1&measure.files=a.csv,b.csv",
+    "#v=1&car.tracks=<svg/onload=alert(1)>",
+    "#=&=&&v&v=&v=99999999999999999999",
+    "#v=1&geometry.mu=1e308&geometry.rho=1e308",
+];
+
+fn check_decoder(frag: &str) {
+    let (s, notices) = Scenario::from_fragment(frag);
+    // Whatever came in, what comes out is a valid scenario that survives its own round trip.
+    assert!(s.validate().is_ok(), "{frag:?} decoded to an invalid scenario");
+    let (back, n2) = Scenario::from_fragment(&s.to_fragment());
+    assert!(n2.is_empty(), "{frag:?}: re-encoding gave notices {n2:?}");
+    assert_eq!(back, s, "{frag:?}");
+    for n in notices {
+        assert!(n.message.len() < 2000, "notice too long");
+    }
+}
+
+#[test]
+fn corpus_fragments_are_inert() {
+    for f in CORPUS {
+        check_decoder(f);
+    }
+}
+
+#[test]
+fn random_fragments_never_break_the_decoder() {
+    let mut rng = StdRng::seed_from_u64(2026);
+    let keys = [
+        "v", "section", "geometry.r1", "geometry.r3", "geometry.turns", "bench.test", "bench.freq", "bench.as_printed", "bench.effects",
+        "measure.sample", "measure.files", "car.k1", "car.seed", "car.tracks", "car.vehicle.ix", "optimize.pop", "optimize.algo", "x.y",
+    ];
+    let pieces = ["%", "%2", "%41", "&", "=", "<", ">", "\"", "'", "1e400", "-0", "NaN", "inf", "0.004", "paper", "é", "💥", ",", ".", " "];
+    let mut tried = 0;
+    for _ in 0..3000 {
+        let mut f = String::from("#");
+        for _ in 0..rng.random_range(0..6) {
+            f.push_str(keys[rng.random_range(0..keys.len())]);
+            f.push('=');
+            for _ in 0..rng.random_range(0..4) {
+                f.push_str(pieces[rng.random_range(0..pieces.len())]);
+            }
+            f.push('&');
+        }
+        check_decoder(&f);
+        tried += 1;
+    }
+    // Raw random bytes (lossy UTF-8) as well.
+    for _ in 0..2000 {
+        let n = rng.random_range(0..80);
+        let bytes: Vec<u8> = (0..n).map(|_| rng.random::<u8>()).collect();
+        check_decoder(&String::from_utf8_lossy(&bytes));
+        tried += 1;
+    }
+    assert_eq!(tried, 5000);
+}
+
+#[test]
+fn random_scenarios_survive_the_url_round_trip() {
+    let mut rng = StdRng::seed_from_u64(7);
+    let tests = ["sine-0.1hz", "sine-12hz", "triangle-0.1hz", "custom"];
+    let effects = ["paper", "inertance,viscous", "paper,turbulent", "inertance"];
+    let sections = [Section::Designer, Section::Bench, Section::Measure, Section::Car, Section::Optimize];
+    let mut kept = 0;
+    for _ in 0..500 {
+        let mut s = Scenario::default();
+        s.section = sections[rng.random_range(0..sections.len())];
+        s.geometry.r3 = rng.random_range(0.001..0.0055);
+        s.geometry.r4 = rng.random_range(0.05..0.2);
+        s.geometry.turns = rng.random_range(1.0..40.0);
+        s.geometry.mu = rng.random_range(0.001..0.5);
+        s.bench.test = tests[rng.random_range(0..tests.len())].into();
+        s.bench.freq = rng.random_range(0.05..20.0);
+        s.bench.amp = rng.random_range(0.001..0.05);
+        s.bench.effects = effects[rng.random_range(0..effects.len())].into();
+        s.bench.as_printed = rng.random::<bool>();
+        s.car.k1 = rng.random_range(10e3..30e3);
+        s.car.c = rng.random_range(100.0..3000.0);
+        s.car.seed = rng.random_range(0..1_000_000);
+        s.car.gain = rng.random_range(0.05..2.0);
+        s.optimize.pop = rng.random_range(4..200);
+        s.optimize.algo = ["qga", "ga", "de"][rng.random_range(0..3)].into();
+        s.measure.files = (0..rng.random_range(0..3)).map(|i| format!("test {i}, 50% & co.csv")).collect();
+        if s.validate().is_err() {
+            continue; // e.g. a channel wider than its pitch: not a scenario a user can make
+        }
+        let (back, notices) = Scenario::from_fragment(&s.to_fragment());
+        assert!(notices.is_empty(), "{notices:?}");
+        assert_eq!(back, s);
+        kept += 1;
+    }
+    assert!(kept > 300, "only {kept} valid random scenarios");
+}
+
+#[test]
+fn mutated_csv_files_are_refused_or_read_never_panic() {
+    let mut good = String::from("# synthetic\ntime_s,displacement_m,force_N\n");
+    for i in 0..400 {
+        let t = i as f64 * 1e-3;
+        good.push_str(&format!("{t},{},{}\n", 0.01 * (6.0 * t).sin(), 400.0 * (6.0 * t).cos()));
+    }
+    assert!(parse_measurement("good.csv", &good).is_ok());
+    let mut rng = StdRng::seed_from_u64(99);
+    let junk = ["", ",", "\n", "\"", "nan", "inf", "-", "1e999", "x", "\r\n", ";", "#", "0x10", "٣", "\u{feff}"];
+    let (mut ok, mut refused) = (0, 0);
+    for _ in 0..1500 {
+        let mut bytes = good.clone().into_bytes();
+        for _ in 0..rng.random_range(1..6) {
+            let at = rng.random_range(0..bytes.len());
+            match rng.random_range(0..3) {
+                0 => {
+                    bytes.remove(at);
+                }
+                1 => {
+                    let j = junk[rng.random_range(0..junk.len())].as_bytes();
+                    bytes.splice(at..at, j.iter().copied());
+                }
+                _ => bytes[at] = rng.random::<u8>(),
+            }
+        }
+        let text = String::from_utf8_lossy(&bytes);
+        match parse_measurement("fuzz.csv", &text) {
+            Ok(m) => {
+                assert!(m.t.iter().chain(&m.x).chain(&m.force).all(|v| v.is_finite()), "non-finite value accepted");
+                assert!(m.t.windows(2).all(|w| w[1] > w[0]), "time not increasing accepted");
+                ok += 1;
+            }
+            Err(e) => {
+                assert!(e.input.starts_with("fuzz.csv"), "error must name the file: {e}");
+                refused += 1;
+            }
+        }
+    }
+    assert!(ok > 0 && refused > 0, "ok {ok}, refused {refused}");
+}

@@ -1,0 +1,154 @@
+//! Issue 3 acceptance: every effect of the library, hidden in a synthetic campaign, is
+//! diagnosed on top and adding it brings the NRMSE near the noise floor; a clean campaign is
+//! judged adequate; the inertance estimate stays unbiased with displacement noise.
+//! Short campaigns (paper protocol, half the durations, 500 Hz) keep the suite fast.
+use inerter_lab::effects::{Model, PAPER};
+use inerter_lab::identify::{self, samples, Campaign, Diagnosis};
+
+const RATE: f64 = 500.0;
+const SCALE: f64 = 0.5;
+const NOISE: (f64, f64) = (5.0, 1e-6);
+
+fn short(hidden: Option<&str>, set: &[(&str, f64)], seed: u64) -> Campaign {
+    samples::custom(hidden, set, RATE, SCALE, NOISE, seed)
+}
+
+fn diagnose(c: &Campaign, model: &Model) -> Diagnosis {
+    identify::diagnose(c, model, None, &mut |f, _| assert!((0.0..=1.0).contains(&f)))
+}
+
+/// `id` is the top suggestion, or presented as equally good as the top one.
+fn on_top(d: &Diagnosis, id: &str) -> bool {
+    d.suggestions.first().is_some_and(|s| s.effect == id || s.equally_good_with.iter().any(|e| e == id))
+}
+
+fn check_hidden(id: &str, set: &[(&str, f64)], seed: u64, near_floor: f64) {
+    let c = short(Some(id), set, seed);
+    let model = Model::parse("paper").unwrap();
+    let d = diagnose(&c, &model);
+    let ranked: Vec<(&str, f64, f64)> = d.candidates.iter().map(|c| (c.effect.as_str(), c.nrmse, c.delta_bic)).collect();
+    assert!(!d.adequate, "{id}: judged adequate ({ranked:?})");
+    assert!(on_top(&d, id), "{id}: not on top: {ranked:?}");
+    let cand = d.candidates.iter().find(|c| c.effect == id).unwrap();
+    assert!(!cand.evidence.is_empty());
+    let refit = identify::fit(&c, &model.with(id), None);
+    println!("{id}: NRMSE {:.5} -> {:.5} (floor {:.5})", d.fit.nrmse, refit.nrmse, d.noise_floor);
+    assert!(refit.nrmse <= near_floor * d.noise_floor, "{id}: {:.5} -> {:.5}, floor {:.5}", d.fit.nrmse, refit.nrmse, d.noise_floor);
+}
+
+#[test]
+fn hidden_stribeck_is_found() {
+    check_hidden("stribeck", &[("fs", 650.0), ("vs", 0.004)], 1, 1.3);
+}
+
+#[test]
+fn hidden_turbulent_is_found() {
+    check_hidden("turbulent", &[("re_c", 2000.0), ("k_tu", 0.6)], 2, 1.3);
+}
+
+#[test]
+fn hidden_dean_is_found() {
+    check_hidden("dean", &[("k_de", 0.5)], 3, 1.3);
+}
+
+#[test]
+fn hidden_delay_is_found() {
+    check_hidden("delay", &[("tau", 8e-4)], 4, 1.3);
+}
+
+#[test]
+fn hidden_thermal_is_found() {
+    check_hidden("thermal", &[("beta", 0.3), ("tau_th", 300.0)], 5, 1.3);
+}
+
+// Effects simulated through the connection: the fit starts from the memoryless fit and does
+// not always reach the exact optimum, so "near the floor" is looser (see the report).
+#[test]
+fn hidden_series_stiffness_is_found() {
+    check_hidden("series_stiffness", &[("ks", 3e7), ("cs", 2e4)], 6, 8.0);
+}
+
+#[test]
+fn hidden_backlash_is_found() {
+    check_hidden("backlash", &[("delta", 3e-4), ("k_bl", 1e8)], 7, 30.0);
+}
+
+#[test]
+fn each_term_of_eq14_left_out_is_found_again() {
+    let c = short(None, &[], 8);
+    for id in ["inertance", "viscous", "quadratic", "coulomb"] {
+        let ids: Vec<&str> = PAPER.iter().copied().filter(|e| *e != id).collect();
+        let model = Model::from_ids(&ids);
+        let d = diagnose(&c, &model);
+        assert!(on_top(&d, id), "{id}: {:?}", d.candidates.iter().map(|c| (&c.effect, c.nrmse)).collect::<Vec<_>>());
+        let refit = identify::fit(&c, &model.with(id), None);
+        println!("{id}: NRMSE {:.5} -> {:.5} (floor {:.5})", d.fit.nrmse, refit.nrmse, d.noise_floor);
+        assert!(refit.nrmse <= 1.3 * d.noise_floor, "{id}: {} vs floor {}", refit.nrmse, d.noise_floor);
+    }
+}
+
+#[test]
+fn clean_campaign_is_adequate() {
+    for seed in [9, 10] {
+        let c = short(None, &[], seed);
+        let d = diagnose(&c, &Model::parse("paper").unwrap());
+        assert!(d.adequate, "seed {seed}: {:?}", d.suggestions.iter().map(|s| (&s.effect, s.nrmse, s.delta_bic)).collect::<Vec<_>>());
+        assert!(d.suggestions.is_empty() && d.verdict.contains("adequate"));
+        assert!(d.fit.nrmse < 1.3 * d.noise_floor);
+    }
+}
+
+#[test]
+fn inertance_estimate_is_unbiased_with_displacement_noise() {
+    // Sines only, 20 µm of displacement noise (20× the samples'), three seeds.
+    let model = Model::parse("paper").unwrap();
+    let b_true = model.prior(&model.channel().derived)[0];
+    let mut errs = Vec::new();
+    for seed in 0..3 {
+        let tests: Vec<(String, inerter_lab::bench::BenchTest)> = inerter_lab::bench::paper_protocol()
+            .into_iter()
+            .filter(|p| p.test.freq >= 3.0)
+            .map(|p| (p.name.to_string(), inerter_lab::bench::BenchTest { rate: RATE, ..p.test }))
+            .collect();
+        let sim = samples::simulate_campaign(&tests, None, &[], (5.0, 2e-5), 100 + seed);
+        let c = Campaign::new(sim.into_iter().map(|(_, m, _)| m).collect());
+        let r = identify::fit(&c, &model, None);
+        let b = r.param("b").unwrap();
+        let se = r.params[0].std_error;
+        errs.push((b - b_true) / b_true);
+        assert!(((b - b_true) / b_true).abs() < 5e-3 && se > 0.0, "b {b} vs {b_true} ± {se}");
+    }
+    let mean = errs.iter().sum::<f64>() / errs.len() as f64;
+    assert!(mean.abs() < 3e-3, "mean relative error of b {mean}");
+}
+
+#[test]
+fn sample_campaigns_are_labelled_synthetic_and_reproducible() {
+    let list = samples::list();
+    assert!(list.len() >= 8 && list.iter().all(|s| s.synthetic && s.how_made.contains("SYNTHETIC")));
+    assert_eq!(list.iter().filter(|s| s.hidden_effect.is_none()).count(), 1);
+    let a = samples::files("mystery-a").unwrap();
+    let b = samples::files("mystery-a").unwrap();
+    assert_eq!(a, b);
+    assert!(a[0].1.starts_with("# SYNTHETIC"));
+    assert_eq!(a.len(), inerter_lab::bench::paper_protocol().len());
+    assert!(samples::files("nope").is_none());
+}
+
+#[test]
+fn diagnostics_are_decimated_plain_data() {
+    let c = short(Some("delay"), &[("tau", 8e-4)], 11);
+    let m = Model::parse("paper").unwrap();
+    let r = identify::fit(&c, &m, None);
+    let p = identify::diagnostics(&c, &m, &r);
+    assert_eq!(p.tests.len(), c.tests.len());
+    for t in &p.tests {
+        assert!(t.t.len() <= identify::PLOT_MAX_POINTS && t.t.len() == t.residual.len() && t.measured.len() == t.model.len());
+        assert_eq!(t.residual_harmonics.len(), 7);
+    }
+    // The lag shows as measured damping above the model's at the fastest test.
+    let fast = p.equivalent.last().unwrap();
+    assert!(fast.c_measured.is_finite() && fast.b_measured > 0.0);
+    let json = serde_json::to_string(&p).unwrap();
+    assert!(json.contains("residual_harmonics"));
+}
