@@ -8,6 +8,7 @@ mod car;
 mod geometry;
 mod identify;
 mod optimize;
+mod scenario;
 
 #[derive(Parser)]
 #[command(
@@ -39,6 +40,8 @@ enum Cmd {
     Campaign(identify::CampaignArgs),
     /// Optimise k1, k2, c (eqs. 21–24).
     Optimize(optimize::Args),
+    /// Read a scenario the page exported (JSON) or a link, and recompute what it shows.
+    Scenario(scenario::Args),
     /// Benchmarks: samples/s of the bench simulator and force model, and more.
     BenchSuite(bench_suite::Args),
 }
@@ -83,6 +86,7 @@ pub fn main() -> i32 {
         Cmd::Campaign(a) => identify::run_campaign(a),
         Cmd::Car(a) => car::run(a),
         Cmd::Optimize(a) => optimize::run(a),
+        Cmd::Scenario(a) => scenario::run(a),
         Cmd::BenchSuite(a) => bench_suite::run(a),
     };
     match result {

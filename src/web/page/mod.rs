@@ -185,6 +185,11 @@ pub fn scenario_changed() {
 }
 
 fn bind_share() {
+    // The whole scenario with the current fit; `inerter-lab scenario FILE.json` reads it.
+    dom::on("export-scenario", "click", |_| {
+        let doc = with_app(|app| serde_json::json!({ "scenario": app.scenario, "fit": app.measure.report }));
+        export::text_file(&serde_json::to_string_pretty(&doc).unwrap_or_default(), "application/json", "inerter-scenario.json");
+    });
     dom::on("share-link", "click", |_| {
         let href = web_sys::window().and_then(|w| w.location().href().ok()).unwrap_or_default();
         dom::set_value("share-url", &href);
