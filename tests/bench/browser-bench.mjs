@@ -1,0 +1,45 @@
+// Benchmarks in headless Chromium (the page as users run it): the library's workloads in
+// wasm on the page thread, the full diagnosis of a 10-test campaign in the worker, and a
+// paper-size optimisation on the worker pool. Usage: node tests/bench/browser-bench.mjs DIST [--quick]
+import { chromium } from '../e2e/node_modules/playwright-core/index.mjs';
+import { serve } from '../e2e/serve.mjs';
+
+const dist = process.argv[2] || 'dist';
+const quick = process.argv.includes('--quick');
+const server = await serve(dist, 0);
+const base = `http://127.0.0.1:${server.address().port}/`;
+const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync'] });
+const page = await browser.newPage();
+const open = async (hash) => { await page.goto(base + '#' + hash); await page.waitForSelector('#app[data-ready="1"]'); };
+
+await open('v=1');
+const rows = await page.evaluate(async () => {
+  const lab = await import('./inerter-lab.js');
+  return lab.benchmark_names().map((entry, i) => {
+    const [name, unit] = entry.split('|');
+    const t0 = performance.now();
+    const count = lab.benchmark_workload(i, 1);
+    const s = (performance.now() - t0) / 1000;
+    return { name, unit, count, s };
+  });
+});
+console.log('== wasm in Chromium (page thread), same workloads as bench-suite ==');
+for (const r of rows) console.log(`${r.name.padEnd(48)} ${(r.count / r.s).toExponential(3).padStart(10)}  ${r.unit}/s  (${r.count} in ${r.s.toFixed(3)} s)`);
+
+await open('v=1&section=measure&measure.sample=mystery-a');
+await page.waitForFunction(() => document.getElementById('fit-nrmse').textContent !== '—', null, { timeout: 120000 });
+let t0 = Date.now();
+await page.click('[data-testid="diagnose-run"]');
+await page.waitForFunction(() => document.getElementById('diagnose-verdict').textContent.length > 0 && !document.getElementById('diagnose-run').disabled, null, { timeout: 300000 });
+console.log(`diagnosis of mystery-a (10 tests, ${await page.evaluate(() => document.getElementById('measure-status').textContent || '')}) in the worker: ${((Date.now() - t0) / 1000).toFixed(2)} s`);
+
+const size = quick ? 'optimize.pop=20&optimize.gens=10' : 'optimize.pop=100&optimize.gens=200';
+await open(`v=1&section=optimize&${size}&optimize.recheck=0`);
+t0 = Date.now();
+await page.click('[data-testid="optimize-run"]');
+await page.waitForSelector('#optimize-result:not([hidden])', { timeout: 900000 });
+const status = await page.textContent('#optimize-status');
+console.log(`optimisation ${size.replaceAll('optimize.', '')} (25-s road, ${await page.textContent('#optimize-workers')} pool workers): ${((Date.now() - t0) / 1000).toFixed(1)} s wall; ${status}`);
+console.log(`  best k1 ${await page.textContent('#optimize-k1')}, k2 ${await page.textContent('#optimize-k2')}, c ${await page.textContent('#optimize-c')}, J ${await page.textContent('#optimize-j')}`);
+await browser.close();
+server.close();
