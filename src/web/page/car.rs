@@ -8,62 +8,21 @@ use crate::web::plot::{self, Axes, Series};
 use crate::web::protocol::{CarResult, IdentifiedInerter, Request};
 use crate::InputError;
 
-/// Numeric inputs: (element id suffix, settings field).
+/// Numeric inputs: `car-<name>`, where name is the [`CarSettings`] field.
 const FIELDS: [&str; 7] = ["k1", "k2", "c", "speed", "gain", "seed", "duration"];
 
-fn get(s: &CarSettings, name: &str) -> f64 {
-    match name {
-        "k1" => s.k1,
-        "k2" => s.k2,
-        "c" => s.c,
-        "speed" => s.speed,
-        "gain" => s.gain,
-        "seed" => s.seed as f64,
-        "duration" => s.duration,
-        _ => f64::NAN,
-    }
+/// A numeric field of a settings struct by its serde name (the input ids use the same names).
+fn field<T: serde::Serialize>(s: &T, name: &str) -> f64 {
+    serde_json::to_value(s).ok().and_then(|v| v.get(name).and_then(|x| x.as_f64())).unwrap_or(f64::NAN)
 }
 
-fn set(s: &mut CarSettings, name: &str, v: f64) {
-    match name {
-        "k1" => s.k1 = v,
-        "k2" => s.k2 = v,
-        "c" => s.c = v,
-        "speed" => s.speed = v,
-        "gain" => s.gain = v,
-        "seed" => s.seed = v.max(0.0) as u64,
-        "duration" => s.duration = v,
-        _ => {}
-    }
-}
-
-fn vehicle_get(v: &Vehicle, name: &str) -> f64 {
-    match name {
-        "body_mass" => v.body_mass,
-        "unsprung_front" => v.unsprung_front,
-        "unsprung_rear" => v.unsprung_rear,
-        "tread" => v.tread,
-        "lf" => v.lf,
-        "lr" => v.lr,
-        "ix" => v.ix,
-        "iy" => v.iy,
-        "kt" => v.kt,
-        _ => f64::NAN,
-    }
-}
-
-fn vehicle_set(v: &mut Vehicle, name: &str, x: f64) {
-    match name {
-        "body_mass" => v.body_mass = x,
-        "unsprung_front" => v.unsprung_front = x,
-        "unsprung_rear" => v.unsprung_rear = x,
-        "tread" => v.tread = x,
-        "lf" => v.lf = x,
-        "lr" => v.lr = x,
-        "ix" => v.ix = x,
-        "iy" => v.iy = x,
-        "kt" => v.kt = x,
-        _ => {}
+/// Sets a numeric field by name; whole-number fields (the seed) take the value rounded down.
+fn set_field<T: serde::Serialize + serde::de::DeserializeOwned>(s: &mut T, name: &str, v: f64) {
+    let Ok(mut value) = serde_json::to_value(&*s) else { return };
+    let Some(slot) = value.get_mut(name) else { return };
+    *slot = if slot.is_u64() { serde_json::Value::from(v.max(0.0) as u64) } else { serde_json::Value::from(v) };
+    if let Ok(t) = serde_json::from_value(value) {
+        *s = t;
     }
 }
 
@@ -105,10 +64,10 @@ pub fn bind() {
 pub fn load() {
     let s = with_app(|app| app.scenario.car.clone());
     for f in FIELDS {
-        dom::set_value(&format!("car-{f}"), &format!("{}", get(&s, f)));
+        dom::set_value(&format!("car-{f}"), &format!("{}", field(&s, f)));
     }
     for (name, _, _) in Vehicle::INPUTS {
-        dom::set_value(&format!("car-v-{name}"), &format!("{}", vehicle_get(&s.vehicle, name)));
+        dom::set_value(&format!("car-v-{name}"), &format!("{}", field(&s.vehicle, name)));
     }
     dom::set_value("car-inerter", &s.inerter);
     dom::set_value("car-tracks", &s.tracks);
@@ -140,10 +99,10 @@ fn read_inputs() -> Result<CarSettings, InputError> {
         t.trim().parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| InputError::new(name, format!("'{t}' is not a number")))
     };
     for f in FIELDS {
-        set(&mut s, f, num(&format!("car-{f}"), f)?);
+        set_field(&mut s, f, num(&format!("car-{f}"), f)?);
     }
     for (name, _, _) in Vehicle::INPUTS {
-        vehicle_set(&mut s.vehicle, name, num(&format!("car-v-{name}"), name)?);
+        set_field(&mut s.vehicle, name, num(&format!("car-v-{name}"), name)?);
     }
     s.inerter = dom::input_value("car-inerter");
     s.tracks = dom::input_value("car-tracks");
