@@ -123,6 +123,7 @@ pub fn workloads() -> Vec<(&'static str, &'static str, fn(f64) -> f64)> {
         ("GA ask/tell overhead, Rastrigin 3-D, pop 100", "designs", |s| bench_optimizer(crate::optimize::Algo::Ga, s)),
         ("DE ask/tell overhead, Rastrigin 3-D, pop 100", "designs", |s| bench_optimizer(crate::optimize::Algo::De, s)),
         ("QGA car optimisation, pop 20, 5-s road, serial", "car evaluations", bench_car_optimization),
+        ("diagnosis, 10-test campaign at 1 kHz (~120k samples)", "samples", crate::identify::samples::bench_diagnosis),
     ]
 }
 

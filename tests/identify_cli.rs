@@ -11,7 +11,9 @@ fn write_short_campaign(dir: &std::path::Path, hidden: Option<&str>, set: &[(&st
     let tests: Vec<(String, inerter_lab::bench::BenchTest)> = inerter_lab::bench::paper_protocol()
         .into_iter()
         .filter(|p| ["triangle-0.1hz", "sine-0.5hz", "sine-3hz", "sine-8hz", "sine-15hz"].contains(&p.name))
-        .map(|p| (p.name.to_string(), inerter_lab::bench::BenchTest { rate: 500.0, duration: p.test.effective_duration().min(6.0), ..p.test }))
+        .map(|p| {
+            (p.name.to_string(), inerter_lab::bench::BenchTest { rate: 500.0, duration: p.test.effective_duration().min(6.0), ..p.test })
+        })
         .collect();
     samples::simulate_campaign(&tests, hidden, set, (5.0, 1e-6), 3)
         .into_iter()

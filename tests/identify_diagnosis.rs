@@ -32,7 +32,11 @@ fn check_hidden(id: &str, set: &[(&str, f64)], seed: u64, near_floor: f64) {
     let cand = d.candidates.iter().find(|c| c.effect == id).unwrap();
     assert!(!cand.evidence.is_empty());
     let refit = identify::fit(&c, &model.with(id), None);
-    println!("{id}: NRMSE {:.5} -> {:.5} (floor {:.5})", d.fit.nrmse, refit.nrmse, d.noise_floor);
+    let ps: Vec<String> = refit.params.iter().map(|p| format!("{}={:.4e}", p.name, p.value)).collect();
+    println!("{id}: NRMSE {:.5} -> {:.5} (floor {:.5}) {}", d.fit.nrmse, refit.nrmse, d.noise_floor, ps.join(" "));
+    for t in &refit.tests {
+        println!("   {} {:.1} N vs floor {:.1}", t.file, t.rms_residual, t.noise_floor);
+    }
     assert!(refit.nrmse <= near_floor * d.noise_floor, "{id}: {:.5} -> {:.5}, floor {:.5}", d.fit.nrmse, refit.nrmse, d.noise_floor);
 }
 

@@ -27,7 +27,9 @@ fn load(files: &[std::path::PathBuf]) -> Result<Campaign, CliError> {
         let name = path.display().to_string();
         let meta = std::fs::metadata(path).map_err(|e| InputError::new(&name, format!("cannot read: {e}")))?;
         if meta.len() as usize > identify::MAX_FILE_BYTES {
-            return Err(InputError::new(&name, format!("file is over the limit of {} MiB for one test", identify::MAX_FILE_BYTES >> 20)).into());
+            return Err(
+                InputError::new(&name, format!("file is over the limit of {} MiB for one test", identify::MAX_FILE_BYTES >> 20)).into()
+            );
         }
         let bytes = std::fs::read(path).map_err(|e| InputError::new(&name, format!("cannot read: {e}")))?;
         if c.tests.iter().any(|t| t.file == name) {
@@ -159,7 +161,10 @@ pub fn run_campaign(a: CampaignArgs) -> Result<Report, CliError> {
         return Ok(Report { json: json!({"campaigns": list}), table: table(&rows) });
     };
     let files = samples::files(&name).ok_or_else(|| {
-        InputError::new("name", format!("no sample campaign '{name}' (have: {})", list.iter().map(|s| s.name.as_str()).collect::<Vec<_>>().join(", ")))
+        InputError::new(
+            "name",
+            format!("no sample campaign '{name}' (have: {})", list.iter().map(|s| s.name.as_str()).collect::<Vec<_>>().join(", ")),
+        )
     })?;
     let dir = a.out.unwrap_or_else(|| std::path::PathBuf::from(&name));
     std::fs::create_dir_all(&dir).map_err(|e| InputError::new(dir.display().to_string(), e.to_string()))?;

@@ -9,7 +9,13 @@ pub struct Dean;
 static INFO: EffectInfo = EffectInfo {
     id: "dean",
     title: "Dean flow (curved-channel secondary flow)",
-    params: &[ParamSpec { name: "k_de", unit: "", description: "scale of the curved-pipe excess loss (1 = White)", lower: 0.0, upper: 50.0 }],
+    params: &[ParamSpec {
+        name: "k_de",
+        unit: "",
+        description: "scale of the curved-pipe excess loss (1 = White)",
+        lower: 0.0,
+        upper: 50.0,
+    }],
     explanation: "In a curved pipe the fast core of the flow is thrown outwards and two counter-rotating vortices form \
         (Dean vortices). They thin the boundary layer on the outer wall and raise the friction above Hagen–Poiseuille's \
         (eq. 9) by a factor φ that depends on the Dean number De = Re·sqrt(r3/r4). For the helix of Table 1 \

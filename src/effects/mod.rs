@@ -579,33 +579,30 @@ fn simulate_connection(
     }
 }
 
-/// Root of an increasing function r(w) (value, slope): Newton from `w0`, kept inside a bracket
-/// found by expanding ±`span`, bisection when Newton leaves it.
+/// Root of an increasing function r(w) (value, slope): Newton from `w0`, kept inside the
+/// bracket its own iterates build (steps limited to ±`span` until both sides are known),
+/// bisection when Newton leaves it.
 fn solve_monotone(r: impl Fn(f64) -> (f64, f64), w0: f64, span: f64) -> f64 {
-    let (mut lo, mut hi) = (w0 - span, w0 + span);
-    let mut k = 0;
-    while r(lo).0 > 0.0 && k < 60 {
-        lo -= span * (1u64 << k.min(40)) as f64;
-        k += 1;
-    }
-    k = 0;
-    while r(hi).0 < 0.0 && k < 60 {
-        hi += span * (1u64 << k.min(40)) as f64;
-        k += 1;
-    }
-    let mut w = w0.clamp(lo, hi);
-    for _ in 0..60 {
+    let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+    let mut w = w0;
+    for _ in 0..100 {
         let (f, d) = r(w);
+        if f == 0.0 {
+            return w;
+        }
         if f > 0.0 {
             hi = w;
         } else {
             lo = w;
         }
         let mut next = if d > 0.0 { w - f / d } else { f64::NAN };
-        if !(next > lo && next < hi) {
-            next = 0.5 * (lo + hi);
+        if !next.is_finite() || (next - w).abs() > span {
+            next = w - span.copysign(f);
         }
-        if (next - w).abs() <= 1e-13 * (1.0 + w.abs()) || hi - lo <= 1e-14 * (1.0 + w.abs()) {
+        if !(next > lo && next < hi) {
+            next = if lo.is_finite() && hi.is_finite() { 0.5 * (lo + hi) } else { w - span.copysign(f) };
+        }
+        if (next - w).abs() <= 1e-13 * (1.0 + w.abs()) || (hi - lo) <= 1e-14 * (1.0 + w.abs()) {
             return next;
         }
         w = next;

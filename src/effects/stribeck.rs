@@ -10,7 +10,7 @@ static INFO: EffectInfo = EffectInfo {
     params: &[
         ParamSpec { name: "f0", unit: "N", description: "sliding (Coulomb) friction", lower: 0.0, upper: 1.0e5 },
         ParamSpec { name: "fs", unit: "N", description: "static (breakaway) friction", lower: 0.0, upper: 1.0e5 },
-        ParamSpec { name: "vs", unit: "m/s", description: "Stribeck speed", lower: 2.0e-4, upper: 0.2 },
+        ParamSpec { name: "vs", unit: "m/s", description: "Stribeck speed", lower: 1.0e-3, upper: 0.2 },
     ],
     explanation: "A seal at rest sticks: the lubricant film is squeezed out and the force needed to start sliding \
         (fs) is larger than the force to keep sliding (f0). As the speed grows the film builds up again and the friction \

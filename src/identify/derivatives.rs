@@ -127,27 +127,32 @@ pub fn savitzky_golay(x: &[f64], h: f64, m: usize) -> Derivatives {
     out
 }
 
-/// Main frequency of a record, Hz, from the spacing of its upward mean crossings (with a
-/// hysteresis of 20 % of the amplitude); a record of less than two cycles gets 1/(2·duration).
+/// Main frequency of a record, Hz, from the spacing of its mean crossings, both directions
+/// (with a hysteresis of 20 % of the amplitude); fewer than two crossings give 1/(2·duration).
 pub fn main_frequency(t: &[f64], x: &[f64]) -> f64 {
     let n = x.len();
     let duration = (t[n - 1] - t[0]).max(1e-12);
     let mean = x.iter().sum::<f64>() / n as f64;
     let amp = x.iter().fold(0.0f64, |a, v| a.max((v - mean).abs()));
     let band = 0.2 * amp;
-    let mut ups = Vec::new();
-    let mut armed = false;
+    let mut crossings = Vec::new();
+    let mut side = 0i8; // last side visited beyond the band
     for i in 0..n {
         let d = x[i] - mean;
         if d < -band {
-            armed = true;
-        } else if armed && d > 0.0 {
-            ups.push(t[i]);
-            armed = false;
+            if side == 1 {
+                crossings.push(t[i]);
+            }
+            side = -1;
+        } else if d > band {
+            if side == -1 {
+                crossings.push(t[i]);
+            }
+            side = 1;
         }
     }
-    if ups.len() >= 2 {
-        (ups.len() - 1) as f64 / (ups[ups.len() - 1] - ups[0])
+    if crossings.len() >= 2 {
+        (crossings.len() - 1) as f64 / (2.0 * (crossings[crossings.len() - 1] - crossings[0]))
     } else {
         0.5 / duration
     }

@@ -93,9 +93,7 @@ pub fn diagnose(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>,
     let named: Vec<(String, f64)> = base.params.iter().map(|p| (p.name.clone(), p.value)).collect();
     let ids = candidates_for(&model);
     let k0 = base.params.len() as f64;
-    let mut cands = Vec::new();
-    for (i, id) in ids.iter().enumerate() {
-        progress(0.1 + 0.85 * i as f64 / ids.len() as f64, &format!("fitting the model + {id}"));
+    let try_one = |id: &str| -> Candidate {
         let cm = model.with(id);
         let start = merge_start(&cm, &named);
         let lin = fit::linear_mask(&cm);
@@ -113,7 +111,7 @@ pub fn diagnose(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>,
         let reduction = 1.0 - ratio;
         let earns = delta_bic < -BIC_STRONG && reduction >= MATERIAL_FRACTION;
         let evidence = evidence(id, &tests, &base, &rep, &base_f, &forces, &base_eq, &eq, &cm, &sol.params);
-        cands.push(Candidate {
+        Candidate {
             effect: id.to_string(),
             title: lookup(id).map(|e| e.info().title.to_string()).unwrap_or_default(),
             nrmse: rep.nrmse,
@@ -124,7 +122,34 @@ pub fn diagnose(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>,
             evidence,
             equivalent: eq,
             fit: rep,
-        });
+        }
+    };
+    // Natively the candidates are fitted in parallel (progress is reported as each batch ends);
+    // in the browser's worker one after the other with progress per candidate.
+    #[cfg(not(target_arch = "wasm32"))]
+    let mut cands: Vec<Candidate> = {
+        use rayon::prelude::*;
+        progress(0.1, &format!("fitting the model + each of {} effects", ids.len()));
+        let c: Vec<Candidate> = ids.par_iter().map(|id| try_one(id)).collect();
+        c
+    };
+    #[cfg(target_arch = "wasm32")]
+    let mut cands: Vec<Candidate> = ids
+        .iter()
+        .enumerate()
+        .map(|(i, id)| {
+            progress(0.1 + 0.85 * i as f64 / ids.len() as f64, &format!("fitting the model + {id}"));
+            try_one(id)
+        })
+        .collect();
+    // Backlash with no gap is a series spring: the two then cannot be told apart.
+    let gapless = cands.iter().any(|c| c.effect == "backlash" && c.fit.param("delta").is_some_and(|d| d < 1e-6));
+    if gapless {
+        for c in cands.iter_mut() {
+            if c.effect == "backlash" && c.earns {
+                c.equally_good_with.push("series_stiffness".into());
+            }
+        }
     }
     cands.sort_by(|a, b| a.delta_bic.total_cmp(&b.delta_bic));
     // Equally good: earning candidates within EQUAL_NRMSE of each other.
@@ -133,11 +158,18 @@ pub fn diagnose(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>,
         if !c.earns {
             continue;
         }
-        c.equally_good_with = snapshot
-            .iter()
-            .filter(|(id, n, e)| *e && *id != c.effect && (n / c.nrmse - 1.0).abs() <= EQUAL_NRMSE)
-            .map(|(id, _, _)| id.clone())
-            .collect();
+        for (id, n, e) in &snapshot {
+            if *e && *id != c.effect && (n / c.nrmse - 1.0).abs() <= EQUAL_NRMSE && !c.equally_good_with.contains(id) {
+                c.equally_good_with.push(id.clone());
+            }
+        }
+        if gapless
+            && c.effect == "series_stiffness"
+            && snapshot.iter().any(|(id, _, e)| id == "backlash" && *e)
+            && !c.equally_good_with.contains(&"backlash".to_string())
+        {
+            c.equally_good_with.push("backlash".into());
+        }
     }
     let mut indist = Vec::new();
     if model.contains("inertance") {
@@ -166,14 +198,15 @@ pub fn diagnose(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>,
         }
         for o in &c.equally_good_with {
             if c.effect < *o {
-                indist.push(Indistinguishable {
-                    a: c.effect.clone(),
-                    b: o.clone(),
-                    why: format!(
+                let why = if gapless && (c.effect == "backlash" || o == "backlash") {
+                    "backlash fitted with no gap is a spring in series with the device: series stiffness and a gap-free contact are the same law".to_string()
+                } else {
+                    format!(
                         "both bring the NRMSE to within {:.0} % of each other; a test that separates them is needed",
                         EQUAL_NRMSE * 100.0
-                    ),
-                });
+                    )
+                };
+                indist.push(Indistinguishable { a: c.effect.clone(), b: o.clone(), why });
             }
         }
     }
@@ -323,8 +356,10 @@ fn evidence(
             _ => format!("The fit finds a series stiffness ks = {:.3e} N/m.", get("ks")),
         },
         "backlash" => {
+            let amps: Vec<(String, f64)> =
+                tests.iter().map(|s| (s.file.clone(), s.full.f.iter().fold(0.0f64, |m, v| m.max(v.abs())))).collect();
             let (near, far) = split_residual(tests, base_f, |s, i| {
-                let amp = s.full.f.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                let amp = amps.iter().find(|(f, _)| *f == s.file).map(|a| a.1).unwrap_or(0.0);
                 (s.full.f[i]).abs() < 0.1 * amp
             });
             format!(
@@ -375,7 +410,11 @@ fn evidence(
                     }
                 }
             }
-            let states = tests.iter().map(|s| cm.states(p, &s.full.t, &s.full.v)).map(|st| st.into_iter().flatten().flat_map(|v| v.last().copied()).fold(0.0f64, f64::max)).fold(0.0f64, f64::max);
+            let states = tests
+                .iter()
+                .map(|s| cm.states(p, &s.full.t, &s.full.v))
+                .map(|st| st.into_iter().flatten().flat_map(|v| v.last().copied()).fold(0.0f64, f64::max))
+                .fold(0.0f64, f64::max);
             let drift = match best {
                 Some((f, a, b, d)) => format!(
                     "In {f} the measured damping c_eq falls from {a:.0} N·s/m in the first cycle to {b:.0} N·s/m in the last ({:.1} %), while the current model stays the same from cycle to cycle. ",

@@ -38,9 +38,6 @@ impl Series {
     /// Every `stride`-th sample plus every sample near a velocity reversal, weighted so that
     /// the weighted sum of squares estimates the full-rate one.
     fn thin(&self, stride: usize) -> Series {
-        if stride <= 1 {
-            return self.clone();
-        }
         let vmax = self.v.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let dense: Vec<bool> = self.v.iter().map(|v| v.abs() < REVERSAL_BAND * vmax).collect();
         let mut keep = Vec::new();
@@ -50,7 +47,7 @@ impl Series {
         while i < n {
             if dense[i] {
                 keep.push(i);
-                weight.push(1.0);
+                weight.push(self.w[i]);
                 i += 1;
             } else {
                 // A sparse sample stands for the following run of sparse samples (≤ stride).
@@ -59,7 +56,7 @@ impl Series {
                     j += 1;
                 }
                 keep.push(i);
-                weight.push(((j - i) as f64).sqrt());
+                weight.push(self.w[i..j].iter().map(|w| w * w).sum::<f64>().sqrt());
                 i = j;
             }
         }
@@ -78,7 +75,12 @@ impl Series {
 #[derive(Clone, Debug)]
 pub struct Prepared {
     pub file: String,
+    /// The interior samples (one-sided SG windows at the ends left out), for errors and plots.
     pub full: Series,
+    /// The whole record (simulations start at its first sample); weight 0 at the ends.
+    pub whole: Series,
+    /// `full` = `whole[lo..lo + full.len()]`.
+    pub lo: usize,
     pub fit: Series,
     pub rate: f64,
     /// Main frequency of the displacement, Hz.
@@ -105,27 +107,30 @@ pub fn prepare_one(m: &Measurement) -> Prepared {
     let _ = h;
     // The first and last m samples have one-sided windows: left out of fit and errors.
     let (lo, hi) = if n > 4 * hw + 8 { (hw, n - hw) } else { (0, n) };
-    let full = Series {
-        t: m.t[lo..hi].to_vec(),
-        x: d.x[lo..hi].to_vec(),
-        v: d.v[lo..hi].to_vec(),
-        a: d.a[lo..hi].to_vec(),
-        f: m.force[lo..hi].to_vec(),
-        w: vec![1.0; hi - lo],
-    };
-    let n = full.len();
+    // At a velocity reversal the sign of the friction cannot be read from noisy displacement
+    // (|ẋ| within 3 sd of its noise or of the friction smoothing speed): such samples are left
+    // out of fits and errors too (a few per reversal).
+    let noise_x = derivatives::noise_sd(&m.x);
+    let band = 3.0 * (d.gain_v * noise_x).hypot(crate::effects::FRICTION_SMOOTHING_SPEED);
+    let w: Vec<f64> = (0..n).map(|i| if i >= lo && i < hi && d.v[i].abs() >= band { 1.0 } else { 0.0 }).collect();
+    let whole = Series { t: m.t.clone(), x: d.x, v: d.v, a: d.a, f: m.force.clone(), w };
+    let slice = |v: &Vec<f64>| v[lo..hi].to_vec();
+    let full =
+        Series { t: slice(&whole.t), x: slice(&whole.x), v: slice(&whole.v), a: slice(&whole.a), f: slice(&whole.f), w: slice(&whole.w) };
     let per_period = m.rate / freq;
     let stride = ((n as f64 / FIT_MAX_SAMPLES as f64).ceil() as usize).min((per_period / FIT_MIN_PER_PERIOD).floor() as usize).max(1);
-    let fit = full.thin(stride);
+    let fit = whole.thin(stride);
     Prepared {
         file: m.file.clone(),
         full,
+        whole,
+        lo,
         fit,
         rate: m.rate,
         freq,
         half_width: hw,
         noise_force: derivatives::noise_sd(&m.force),
-        noise_x: derivatives::noise_sd(&m.x),
+        noise_x,
         gain_a: d.gain_a,
         gain_v: d.gain_v,
     }
@@ -136,9 +141,13 @@ pub fn model_force(model: &Model, p: &[f64], tests: &[Prepared], full: bool) -> 
     tests
         .iter()
         .map(|s| {
-            let g = if full { &s.full } else { &s.fit };
+            let g = if full { &s.whole } else { &s.fit };
             let mut out = vec![0.0; g.len()];
             model.force_series(p, &g.t, &g.x, &g.v, &g.a, &mut out);
+            if full {
+                out.drain(..s.lo);
+                out.truncate(s.full.len());
+            }
             out
         })
         .collect()
@@ -518,7 +527,7 @@ pub fn solve(model: &Model, tests: &[Prepared], start: &[f64], search: &[usize],
                 cost = c3;
                 lambda = (lambda / 3.0).max(1e-9);
                 improved = true;
-                if rel < 1e-9 || small_step {
+                if rel < 1e-7 || small_step {
                     converged = true;
                 }
                 break;
@@ -575,11 +584,12 @@ pub fn report(model: &Model, tests: &[Prepared], sol: &Solution) -> FitReport {
     let b_eff = model.param_names().iter().position(|n| *n == "b").map(|i| p[i]).unwrap_or(0.0);
     let c_eff = model.param_names().iter().position(|n| *n == "c2").map(|i| p[i]).unwrap_or(0.0);
     for (s, fm) in tests.iter().zip(&full) {
-        let r: f64 = s.full.f.iter().zip(fm).map(|(a, b)| (a - b).powi(2)).sum();
-        let ff: f64 = s.full.f.iter().map(|a| a * a).sum();
+        let g = &s.full;
+        let r: f64 = (0..g.len()).map(|i| (g.w[i] * (g.f[i] - fm[i])).powi(2)).sum();
+        let ff: f64 = (0..g.len()).map(|i| (g.w[i] * g.f[i]).powi(2)).sum();
         ss_res += r;
         ss_f += ff;
-        let n = s.full.len() as f64;
+        let n = g.w.iter().map(|w| w * w).sum::<f64>().max(1.0);
         let floor_var = s.noise_force.powi(2) + (b_eff * s.gain_a * s.noise_x).powi(2) + (c_eff * s.gain_v * s.noise_x).powi(2);
         floor_num += n * floor_var;
         let a_meas = force_amplitude(&s.full.f, s.rate, s.freq);
@@ -593,18 +603,22 @@ pub fn report(model: &Model, tests: &[Prepared], sol: &Solution) -> FitReport {
             amplitude_measured: a_meas,
             amplitude_model: a_model,
             freq: s.freq,
-            samples: s.full.len(),
+            samples: n as usize,
             window: 2 * s.half_width + 1,
         });
     }
     // Jacobian of the full model on the (weighted) fit grid, all parameters, for standard errors.
-    let full_res: Vec<Vec<f64>> = full.iter().zip(tests).map(|(fm, s)| s.full.f.iter().zip(fm).map(|(a, b)| a - b).collect()).collect();
-    let n_all: usize = tests.iter().map(|s| s.full.len()).sum();
+    let full_res: Vec<Vec<f64>> =
+        full.iter().zip(tests).map(|(fm, s)| (0..fm.len()).map(|i| s.full.w[i] * (s.full.f[i] - fm[i])).collect()).collect();
+    let n_all: usize = test_fits.iter().map(|t| t.samples).sum();
     let n_fit: usize = tests.iter().map(|s| s.fit.len()).sum();
     let n_eff = effective_samples(&full_res);
     let np = p.len();
     let weighted = |fm: &[Vec<f64>]| -> Vec<f64> {
-        fm.iter().zip(tests).flat_map(|(fm, s)| s.fit.f.iter().zip(fm).zip(&s.fit.w).map(|((a, b), w)| (a - b) * w).collect::<Vec<_>>()).collect()
+        fm.iter()
+            .zip(tests)
+            .flat_map(|(fm, s)| s.fit.f.iter().zip(fm).zip(&s.fit.w).map(|((a, b), w)| (a - b) * w).collect::<Vec<_>>())
+            .collect()
     };
     let base = weighted(&model_force(model, p, tests, false));
     let mut jac = Vec::with_capacity(np);
@@ -666,7 +680,8 @@ pub fn report(model: &Model, tests: &[Prepared], sol: &Solution) -> FitReport {
     let mut params = Vec::new();
     for j in 0..np {
         let (eff, spec) = specs[j];
-        let at_bound = (p[j] - spec.lower).abs() <= 1e-9 * (spec.upper - spec.lower) || (p[j] - spec.upper).abs() <= 1e-9 * (spec.upper - spec.lower);
+        let at_bound =
+            (p[j] - spec.lower).abs() <= 1e-9 * (spec.upper - spec.lower) || (p[j] - spec.upper).abs() <= 1e-9 * (spec.upper - spec.lower);
         if jtj[(j, j)] <= 1e-300 * (1.0 + rss_fit) {
             warnings.push(format!("{} ({eff}) has no influence on these data and is not identified", spec.name));
         } else if at_bound && spec.lower != 0.0 {
@@ -685,9 +700,12 @@ pub fn report(model: &Model, tests: &[Prepared], sol: &Solution) -> FitReport {
         });
     }
     if model.contains("inertance") {
-        warnings.push("b includes any moving mass of the fixture and rod end: on force–displacement data it cannot be told apart from inertance".into());
+        warnings.push(
+            "b includes any moving mass of the fixture and rod end: on force–displacement data it cannot be told apart from inertance"
+                .into(),
+        );
     }
-    let samples: usize = tests.iter().map(|s| s.full.len()).sum();
+    let samples = n_all;
     FitReport {
         effects: model.ids().iter().map(|s| s.to_string()).collect(),
         params,

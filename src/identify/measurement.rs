@@ -68,8 +68,8 @@ fn find_columns(file: &str, line: u64, header: &csv::StringRecord) -> Result<Col
         err(file, Some(line), format!("missing column {what} (accepted: {accepted}; header has: {})", names.join(", ")))
     };
     let time = find(&[("time_s", 1.0), ("time_ms", 1e-3)]).ok_or_else(|| missing("time", "time_s, time_ms"))?;
-    let disp =
-        find(&[("displacement_m", 1.0), ("displacement_mm", 1e-3)]).ok_or_else(|| missing("displacement", "displacement_m, displacement_mm"))?;
+    let disp = find(&[("displacement_m", 1.0), ("displacement_mm", 1e-3)])
+        .ok_or_else(|| missing("displacement", "displacement_m, displacement_mm"))?;
     let force = find(&[("force_n", 1.0), ("force_kn", 1e3)]).ok_or_else(|| missing("force", "force_N, force_kN"))?;
     Ok(Columns { time, disp, force })
 }
@@ -123,7 +123,8 @@ pub fn parse_measurement_bytes(file: &str, bytes: &[u8]) -> Result<Measurement, 
             continue;
         };
         let cell = |(i, k): (usize, f64), what: &str| -> Result<f64, InputError> {
-            let raw = rec.get(i).ok_or_else(|| err(file, Some(line), format!("row has {} cells, no {what} (column {})", rec.len(), i + 1)))?;
+            let raw =
+                rec.get(i).ok_or_else(|| err(file, Some(line), format!("row has {} cells, no {what} (column {})", rec.len(), i + 1)))?;
             let v: f64 = raw.parse().map_err(|_| err(file, Some(line), format!("{what} '{raw}' is not a number")))?;
             if !v.is_finite() {
                 return Err(err(file, Some(line), format!("{what} '{raw}' is not finite")));
@@ -224,7 +225,7 @@ mod tests {
         assert!(e.input == "f.csv" && e.reason.contains("only 10 samples"), "{e}");
         let mut s = String::from("time_s,displacement_m,force_N\n");
         for i in 0..60 {
-            let t = if i < 30 { i as f64 * 1e-3 } else { i as f64 * 2e-3 };
+            let t = if i < 30 { i as f64 * 1e-3 } else { (i + 5) as f64 * 1e-3 }; // 5 samples missing
             s.push_str(&format!("{t},0,0\n"));
         }
         let e = parse_measurement("g.csv", &s).unwrap_err();
