@@ -210,4 +210,22 @@ export const tests = [
       assert(await page.evaluate(() => document.activeElement.id) === 'tab-measure', 'focus follows');
     },
   },
+
+  {
+    name: 'measurements: a running diagnosis can be cancelled, the loaded tests stay, undo and redo the model',
+    async run({ open }) {
+      const page = await open('v=1&section=measure&measure.sample=mystery-a');
+      const first = await waitNum(page, 'fit-nrmse', (v) => v > 0, 'first fit', 60000);
+      await page.getByTestId('diagnose-run').click();
+      await page.click('#measure-cancel');
+      await page.waitForFunction(() => document.getElementById('measure-status').textContent.includes('Cancelled'));
+      assert((await page.locator('#measure-tests tr').count()) === 10, 'tests kept');
+      await page.check('#measure-eff-stribeck');
+      const withStribeck = await waitNum(page, 'fit-nrmse', (v) => v < first, 'stribeck lowers the error', 60000);
+      await page.click('#measure-undo');
+      await waitNum(page, 'fit-nrmse', (v) => close(v, first, 1e-3), `undo back to ${first}`, 60000);
+      await page.click('#measure-redo');
+      await waitNum(page, 'fit-nrmse', (v) => close(v, withStribeck, 1e-3), `redo back to ${withStribeck}`, 60000);
+    },
+  },
 ];

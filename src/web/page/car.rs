@@ -48,6 +48,12 @@ pub fn bind() {
     dom::on("car-tracks", "change", |_| on_change());
     dom::on("car-run", "click", |_| run());
     dom::on("car-audit", "click", |_| audit());
+    dom::on("car-cancel", "click", |_| {
+        super::restart_worker();
+        dom::set_hidden("car-progress", true);
+        dom::set_hidden("car-cancel", true);
+        dom::set_text("car-status", "Cancelled.");
+    });
     dom::on("car-preset-literal", "click", |_| preset(1.0, "independent"));
     dom::on("car-preset-calibrated", "click", |_| preset(PAPER_CALIBRATED_GAIN, PAPER_CALIBRATED_TRACKS.as_str()));
     dom::on("car-design-initial", "click", |_| design(crate::car::SuspensionDesign::INITIAL));
@@ -149,6 +155,7 @@ fn audit() {
     let seeds: Vec<u64> = (1..=n).collect();
     dom::set_hidden("car-progress", false);
     dom::set_text("car-status", &format!("Auditing Table 4 over {n} road seeds…"));
+    dom::set_hidden("car-cancel", false);
     send("car", |id| Request::CarAudit { id, settings, seeds });
 }
 
@@ -159,6 +166,7 @@ pub fn progress(fraction: f64, message: &str) {
 
 pub fn show_error(e: &InputError) {
     dom::set_hidden("car-progress", true);
+    dom::set_hidden("car-cancel", true);
     dom::set_text("car-status", &format!("Not run: {e}"));
 }
 
@@ -227,6 +235,7 @@ pub fn show(r: CarResult) {
 
 pub fn show_audit(a: Audit) {
     dom::set_hidden("car-progress", true);
+    dom::set_hidden("car-cancel", true);
     dom::set_text("car-status", "");
     dom::clear("car-audit-rows");
     if let Some(tb) = dom::by_id("car-audit-rows") {

@@ -34,8 +34,14 @@ pub struct MeasureUi {
     pub waterfall: Vec<Step>,
     /// Models before each change, for undo.
     pub undo: Vec<String>,
+    /// Models undone, for redo.
+    pub redo: Vec<String>,
     /// ΔBIC of the suggestion being added (kept until its fit arrives).
     pub pending_delta_bic: Option<f64>,
+    /// The user's files as read, so a restarted worker (cancel, crash) gets them back.
+    pub files: Vec<(String, String)>,
+    /// The next campaign answer only restores a restarted worker: keep the fit and waterfall.
+    pub restoring: bool,
 }
 
 /// Effects a user may add (the printed-eq.-14 variant is only for the bench's demonstration).
@@ -100,6 +106,11 @@ pub fn bind() {
     dom::on("fit-run", "click", |_| fit());
     dom::on("diagnose-run", "click", |_| diagnose());
     dom::on("measure-undo", "click", |_| undo());
+    dom::on("measure-redo", "click", |_| redo());
+    dom::on("measure-cancel", "click", |_| {
+        super::restart_worker();
+        busy(false, "Cancelled. The loaded tests are kept.");
+    });
     dom::on("measure-test", "change", |_| draw_plots());
     dom::on("measure-reveal", "click", |_| {
         let answer = with_app(|app| app.measure.sample.as_ref().map(|s| s.answer.clone()));
@@ -145,6 +156,8 @@ fn load_sample(name: &str) {
         app.scenario.measure.files.clear();
         app.measure.waterfall.clear();
         app.measure.undo.clear();
+        app.measure.redo.clear();
+        app.measure.files.clear();
         app.measure.diagnosis = None;
     });
     dom::set_text("measure-answer", "");
@@ -246,14 +259,30 @@ fn finish_reading(c: &Rc<RefCell<(Vec<(String, String)>, Vec<InputError>, usize)
     READ_ERRORS.with(|r| *r.borrow_mut() = errors);
     with_app(|app| {
         app.scenario.measure.sample.clear();
-        for (n, _) in &files {
+        for (n, text) in &files {
             if !app.scenario.measure.files.contains(n) {
                 app.scenario.measure.files.push(n.clone());
             }
+            app.measure.files.retain(|(m, _)| m != n);
+            app.measure.files.push((n.clone(), text.clone()));
         }
     });
     dom::set_text("measure-files-note", "");
     send("measure", |id| Request::MeasureFiles { id, files });
+}
+
+/// After the worker was restarted (cancel or crash): load the same tests into the new one.
+pub fn restore_after_restart() {
+    let (sample, files) = with_app(|app| (app.scenario.measure.sample.clone(), app.measure.files.clone()));
+    if sample.is_empty() && files.is_empty() {
+        return;
+    }
+    with_app(|app| app.measure.restoring = true);
+    if sample.is_empty() {
+        send("measure", |id| Request::MeasureFiles { id, files });
+    } else {
+        send("measure", |id| Request::MeasureSample { id, name: sample });
+    }
 }
 
 /// The worker's list of loaded tests (after any measurement request).
@@ -264,7 +293,11 @@ pub fn show_campaign(tests: Vec<TestSummary>, mut errors: Vec<InputError>, sampl
     // Files the worker refused are not part of the scenario.
     with_app(|app| {
         app.scenario.measure.files.retain(|f| tests.iter().any(|t| &t.file == f));
+        app.measure.files.retain(|(f, _)| tests.iter().any(|t| &t.file == f));
     });
+    if with_app(|app| std::mem::take(&mut app.measure.restoring)) {
+        return; // the same tests as before the restart: the fit shown still holds
+    }
     dom::clear("measure-errors");
     if let Some(ul) = dom::by_id("measure-errors") {
         for e in &errors {
@@ -286,7 +319,10 @@ pub fn show_campaign(tests: Vec<TestSummary>, mut errors: Vec<InputError>, sampl
             let file = t.file.clone();
             dom::on_element(&b, "click", move |_| {
                 let file = file.clone();
-                with_app(|app| app.scenario.measure.files.retain(|f| f != &file));
+                with_app(|app| {
+                    app.scenario.measure.files.retain(|f| f != &file);
+                    app.measure.files.retain(|(f, _)| f != &file);
+                });
                 send("measure", |id| Request::MeasureRemove { id, file });
                 scenario_changed();
             });
@@ -356,6 +392,7 @@ fn set_model(effects: String, delta_bic: Option<f64>) {
     }
     with_app(|app| {
         app.measure.undo.push(old);
+        app.measure.redo.clear();
         app.scenario.measure.effects = effects;
         app.measure.pending_delta_bic = delta_bic;
         app.measure.diagnosis = None;
@@ -370,10 +407,25 @@ fn set_model(effects: String, delta_bic: Option<f64>) {
 
 fn undo() {
     let Some(prev) = with_app(|app| app.measure.undo.pop()) else { return };
+    let current = current_effects();
     with_app(|app| {
+        app.measure.redo.push(current);
         app.scenario.measure.effects = prev;
         app.measure.waterfall.pop();
         app.measure.waterfall.pop(); // the refit below adds the step back
+        app.measure.pending_delta_bic = None;
+    });
+    load();
+    scenario_changed();
+    fit();
+}
+
+fn redo() {
+    let Some(next) = with_app(|app| app.measure.redo.pop()) else { return };
+    let current = current_effects();
+    with_app(|app| {
+        app.measure.undo.push(current);
+        app.scenario.measure.effects = next;
         app.measure.pending_delta_bic = None;
     });
     load();
@@ -407,6 +459,7 @@ fn diagnose() {
 
 fn busy(on: bool, message: &str) {
     dom::set_hidden("measure-progress", !on);
+    dom::set_hidden("measure-cancel", !on);
     if on {
         dom::set_attr("measure-progress", "value", "0");
     }

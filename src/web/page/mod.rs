@@ -28,6 +28,8 @@ pub struct App {
     pub measure: measure::MeasureUi,
     pub car: Option<crate::web::protocol::CarResult>,
     pub optimize_best: Option<crate::car::SuspensionDesign>,
+    /// Best and mean objective per generation of the last finished run.
+    pub optimize_history: Option<(Vec<f64>, Vec<f64>)>,
     /// The fragment this page last wrote, to tell our own `hashchange` from the user's.
     written_fragment: String,
 }
@@ -63,6 +65,7 @@ pub fn start() {
             measure: Default::default(),
             car: None,
             optimize_best: None,
+            optimize_history: None,
             written_fragment: String::new(),
         })
     });
@@ -218,18 +221,27 @@ fn spawn_worker() {
     worker.set_onmessage(Some(onmessage.as_ref().unchecked_ref()));
     onmessage.forget();
     let onerror = Closure::<dyn FnMut(web_sys::Event)>::new(|_ev: web_sys::Event| {
-        show_notices(&["The computation worker stopped unexpectedly; it was restarted. Run the last job again.".into()]);
-        with_app(|app| {
-            if let Some(w) = app.worker.take() {
-                w.terminate();
-            }
-            app.ready = false;
-        });
-        spawn_worker();
+        show_notices(&["The computation worker stopped unexpectedly; it was restarted with your loaded tests. Run the last job again.".into()]);
+        restart_worker();
     });
     worker.set_onerror(Some(onerror.as_ref().unchecked_ref()));
     onerror.forget();
     with_app(|app| app.worker = Some(worker));
+}
+
+/// Stops the worker (whatever it is computing) and starts a fresh one with the loaded tests:
+/// how long jobs are cancelled, and how a crashed worker comes back.
+pub fn restart_worker() {
+    with_app(|app| {
+        if let Some(w) = app.worker.take() {
+            w.terminate();
+        }
+        app.ready = false;
+        app.queue.clear();
+        app.latest.clear();
+    });
+    spawn_worker();
+    measure::restore_after_restart();
 }
 
 /// Sends a request of `kind`; an older request of the same kind still running is superseded.

@@ -136,6 +136,14 @@ pub fn bind() {
             super::car::run();
         }
     });
+    dom::on("optimize-export-png", "click", |_| super::export::canvas_png("optimize-plot", "inerter-convergence.png"));
+    dom::on("optimize-export-csv", "click", |_| {
+        if let Some(r) = with_app(|app| app.optimize_history.clone()) {
+            let g: Vec<f64> = (1..=r.0.len()).map(|i| i as f64).collect();
+            let csv = super::export::columns_csv(&["generation", "best_objective", "mean_objective"], &[&g, &r.0, &r.1]);
+            super::export::text_file(&format!("# inerter-lab optimisation history (eq. 24)\n{csv}"), "text/csv", "inerter-convergence.csv");
+        }
+    });
     dom::on("optimize-paper-size", "click", |_| {
         with_app(|app| {
             app.scenario.optimize.pop = 100;
@@ -397,5 +405,8 @@ pub fn show(s: car_problem::CarOptimization) {
             None => "No re-check asked for.".into(),
         },
     );
-    with_app(|app| app.optimize_best = Some(s.best));
+    with_app(|app| {
+        app.optimize_best = Some(s.best);
+        app.optimize_history = Some((s.run.history.clone(), s.run.mean_history.clone()));
+    });
 }
