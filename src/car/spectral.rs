@@ -90,7 +90,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn fft_of_a_cosine_and_parseval() {
+    fn fft_of_a_cosine_and_parseval_theorem() {
         let n = 64;
         let mut re: Vec<f64> = (0..n).map(|i| (2.0 * PI * 5.0 * i as f64 / n as f64).cos()).collect();
         let mut im = vec![0.0; n];
