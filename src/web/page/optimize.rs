@@ -29,7 +29,8 @@ struct Job {
     started_ms: f64,
     /// Slots of the generation being evaluated, one per chunk.
     slots: Vec<Option<Vec<Evaluation>>>,
-    history: Vec<(f64, f64)>,
+    /// (best J, mean J, best is within the limits) per generation.
+    history: Vec<(f64, f64, bool)>,
 }
 
 #[derive(Default)]
@@ -271,7 +272,7 @@ fn tell(evals: Vec<Evaluation>) {
         let elapsed = (now_ms() - job.started_ms) / 1000.0;
         let r = job.runner.tell(evals, elapsed);
         if let Ok(pr) = &r {
-            job.history.push((pr.best_objective, pr.mean_objective));
+            job.history.push((pr.best_objective, pr.mean_objective, pr.best_feasible));
         }
         Some(r)
     });
@@ -316,9 +317,16 @@ fn draw_convergence() {
     let g: Vec<f64> = (1..=h.len()).map(|i| i as f64).collect();
     let best: Vec<f64> = h.iter().map(|x| x.0).collect();
     let mean: Vec<f64> = h.iter().map(|x| x.1).collect();
+    // Deb's rules rank a design outside the limits by its violation, so while the best still
+    // violates a limit its J may rise as the violation falls.
+    let title = if h.last().map(|x| x.2).unwrap_or(true) {
+        "Convergence (eq. 24)"
+    } else {
+        "Convergence (eq. 24) — best still violates a 3σ limit: ranked by violation, J may rise"
+    };
     let _ = plot::line_chart(
         "optimize-plot",
-        &Axes { title: "Convergence (eq. 24)", x_label: "generation", y_label: "objective J" },
+        &Axes { title, x_label: "generation", y_label: "objective J" },
         &[
             Series { label: "best", x: &g, y: &best, color: plot::BLUE, points: false },
             Series { label: "population mean", x: &g, y: &mean, color: plot::GREY, points: false },
