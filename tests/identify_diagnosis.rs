@@ -65,16 +65,16 @@ fn hidden_thermal_is_found() {
     check_hidden("thermal", &[("beta", 0.3), ("tau_th", 300.0)], 5, 1.3);
 }
 
-// Effects simulated through the connection: the fit starts from the memoryless fit and does
-// not always reach the exact optimum, so "near the floor" is looser (see the report).
+// Effects simulated through the connection (the same integrator as the bench, started from
+// sine-exact end derivatives; continuous contact law): as near the floor as the others.
 #[test]
 fn hidden_series_stiffness_is_found() {
-    check_hidden("series_stiffness", &[("ks", 3e7), ("cs", 2e4)], 6, 8.0);
+    check_hidden("series_stiffness", &[("ks", 3e7), ("cs", 2e4)], 6, 1.3);
 }
 
 #[test]
 fn hidden_backlash_is_found() {
-    check_hidden("backlash", &[("delta", 3e-4), ("k_bl", 1e8)], 7, 30.0);
+    check_hidden("backlash", &[("delta", 3e-4), ("k_bl", 1e8)], 7, 1.3);
 }
 
 #[test]

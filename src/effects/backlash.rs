@@ -1,5 +1,6 @@
 //! `backlash`: free play of total width δ in the connection; in contact a stiff spring k_bl
-//! with damping 2·ζ·sqrt(k_bl·b), ζ = [`CONTACT_DAMPING_RATIO`]. Replaces `series_stiffness`.
+//! with damping 2·ζ·sqrt(k_bl·b), ζ = [`CONTACT_DAMPING_RATIO`], bounded by the spring force
+//! (no force jump at impact). Replaces `series_stiffness`.
 use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec, Stage};
 
 pub struct Backlash;
@@ -41,12 +42,23 @@ impl Effect for Backlash {
         let half = 0.5 * p[0];
         let k = p[1];
         let c = 2.0 * CONTACT_DAMPING_RATIO * (k * mass.max(1.0)).sqrt();
-        if e > half {
-            (k * (e - half) + c * ed, k, c)
+        // Penetration s·pen ≥ 0 on either side; the damper may neither pull nor exceed the
+        // spring (|c·ṗ| ≤ k·pen), so the contact force starts at 0 on impact (continuous, as in
+        // Hunt & Crossley 1975) instead of jumping by c·ṗ.
+        let (pen, s) = if e > half {
+            (e - half, 1.0)
         } else if e < -half {
-            (k * (e + half) + c * ed, k, c)
+            (-half - e, -1.0)
         } else {
+            return (0.0, 0.0, 0.0);
+        };
+        let (fs, fd) = (k * pen, c * s * ed);
+        if fd > fs {
+            (s * 2.0 * fs, 2.0 * k, 0.0)
+        } else if fd < -fs {
             (0.0, 0.0, 0.0)
+        } else {
+            (s * (fs + fd), k, c)
         }
     }
 }

@@ -553,12 +553,14 @@ fn simulate_connection(
     let (mut e_prev, mut u_prev) = (e0, 0.0);
     let (mut e, mut u) = (e0, 0.0);
     out[0] = conn.connection(cp, e0, 0.0, mass).0;
+    // The link's stiffness in contact (deflection beyond any gap): the integrator is chosen from
+    // it once per test, not from the current state, so the force is continuous in the parameters.
+    let k_link = conn.connection(cp, 1.0, 0.0, mass).1.max(conn.connection(cp, -1.0, 0.0, mass).1);
     for i in 1..n {
         let h = t[i] - t[i - 1];
         // BDF2 where the step resolves the link's resonance (ω·h < 0.3), backward Euler elsewhere
         // (first step, step changes, stiff links: it damps what a step cannot resolve instead of
         // ringing): e⁺ = E0 + β·u⁺, u⁺ = U0 + β·u̇⁺.
-        let k_link = conn.connection(cp, e, u, mass).1;
         let resolved = mass > 0.0 && (k_link / mass).sqrt() * h < 0.3;
         let uniform = resolved && i >= 2 && ((t[i - 1] - t[i - 2]) - h).abs() <= 1e-9 * h;
         let (e0, u0, beta) = if !uniform { (e, u, h) } else { ((4.0 * e - e_prev) / 3.0, (4.0 * u - u_prev) / 3.0, 2.0 * h / 3.0) };

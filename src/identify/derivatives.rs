@@ -1,9 +1,10 @@
 //! Velocity and acceleration from noisy displacement: Savitzky–Golay differentiation (local
 //! least-squares polynomial of degree [`SG_ORDER`], evaluated at the sample; shifted windows at
-//! the ends). The window is the widest (at most 2·[`SG_MAX_HALF_WIDTH`] + 1 samples) whose gain
-//! on a sine at the test frequency is within [`SG_BIAS_TOLERANCE`] of exact; that known gain is
-//! then divided out, so x, ẋ, ẍ of a sine are unbiased (the inertance read from ẍ is not
-//! shrunk) while the noise is averaged over as many samples as possible.
+//! the ends, with a sine term there when the window spans a quarter period). The window is the
+//! widest (at most 2·[`SG_MAX_HALF_WIDTH`] + 1 samples) whose gain on a sine at the test
+//! frequency is within [`SG_BIAS_TOLERANCE`] of exact; that known gain is then divided out, so
+//! x, ẋ, ẍ of a sine are unbiased (the inertance read from ẍ is not shrunk) while the noise is
+//! averaged over as many samples as possible.
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
@@ -87,7 +88,53 @@ pub fn derivatives(x: &[f64], rate: f64, freq: f64) -> Derivatives {
         d.gain_v /= g[1];
         d.gain_a /= g[2];
     }
+    sine_ends(x, &mut d, 2.0 * std::f64::consts::PI * freq / rate, rate);
     d
+}
+
+/// Shifted-window estimates at the ends: where the window spans ≥ a quarter period the
+/// polynomial is biased on the sine (and no gain can be divided out there), so the local
+/// basis there is {1, s, s², sin ωs, cos ωs}: exact on the test's sine and on ramps. The
+/// start matters: connection simulations begin from its ẋ, ẍ.
+fn sine_ends(x: &[f64], d: &mut Derivatives, wh: f64, rate: f64) {
+    let m = d.half_width;
+    let w = 2 * m + 1;
+    let n = x.len();
+    if n < w || wh * (w - 1) as f64 <= 0.5 * std::f64::consts::PI || wh >= 1.0 {
+        return;
+    }
+    let coef = |q: f64| -> Option<[Vec<f64>; 3]> {
+        let a = DMatrix::from_fn(w, 5, |j, k| {
+            let s = j as f64 - q;
+            match k {
+                0 => 1.0,
+                1 => s / m as f64,
+                2 => (s / m as f64).powi(2),
+                3 => (wh * s).sin(),
+                _ => (wh * s).cos(),
+            }
+        });
+        let inv = (a.transpose() * &a).try_inverse()?;
+        let pinv = inv * a.transpose();
+        let mf = m as f64;
+        Some([
+            (0..w).map(|j| pinv[(0, j)] + pinv[(4, j)]).collect(),
+            (0..w).map(|j| pinv[(1, j)] / mf + pinv[(3, j)] * wh).collect(),
+            (0..w).map(|j| 2.0 * pinv[(2, j)] / (mf * mf) - pinv[(4, j)] * wh * wh).collect(),
+        ])
+    };
+    let apply = |c: &[Vec<f64>; 3], from: usize, i: usize, d: &mut Derivatives| {
+        let s = |k: usize| (0..w).map(|j| c[k][j] * x[from + j]).sum::<f64>();
+        d.x[i] = s(0);
+        d.v[i] = s(1) * rate;
+        d.a[i] = s(2) * rate * rate;
+    };
+    for q in 0..m {
+        let Some(c) = coef(q as f64) else { return };
+        apply(&c, 0, q, d);
+        let Some(c) = coef((w - 1 - q) as f64) else { return };
+        apply(&c, n - w, n - 1 - q, d);
+    }
 }
 
 /// Savitzky–Golay x, ẋ, ẍ of a uniformly sampled record (step `h`), half-width `m`.
