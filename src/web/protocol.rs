@@ -153,6 +153,12 @@ pub struct BenchResult {
     pub flow: ChannelFlow,
 }
 
+/// Picks every k-th sample of a series of length `n` so that at most [`MAX_PLOT_POINTS`] remain.
+fn decimator(n: usize) -> impl Fn(&[f64]) -> Vec<f64> {
+    let step = n.div_ceil(MAX_PLOT_POINTS).max(1);
+    move |v: &[f64]| v.iter().step_by(step).copied().collect()
+}
+
 pub fn to_js<T: Serialize>(v: &T) -> Result<JsValue, JsValue> {
     v.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(|e| JsValue::from_str(&e.to_string()))
 }
@@ -286,8 +292,7 @@ fn run_bench(s: &Scenario, progress: &mut dyn FnMut(f64, &str)) -> Result<BenchR
     let rec_ideal = bench::simulate(&test, &ideal, &ideal.prior(&derived), &Noise::default())?;
     progress(0.5, "simulating nonlinear inerter");
     let rec = bench::simulate(&test, &model, &model.prior(&derived), &Noise::default())?;
-    let step = rec.t.len().div_ceil(MAX_PLOT_POINTS).max(1);
-    let pick = |v: &[f64]| v.iter().step_by(step).copied().collect::<Vec<f64>>();
+    let pick = decimator(rec.t.len());
     let mean_force_model = rec.force.iter().sum::<f64>() / rec.force.len() as f64;
     Ok(BenchResult {
         label: test.label(),
@@ -335,8 +340,7 @@ fn run_car(settings: &CarSettings, identified: Option<&IdentifiedInerter>, progr
         let msg = format!("simulating {label}");
         let run = car::simulate_with_progress(&sc, &road, &design, &mut |f| progress((i as f64 + f) / 3.0, &msg))
             .map_err(|e| InputError::new("car", e.to_string()))?;
-        let step = run.series.t.len().div_ceil(MAX_PLOT_POINTS).max(1);
-        let pick = |v: &[f64]| v.iter().step_by(step).copied().collect::<Vec<f64>>();
+        let pick = decimator(run.series.t.len());
         columns.push(CarColumn {
             label: label.to_string(),
             design,
