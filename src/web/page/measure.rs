@@ -433,24 +433,23 @@ fn redo() {
     fit();
 }
 
-fn fit() {
+/// The current model and geometry for a fit, or `None` (with a message) when nothing is loaded.
+fn fit_inputs() -> Option<(String, crate::inerter::Geometry)> {
     if with_app(|app| app.measure.tests.is_empty()) {
         dom::set_text("measure-status", "Load bench tests first (your CSV files or a sample campaign).");
-        return;
+        return None;
     }
-    let effects = current_effects();
-    let geometry = with_app(|app| app.scenario.geometry);
+    Some((current_effects(), with_app(|app| app.scenario.geometry)))
+}
+
+fn fit() {
+    let Some((effects, geometry)) = fit_inputs() else { return };
     busy(true, "Fitting…");
     send("fit", |id| Request::Fit { id, effects, geometry });
 }
 
 fn diagnose() {
-    if with_app(|app| app.measure.tests.is_empty()) {
-        dom::set_text("measure-status", "Load bench tests first (your CSV files or a sample campaign).");
-        return;
-    }
-    let effects = current_effects();
-    let geometry = with_app(|app| app.scenario.geometry);
+    let Some((effects, geometry)) = fit_inputs() else { return };
     busy(true, "Diagnosing: fitting the model plus each missing effect…");
     dom::clear("diagnose-suggestions");
     dom::set_text("diagnose-verdict", "");
