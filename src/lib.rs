@@ -12,6 +12,7 @@ pub mod effects;
 pub mod identify;
 pub mod inerter;
 pub mod optimize;
+pub mod plot;
 pub mod scenario;
 
 #[cfg(target_arch = "wasm32")]
