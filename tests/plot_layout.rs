@@ -91,6 +91,10 @@ fn no_text_leaves_the_canvas_or_overlaps_another() {
                 // The title, an axis label and at least two ticks per axis made it.
                 assert!(texts.len() >= 5, "{name} at {css_w} px: only {:?}", texts.iter().map(|t| &t.text).collect::<Vec<_>>());
                 assert_eq!(svg.matches("<text").count(), texts.len(), "{name}: SVG texts vs recorded");
+                // PLOT_SVG_DIR=dir keeps the drawings to look at.
+                if let (Ok(dir), true) = (std::env::var("PLOT_SVG_DIR"), dpr == 1.0) {
+                    std::fs::write(format!("{dir}/{name}-{css_w}.svg"), &svg).unwrap();
+                }
                 drawn += 1;
             }
         }
@@ -132,4 +136,41 @@ fn frame_maps_pixels_back_to_data() {
     let (x, y) = f.to_data(px, py);
     assert!((x - 10.0).abs() < 0.05 && (y / 1e-4 - 1.0).abs() < 0.02, "{x} {y}");
     assert!(f.contains(px, py));
+}
+
+#[test]
+fn the_device_drawing_keeps_its_labels_apart() {
+    let mut geometries = vec![inerter_lab::inerter::Geometry::default()];
+    let mut g = geometries[0];
+    g.r3 = 0.004;
+    g.turns = 30.0;
+    geometries.push(g);
+    let mut g = geometries[0];
+    g.r4 = 0.05;
+    g.turns = 3.0;
+    geometries.push(g);
+    for g in geometries {
+        for css_w in [360u32, 800, 1400] {
+            for dpr in [1.0, 2.0] {
+                let (w, h) = ((css_w as f64 * dpr) as u32, (320.0 * dpr) as u32);
+                let mut svg = String::new();
+                let rec = TextRecorder::new(SVGBackend::with_string(&mut svg, (w, h)));
+                let texts = rec.texts.clone();
+                let root = rec.into_drawing_area();
+                plot::device::draw(&root, dpr, &g).unwrap();
+                drop(root);
+                let texts = texts.borrow().clone();
+                let problems = text_problems(&texts, w as i32, h as i32);
+                assert!(problems.is_empty(), "device {g:?} at {css_w} px, DPR {dpr}: {problems:#?}");
+                // Every dimension is named in the key.
+                for k in ["r1 ", "r2 ", "r3 ", "r4 ", "h ", "n ", "l0 "] {
+                    assert!(texts.iter().any(|t| t.text.starts_with(k)), "{k} missing at {css_w} px");
+                }
+                assert!(svg.contains("<circle"), "channel sections drawn");
+                if let (Ok(dir), true) = (std::env::var("PLOT_SVG_DIR"), dpr == 1.0) {
+                    std::fs::write(format!("{dir}/device-{}-{css_w}.svg", g.turns), &svg).unwrap();
+                }
+            }
+        }
+    }
 }

@@ -46,7 +46,7 @@ fn bench_request_simulates_with_progress_and_decimates() {
     assert!(calls >= 2);
     match resp {
         Response::Bench { result, .. } => {
-            assert!(result.t.len() <= inerter_lab::web::protocol::MAX_PLOT_POINTS + 1);
+            assert!(result.t.len() <= inerter_lab::identify::PLOT_MAX_POINTS + 1);
             // Fig. 4: a square wave of about ±416 N on the plateaux (98 % of the record; the
             // rounded corners add b·ẍ on top, so the median |F| is the plateau level).
             let mut f: Vec<f64> = result.force_model.iter().map(|f| f.abs()).collect();

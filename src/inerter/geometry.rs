@@ -68,6 +68,14 @@ pub struct ChannelFlow {
     pub dean: f64,
 }
 
+/// Relative change of [b, C1, C2] for one input changed down and up (see [`Geometry::sensitivity`]).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Sensitivity {
+    pub input: &'static str,
+    pub minus: Option<[f64; 3]>,
+    pub plus: Option<[f64; 3]>,
+}
+
 /// Laminar–turbulent transition of pipe flow, the usual engineering value.
 pub const REYNOLDS_CRITICAL: f64 = 2300.0;
 
@@ -176,6 +184,25 @@ impl Geometry {
         let channel_velocity = derived.velocity_ratio * piston_speed.abs();
         let reynolds = self.rho * channel_velocity * 2.0 * self.r3 / self.mu;
         ChannelFlow { piston_speed: piston_speed.abs(), channel_velocity, reynolds, dean: reynolds * (self.r3 / self.r4).sqrt() }
+    }
+
+    /// How b, C1 and C2 change (relative, 0.1 = +10 %) when each input alone is changed by
+    /// −`fraction` and +`fraction`; `None` where the changed geometry is impossible (e.g. the
+    /// channel would outgrow the pitch). The designer's sensitivity strip.
+    pub fn sensitivity(&self, fraction: f64) -> Result<Vec<Sensitivity>, InputError> {
+        let base = self.derive()?;
+        let rel = |g: Geometry| g.derive().ok().map(|d| [d.b / base.b - 1.0, d.c1 / base.c1 - 1.0, d.c2 / base.c2 - 1.0]);
+        Ok(Self::INPUTS
+            .iter()
+            .map(|(name, _, _)| {
+                let v = self.get(name).unwrap_or(f64::NAN);
+                let with = |f: f64| {
+                    let mut g = *self;
+                    g.set(name, v * (1.0 + f)).ok().and_then(|_| rel(g))
+                };
+                Sensitivity { input: name, minus: with(-fraction), plus: with(fraction) }
+            })
+            .collect())
     }
 }
 

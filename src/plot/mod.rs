@@ -10,6 +10,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 pub mod check;
+pub mod device;
 pub mod format;
 
 /// Okabe & Ito's colour-blind-safe palette (2008). Measured data are drawn in [`INK`];

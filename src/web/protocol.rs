@@ -12,8 +12,7 @@ use crate::InputError;
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::JsValue;
 
-/// Longest curve sent to the page for plotting (points); longer series are decimated.
-pub const MAX_PLOT_POINTS: usize = 2000;
+use crate::identify::PLOT_MAX_POINTS;
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case")]
@@ -153,9 +152,9 @@ pub struct BenchResult {
     pub flow: ChannelFlow,
 }
 
-/// Picks every k-th sample of a series of length `n` so that at most [`MAX_PLOT_POINTS`] remain.
+/// Picks every k-th sample of a series of length `n` so that at most [`PLOT_MAX_POINTS`] remain.
 fn decimator(n: usize) -> impl Fn(&[f64]) -> Vec<f64> {
-    let step = n.div_ceil(MAX_PLOT_POINTS).max(1);
+    let step = n.div_ceil(PLOT_MAX_POINTS).max(1);
     move |v: &[f64]| v.iter().step_by(step).copied().collect()
 }
 

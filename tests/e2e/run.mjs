@@ -7,6 +7,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { serve } from './serve.mjs';
 import { tests } from './tests.mjs';
+import { layoutTests } from './layout.mjs';
 
 const dist = process.argv[2] || 'dist';
 const filter = process.argv[3] || '';
@@ -25,7 +26,7 @@ async function freshContext() {
 }
 
 let passed = 0, failed = 0;
-for (const t of tests.filter((t) => t.name.includes(filter))) {
+for (const t of [...tests, ...layoutTests].filter((t) => t.name.includes(filter))) {
   const { ctx, dir } = await freshContext();
   const errors = [];
   const open = async (hash = '') => {

@@ -3,13 +3,33 @@
 use super::{dom, export, scenario_changed, send, with_app};
 use crate::bench::{paper_protocol, Wave};
 use crate::effects::Model;
-use crate::web::plot::{self, Axes, Series};
+use crate::plot::Chart;
+use crate::web::plot::{self, Series};
 use crate::web::protocol::{BenchResult, Request};
 use crate::InputError;
+use wasm_bindgen::JsCast;
 
-const PAPER_EFFECTS: [&str; 4] = ["inertance", "viscous", "quadratic", "coulomb"];
+/// The device effects of eq. 14 the bench can switch: the paper's model without the load
+/// cell's offset (a measurement term, not a force of the device).
+fn paper_effects() -> impl Iterator<Item = &'static str> {
+    crate::effects::PAPER.into_iter().filter(|e| !crate::effects::NOT_CANDIDATES.contains(e))
+}
 
 pub fn bind() {
+    // One checkbox per effect of the paper's model, named by the library.
+    if let Some(box_) = dom::by_id("bench-effects") {
+        let anchor = dom::by_id("bench-as-printed-label");
+        for e in paper_effects() {
+            let Some(info) = crate::effects::lookup(e).map(|x| x.info()) else { continue };
+            let label = dom::element("label", "");
+            let cb = dom::element("input", "");
+            let _ = cb.set_attribute("type", "checkbox");
+            let _ = cb.set_attribute("id", &format!("bench-eff-{e}"));
+            let _ = label.append_child(&cb);
+            let _ = label.append_child(&dom::element("span", &format!(" {}", info.title)));
+            let _ = box_.insert_before(&label, anchor.as_ref().map(|a| a.unchecked_ref::<web_sys::Node>()));
+        }
+    }
     if let Some(sel) = dom::select("bench-test") {
         for p in paper_protocol() {
             let o = dom::element("option", &p.test.label());
@@ -23,7 +43,7 @@ pub fn bind() {
     for id in ["bench-test", "bench-wave", "bench-freq", "bench-amp", "bench-as-printed"] {
         dom::on(id, "change", |_| on_change());
     }
-    for e in PAPER_EFFECTS {
+    for e in paper_effects() {
         dom::on(&format!("bench-eff-{e}"), "change", |_| on_change());
     }
     dom::on("bench-export-png", "click", |_| {
@@ -49,7 +69,7 @@ pub fn load() {
     dom::set_value("bench-freq", &format!("{}", b.freq));
     dom::set_value("bench-amp", &format!("{}", b.amp * 1000.0));
     let ids = Model::parse(&b.effects).map(|m| m.ids()).unwrap_or_default();
-    for e in PAPER_EFFECTS {
+    for e in paper_effects() {
         dom::set_checked(&format!("bench-eff-{e}"), ids.contains(&e));
     }
     dom::set_checked("bench-as-printed", b.as_printed);
@@ -76,8 +96,8 @@ fn on_change() {
         }
         b.wave = if dom::input_value("bench-wave") == "triangle" { Wave::Triangle } else { Wave::Sine };
     }
-    let chosen: Vec<&str> = PAPER_EFFECTS.iter().copied().filter(|e| dom::checked(&format!("bench-eff-{e}"))).collect();
-    b.effects = if chosen.len() == PAPER_EFFECTS.len() { "paper".into() } else { chosen.join(",") };
+    let chosen: Vec<&str> = paper_effects().filter(|e| dom::checked(&format!("bench-eff-{e}"))).collect();
+    b.effects = if chosen.len() == paper_effects().count() { "paper".into() } else { chosen.join(",") };
     b.as_printed = dom::checked("bench-as-printed");
     if let Err(e) = b.bench_test().validate() {
         return show_error(&e);
@@ -124,21 +144,15 @@ pub fn show(r: BenchResult) {
             String::new()
         },
     );
-    let t_axes = Axes { title: &format!("Force in time — {}", r.label), x_label: "time t / s", y_label: "force F / N" };
-    let draw = |id: &str, axes: &Axes, x: &[f64]| {
-        let s = [
-            Series { label: "ideal inerter (b·ẍ)", x, y: &r.force_ideal, color: plot::GREY, points: false },
-            Series { label: "nonlinear model", x, y: &r.force_model, color: plot::BLUE, points: false },
-        ];
-        if let Err(e) = plot::line_chart(id, axes, &s) {
-            web_sys::console::error_1(&format!("plot {id}: {e}").into());
-        } else {
-            dom::set_attr(id, "data-drawn", "1");
-        }
+    // Fig. 4–6: the ideal inerter in orange under the nonlinear model in blue.
+    let chart = |title: &str, x_label: &str, x: &[f64]| {
+        Chart::new(title, x_label, "force F / N")
+            .with(Series::line("ideal inerter (b·ẍ)", x, &r.force_ideal, plot::ORANGE))
+            .with(Series::line("nonlinear model", x, &r.force_model, plot::BLUE))
     };
-    draw("bench-plot-time", &t_axes, &r.t);
+    plot::show("bench-plot-time", chart(&format!("Force in time — {}", r.label), "time t / s", &r.t), true);
     let xmm: Vec<f64> = r.x.iter().map(|x| x * 1000.0).collect();
-    draw("bench-plot-fx", &Axes { title: "Force–displacement loop", x_label: "displacement x / mm", y_label: "force F / N" }, &xmm);
-    draw("bench-plot-fv", &Axes { title: "Force–velocity loop", x_label: "velocity ẋ / (m/s)", y_label: "force F / N" }, &r.v);
+    plot::show("bench-plot-fx", chart("Force–displacement loop", "displacement x / mm", &xmm), false);
+    plot::show("bench-plot-fv", chart("Force–velocity loop", "velocity ẋ / (m/s)", &r.v), false);
     with_app(|app| app.bench = Some(r));
 }

@@ -4,7 +4,8 @@ use super::{dom, export, scenario_changed, send, with_app};
 use crate::car::audit::{Audit, PAPER_CALIBRATED_GAIN, PAPER_CALIBRATED_TRACKS, TABLE4};
 use crate::car::Vehicle;
 use crate::scenario::CarSettings;
-use crate::web::plot::{self, Axes, Series};
+use crate::plot::Chart;
+use crate::web::plot::{self, Series};
 use crate::web::protocol::{CarResult, IdentifiedInerter, Request};
 use crate::InputError;
 
@@ -191,45 +192,32 @@ pub fn show(r: CarResult) {
         dom::set_text(&format!("car-head-{j}"), &c.label);
     }
     let labels = ["your car", "ideal inerter", "Table 3"];
-    let colors = [plot::BLUE, plot::GREY, plot::GREEN];
-    for (q, title, unit) in
-        [("heave", "Vertical body acceleration (Fig. 9)", "m/s²"), ("pitch", "Pitch angular acceleration (Fig. 10)", "rad/s²"), ("roll", "Roll angular acceleration (Fig. 11)", "rad/s²")]
-    {
-        let series: Vec<Series> = cols
-            .iter()
-            .enumerate()
-            .map(|(j, c)| {
-                // The first 5 s: three overlaid 25-s records are unreadable (the table has the RMS).
-                let n = c.t.iter().position(|t| *t > 5.0).unwrap_or(c.t.len());
-                let y: &[f64] = match q {
-                    "heave" => &c.heave,
-                    "pitch" => &c.pitch,
-                    _ => &c.roll,
-                };
-                Series { label: labels[j], x: &c.t[..n], y: &y[..n.min(y.len())], color: colors[j], points: false }
-            })
-            .collect();
-        let id = format!("car-plot-{q}");
-        if plot::line_chart(&id, &Axes { title, x_label: "time t / s (first 5 s)", y_label: unit }, &series).is_ok() {
-            dom::set_attr(&id, "data-drawn", "1");
+    let colors = [plot::BLUE, plot::ORANGE, plot::GREEN];
+    for (q, title, unit) in [
+        ("heave", "Vertical body acceleration (Fig. 9)", "body acceleration / (m/s²)"),
+        ("pitch", "Pitch angular acceleration (Fig. 10)", "pitch acceleration / (rad/s²)"),
+        ("roll", "Roll angular acceleration (Fig. 11)", "roll acceleration / (rad/s²)"),
+    ] {
+        let mut chart = Chart::new(title, "time t / s (first 5 s; drag to zoom)", unit);
+        for (j, c) in cols.iter().enumerate() {
+            // The first 5 s: three overlaid 25-s records are unreadable (the table has the RMS).
+            let n = c.t.iter().position(|t| *t > 5.0).unwrap_or(c.t.len());
+            let y: &[f64] = match q {
+                "heave" => &c.heave,
+                "pitch" => &c.pitch,
+                _ => &c.roll,
+            };
+            chart.series.push(Series::line(labels[j], &c.t[..n], &y[..n.min(y.len())], colors[j]));
         }
+        plot::show(&format!("car-plot-{q}"), chart, true);
     }
-    // PSD of body vertical acceleration, log10 scale.
-    let logs: Vec<(Vec<f64>, Vec<f64>)> = cols
-        .iter()
-        .map(|c| {
-            let (f, p): (Vec<f64>, Vec<f64>) =
-                c.psd.freq.iter().zip(&c.psd.heave).filter(|(f, p)| **f > 0.0 && **f <= 30.0 && **p > 0.0).map(|(f, p)| (*f, p.log10())).unzip();
-            (f, p)
-        })
-        .collect();
-    let series: Vec<Series> =
-        logs.iter().enumerate().map(|(j, (f, p))| Series { label: labels[j], x: f, y: p, color: colors[j], points: false }).collect();
-    let _ = plot::line_chart(
-        "car-plot-psd",
-        &Axes { title: "PSD of vertical body acceleration", x_label: "frequency / Hz", y_label: "log10 PSD / ((m/s²)²/Hz)" },
-        &series,
-    );
+    // PSD of body vertical acceleration on a log axis (it spans decades).
+    let mut psd = Chart::new("PSD of vertical body acceleration", "frequency / Hz", "PSD / ((m/s²)²/Hz)").log_y();
+    for (j, c) in cols.iter().enumerate() {
+        let (f, p): (Vec<f64>, Vec<f64>) = c.psd.freq.iter().zip(&c.psd.heave).filter(|(f, p)| **f > 0.0 && **f <= 30.0 && **p > 0.0).map(|(f, p)| (*f, *p)).unzip();
+        psd.series.push(Series::line(labels[j], &f, &p, colors[j]));
+    }
+    plot::show("car-plot-psd", psd, false);
     with_app(|app| app.car = Some(r));
 }
 

@@ -70,7 +70,31 @@ fn on_input(name: &'static str) {
 /// Asks the worker for b, C1, C2 of the scenario's geometry.
 pub fn recompute() {
     let (geometry, test) = with_app(|app| (app.scenario.geometry, app.scenario.bench.bench_test()));
+    draw_device(&geometry);
     send("geometry", |id| Request::Geometry { id, geometry, test });
+}
+
+/// The device drawn from the current geometry and the ±20 % sensitivity strip (the library's
+/// [`Geometry::sensitivity`]), both straight from the inputs as the user types.
+fn draw_device(g: &Geometry) {
+    crate::web::plot::show_device("designer-device", *g);
+    let Ok(rows) = g.sensitivity(0.2) else { return };
+    dom::clear("designer-sensitivity");
+    let Some(tb) = dom::by_id("designer-sensitivity") else { return };
+    let pct = |v: Option<[f64; 3]>, i: usize| v.map(|v| format!("{:+.0} %", 100.0 * v[i]).replace('-', "−")).unwrap_or_else(|| "impossible".into());
+    for r in rows {
+        let tr = dom::element("tr", "");
+        let _ = tr.append_child(&dom::element("td", r.input));
+        for i in 0..3 {
+            let td = dom::element("td", &format!("{} / {}", pct(r.minus, i), pct(r.plus, i)));
+            let big = [r.minus, r.plus].iter().flatten().any(|v| v[i].abs() >= 0.1);
+            if big {
+                td.set_class_name("big");
+            }
+            let _ = tr.append_child(&td);
+        }
+        let _ = tb.append_child(&tr);
+    }
 }
 
 pub fn show(d: &Derived, flow: &ChannelFlow) {

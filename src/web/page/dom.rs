@@ -93,16 +93,3 @@ pub fn on_element(e: &Element, event: &str, f: impl FnMut(web_sys::Event) + 'sta
     let _ = e.add_event_listener_with_callback(event, cb.as_ref().unchecked_ref());
     cb.forget();
 }
-
-/// Formats a number for readouts: 4 significant digits, SI, plain text.
-pub fn fmt(v: f64) -> String {
-    if !v.is_finite() {
-        return "—".into();
-    }
-    let a = v.abs();
-    if a != 0.0 && !(1e-3..1e6).contains(&a) {
-        return format!("{v:.4e}");
-    }
-    let digits = if a >= 1000.0 { 1 } else if a >= 100.0 { 2 } else if a >= 1.0 { 3 } else { 5 };
-    format!("{v:.digits$}")
-}

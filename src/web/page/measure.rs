@@ -5,7 +5,8 @@ use super::{dom, export, scenario_changed, send, with_app};
 use crate::effects::{Model, REGISTRY};
 use crate::identify::samples::SampleInfo;
 use crate::identify::{DiagnosticPlots, Diagnosis, FitReport, MAX_FILE_BYTES};
-use crate::web::plot::{self, Axes, Series};
+use crate::plot::Chart;
+use crate::web::plot::{self, Series};
 use crate::web::protocol::{Request, TestSummary};
 use crate::InputError;
 use std::cell::RefCell;
@@ -22,6 +23,8 @@ pub struct Step {
     pub params: usize,
     /// ΔBIC the diagnosis gave for the effect added at this step (negative is better).
     pub delta_bic: Option<f64>,
+    /// NRMSE on data the fit did not see, when the fit reports one (drawn beside the bar).
+    pub held_out: Option<f64>,
 }
 
 #[derive(Default)]
@@ -85,6 +88,11 @@ pub fn bind() {
         }
     }
     dom::on("measure-sample-load", "click", |_| {
+        let name = dom::input_value("measure-sample");
+        load_sample(&name);
+    });
+    // The empty state's one click: the campaign chosen in the list (the first by default).
+    dom::on("measure-empty-sample", "click", |_| {
         let name = dom::input_value("measure-sample");
         load_sample(&name);
     });
@@ -298,6 +306,7 @@ pub fn show_campaign(tests: Vec<TestSummary>, mut errors: Vec<InputError>, sampl
     if with_app(|app| std::mem::take(&mut app.measure.restoring)) {
         return; // the same tests as before the restart: the fit shown still holds
     }
+    clear_plots();
     dom::clear("measure-errors");
     if let Some(ul) = dom::by_id("measure-errors") {
         for e in &errors {
@@ -371,7 +380,7 @@ fn on_effects_changed() {
 
 /// `paper,...` when the model contains the paper's four effects, else the plain list.
 fn normalise(ids: &[&str]) -> String {
-    let paper = ["inertance", "viscous", "quadratic", "coulomb"];
+    let paper: Vec<&str> = crate::effects::PAPER.into_iter().filter(|e| *e != "offset").collect();
     if paper.iter().all(|p| ids.contains(p)) {
         let extra: Vec<&str> = ids.iter().copied().filter(|i| !paper.contains(i) && *i != "offset").collect();
         if extra.is_empty() {
@@ -488,7 +497,7 @@ pub fn show_fit(report: FitReport, plots: DiagnosticPlots) {
     let effects = current_effects();
     with_app(|app| {
         let delta_bic = app.measure.pending_delta_bic.take();
-        app.measure.waterfall.push(Step { effects: effects.clone(), nrmse: report.nrmse, params: report.params.len(), delta_bic });
+        app.measure.waterfall.push(Step { effects: effects.clone(), nrmse: report.nrmse, params: report.params.len(), delta_bic, held_out: None });
     });
     show_report(&report);
     with_app(|app| {
@@ -616,20 +625,33 @@ fn draw_waterfall() {
             let _ = ol.append_child(&dom::element("li", &format!("{}: NRMSE {:.4} ({} parameters{crit})", s.effects, s.nrmse, s.params)));
         }
     }
-    let x: Vec<f64> = (0..steps.len()).map(|i| i as f64).collect();
-    let y: Vec<f64> = steps.iter().map(|s| s.nrmse).collect();
     let floor = with_app(|app| app.measure.report.as_ref().map(|r| r.noise_floor)).unwrap_or(f64::NAN);
-    let fy = vec![floor; x.len()];
-    let series = [
-        Series { label: "NRMSE after each step", x: &x, y: &y, color: plot::BLUE, points: true },
-        Series { label: "", x: &x, y: &y, color: plot::BLUE, points: false },
-        Series { label: "noise floor", x: &x, y: &fy, color: plot::GREY, points: false },
-    ];
-    let _ = plot::line_chart("measure-plot-waterfall", &Axes { title: "Error waterfall", x_label: "model step", y_label: "NRMSE" }, &series);
-    dom::set_attr("measure-plot-waterfall", "data-drawn", "1");
+    let bars: Vec<(String, f64, Option<f64>)> = steps.iter().enumerate().map(|(i, st)| (step_label(&steps, i), st.nrmse, st.held_out)).collect();
+    plot::show("measure-plot-waterfall", Chart::waterfall(&bars, floor), false);
 }
 
-const PLOT_IDS: [&str; 10] = [
+/// What a waterfall step changed: "paper model" first, then "+ effect" / "− effect".
+fn step_label(steps: &[Step], i: usize) -> String {
+    let now = model_ids(&steps[i].effects);
+    if i == 0 {
+        return if steps[i].effects == "paper" { "paper model".into() } else { steps[i].effects.replace(',', " + ") };
+    }
+    let before = model_ids(&steps[i - 1].effects);
+    let added: Vec<&str> = now.iter().copied().filter(|e| !before.contains(e)).collect();
+    let removed: Vec<&str> = before.iter().copied().filter(|e| !now.contains(e)).collect();
+    let mut parts: Vec<String> = added.iter().map(|e| format!("+ {e}")).collect();
+    parts.extend(removed.iter().map(|e| format!("− {e}")));
+    if parts.is_empty() {
+        "refit".into()
+    } else {
+        parts.join(" ")
+    }
+}
+
+/// Every plot of the section, for export and for clearing when the data go.
+const PLOT_IDS: [&str; 12] = [
+    "measure-plot-waterfall",
+    "measure-plot-drift",
     "measure-plot-overlay",
     "measure-plot-residual",
     "measure-plot-fx",
@@ -646,107 +668,76 @@ fn draw_plots() {
     let Some(plots) = with_app(|app| app.measure.plots.clone()) else { return };
     let chosen = dom::input_value("measure-test");
     let Some(tp) = plots.tests.iter().find(|t| t.file == chosen).or(plots.tests.first()) else { return };
-    let d = |id: &str, axes: Axes, s: &[Series]| {
-        if let Err(e) = plot::line_chart(id, &axes, s) {
-            web_sys::console::error_1(&format!("plot {id}: {e}").into());
-        } else {
-            dom::set_attr(id, "data-drawn", "1");
-        }
-    };
     let xmm: Vec<f64> = tp.x.iter().map(|x| x * 1000.0).collect();
     let title = format!("{} ({:.2} Hz)", tp.file, tp.freq);
-    d(
-        "measure-plot-overlay",
-        Axes { title: &format!("Measured vs model — {title}"), x_label: "time t / s", y_label: "force F / N" },
-        &[
-            Series { label: "measured", x: &tp.t, y: &tp.measured, color: plot::GREY, points: false },
-            Series { label: "model", x: &tp.t, y: &tp.model, color: plot::BLUE, points: false },
-        ],
-    );
-    d(
+    // Measured data in ink, the model in blue, residuals in vermillion.
+    let measured_model = |title: &str, x_label: &str, x: &[f64], dots: bool| {
+        let m = if dots { Series::dots("measured", x, &tp.measured, plot::INK) } else { Series::line("measured", x, &tp.measured, plot::INK) };
+        Chart::new(title, x_label, "force F / N").with(m).with(Series::line("model", x, &tp.model, plot::BLUE))
+    };
+    plot::show("measure-plot-overlay", measured_model(&format!("Measured vs model — {title}"), "time t / s", &tp.t, false), true);
+    plot::show(
         "measure-plot-residual",
-        Axes { title: "Residual in time", x_label: "time t / s", y_label: "measured − model / N" },
-        &[Series { label: "", x: &tp.t, y: &tp.residual, color: plot::RED, points: false }],
+        Chart::new("Residual in time", "time t / s", "measured − model / N").with(Series::line("", &tp.t, &tp.residual, plot::VERMILLION)),
+        true,
     );
-    d(
-        "measure-plot-fx",
-        Axes { title: "Force–displacement loop", x_label: "displacement x / mm", y_label: "force F / N" },
-        &[
-            Series { label: "measured", x: &xmm, y: &tp.measured, color: plot::GREY, points: true },
-            Series { label: "model", x: &xmm, y: &tp.model, color: plot::BLUE, points: false },
-        ],
-    );
-    d(
-        "measure-plot-fv",
-        Axes { title: "Force–velocity loop", x_label: "velocity ẋ / (m/s)", y_label: "force F / N" },
-        &[
-            Series { label: "measured", x: &tp.v, y: &tp.measured, color: plot::GREY, points: true },
-            Series { label: "model", x: &tp.v, y: &tp.model, color: plot::BLUE, points: false },
-        ],
-    );
-    d(
+    plot::show("measure-plot-fx", measured_model("Force–displacement loop", "displacement x / mm", &xmm, true), false);
+    plot::show("measure-plot-fv", measured_model("Force–velocity loop", "velocity ẋ / (m/s)", &tp.v, true), false);
+    plot::show(
         "measure-plot-rv",
-        Axes { title: "Residual against velocity", x_label: "velocity ẋ / (m/s)", y_label: "residual / N" },
-        &[Series { label: "", x: &tp.v, y: &tp.residual, color: plot::RED, points: true }],
+        Chart::new("Residual against velocity", "velocity ẋ / (m/s)", "residual / N").with(Series::dots("", &tp.v, &tp.residual, plot::VERMILLION)),
+        false,
     );
-    d(
+    plot::show(
         "measure-plot-ra",
-        Axes { title: "Residual against acceleration", x_label: "acceleration ẍ / (m/s²)", y_label: "residual / N" },
-        &[Series { label: "", x: &tp.a, y: &tp.residual, color: plot::RED, points: true }],
+        Chart::new("Residual against acceleration", "acceleration ẍ / (m/s²)", "residual / N").with(Series::dots("", &tp.a, &tp.residual, plot::VERMILLION)),
+        false,
     );
     let f: Vec<f64> = plots.equivalent.iter().map(|e| e.freq).collect();
-    let bm: Vec<f64> = plots.equivalent.iter().map(|e| e.b_measured).collect();
-    let bmod: Vec<f64> = plots.equivalent.iter().map(|e| e.b_model).collect();
-    let cm: Vec<f64> = plots.equivalent.iter().map(|e| e.c_measured).collect();
-    let cmod: Vec<f64> = plots.equivalent.iter().map(|e| e.c_model).collect();
-    d(
-        "measure-plot-beq",
-        Axes { title: "Equivalent inertance b_eq(ω) (harmonic balance)", x_label: "test frequency / Hz", y_label: "b_eq / kg" },
-        &[
-            Series { label: "measured", x: &f, y: &bm, color: plot::GREY, points: true },
-            Series { label: "model", x: &f, y: &bmod, color: plot::BLUE, points: true },
-        ],
-    );
-    d(
+    let col = |g: fn(&crate::identify::plots::Equivalent) -> f64| plots.equivalent.iter().map(g).collect::<Vec<f64>>();
+    let equivalent = |title: &str, y_label: &str, m: Vec<f64>, model: Vec<f64>| {
+        Chart::new(title, "test frequency / Hz", y_label).with(Series::dots("measured", &f, &m, plot::INK)).with(Series::dots("model", &f, &model, plot::BLUE))
+    };
+    plot::show("measure-plot-beq", equivalent("Equivalent inertance b_eq(ω) (harmonic balance)", "b_eq / kg", col(|e| e.b_measured), col(|e| e.b_model)), false);
+    plot::show(
         "measure-plot-ceq",
-        Axes { title: "Equivalent damping c_eq(ω) (harmonic balance)", x_label: "test frequency / Hz", y_label: "c_eq / (N·s/m)" },
-        &[
-            Series { label: "measured", x: &f, y: &cm, color: plot::GREY, points: true },
-            Series { label: "model", x: &f, y: &cmod, color: plot::BLUE, points: true },
-        ],
+        equivalent("Equivalent damping c_eq(ω) (harmonic balance)", "c_eq / (N·s/m)", col(|e| e.c_measured), col(|e| e.c_model)),
+        false,
     );
     let k: Vec<f64> = (1..=tp.residual_harmonics.len()).map(|k| k as f64).collect();
-    d(
-        "measure-plot-harmonics",
-        Axes { title: "Residual harmonics of the test frequency", x_label: "harmonic k", y_label: "amplitude / N" },
-        &[
-            Series { label: "", x: &k, y: &tp.residual_harmonics, color: plot::PURPLE, points: true },
-            Series { label: "", x: &k, y: &tp.residual_harmonics, color: plot::PURPLE, points: false },
-        ],
-    );
+    let mut harmonics =
+        Chart::new("Residual harmonics of the test frequency", "harmonic k", "amplitude / N").with(Series::line("", &k, &tp.residual_harmonics, plot::PURPLE));
+    harmonics.series.push(Series::dots("", &k, &tp.residual_harmonics, plot::PURPLE));
+    plot::show("measure-plot-harmonics", harmonics, false);
     let lag: Vec<f64> = (0..tp.whiteness.acf.len()).map(|k| k as f64).collect();
-    let band = vec![tp.whiteness.band; lag.len()];
-    let nband: Vec<f64> = band.iter().map(|b| -b).collect();
-    d(
+    plot::show(
         "measure-plot-acf",
-        Axes {
-            title: &format!("Residual autocorrelation ({})", if tp.whiteness.white { "white" } else { "not white: structure left" }),
-            x_label: "lag / samples",
-            y_label: "ACF",
-        },
-        &[
-            Series { label: "", x: &lag, y: &tp.whiteness.acf, color: plot::GREEN, points: false },
-            Series { label: "95 % band", x: &lag, y: &band, color: plot::GREY, points: false },
-            Series { label: "", x: &lag, y: &nband, color: plot::GREY, points: false },
-        ],
+        Chart::new(
+            &format!("Residual autocorrelation ({})", if tp.whiteness.white { "white" } else { "not white: structure left" }),
+            "lag / samples",
+            "ACF",
+        )
+        .with(Series::line("", &lag, &tp.whiteness.acf, plot::GREEN))
+        .rule("95 % band", tp.whiteness.band, plot::GREY)
+        .rule("", -tp.whiteness.band, plot::GREY),
+        false,
     );
     let tc: Vec<f64> = tp.cycles.iter().map(|c| c.t_mid).collect();
     let rc: Vec<f64> = tp.cycles.iter().map(|c| c.rms_residual).collect();
-    d(
+    plot::show(
         "measure-plot-drift",
-        Axes { title: "Drift over the cycles", x_label: "time of cycle / s", y_label: "RMS residual per cycle / N" },
-        &[Series { label: "", x: &tc, y: &rc, color: plot::ORANGE, points: true }],
+        Chart::new("Drift over the cycles", "time of cycle / s", "RMS residual per cycle / N").with(Series::dots("", &tc, &rc, plot::ORANGE)),
+        false,
     );
+    dom::set_hidden("measure-empty", true);
+}
+
+/// No data loaded: no plot frames, the empty state says what to do.
+fn clear_plots() {
+    for id in PLOT_IDS {
+        plot::clear(id);
+    }
+    dom::set_hidden("measure-empty", false);
 }
 
 fn export_csv() {

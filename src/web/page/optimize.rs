@@ -5,7 +5,8 @@
 use super::{dom, scenario_changed, with_app};
 use crate::optimize::{car_problem, Evaluation, OptResult, Progress, Runner};
 use crate::scenario::{CarSettings, OptimizeScenario};
-use crate::web::plot::{self, Axes, Series};
+use crate::plot::Chart;
+use crate::web::plot::{self, Series};
 use crate::web::protocol::{to_js, IdentifiedInerter, Request, Response};
 use crate::InputError;
 use std::cell::RefCell;
@@ -236,8 +237,7 @@ fn next_generation() {
     });
     match dispatch {
         None => finish(),
-        Some((run, settings, identified, chunks)) if chunks.is_empty() => {
-            let _ = (run, settings, identified);
+        Some((_, _, _, chunks)) if chunks.is_empty() => {
             // Every design cached: tell an empty generation.
             tell(Vec::new());
         }
@@ -324,15 +324,14 @@ fn draw_convergence() {
     } else {
         "Convergence (eq. 24) — best still violates a 3σ limit: ranked by violation, J may rise"
     };
-    let _ = plot::line_chart(
+    plot::show(
         "optimize-plot",
-        &Axes { title, x_label: "generation", y_label: "objective J" },
-        &[
-            Series { label: "best", x: &g, y: &best, color: plot::BLUE, points: false },
-            Series { label: "population mean", x: &g, y: &mean, color: plot::GREY, points: false },
-        ],
+        Chart::new(title, "generation", "objective J (eq. 24)")
+            .with(Series::line("best", &g, &best, plot::BLUE))
+            .with(Series::line("population mean", &g, &mean, plot::ORANGE)),
+        false,
     );
-    dom::set_attr("optimize-plot", "data-drawn", "1");
+    dom::set_hidden("optimize-empty", true);
 }
 
 fn cancel() {
