@@ -1,6 +1,6 @@
 //! Bench section: a test of the paper's protocol (or any), force–time, force–displacement and
 //! force–velocity, ideal vs nonlinear inerter.
-use super::{dom, export, scenario_changed, send, with_app};
+use super::{dom, export, scenario_changed, send, with_app, Job};
 use crate::bench::{paper_protocol, Wave};
 use crate::effects::Model;
 use crate::plot::Chart;
@@ -112,7 +112,7 @@ pub fn run() {
     let scenario = with_app(|app| app.scenario.clone());
     dom::set_text("bench-status", "Simulating…");
     dom::set_hidden("bench-progress", false);
-    send("bench", |id| Request::Bench { id, scenario });
+    send(Job::Bench, |id| Request::Bench { id, scenario });
 }
 
 pub fn progress(fraction: f64, message: &str) {

@@ -1,6 +1,6 @@
 //! Suspension section: the full car (eqs. 15–20) on the random road (eq. 25), your design
 //! beside the ideal inerter and Table 3, with the paper's Table 4 alongside.
-use super::{dom, export, scenario_changed, send, with_app};
+use super::{dom, export, scenario_changed, send, with_app, Job};
 use crate::car::audit::{Audit, PAPER_CALIBRATED_GAIN, PAPER_CALIBRATED_TRACKS, TABLE4};
 use crate::car::Vehicle;
 use crate::scenario::CarSettings;
@@ -147,7 +147,7 @@ pub fn run() {
     let identified = identified();
     dom::set_hidden("car-progress", false);
     dom::set_text("car-status", "Simulating…");
-    send("car", |id| Request::Car { id, settings, identified });
+    send(Job::Car, |id| Request::Car { id, settings, identified });
 }
 
 fn audit() {
@@ -157,7 +157,7 @@ fn audit() {
     dom::set_hidden("car-progress", false);
     dom::set_text("car-status", &format!("Auditing Table 4 over {n} road seeds…"));
     dom::set_hidden("car-cancel", false);
-    send("car", |id| Request::CarAudit { id, settings, seeds });
+    send(Job::Car, |id| Request::CarAudit { id, settings, seeds });
 }
 
 pub fn progress(fraction: f64, message: &str) {

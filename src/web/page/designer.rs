@@ -1,5 +1,5 @@
 //! Designer section: helical-channel geometry in, b, C1, C2 and flow numbers out (eqs. 2–6, 13).
-use super::{dom, scenario_changed, send, with_app};
+use super::{dom, scenario_changed, send, with_app, Job};
 use crate::inerter::{ChannelFlow, Derived, Geometry};
 use crate::web::protocol::Request;
 use crate::InputError;
@@ -71,7 +71,7 @@ fn on_input(name: &'static str) {
 pub fn recompute() {
     let (geometry, test) = with_app(|app| (app.scenario.geometry, app.scenario.bench.bench_test()));
     draw_device(&geometry);
-    send("geometry", |id| Request::Geometry { id, geometry, test });
+    send(Job::Geometry, |id| Request::Geometry { id, geometry, test });
 }
 
 /// The device drawn from the current geometry and the ±20 % sensitivity strip (the library's

@@ -1,7 +1,7 @@
 //! Measurements section: load bench data, see where the model fails, find the missing effect,
 //! add it, refit, watch the error fall. The data stay in the worker; the page lists, asks and
 //! draws.
-use super::{dom, export, scenario_changed, send, with_app};
+use super::{dom, export, scenario_changed, send, with_app, Job};
 use crate::effects::{Model, REGISTRY};
 use crate::identify::samples::SampleInfo;
 use crate::identify::{DiagnosticPlots, Diagnosis, FitReport, MAX_FILE_BYTES};
@@ -66,7 +66,6 @@ pub fn bind() {
         for id in addable() {
             let info = crate::effects::lookup(id).unwrap().info();
             let label = dom::element("label", "");
-            let _ = label.set_attribute("title", info.explanation);
             let cb = dom::element("input", "");
             let _ = cb.set_attribute("type", "checkbox");
             let _ = cb.set_attribute("id", &format!("measure-eff-{id}"));
@@ -77,6 +76,7 @@ pub fn bind() {
             let _ = label.append_child(&cb);
             let _ = label.append_child(&dom::element("span", &format!(" {} ({id})", info.title)));
             let _ = list.append_child(&label);
+            let _ = list.append_child(&effect_card(&info, false));
             dom::on_element(&cb, "change", |_| on_effects_changed());
         }
     }
@@ -108,7 +108,7 @@ pub fn bind() {
             app.scenario.measure.sample.clear();
             app.scenario.measure.files.clear();
         });
-        send("measure", |id| Request::MeasureClear { id });
+        send(Job::Measure, |id| Request::MeasureClear { id });
         scenario_changed();
     });
     dom::on("fit-run", "click", |_| fit());
@@ -170,7 +170,7 @@ fn load_sample(name: &str) {
     });
     dom::set_text("measure-answer", "");
     dom::set_text("measure-status", "Generating the synthetic campaign…");
-    send("measure", |id| Request::MeasureSample { id, name });
+    send(Job::Measure, |id| Request::MeasureSample { id, name });
     scenario_changed();
 }
 
@@ -276,7 +276,7 @@ fn finish_reading(c: &Rc<RefCell<(Vec<(String, String)>, Vec<InputError>, usize)
         }
     });
     dom::set_text("measure-files-note", "");
-    send("measure", |id| Request::MeasureFiles { id, files });
+    send(Job::Measure, |id| Request::MeasureFiles { id, files });
 }
 
 /// After the worker was restarted (cancel or crash): load the same tests into the new one.
@@ -287,9 +287,9 @@ pub fn restore_after_restart() {
     }
     with_app(|app| app.measure.restoring = true);
     if sample.is_empty() {
-        send("measure", |id| Request::MeasureFiles { id, files });
+        send(Job::Measure, |id| Request::MeasureFiles { id, files });
     } else {
-        send("measure", |id| Request::MeasureSample { id, name: sample });
+        send(Job::Measure, |id| Request::MeasureSample { id, name: sample });
     }
 }
 
@@ -332,7 +332,7 @@ pub fn show_campaign(tests: Vec<TestSummary>, mut errors: Vec<InputError>, sampl
                     app.scenario.measure.files.retain(|f| f != &file);
                     app.measure.files.retain(|(f, _)| f != &file);
                 });
-                send("measure", |id| Request::MeasureRemove { id, file });
+                send(Job::Measure, |id| Request::MeasureRemove { id, file });
                 scenario_changed();
             });
             let _ = td.append_child(&b);
@@ -454,7 +454,7 @@ fn fit_inputs() -> Option<(String, crate::inerter::Geometry)> {
 fn fit() {
     let Some((effects, geometry)) = fit_inputs() else { return };
     busy(true, "Fitting…");
-    send("fit", |id| Request::Fit { id, effects, geometry });
+    send(Job::Fit, |id| Request::Fit { id, effects, geometry });
 }
 
 fn diagnose() {
@@ -462,7 +462,7 @@ fn diagnose() {
     busy(true, "Diagnosing: fitting the model plus each missing effect…");
     dom::clear("diagnose-suggestions");
     dom::set_text("diagnose-verdict", "");
-    send("fit", |id| Request::Diagnose { id, effects, geometry });
+    send(Job::Fit, |id| Request::Diagnose { id, effects, geometry });
 }
 
 fn busy(on: bool, message: &str) {
@@ -527,6 +527,9 @@ pub fn show_diagnosis(diagnosis: Diagnosis, plots: DiagnosticPlots) {
                     li.append_child(&dom::element("em", &format!("  — fits as well as: {} (not separable on these data)", s.equally_good_with.join(", "))));
             }
             let _ = li.append_child(&dom::element("p", &s.evidence));
+            if let Some(info) = crate::effects::lookup(&s.effect).map(|e| e.info()) {
+                let _ = li.append_child(&effect_card(&info, true));
+            }
             let b = dom::element("button", &format!("Add {} and refit", s.effect));
             let _ = b.set_attribute("type", "button");
             let _ = b.set_attribute("data-testid", "diagnose-add");
@@ -558,6 +561,28 @@ pub fn show_diagnosis(diagnosis: Diagnosis, plots: DiagnosticPlots) {
         app.measure.plots = Some(plots);
     });
     draw_plots();
+}
+
+/// An effect explained without hover (touch screens): the physics, its fingerprint in the
+/// loops, the reference; a tap opens it.
+fn effect_card(info: &crate::effects::EffectInfo, open: bool) -> web_sys::Element {
+    let d = dom::element("details", "");
+    d.set_class_name("card");
+    let _ = d.set_attribute("data-testid", "effect-card");
+    if open {
+        let _ = d.set_attribute("open", "");
+    }
+    let _ = d.append_child(&dom::element("summary", &format!("What is {}?", info.title.to_lowercase())));
+    for (what, text) in [("Physics", info.explanation), ("Fingerprint in the loops", info.fingerprint), ("Reference", info.reference)] {
+        if text.is_empty() {
+            continue;
+        }
+        let p = dom::element("p", "");
+        let _ = p.append_child(&dom::element("b", &format!("{what}: ")));
+        let _ = p.append_child(&dom::element("span", text));
+        let _ = d.append_child(&p);
+    }
+    d
 }
 
 fn add_effect(effect: &str, delta_bic: Option<f64>) {

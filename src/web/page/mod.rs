@@ -23,7 +23,7 @@ pub struct App {
     queue: Vec<Request>,
     next_id: u32,
     /// Latest request id per kind of job: older answers are dropped.
-    latest: HashMap<&'static str, u32>,
+    latest: HashMap<Job, u32>,
     pub bench: Option<crate::web::protocol::BenchResult>,
     pub measure: measure::MeasureUi,
     pub car: Option<crate::web::protocol::CarResult>,
@@ -244,8 +244,23 @@ pub fn restart_worker() {
     measure::restore_after_restart();
 }
 
+/// The kinds of work the page gives the main worker: a newer request of a kind supersedes an
+/// older one still running (its answer is dropped).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Job {
+    Geometry,
+    Bench,
+    /// Loading, removing or clearing measurement files.
+    Measure,
+    /// Fit and diagnosis of the loaded tests.
+    Fit,
+    Car,
+    /// The optimisation's closing summary (its evaluations go to the pool).
+    Optimize,
+}
+
 /// Sends a request of `kind`; an older request of the same kind still running is superseded.
-pub fn send(kind: &'static str, make: impl FnOnce(u32) -> Request) {
+pub fn send(kind: Job, make: impl FnOnce(u32) -> Request) {
     with_app(|app| {
         let id = app.next_id;
         app.next_id += 1;
@@ -265,8 +280,8 @@ fn post(app: &App, req: &Request) {
     }
 }
 
-fn is_latest(kind: &str, id: u32) -> bool {
-    with_app(|app| app.latest.get(kind) == Some(&id))
+fn is_latest(kind: Job, id: u32) -> bool {
+    with_app(|app| app.latest.get(&kind) == Some(&id))
 }
 
 fn on_response(resp: Response) {
@@ -278,65 +293,65 @@ fn on_response(resp: Response) {
             }
         }),
         Response::Progress { id, fraction, message } => {
-            if is_latest("bench", id) {
+            if is_latest(Job::Bench, id) {
                 bench::progress(fraction, &message);
-            } else if is_latest("fit", id) {
+            } else if is_latest(Job::Fit, id) {
                 measure::progress(fraction, &message);
-            } else if is_latest("car", id) {
+            } else if is_latest(Job::Car, id) {
                 car::progress(fraction, &message);
-            } else if is_latest("optimize", id) {
+            } else if is_latest(Job::Optimize, id) {
                 optimize::progress(fraction, &message);
             }
         }
         Response::Error { id, error } => {
-            if is_latest("geometry", id) {
+            if is_latest(Job::Geometry, id) {
                 designer::show_error(&error);
-            } else if is_latest("bench", id) {
+            } else if is_latest(Job::Bench, id) {
                 bench::show_error(&error);
-            } else if is_latest("fit", id) || is_latest("measure", id) {
+            } else if is_latest(Job::Fit, id) || is_latest(Job::Measure, id) {
                 measure::show_error(&error);
-            } else if is_latest("car", id) {
+            } else if is_latest(Job::Car, id) {
                 car::show_error(&error);
-            } else if is_latest("optimize", id) {
+            } else if is_latest(Job::Optimize, id) {
                 optimize::show_error(&error);
             }
         }
         Response::Geometry { id, derived, flow } => {
-            if is_latest("geometry", id) {
+            if is_latest(Job::Geometry, id) {
                 designer::show(&derived, &flow);
             }
         }
         Response::Bench { id, result } => {
-            if is_latest("bench", id) {
+            if is_latest(Job::Bench, id) {
                 bench::show(result);
             }
         }
         // Every measurement answer is the worker's true state: always show it.
         Response::Campaign { tests, errors, sample, .. } => measure::show_campaign(tests, errors, sample),
         Response::Fit { id, report, plots } => {
-            if is_latest("fit", id) {
+            if is_latest(Job::Fit, id) {
                 measure::show_fit(report, plots);
             }
         }
         Response::Car { id, result } => {
-            if is_latest("car", id) {
+            if is_latest(Job::Car, id) {
                 car::show(result);
             }
         }
         Response::CarAudit { id, audit } => {
-            if is_latest("car", id) {
+            if is_latest(Job::Car, id) {
                 car::show_audit(audit);
             }
         }
         Response::Optimization { id, summary } => {
-            if is_latest("optimize", id) {
+            if is_latest(Job::Optimize, id) {
                 optimize::show(summary);
             }
         }
         // Evaluations go to the optimiser's own pool workers, never to this one.
         Response::Evaluations { .. } => {}
         Response::Diagnosis { id, diagnosis, plots } => {
-            if is_latest("fit", id) {
+            if is_latest(Job::Fit, id) {
                 measure::show_diagnosis(diagnosis, plots);
             }
         }

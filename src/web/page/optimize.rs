@@ -352,7 +352,7 @@ fn finish() {
     dom::set_hidden("optimize-cancel", true);
     dom::set_text("optimize-status", &format!("{} generations in {:.1} s; re-checking on {} fresh roads…", result.generations, result.seconds, job.recheck));
     let (settings, identified, recheck) = (job.settings, job.identified, job.recheck);
-    super::send("optimize", |id| Request::OptimizeSummary { id, settings, identified, result, recheck });
+    super::send(super::Job::Optimize, |id| Request::OptimizeSummary { id, settings, identified, result, recheck });
 }
 
 fn fail(e: &InputError) {
