@@ -6,7 +6,6 @@ use std::cell::RefCell;
 use std::collections::HashMap;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
-use web_sys::{MessageEvent, Worker, WorkerOptions, WorkerType};
 
 mod bench;
 mod car;
@@ -15,12 +14,11 @@ mod measure;
 mod optimize;
 pub mod dom;
 pub mod export;
+pub mod workers;
 
 pub struct App {
     pub scenario: Scenario,
-    worker: Option<Worker>,
-    ready: bool,
-    queue: Vec<Request>,
+    worker: Option<workers::WorkerHandle>,
     next_id: u32,
     /// Latest request id per kind of job: older answers are dropped.
     latest: HashMap<Job, u32>,
@@ -57,8 +55,6 @@ pub fn start() {
         *a.borrow_mut() = Some(App {
             scenario,
             worker: None,
-            ready: false,
-            queue: Vec::new(),
             next_id: 1,
             latest: HashMap::new(),
             bench: None,
@@ -205,28 +201,14 @@ fn bind_share() {
 }
 
 fn spawn_worker() {
-    let opts = WorkerOptions::new();
-    opts.set_type(WorkerType::Module);
-    let worker = match Worker::new_with_options("./worker.js", &opts) {
-        Ok(w) => w,
-        Err(e) => {
-            show_notices(&[format!("The computation worker could not start: {e:?}")]);
-            return;
-        }
-    };
-    let onmessage = Closure::<dyn FnMut(MessageEvent)>::new(|ev: MessageEvent| match serde_wasm_bindgen::from_value::<Response>(ev.data()) {
-        Ok(resp) => on_response(resp),
-        Err(e) => web_sys::console::error_1(&format!("page: bad response: {e}").into()),
-    });
-    worker.set_onmessage(Some(onmessage.as_ref().unchecked_ref()));
-    onmessage.forget();
-    let onerror = Closure::<dyn FnMut(web_sys::Event)>::new(|_ev: web_sys::Event| {
+    let on_error = || {
         show_notices(&["The computation worker stopped unexpectedly; it was restarted with your loaded tests. Run the last job again.".into()]);
         restart_worker();
-    });
-    worker.set_onerror(Some(onerror.as_ref().unchecked_ref()));
-    onerror.forget();
-    with_app(|app| app.worker = Some(worker));
+    };
+    match workers::WorkerHandle::spawn(on_response, on_error) {
+        Ok(w) => with_app(|app| app.worker = Some(w)),
+        Err(e) => show_notices(&[format!("The computation worker could not start: {e}")]),
+    }
 }
 
 /// Stops the worker (whatever it is computing) and starts a fresh one with the loaded tests:
@@ -236,8 +218,6 @@ pub fn restart_worker() {
         if let Some(w) = app.worker.take() {
             w.terminate();
         }
-        app.ready = false;
-        app.queue.clear();
         app.latest.clear();
     });
     spawn_worker();
@@ -265,19 +245,10 @@ pub fn send(kind: Job, make: impl FnOnce(u32) -> Request) {
         let id = app.next_id;
         app.next_id += 1;
         app.latest.insert(kind, id);
-        let req = make(id);
-        if app.ready {
-            post(app, &req);
-        } else {
-            app.queue.push(req);
+        if let Some(w) = &app.worker {
+            w.post(&make(id));
         }
     });
-}
-
-fn post(app: &App, req: &Request) {
-    if let (Some(w), Ok(v)) = (&app.worker, crate::web::protocol::to_js(req)) {
-        let _ = w.post_message(&v);
-    }
 }
 
 fn is_latest(kind: Job, id: u32) -> bool {
@@ -286,12 +257,8 @@ fn is_latest(kind: Job, id: u32) -> bool {
 
 fn on_response(resp: Response) {
     match resp {
-        Response::Ready => with_app(|app| {
-            app.ready = true;
-            for req in std::mem::take(&mut app.queue) {
-                post(app, &req);
-            }
-        }),
+        // The worker handle consumes it.
+        Response::Ready => {}
         Response::Progress { id, fraction, message } => {
             if is_latest(Job::Bench, id) {
                 bench::progress(fraction, &message);

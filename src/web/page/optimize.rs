@@ -7,18 +7,9 @@ use crate::optimize::{car_problem, Evaluation, OptResult, Progress, Runner};
 use crate::scenario::{CarSettings, OptimizeScenario};
 use crate::plot::Chart;
 use crate::web::plot::{self, Series};
-use crate::web::protocol::{to_js, IdentifiedInerter, Request, Response};
+use crate::web::protocol::{IdentifiedInerter, Request, Response};
 use crate::InputError;
 use std::cell::RefCell;
-use wasm_bindgen::prelude::*;
-use wasm_bindgen::JsCast;
-use web_sys::{MessageEvent, Worker, WorkerOptions, WorkerType};
-
-struct PoolWorker {
-    worker: Worker,
-    ready: bool,
-    queue: Vec<Request>,
-}
 
 /// One optimisation in progress.
 struct Job {
@@ -36,7 +27,7 @@ struct Job {
 
 #[derive(Default)]
 struct Pool {
-    workers: Vec<PoolWorker>,
+    workers: Vec<super::workers::WorkerHandle>,
     job: Option<Job>,
     next_run: u32,
 }
@@ -57,61 +48,34 @@ fn pool_size() -> usize {
 fn ensure_pool() {
     let have = POOL.with(|p| p.borrow().workers.len());
     let want = pool_size();
-    for i in have..want {
-        let opts = WorkerOptions::new();
-        opts.set_type(WorkerType::Module);
-        let Ok(worker) = Worker::new_with_options("./worker.js", &opts) else {
-            dom::set_text("optimize-status", "Could not start the evaluation workers.");
-            return;
+    for _ in have..want {
+        let on_response = |resp: Response| match resp {
+            Response::Evaluations { id, run, evals } => on_evaluations(run, id as usize, evals),
+            Response::Error { error, .. } => fail(&error),
+            _ => {}
         };
-        let onmessage = Closure::<dyn FnMut(MessageEvent)>::new(move |ev: MessageEvent| match serde_wasm_bindgen::from_value::<Response>(ev.data()) {
-            Ok(Response::Ready) => on_ready(i),
-            Ok(Response::Evaluations { id, run, evals }) => on_evaluations(run, id as usize, evals),
-            Ok(Response::Error { error, .. }) => fail(&error),
-            Ok(_) => {}
-            Err(e) => web_sys::console::error_1(&format!("pool: bad response: {e}").into()),
-        });
-        worker.set_onmessage(Some(onmessage.as_ref().unchecked_ref()));
-        onmessage.forget();
-        let onerror = Closure::<dyn FnMut(web_sys::Event)>::new(move |_e: web_sys::Event| {
+        let on_error = || {
             fail(&InputError::new("optimize", "an evaluation worker stopped; the pool was restarted, run again"));
             POOL.with(|p| {
                 for w in p.borrow_mut().workers.drain(..) {
-                    w.worker.terminate();
+                    w.terminate();
                 }
             });
-        });
-        worker.set_onerror(Some(onerror.as_ref().unchecked_ref()));
-        onerror.forget();
-        POOL.with(|p| p.borrow_mut().workers.push(PoolWorker { worker, ready: false, queue: Vec::new() }));
+        };
+        match super::workers::WorkerHandle::spawn(on_response, on_error) {
+            Ok(w) => POOL.with(|p| p.borrow_mut().workers.push(w)),
+            Err(_) => {
+                dom::set_text("optimize-status", "Could not start the evaluation workers.");
+                return;
+            }
+        }
     }
     dom::set_text("optimize-workers", &format!("{want}"));
 }
 
 fn post(i: usize, req: Request) {
-    POOL.with(|p| {
-        let mut p = p.borrow_mut();
-        let Some(w) = p.workers.get_mut(i) else { return };
-        if w.ready {
-            if let Ok(v) = to_js(&req) {
-                let _ = w.worker.post_message(&v);
-            }
-        } else {
-            w.queue.push(req);
-        }
-    });
-}
-
-fn on_ready(i: usize) {
-    let queued = POOL.with(|p| {
-        let mut p = p.borrow_mut();
-        p.workers.get_mut(i).map(|w| {
-            w.ready = true;
-            std::mem::take(&mut w.queue)
-        })
-    });
-    for req in queued.unwrap_or_default() {
-        post(i, req);
+    if let Some(w) = POOL.with(|p| p.borrow().workers.get(i).cloned()) {
+        w.post(&req);
     }
 }
 
