@@ -13,6 +13,7 @@ pub mod identify;
 pub mod inerter;
 pub mod optimize;
 pub mod plot;
+pub mod run;
 pub mod scenario;
 
 #[cfg(target_arch = "wasm32")]

@@ -34,7 +34,10 @@ fn charts() -> Vec<(&'static str, Chart)> {
                 .with(Series::dots("measured", &x, &f_model, plot::INK))
                 .with(Series::line("model", &x, &f_ideal, plot::BLUE)),
         ),
-        ("velocity", Chart::new("Force–velocity loop", "velocity ẋ / (m/s)", "force F / N").with(Series::line("", &v, &f_model, plot::BLUE))),
+        (
+            "velocity",
+            Chart::new("Force–velocity loop", "velocity ẋ / (m/s)", "force F / N").with(Series::line("", &v, &f_model, plot::BLUE)),
+        ),
         (
             "psd",
             Chart::new("PSD of vertical body acceleration", "frequency / Hz", "PSD / ((m/s²)²/Hz)")
@@ -123,7 +126,12 @@ fn titles_shorten_and_ticks_thin_out_on_a_phone() {
     // No tick label ends in ".0".
     assert!(phone.iter().chain(&desk).all(|t| !t.text.ends_with(".0")), "trailing .0");
     let x_ticks = |v: &[inerter_lab::plot::check::TextBox]| v.iter().filter(|t| t.text.parse::<f64>().is_ok() && t.y0 > 240).count();
-    assert!(x_ticks(&desk) > x_ticks(&phone), "more x ticks on the wide canvas: {} vs {}: {desk:?} {phone:?}", x_ticks(&desk), x_ticks(&phone));
+    assert!(
+        x_ticks(&desk) > x_ticks(&phone),
+        "more x ticks on the wide canvas: {} vs {}: {desk:?} {phone:?}",
+        x_ticks(&desk),
+        x_ticks(&phone)
+    );
 }
 
 #[test]

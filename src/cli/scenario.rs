@@ -3,9 +3,9 @@
 //! bench test's force amplitude and the car's RMS values, so a page result can be checked or
 //! scripted from the command line.
 use super::{table, CliError, Report};
-use inerter_lab::bench::{self, Noise};
-use inerter_lab::car::{self, InerterLaw, Road};
-use inerter_lab::effects::Model;
+use inerter_lab::car::{self, Road};
+use inerter_lab::identify::FitReport;
+use inerter_lab::run::{self as lab, IdentifiedInerter};
 use inerter_lab::scenario::Scenario;
 use inerter_lab::InputError;
 use serde_json::json;
@@ -17,28 +17,28 @@ pub struct Args {
     source: String,
 }
 
-fn read(source: &str) -> Result<(Scenario, Vec<String>), InputError> {
+/// The scenario, the fit exported with it (the page's identified inerter), and notices.
+fn read(source: &str) -> Result<(Scenario, Option<IdentifiedInerter>, Vec<String>), InputError> {
     if let Some(frag) = source.split_once('#').map(|(_, f)| f).or_else(|| source.starts_with("v=").then_some(source)) {
         let (s, notices) = Scenario::from_fragment(frag);
-        return Ok((s, notices.into_iter().map(|n| n.message).collect()));
+        return Ok((s, None, notices.into_iter().map(|n| n.message).collect()));
     }
     let text = std::fs::read_to_string(source).map_err(|e| InputError::new(source, e.to_string()))?;
     let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| InputError::new(source, format!("not JSON: {e}")))?;
+    let fit = v.get("fit").cloned().and_then(|f| serde_json::from_value::<FitReport>(f).ok()).map(|r| IdentifiedInerter::from_fit(&r));
     let inner = v.get("scenario").cloned().unwrap_or(v);
     let s: Scenario = serde_json::from_value(inner).map_err(|e| InputError::new(source, format!("not an inerter-lab scenario: {e}")))?;
     s.validate().map_err(|e| InputError::new(source, e.to_string()))?;
-    Ok((s, Vec::new()))
+    Ok((s, fit, Vec::new()))
 }
 
 pub fn run(a: Args) -> Result<Report, CliError> {
-    let (s, notices) = read(&a.source)?;
+    let (s, identified, notices) = read(&a.source)?;
     let d = s.geometry.derive()?;
-    let test = s.bench.bench_test();
-    let model = Model::parse(&s.bench.effects)?;
-    let rec = bench::simulate(&test, &model, &model.prior(&d), &Noise::default())?;
-    let amplitude = bench::force_amplitude(&rec, &test);
-    let inerter = if s.car.inerter == "ideal" { InerterLaw::ideal(InerterLaw::paper().b) } else { InerterLaw::paper() };
-    let sc = s.car.car_scenario(inerter)?;
+    // The page's computations (C1·ẋ² as printed, the identified inerter) from the library.
+    let bench = lab::bench(&s, &mut |_, _| {})?;
+    let (test, model, amplitude) = (bench.test, bench.model, bench.amplitude_model);
+    let sc = s.car.car_scenario(lab::chosen_inerter(&s.car, identified.as_ref())?)?;
     let m = car::evaluate(&sc, &Road::generate(&sc), &s.car.design()).map_err(|e| CliError::Other(e.to_string()))?;
     let json = json!({
         "fragment": s.to_fragment(),

@@ -86,7 +86,10 @@ pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, scale: f64, g: &G
     let first = g.pitch / 2.0;
     let last = first + (coils.saturating_sub(1)) as f64 * g.pitch;
     e(root.draw(&PathElement::new(vec![p(0.02 * lc, g.r2), p(-0.08 * lc, g.r2 + 0.5 * (g.r4 - g.r2)), p(first, g.r4)], tube)))?;
-    e(root.draw(&PathElement::new(vec![p(0.98 * lc, -g.r2), p(1.08 * lc, -g.r2 - 0.5 * (g.r4 - g.r2)), p(last + g.pitch / 2.0, -g.r4)], tube)))?;
+    e(root.draw(&PathElement::new(
+        vec![p(0.98 * lc, -g.r2), p(1.08 * lc, -g.r2 - 0.5 * (g.r4 - g.r2)), p(last + g.pitch / 2.0, -g.r4)],
+        tube,
+    )))?;
     // The helix: the near half of each turn as a line, the channel cut at the top and bottom.
     let thin = SKY.mix(0.6).stroke_width(px(1.0).max(1) as u32);
     for i in 0..coils {

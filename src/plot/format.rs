@@ -49,11 +49,12 @@ pub fn tick_label(v: f64, step: f64, exponent: i32) -> String {
     let (v, step) = (v / scale, step / scale);
     // As many decimals as the step has (2.5 → 1), so neighbouring ticks never read the same.
     let decimals = if step > 0.0 && step.is_finite() {
-        (0..12).find(|d| {
-            let m = step * 10f64.powi(*d);
-            (m - m.round()).abs() < 1e-6 * m.max(1.0)
-        })
-        .unwrap_or(12) as usize
+        (0..12)
+            .find(|d| {
+                let m = step * 10f64.powi(*d);
+                (m - m.round()).abs() < 1e-6 * m.max(1.0)
+            })
+            .unwrap_or(12) as usize
     } else {
         3
     };

@@ -358,7 +358,7 @@ pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, scale: f64, chart
         return Err(format!("a {w}×{h} px canvas is too small for this chart"));
     }
     let plot_h = bottom - top;
-    let y_count = ((plot_h as f64 / (tick_h as f64 * 2.8)) as usize).clamp(2, 8);
+    let y_count = ((plot_h as f64 / (tick_h as f64 * 2.2)) as usize).clamp(2, 8);
     let (yt, ye) = axis_ticks(y0, y1, chart.y_log, y_count);
     let y_label = if ye != 0 { format!("{} {}", chart.y_label, format::exponent_note(ye)) } else { chart.y_label.clone() };
     let label_w = yt.iter().map(|(_, l)| tx.size(l, &tick_style).0).max().unwrap_or(0);
@@ -482,8 +482,11 @@ fn draw_rest<DB: DrawingBackend>(
                     let Some(b) = axis_value(*v, chart.y_log) else { continue };
                     let x_l = left as f64 + slot_w * (i as f64 + 0.15) + bw * bar_slot as f64;
                     let top_px = map_y(b).clamp(top, bottom);
-                    root.draw(&Rectangle::new([(x_l.round() as i32, top_px), ((x_l + bw).round() as i32 - 1, bottom)], series.color.filled()))
-                        .map_err(|e| e.to_string())?;
+                    root.draw(&Rectangle::new(
+                        [(x_l.round() as i32, top_px), ((x_l + bw).round() as i32 - 1, bottom)],
+                        series.color.filled(),
+                    ))
+                    .map_err(|e| e.to_string())?;
                 }
                 bar_slot += 1;
             }
@@ -493,7 +496,8 @@ fn draw_rest<DB: DrawingBackend>(
         if let Some(a) = axis_value(r.y, chart.y_log) {
             let py = map_y(a);
             if py >= top && py <= bottom {
-                root.draw(&PathElement::new(vec![(left, py), (right, py)], r.color.stroke_width(px(1.5).max(1) as u32))).map_err(|e| e.to_string())?;
+                root.draw(&PathElement::new(vec![(left, py), (right, py)], r.color.stroke_width(px(1.5).max(1) as u32)))
+                    .map_err(|e| e.to_string())?;
             }
         }
     }

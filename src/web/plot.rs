@@ -113,7 +113,8 @@ fn draw(id: &str) {
             });
             clear_hover(id);
         }
-        Err(e) => web_sys::console::error_1(&format!("plot {id}: {e}").into()),
+        // A box too small for a chart (a squeezed layout) is not an error of the page.
+        Err(e) => web_sys::console::warn_1(&format!("plot {id}: {e}").into()),
     }
 }
 
@@ -163,7 +164,9 @@ fn bind(c: &HtmlCanvasElement, id: &str) {
     let doc = super::page::dom::document();
     // The hover layer: a canvas of the same box over the plot (both in a positioned stack),
     // the readout in words under it.
-    let (Ok(wrap), Ok(stack), Ok(hover)) = (doc.create_element("div"), doc.create_element("div"), doc.create_element("canvas")) else { return };
+    let (Ok(wrap), Ok(stack), Ok(hover)) = (doc.create_element("div"), doc.create_element("div"), doc.create_element("canvas")) else {
+        return;
+    };
     wrap.set_class_name("plot-box");
     stack.set_class_name("plot-stack");
     if let Some(parent) = c.parent_node() {

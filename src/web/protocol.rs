@@ -1,7 +1,7 @@
 //! The whole page ↔ worker protocol: one request enum, one response enum (serde, tagged).
 //! `handle` is pure (library calls only), so it is tested in Node by wasm-bindgen-test.
-use crate::bench::{self, BenchTest, Noise};
-use crate::car::{self, audit::Audit, CarMetrics, InerterLaw, Limits, Psd, Road, SuspensionDesign};
+use crate::bench::BenchTest;
+use crate::car::{self, audit::Audit, CarMetrics, InerterLaw, Limits, Psd, SuspensionDesign};
 use crate::effects::Model;
 use crate::optimize::car_problem::{self, CarOptimization, CarProblem};
 use crate::optimize::{Evaluation, OptResult, Problem};
@@ -47,12 +47,7 @@ pub enum Request {
     OptimizeSummary { id: u32, settings: CarSettings, identified: Option<IdentifiedInerter>, result: OptResult, recheck: usize },
 }
 
-/// An inerter identified from measurements: a model and its fitted parameters.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct IdentifiedInerter {
-    pub effects: String,
-    pub params: Vec<(String, f64)>,
-}
+pub use crate::run::IdentifiedInerter;
 
 impl Request {
     pub fn id(&self) -> u32 {
@@ -280,84 +275,48 @@ fn campaign_response(id: u32, state: &WorkerState, errors: Vec<InputError>) -> R
 }
 
 fn run_bench(s: &Scenario, progress: &mut dyn FnMut(f64, &str)) -> Result<BenchResult, InputError> {
-    let derived = s.geometry.derive()?;
-    let test = s.bench.bench_test();
-    let mut model = Model::parse(&s.bench.effects)?;
-    if s.bench.as_printed && model.contains("quadratic") {
-        model = model.with("quadratic_as_printed");
-    }
-    let ideal = Model::from_ids(&["inertance"]);
-    progress(0.1, "simulating ideal inerter");
-    let rec_ideal = bench::simulate(&test, &ideal, &ideal.prior(&derived), &Noise::default())?;
-    progress(0.5, "simulating nonlinear inerter");
-    let rec = bench::simulate(&test, &model, &model.prior(&derived), &Noise::default())?;
-    let pick = decimator(rec.t.len());
-    let mean_force_model = rec.force.iter().sum::<f64>() / rec.force.len() as f64;
+    let r = crate::run::bench(s, progress)?;
+    let pick = decimator(r.record.t.len());
     Ok(BenchResult {
-        label: test.label(),
-        t: pick(&rec.t),
-        x: pick(&rec.x),
-        v: pick(&rec.v),
-        force_ideal: pick(&rec_ideal.force),
-        force_model: pick(&rec.force),
-        effects: model.ids().iter().map(|s| s.to_string()).collect(),
-        amplitude_ideal: bench::force_amplitude(&rec_ideal, &test),
-        amplitude_model: bench::force_amplitude(&rec, &test),
-        mean_force_model,
-        flow: s.geometry.flow(&derived, test.peak_speed()),
+        label: r.test.label(),
+        t: pick(&r.record.t),
+        x: pick(&r.record.x),
+        v: pick(&r.record.v),
+        force_ideal: pick(&r.ideal.force),
+        force_model: pick(&r.record.force),
+        effects: r.model.ids().iter().map(|s| s.to_string()).collect(),
+        amplitude_ideal: r.amplitude_ideal,
+        amplitude_model: r.amplitude_model,
+        mean_force_model: r.mean_force_model,
+        flow: r.flow,
     })
 }
 
-fn chosen_inerter(settings: &CarSettings, identified: Option<&IdentifiedInerter>) -> Result<InerterLaw, InputError> {
-    match settings.inerter.as_str() {
-        "ideal" => Ok(InerterLaw::ideal(InerterLaw::paper().b)),
-        "identified" => {
-            let id = identified.ok_or_else(|| InputError::new("car.inerter", "no identified inerter: fit measurements in the Measurements section first"))?;
-            let model = Model::parse(&id.effects)?;
-            let mut p = model.prior(&Geometry::default().derive()?);
-            for (n, v) in &id.params {
-                model.set_param(&mut p, n, *v)?;
-            }
-            InerterLaw::from_model(&model, &p).map_err(|e| InputError::new("car.inerter", e.to_string()))
-        }
-        _ => Ok(InerterLaw::paper()),
-    }
-}
-
 fn run_car(settings: &CarSettings, identified: Option<&IdentifiedInerter>, progress: &mut dyn FnMut(f64, &str)) -> Result<CarResult, InputError> {
-    let chosen = chosen_inerter(settings, identified)?;
-    let base = settings.car_scenario(chosen)?;
-    let road = Road::generate(&base);
-    let runs = [
-        ("your car", base.inerter.clone(), settings.design()),
-        ("ideal inerter, same k1, k2, c", InerterLaw::ideal(base.inerter.b), settings.design()),
-        ("paper's nonlinear inerter, Table 3 k1, k2, c", InerterLaw::paper(), SuspensionDesign::TABLE3),
-    ];
-    let mut columns = Vec::new();
-    for (i, (label, inerter, design)) in runs.into_iter().enumerate() {
-        let sc = car::CarScenario { inerter: inerter.clone(), ..base.clone() };
-        let msg = format!("simulating {label}");
-        let run = car::simulate_with_progress(&sc, &road, &design, &mut |f| progress((i as f64 + f) / 3.0, &msg))
-            .map_err(|e| InputError::new("car", e.to_string()))?;
-        let pick = decimator(run.series.t.len());
-        columns.push(CarColumn {
-            label: label.to_string(),
-            design,
-            inerter,
-            metrics: run.metrics,
-            t: pick(&run.series.t),
-            heave: pick(&run.series.heave),
-            pitch: pick(&run.series.pitch),
-            roll: pick(&run.series.roll),
-            psd: run.psd,
-        });
-    }
-    Ok(CarResult { columns, limits: base.limits })
+    let (runs, limits) = crate::run::car(settings, identified, progress)?;
+    let columns = runs
+        .into_iter()
+        .map(|c| {
+            let pick = decimator(c.run.series.t.len());
+            CarColumn {
+                label: c.label.to_string(),
+                design: c.design,
+                inerter: c.inerter,
+                metrics: c.run.metrics,
+                t: pick(&c.run.series.t),
+                heave: pick(&c.run.series.heave),
+                pitch: pick(&c.run.series.pitch),
+                roll: pick(&c.run.series.roll),
+                psd: c.run.psd,
+            }
+        })
+        .collect();
+    Ok(CarResult { columns, limits })
 }
 
 /// The car optimisation problem (eq. 24) of these settings: the CLI's scenario for the same
 /// seed, road gain, tracks, duration and speed.
 pub fn optimisation_problem(settings: &CarSettings, identified: Option<&IdentifiedInerter>) -> Result<CarProblem, InputError> {
-    let sc = settings.car_scenario(chosen_inerter(settings, identified)?)?;
+    let sc = settings.car_scenario(crate::run::chosen_inerter(settings, identified)?)?;
     CarProblem::new(&sc).map_err(|e| InputError::new("optimize", e.to_string()))
 }

@@ -59,7 +59,9 @@ async function problems(page, name) {
     const out = [];
     const dpr = window.devicePixelRatio;
     const sec = document.getElementById(`section-${name}`);
-    const shown = (e) => e.getClientRects().length > 0 && e.clientWidth > 0;
+    // Laid out and painted (not inside a closed <details>, whose content keeps its boxes).
+    const shown = (e) => e.getClientRects().length > 0 && e.getBoundingClientRect().width > 0
+      && (e.checkVisibility ? e.checkVisibility({ visibilityProperty: true }) : !e.closest('details:not([open]) > :not(summary)'));
     for (const c of sec.querySelectorAll('canvas')) {
       if (!shown(c)) continue;
       const w = Math.round(c.clientWidth * dpr), h = Math.round(c.clientHeight * dpr);

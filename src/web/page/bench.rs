@@ -47,7 +47,8 @@ pub fn bind() {
         dom::on(&format!("bench-eff-{e}"), "change", |_| on_change());
     }
     dom::on("bench-export-png", "click", |_| {
-        for (id, name) in [("bench-plot-time", "force-time"), ("bench-plot-fx", "force-displacement"), ("bench-plot-fv", "force-velocity")] {
+        for (id, name) in [("bench-plot-time", "force-time"), ("bench-plot-fx", "force-displacement"), ("bench-plot-fv", "force-velocity")]
+        {
             export::canvas_png(id, &format!("inerter-bench-{name}.png"));
         }
     });
@@ -57,7 +58,11 @@ pub fn bind() {
                 &["time_s", "displacement_m", "velocity_m_per_s", "force_ideal_N", "force_model_N"],
                 &[&r.t, &r.x, &r.v, &r.force_ideal, &r.force_model],
             );
-            export::text_file(&format!("# inerter-lab bench simulation (synthetic): {}, effects {}\n{csv}", r.label, r.effects.join(",")), "text/csv", "inerter-bench.csv");
+            export::text_file(
+                &format!("# inerter-lab bench simulation (synthetic): {}, effects {}\n{csv}", r.label, r.effects.join(",")),
+                "text/csv",
+                "inerter-bench.csv",
+            );
         }
     });
 }

@@ -3,8 +3,8 @@
 use super::{dom, export, scenario_changed, send, with_app, Job};
 use crate::car::audit::{Audit, PAPER_CALIBRATED_GAIN, PAPER_CALIBRATED_TRACKS, TABLE4};
 use crate::car::Vehicle;
-use crate::scenario::CarSettings;
 use crate::plot::Chart;
+use crate::scenario::CarSettings;
 use crate::web::plot::{self, Series};
 use crate::web::protocol::{CarResult, IdentifiedInerter, Request};
 use crate::InputError;
@@ -214,7 +214,8 @@ pub fn show(r: CarResult) {
     // PSD of body vertical acceleration on a log axis (it spans decades).
     let mut psd = Chart::new("PSD of vertical body acceleration", "frequency / Hz", "PSD / ((m/s²)²/Hz)").log_y();
     for (j, c) in cols.iter().enumerate() {
-        let (f, p): (Vec<f64>, Vec<f64>) = c.psd.freq.iter().zip(&c.psd.heave).filter(|(f, p)| **f > 0.0 && **f <= 30.0 && **p > 0.0).map(|(f, p)| (*f, *p)).unzip();
+        let (f, p): (Vec<f64>, Vec<f64>) =
+            c.psd.freq.iter().zip(&c.psd.heave).filter(|(f, p)| **f > 0.0 && **f <= 30.0 && **p > 0.0).map(|(f, p)| (*f, *p)).unzip();
         psd.series.push(Series::line(labels[j], &f, &p, colors[j]));
     }
     plot::show("car-plot-psd", psd, false);
@@ -265,7 +266,16 @@ fn export_csv() {
         let m = &c.metrics;
         s.push_str(&format!(
             "{},{},{},{},{},{},{},{},{},{}\n",
-            c.label, c.design.k1, c.design.k2, c.design.c, m.rms.heave, m.rms.pitch, m.rms.roll, m.deflection_3sigma, m.tire_load_3sigma, m.constraints_ok
+            c.label,
+            c.design.k1,
+            c.design.k2,
+            c.design.c,
+            m.rms.heave,
+            m.rms.pitch,
+            m.rms.roll,
+            m.deflection_3sigma,
+            m.tire_load_3sigma,
+            m.constraints_ok
         ));
     }
     s.push_str(&format!("paper Table 4 linear,23800,8900,887,{},{},{},,,\n", TABLE4[0][0], TABLE4[1][0], TABLE4[2][0]));

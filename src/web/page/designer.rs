@@ -81,7 +81,10 @@ fn draw_device(g: &Geometry) {
     let Ok(rows) = g.sensitivity(0.2) else { return };
     dom::clear("designer-sensitivity");
     let Some(tb) = dom::by_id("designer-sensitivity") else { return };
-    let pct = |v: Option<[f64; 3]>, i: usize| v.map(|v| format!("{:+.0} %", 100.0 * v[i]).replace('-', "−")).unwrap_or_else(|| "impossible".into());
+    let pct = |v: Option<[f64; 3]>, i: usize| {
+        v.map(|v| if (100.0 * v[i]).abs() < 0.5 { "0 %".to_string() } else { format!("{:+.0} %", 100.0 * v[i]).replace('-', "−") })
+            .unwrap_or_else(|| "impossible".into())
+    };
     for r in rows {
         let tr = dom::element("tr", "");
         let _ = tr.append_child(&dom::element("td", r.input));

@@ -4,7 +4,7 @@
 use super::{dom, export, scenario_changed, send, with_app, Job};
 use crate::effects::{Model, REGISTRY};
 use crate::identify::samples::SampleInfo;
-use crate::identify::{DiagnosticPlots, Diagnosis, FitReport, MAX_FILE_BYTES};
+use crate::identify::{Diagnosis, DiagnosticPlots, FitReport, MAX_FILE_BYTES};
 use crate::plot::Chart;
 use crate::web::plot::{self, Series};
 use crate::web::protocol::{Request, TestSummary};
@@ -497,7 +497,13 @@ pub fn show_fit(report: FitReport, plots: DiagnosticPlots) {
     let effects = current_effects();
     with_app(|app| {
         let delta_bic = app.measure.pending_delta_bic.take();
-        app.measure.waterfall.push(Step { effects: effects.clone(), nrmse: report.nrmse, params: report.params.len(), delta_bic, held_out: None });
+        app.measure.waterfall.push(Step {
+            effects: effects.clone(),
+            nrmse: report.nrmse,
+            params: report.params.len(),
+            delta_bic,
+            held_out: None,
+        });
     });
     show_report(&report);
     with_app(|app| {
@@ -523,8 +529,10 @@ pub fn show_diagnosis(diagnosis: Diagnosis, plots: DiagnosticPlots) {
             let _ = li.append_child(&dom::element("strong", &format!("{title} ({})", s.effect)));
             let _ = li.append_child(&dom::element("span", &format!("  NRMSE {:.4}, ΔBIC {:.0}", s.nrmse, s.delta_bic)));
             if !s.equally_good_with.is_empty() {
-                let _ =
-                    li.append_child(&dom::element("em", &format!("  — fits as well as: {} (not separable on these data)", s.equally_good_with.join(", "))));
+                let _ = li.append_child(&dom::element(
+                    "em",
+                    &format!("  — fits as well as: {} (not separable on these data)", s.equally_good_with.join(", ")),
+                ));
             }
             let _ = li.append_child(&dom::element("p", &s.evidence));
             if let Some(info) = crate::effects::lookup(&s.effect).map(|e| e.info()) {
@@ -550,7 +558,12 @@ pub fn show_diagnosis(diagnosis: Diagnosis, plots: DiagnosticPlots) {
     if let Some(tb) = dom::by_id("diagnose-candidates") {
         for c in &diagnosis.candidates {
             let tr = dom::element("tr", "");
-            for cell in [c.effect.clone(), format!("{:.4}", c.nrmse), format!("{:.1}", c.delta_bic), if c.earns { "yes".into() } else { "no".into() }] {
+            for cell in [
+                c.effect.clone(),
+                format!("{:.4}", c.nrmse),
+                format!("{:.1}", c.delta_bic),
+                if c.earns { "yes".into() } else { "no".into() },
+            ] {
                 let _ = tr.append_child(&dom::element("td", &cell));
             }
             let _ = tb.append_child(&tr);
@@ -651,7 +664,8 @@ fn draw_waterfall() {
         }
     }
     let floor = with_app(|app| app.measure.report.as_ref().map(|r| r.noise_floor)).unwrap_or(f64::NAN);
-    let bars: Vec<(String, f64, Option<f64>)> = steps.iter().enumerate().map(|(i, st)| (step_label(&steps, i), st.nrmse, st.held_out)).collect();
+    let bars: Vec<(String, f64, Option<f64>)> =
+        steps.iter().enumerate().map(|(i, st)| (step_label(&steps, i), st.nrmse, st.held_out)).collect();
     plot::show("measure-plot-waterfall", Chart::waterfall(&bars, floor), false);
 }
 
@@ -697,7 +711,8 @@ fn draw_plots() {
     let title = format!("{} ({:.2} Hz)", tp.file, tp.freq);
     // Measured data in ink, the model in blue, residuals in vermillion.
     let measured_model = |title: &str, x_label: &str, x: &[f64], dots: bool| {
-        let m = if dots { Series::dots("measured", x, &tp.measured, plot::INK) } else { Series::line("measured", x, &tp.measured, plot::INK) };
+        let m =
+            if dots { Series::dots("measured", x, &tp.measured, plot::INK) } else { Series::line("measured", x, &tp.measured, plot::INK) };
         Chart::new(title, x_label, "force F / N").with(m).with(Series::line("model", x, &tp.model, plot::BLUE))
     };
     plot::show("measure-plot-overlay", measured_model(&format!("Measured vs model — {title}"), "time t / s", &tp.t, false), true);
@@ -710,28 +725,51 @@ fn draw_plots() {
     plot::show("measure-plot-fv", measured_model("Force–velocity loop", "velocity ẋ / (m/s)", &tp.v, true), false);
     plot::show(
         "measure-plot-rv",
-        Chart::new("Residual against velocity", "velocity ẋ / (m/s)", "residual / N").with(Series::dots("", &tp.v, &tp.residual, plot::VERMILLION)),
+        Chart::new("Residual against velocity", "velocity ẋ / (m/s)", "residual / N").with(Series::dots(
+            "",
+            &tp.v,
+            &tp.residual,
+            plot::VERMILLION,
+        )),
         false,
     );
     plot::show(
         "measure-plot-ra",
-        Chart::new("Residual against acceleration", "acceleration ẍ / (m/s²)", "residual / N").with(Series::dots("", &tp.a, &tp.residual, plot::VERMILLION)),
+        Chart::new("Residual against acceleration", "acceleration ẍ / (m/s²)", "residual / N").with(Series::dots(
+            "",
+            &tp.a,
+            &tp.residual,
+            plot::VERMILLION,
+        )),
         false,
     );
     let f: Vec<f64> = plots.equivalent.iter().map(|e| e.freq).collect();
     let col = |g: fn(&crate::identify::plots::Equivalent) -> f64| plots.equivalent.iter().map(g).collect::<Vec<f64>>();
     let equivalent = |title: &str, y_label: &str, m: Vec<f64>, model: Vec<f64>| {
-        Chart::new(title, "test frequency / Hz", y_label).with(Series::dots("measured", &f, &m, plot::INK)).with(Series::dots("model", &f, &model, plot::BLUE))
+        Chart::new(title, "test frequency / Hz", y_label).with(Series::dots("measured", &f, &m, plot::INK)).with(Series::dots(
+            "model",
+            &f,
+            &model,
+            plot::BLUE,
+        ))
     };
-    plot::show("measure-plot-beq", equivalent("Equivalent inertance b_eq(ω) (harmonic balance)", "b_eq / kg", col(|e| e.b_measured), col(|e| e.b_model)), false);
+    plot::show(
+        "measure-plot-beq",
+        equivalent("Equivalent inertance b_eq(ω) (harmonic balance)", "b_eq / kg", col(|e| e.b_measured), col(|e| e.b_model)),
+        false,
+    );
     plot::show(
         "measure-plot-ceq",
         equivalent("Equivalent damping c_eq(ω) (harmonic balance)", "c_eq / (N·s/m)", col(|e| e.c_measured), col(|e| e.c_model)),
         false,
     );
     let k: Vec<f64> = (1..=tp.residual_harmonics.len()).map(|k| k as f64).collect();
-    let mut harmonics =
-        Chart::new("Residual harmonics of the test frequency", "harmonic k", "amplitude / N").with(Series::line("", &k, &tp.residual_harmonics, plot::PURPLE));
+    let mut harmonics = Chart::new("Residual harmonics of the test frequency", "harmonic k", "amplitude / N").with(Series::line(
+        "",
+        &k,
+        &tp.residual_harmonics,
+        plot::PURPLE,
+    ));
     harmonics.series.push(Series::dots("", &k, &tp.residual_harmonics, plot::PURPLE));
     plot::show("measure-plot-harmonics", harmonics, false);
     let lag: Vec<f64> = (0..tp.whiteness.acf.len()).map(|k| k as f64).collect();
@@ -749,11 +787,20 @@ fn draw_plots() {
     );
     let tc: Vec<f64> = tp.cycles.iter().map(|c| c.t_mid).collect();
     let rc: Vec<f64> = tp.cycles.iter().map(|c| c.rms_residual).collect();
-    plot::show(
-        "measure-plot-drift",
-        Chart::new("Drift over the cycles", "time of cycle / s", "RMS residual per cycle / N").with(Series::dots("", &tc, &rc, plot::ORANGE)),
-        false,
-    );
+    if tc.is_empty() {
+        plot::clear("measure-plot-drift"); // too short a test for whole cycles
+    } else {
+        plot::show(
+            "measure-plot-drift",
+            Chart::new("Drift over the cycles", "time of cycle / s", "RMS residual per cycle / N").with(Series::dots(
+                "",
+                &tc,
+                &rc,
+                plot::ORANGE,
+            )),
+            false,
+        );
+    }
     dom::set_hidden("measure-empty", true);
 }
 
@@ -773,7 +820,11 @@ fn export_csv() {
         &["time_s", "displacement_m", "velocity_m_per_s", "acceleration_m_per_s2", "force_measured_N", "force_model_N", "residual_N"],
         &[&tp.t, &tp.x, &tp.v, &tp.a, &tp.measured, &tp.model, &tp.residual],
     );
-    export::text_file(&format!("# inerter-lab fit of {} with {} (decimated for plotting)\n{csv}", tp.file, plots.effects.join(",")), "text/csv", "inerter-fit.csv");
+    export::text_file(
+        &format!("# inerter-lab fit of {} with {} (decimated for plotting)\n{csv}", tp.file, plots.effects.join(",")),
+        "text/csv",
+        "inerter-fit.csv",
+    );
 }
 
 fn export_json() {

@@ -10,10 +10,10 @@ use wasm_bindgen::JsCast;
 mod bench;
 mod car;
 mod designer;
-mod measure;
-mod optimize;
 pub mod dom;
 pub mod export;
+mod measure;
+mod optimize;
 pub mod workers;
 
 pub struct App {
@@ -202,7 +202,9 @@ fn bind_share() {
 
 fn spawn_worker() {
     let on_error = || {
-        show_notices(&["The computation worker stopped unexpectedly; it was restarted with your loaded tests. Run the last job again.".into()]);
+        show_notices(&[
+            "The computation worker stopped unexpectedly; it was restarted with your loaded tests. Run the last job again.".into()
+        ]);
         restart_worker();
     };
     match workers::WorkerHandle::spawn(on_response, on_error) {

@@ -4,8 +4,8 @@
 //! CLI's for the same seed wherever wasm and native arithmetic agree.
 use super::{dom, scenario_changed, with_app};
 use crate::optimize::{car_problem, Evaluation, OptResult, Progress, Runner};
-use crate::scenario::{CarSettings, OptimizeScenario};
 use crate::plot::Chart;
+use crate::scenario::{CarSettings, OptimizeScenario};
 use crate::web::plot::{self, Series};
 use crate::web::protocol::{IdentifiedInerter, Request, Response};
 use crate::InputError;
@@ -176,7 +176,16 @@ fn start() {
         let mut p = p.borrow_mut();
         p.next_run += 1;
         let run = p.next_run;
-        p.job = Some(Job { run, runner, settings, identified, recheck: opt.recheck, started_ms: now_ms(), slots: Vec::new(), history: Vec::new() });
+        p.job = Some(Job {
+            run,
+            runner,
+            settings,
+            identified,
+            recheck: opt.recheck,
+            started_ms: now_ms(),
+            slots: Vec::new(),
+            history: Vec::new(),
+        });
         run
     });
     dom::set_attr("optimize-progress", "value", "0");
@@ -290,9 +299,12 @@ fn draw_convergence() {
     };
     plot::show(
         "optimize-plot",
-        Chart::new(title, "generation", "objective J (eq. 24)")
-            .with(Series::line("best", &g, &best, plot::BLUE))
-            .with(Series::line("population mean", &g, &mean, plot::ORANGE)),
+        Chart::new(title, "generation", "objective J (eq. 24)").with(Series::line("best", &g, &best, plot::BLUE)).with(Series::line(
+            "population mean",
+            &g,
+            &mean,
+            plot::ORANGE,
+        )),
         false,
     );
     dom::set_hidden("optimize-empty", true);
@@ -314,7 +326,10 @@ fn finish() {
     let Some(job) = POOL.with(|p| p.borrow_mut().job.take()) else { return };
     let result: OptResult = job.runner.result();
     dom::set_hidden("optimize-cancel", true);
-    dom::set_text("optimize-status", &format!("{} generations in {:.1} s; re-checking on {} fresh roads…", result.generations, result.seconds, job.recheck));
+    dom::set_text(
+        "optimize-status",
+        &format!("{} generations in {:.1} s; re-checking on {} fresh roads…", result.generations, result.seconds, job.recheck),
+    );
     let (settings, identified, recheck) = (job.settings, job.identified, job.recheck);
     super::send(super::Job::Optimize, |id| Request::OptimizeSummary { id, settings, identified, result, recheck });
 }
