@@ -122,4 +122,54 @@ export const layoutTests = [
       if (found.length) throw new Error(found.length + ' layout problems:\n  ' + found.slice(0, 40).join('\n  '));
     },
   },
+  {
+    name: 'plots: hover and arrow keys read values off a plot, drag zooms, double-click resets',
+    async run({ base }) {
+      const { ctx, close } = await launch(1000, 2);
+      try {
+        const { page, errors } = await openPage(ctx, base);
+        await openSection(page, 'bench');
+        const c = page.locator('#bench-plot-time');
+        const box = await c.boundingBox();
+        await page.mouse.move(box.x + box.width * 0.5, box.y + box.height * 0.6);
+        const text = await page.textContent('#bench-plot-time-readout');
+        if (!/time t = .*nonlinear model: /.test(text)) throw new Error('hover readout: ' + JSON.stringify(text));
+        // The crosshair is on the overlay; the plot itself is not redrawn.
+        const ink = await page.evaluate(() => {
+          const h = document.getElementById('bench-plot-time-hover');
+          const d = h.getContext('2d').getImageData(0, 0, h.width, h.height).data;
+          let n = 0; for (let i = 3; i < d.length; i += 4) if (d[i] > 0) n++;
+          return { n, w: h.width, cw: document.getElementById('bench-plot-time').width };
+        });
+        if (ink.n < 100 || ink.w !== ink.cw) throw new Error('overlay: ' + JSON.stringify(ink));
+        // Keyboard: focus the plot, step with the arrow keys.
+        await page.mouse.move(0, 0);
+        await c.focus();
+        await page.keyboard.press('ArrowRight');
+        await page.keyboard.press('ArrowRight');
+        const keyText = await page.textContent('#bench-plot-time-readout');
+        if (!/time t = 0\.0/.test(keyText)) throw new Error('keyboard readout: ' + JSON.stringify(keyText));
+        // Drag over the middle fifth: the time axis zooms in, double-click resets it.
+        const firstTick = async () => page.evaluate(() => document.getElementById('bench-plot-time').getAttribute('data-size'));
+        const pixels = () => page.evaluate(() => document.getElementById('bench-plot-time').toDataURL());
+        const before = await pixels();
+        await page.mouse.move(box.x + box.width * 0.4, box.y + box.height * 0.5);
+        await page.mouse.down();
+        await page.mouse.move(box.x + box.width * 0.6, box.y + box.height * 0.5, { steps: 4 });
+        await page.mouse.up();
+        await page.mouse.move(0, 0);
+        if (before === await pixels()) throw new Error('drag did not zoom');
+        await page.mouse.dblclick(box.x + box.width * 0.5, box.y + box.height * 0.5);
+        await page.mouse.move(0, 0);
+        if (before !== await pixels()) throw new Error('double-click did not reset the zoom');
+        if ((await firstTick()) !== `${Math.round(box.width - 2) * 2}x${Math.round(box.height - 2) * 2}`) {
+          // box includes the 1 px border on each side
+          throw new Error('backing store after zoom: ' + (await firstTick()));
+        }
+        if (errors.length) throw new Error('page errors: ' + errors.join(' | '));
+      } finally {
+        await close();
+      }
+    },
+  },
 ];
