@@ -9,6 +9,7 @@ pub mod bench;
 pub mod benchmarks;
 pub mod car;
 pub mod effects;
+pub mod history;
 pub mod identify;
 pub mod inerter;
 pub mod optimize;

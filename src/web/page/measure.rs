@@ -35,10 +35,8 @@ pub struct MeasureUi {
     pub plots: Option<DiagnosticPlots>,
     pub diagnosis: Option<Diagnosis>,
     pub waterfall: Vec<Step>,
-    /// Models before each change, for undo.
-    pub undo: Vec<String>,
-    /// Models undone, for redo.
-    pub redo: Vec<String>,
+    /// Model changes, for undo and redo.
+    pub history: crate::history::History<String>,
     /// ΔBIC of the suggestion being added (kept until its fit arrives).
     pub pending_delta_bic: Option<f64>,
     /// The user's files as read, so a restarted worker (cancel, crash) gets them back.
@@ -163,8 +161,7 @@ fn load_sample(name: &str) {
         app.scenario.measure.sample = name.clone();
         app.scenario.measure.files.clear();
         app.measure.waterfall.clear();
-        app.measure.undo.clear();
-        app.measure.redo.clear();
+        app.measure.history.clear();
         app.measure.files.clear();
         app.measure.diagnosis = None;
     });
@@ -400,8 +397,7 @@ fn set_model(effects: String, delta_bic: Option<f64>) {
         return;
     }
     with_app(|app| {
-        app.measure.undo.push(old);
-        app.measure.redo.clear();
+        app.measure.history.changed(old);
         app.scenario.measure.effects = effects;
         app.measure.pending_delta_bic = delta_bic;
         app.measure.diagnosis = None;
@@ -415,10 +411,9 @@ fn set_model(effects: String, delta_bic: Option<f64>) {
 }
 
 fn undo() {
-    let Some(prev) = with_app(|app| app.measure.undo.pop()) else { return };
     let current = current_effects();
+    let Some(prev) = with_app(|app| app.measure.history.undo(current)) else { return };
     with_app(|app| {
-        app.measure.redo.push(current);
         app.scenario.measure.effects = prev;
         app.measure.waterfall.pop();
         app.measure.waterfall.pop(); // the refit below adds the step back
@@ -430,10 +425,9 @@ fn undo() {
 }
 
 fn redo() {
-    let Some(next) = with_app(|app| app.measure.redo.pop()) else { return };
     let current = current_effects();
+    let Some(next) = with_app(|app| app.measure.history.redo(current)) else { return };
     with_app(|app| {
-        app.measure.undo.push(current);
         app.scenario.measure.effects = next;
         app.measure.pending_delta_bic = None;
     });
