@@ -2,7 +2,7 @@
 //! scale — the cylinder (radius r2) with the piston and the through rod (r1), the helical
 //! channel (tube radius r3) coiled at helix radius r4 with pitch h for n turns, and the two
 //! transition sections (length l0, drawn schematically) joining the cylinder's ends to it.
-use super::{Texts, GREY, INK, SKY};
+use super::{GREY, INK, SKY};
 use crate::inerter::Geometry;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -13,19 +13,10 @@ const STEEL: RGBColor = RGBColor(140, 146, 158);
 
 /// Draws `g` on `root`; `scale` is the device pixel ratio.
 pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, scale: f64, g: &Geometry) -> Result<(), String> {
-    let s = scale.max(0.5);
+    let (tx, w, h, y) = super::begin(root, scale, "Section through the inerter, to scale (transition sections schematic)")?;
+    let s = tx.scale;
     let px = |v: f64| (v * s).round() as i32;
-    let (w, h) = root.dim_in_pixel();
-    let (w, h) = (w as i32, h as i32);
-    root.fill(&WHITE).map_err(|e| e.to_string())?;
-    let tx = Texts { root, scale: s };
     let pad = px(6.0);
-    let title = tx.style(14.0, &INK, HPos::Center, VPos::Top);
-    let mut y = pad;
-    for line in tx.wrap2("Section through the inerter, to scale (transition sections schematic)", w - 2 * pad, &title) {
-        tx.draw(&line, &title, (w / 2, y))?;
-        y += tx.size("Ag", &title).1 + px(3.0);
-    }
     // The key: every dimension with its value, wrapped over as many rows as the width needs.
     let key_style = tx.style(11.0, &INK, HPos::Left, VPos::Top);
     let mm = |v: f64| format!("{} mm", super::format::readout(v * 1000.0));

@@ -275,24 +275,29 @@ impl<DB: DrawingBackend> Texts<'_, DB> {
     }
 }
 
-/// Lays out and draws `chart` on `root`; `scale` is the device pixel ratio.
-pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, scale: f64, chart: &Chart) -> Result<Frame, String> {
-    let s = scale.max(0.5);
-    let px = |v: f64| (v * s).round() as i32;
+/// Clears the canvas and draws the title (one or two lines, centred): the texts, the size in
+/// pixels and the height used.
+fn begin<'a, DB: DrawingBackend>(root: &'a DrawingArea<DB, Shift>, scale: f64, title: &str) -> Result<(Texts<'a, DB>, i32, i32, i32), String> {
+    let tx = Texts { root, scale: scale.max(0.5) };
     let (w, h) = root.dim_in_pixel();
     let (w, h) = (w as i32, h as i32);
     root.fill(&WHITE).map_err(|e| e.to_string())?;
-    let tx = Texts { root, scale: s };
-    let pad = px(6.0);
-    let mut y = pad;
-
-    // Title: one or two lines, centred.
-    let title_style = tx.style(14.0, &INK, HPos::Center, VPos::Top);
-    for line in tx.wrap2(&chart.title, w - 2 * pad, &title_style) {
-        let lh = tx.size("Ag", &title_style).1;
-        tx.draw(&line, &title_style, (w / 2, y))?;
-        y += lh + px(3.0);
+    let gap = (3.0 * tx.scale).round() as i32;
+    let mut y = (6.0 * tx.scale).round() as i32;
+    let style = tx.style(14.0, &INK, HPos::Center, VPos::Top);
+    for line in tx.wrap2(title, w - 2 * y, &style) {
+        tx.draw(&line, &style, (w / 2, y))?;
+        y += tx.size("Ag", &style).1 + gap;
     }
+    Ok((tx, w, h, y))
+}
+
+/// Lays out and draws `chart` on `root`; `scale` is the device pixel ratio.
+pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, scale: f64, chart: &Chart) -> Result<Frame, String> {
+    let (tx, w, h, mut y) = begin(root, scale, &chart.title)?;
+    let s = tx.scale;
+    let px = |v: f64| (v * s).round() as i32;
+    let pad = px(6.0);
 
     // Legend: its own band of rows under the title, never on the data.
     let legend_style = tx.style(11.0, &INK, HPos::Left, VPos::Top);
