@@ -1,0 +1,211 @@
+//! The scenario: everything a user set, as one versioned serde struct. The URL fragment is its
+//! encoding: `#v=1&section=bench&geometry.r3=0.006&bench.test=sine-12hz`, only values that
+//! differ from the defaults, dotted paths into the struct, so a teacher can edit it by hand.
+//! Sections added later extend this struct with `#[serde(default)]` fields; old links keep working.
+use crate::bench::{BenchTest, Wave};
+use crate::inerter::Geometry;
+use serde::{Deserialize, Serialize};
+
+/// Current scenario format version. Bump when a field changes meaning; keep `migrate` honest.
+pub const VERSION: u32 = 1;
+
+/// Longest fragment accepted (characters); longer ones are refused as damaged.
+pub const MAX_FRAGMENT_LEN: usize = 16 * 1024;
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Scenario {
+    pub v: u32,
+    /// Which section of the page is open.
+    pub section: Section,
+    pub geometry: Geometry,
+    pub bench: BenchScenario,
+    pub measure: MeasureScenario,
+    pub car: CarSettings,
+    pub optimize: OptimizeScenario,
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        Self {
+            v: VERSION,
+            section: Section::Designer,
+            geometry: Geometry::default(),
+            bench: BenchScenario::default(),
+            measure: MeasureScenario::default(),
+            car: CarSettings::default(),
+            optimize: OptimizeScenario::default(),
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Section {
+    Designer,
+    Bench,
+    Measure,
+    Car,
+    Optimize,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BenchScenario {
+    /// A protocol test name (`sine-12hz`) or `custom` (then wave/freq/amp apply).
+    pub test: String,
+    pub wave: Wave,
+    pub freq: f64,
+    pub amp: f64,
+    /// Effects of the "nonlinear" model, as for `--effects`.
+    pub effects: String,
+    /// Show eq. 14's printed C1·ẋ² instead of C1·ẋ·|ẋ|.
+    pub as_printed: bool,
+}
+
+impl Default for BenchScenario {
+    fn default() -> Self {
+        Self { test: "sine-0.5hz".into(), wave: Wave::Sine, freq: 0.5, amp: 0.02, effects: "paper".into(), as_printed: false }
+    }
+}
+
+impl BenchScenario {
+    /// The bench test this scenario names.
+    pub fn bench_test(&self) -> BenchTest {
+        match crate::bench::protocol::find(&self.test) {
+            Some(p) => p.test,
+            None => BenchTest { wave: self.wave, freq: self.freq, amp: self.amp, duration: 0.0, rate: 1000.0 },
+        }
+    }
+}
+
+/// Measurement section: which data and which model. User files are not in the URL, only
+/// their names (so a reopened link can say what to load again).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MeasureScenario {
+    /// A built-in sample campaign, by name (empty: none).
+    pub sample: String,
+    /// The current model, as for `--effects` (empty: the paper's model).
+    pub effects: String,
+    /// Names of user files that were loaded when the link was made.
+    pub files: Vec<String>,
+}
+
+/// Suspension section: the design, the vehicle, the inerter and the road (SPEC "Full car").
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CarSettings {
+    /// Main spring k1, N/m.
+    pub k1: f64,
+    /// Deputy spring k2, N/m.
+    pub k2: f64,
+    /// Damper c, N·s/m.
+    pub c: f64,
+    pub vehicle: crate::car::Vehicle,
+    /// `paper` (b, C1, C2, f0 of the bench inerter), `ideal` (b only) or `identified` (the
+    /// measurement section's fit, when there is one).
+    pub inerter: String,
+    /// Vehicle speed V, m/s.
+    pub speed: f64,
+    /// Road gain (1 = eq. 25 literally).
+    pub gain: f64,
+    /// `independent`, `identical` or `four`.
+    pub tracks: String,
+    pub seed: u64,
+    /// Record length, s.
+    pub duration: f64,
+}
+
+impl Default for CarSettings {
+    fn default() -> Self {
+        let d = crate::car::SuspensionDesign::INITIAL;
+        Self {
+            k1: d.k1,
+            k2: d.k2,
+            c: d.c,
+            vehicle: crate::car::Vehicle::default(),
+            inerter: "paper".into(),
+            speed: 20.0,
+            gain: 1.0,
+            tracks: "independent".into(),
+            seed: 1,
+            duration: 25.0,
+        }
+    }
+}
+
+impl CarSettings {
+    pub fn design(&self) -> crate::car::SuspensionDesign {
+        crate::car::SuspensionDesign { k1: self.k1, k2: self.k2, c: self.c }
+    }
+
+    /// The car scenario these settings describe, with `inerter` as the car's inerter.
+    pub fn car_scenario(&self, inerter: crate::car::InerterLaw) -> Result<crate::car::CarScenario, crate::InputError> {
+        let mut sc = crate::car::CarScenario { inerter, vehicle: self.vehicle, duration: self.duration, ..Default::default() };
+        sc.road.speed = self.speed;
+        sc.road.gain = self.gain;
+        sc.road.tracks = crate::car::Tracks::parse(&self.tracks)?;
+        sc.road.seed = self.seed;
+        sc.validate()?;
+        self.design().validate()?;
+        Ok(sc)
+    }
+}
+
+/// Optimiser section (eqs. 21–24). The road is the Suspension section's (gain, tracks, speed,
+/// duration); its seed is `seed`, as in `inerter-lab optimize --seed`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct OptimizeScenario {
+    /// `qga`, `ga` or `de`.
+    pub algo: String,
+    pub pop: usize,
+    pub gens: usize,
+    pub seed: u64,
+    /// Fresh roads the best design is re-checked on.
+    pub recheck: usize,
+}
+
+impl Default for OptimizeScenario {
+    fn default() -> Self {
+        Self { algo: "qga".into(), pop: 100, gens: 200, seed: 1, recheck: 5 }
+    }
+}
+
+impl OptimizeScenario {
+    pub fn settings(&self) -> Result<crate::optimize::OptimizeSettings, crate::InputError> {
+        let s = crate::optimize::OptimizeSettings { algo: self.algo.parse()?, pop: self.pop, gens: self.gens, seed: self.seed, ..Default::default() };
+        s.validate()?;
+        if self.recheck > 100 {
+            return Err(crate::InputError::new("recheck", "at most 100 fresh roads"));
+        }
+        Ok(s)
+    }
+}
+
+mod fragment;
+mod presets;
+pub use fragment::Notice;
+pub use presets::{presets, Preset};
+
+impl Scenario {
+    /// Checks values a user could have typed into a link. Returns the first problem.
+    pub fn validate(&self) -> Result<(), crate::InputError> {
+        self.geometry.validate()?;
+        self.bench.bench_test().validate()?;
+        crate::effects::Model::parse(&self.bench.effects)?;
+        if !self.measure.effects.is_empty() {
+            crate::effects::Model::parse(&self.measure.effects)?;
+        }
+        if !["paper", "ideal", "identified"].contains(&self.car.inerter.as_str()) {
+            return Err(crate::InputError::new("car.inerter", "must be paper, ideal or identified"));
+        }
+        self.car.car_scenario(crate::car::InerterLaw::paper())?;
+        self.optimize.settings()?;
+        if !self.measure.sample.is_empty() && !crate::identify::samples::list().iter().any(|s| s.name == self.measure.sample) {
+            return Err(crate::InputError::new("measure.sample", format!("no built-in campaign named '{}'", self.measure.sample)));
+        }
+        Ok(())
+    }
+}
