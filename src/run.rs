@@ -5,7 +5,7 @@ use crate::car::{self, InerterLaw, Road, SuspensionDesign};
 use crate::effects::Model;
 use crate::identify::FitReport;
 use crate::inerter::{ChannelFlow, Geometry};
-use crate::scenario::{CarSettings, Scenario};
+use crate::scenario::{CarSettings, InerterChoice, Scenario};
 use crate::InputError;
 use serde::{Deserialize, Serialize};
 
@@ -65,9 +65,9 @@ pub fn bench(s: &Scenario, progress: &mut dyn FnMut(f64, &str)) -> Result<BenchR
 /// The car's inerter as the settings choose it: the paper's nonlinear one, the ideal one, or
 /// the one identified from measurements (an error without one).
 pub fn chosen_inerter(settings: &CarSettings, identified: Option<&IdentifiedInerter>) -> Result<InerterLaw, InputError> {
-    match settings.inerter.as_str() {
-        "ideal" => Ok(InerterLaw::ideal(InerterLaw::paper().b)),
-        "identified" => {
+    match settings.inerter {
+        InerterChoice::Ideal => Ok(InerterLaw::ideal(InerterLaw::paper().b)),
+        InerterChoice::Identified => {
             let id = identified.ok_or_else(|| {
                 InputError::new("car.inerter", "no identified inerter: fit measurements in the Measurements section first")
             })?;
@@ -78,7 +78,7 @@ pub fn chosen_inerter(settings: &CarSettings, identified: Option<&IdentifiedIner
             }
             InerterLaw::from_model(&model, &p).map_err(|e| InputError::new("car.inerter", e.to_string()))
         }
-        _ => Ok(InerterLaw::paper()),
+        InerterChoice::Paper => Ok(InerterLaw::paper()),
     }
 }
 

@@ -98,7 +98,7 @@ fn random_scenarios_survive_the_url_round_trip() {
         s.car.seed = rng.random_range(0..1_000_000);
         s.car.gain = rng.random_range(0.05..2.0);
         s.optimize.pop = rng.random_range(4..200);
-        s.optimize.algo = ["qga", "ga", "de"][rng.random_range(0..3)].into();
+        s.optimize.algo = inerter_lab::optimize::Algo::ALL[rng.random_range(0..3)];
         s.measure.files = (0..rng.random_range(0..3)).map(|i| format!("test {i}, 50% & co.csv")).collect();
         if s.validate().is_err() {
             continue; // e.g. a channel wider than its pitch: not a scenario a user can make

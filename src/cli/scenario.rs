@@ -56,7 +56,7 @@ pub fn run(a: Args) -> Result<Report, CliError> {
         r("C1", format!("{:.4}", d.c1), "N·s²/m²"),
         r("C2", format!("{:.4}", d.c2), "N·s/m"),
         r(&format!("bench force amplitude ({})", test.label()), format!("{amplitude:.2}"), "N"),
-        r(&format!("car RMS heave ({} inerter)", s.car.inerter), format!("{:.4}", m.rms.heave), "m/s²"),
+        r(&format!("car RMS heave ({} inerter)", s.car.inerter.as_str()), format!("{:.4}", m.rms.heave), "m/s²"),
         r("car RMS pitch", format!("{:.4}", m.rms.pitch), "rad/s²"),
         r("car RMS roll", format!("{:.4}", m.rms.roll), "rad/s²"),
     ];

@@ -92,6 +92,36 @@ pub struct MeasureScenario {
     pub files: Vec<String>,
 }
 
+/// The car's inerter (in links and JSON: `paper`, `ideal`, `identified`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum InerterChoice {
+    /// b, C1, C2 and f0 of the bench inerter (Table 1, eq. 14).
+    Paper,
+    /// b only.
+    Ideal,
+    /// The Measurements section's fit, when there is one.
+    Identified,
+}
+
+impl InerterChoice {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Paper => "paper",
+            Self::Ideal => "ideal",
+            Self::Identified => "identified",
+        }
+    }
+    pub fn parse(s: &str) -> Result<Self, crate::InputError> {
+        match s.trim() {
+            "paper" => Ok(Self::Paper),
+            "ideal" => Ok(Self::Ideal),
+            "identified" => Ok(Self::Identified),
+            o => Err(crate::InputError::new("car.inerter", format!("'{o}' is not one of paper, ideal, identified"))),
+        }
+    }
+}
+
 /// Suspension section: the design, the vehicle, the inerter and the road (SPEC "Full car").
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -103,15 +133,12 @@ pub struct CarSettings {
     /// Damper c, N·s/m.
     pub c: f64,
     pub vehicle: crate::car::Vehicle,
-    /// `paper` (b, C1, C2, f0 of the bench inerter), `ideal` (b only) or `identified` (the
-    /// measurement section's fit, when there is one).
-    pub inerter: String,
+    pub inerter: InerterChoice,
     /// Vehicle speed V, m/s.
     pub speed: f64,
     /// Road gain (1 = eq. 25 literally).
     pub gain: f64,
-    /// `independent`, `identical` or `four`.
-    pub tracks: String,
+    pub tracks: crate::car::Tracks,
     pub seed: u64,
     /// Record length, s.
     pub duration: f64,
@@ -125,10 +152,10 @@ impl Default for CarSettings {
             k2: d.k2,
             c: d.c,
             vehicle: crate::car::Vehicle::default(),
-            inerter: "paper".into(),
+            inerter: InerterChoice::Paper,
             speed: 20.0,
             gain: 1.0,
-            tracks: "independent".into(),
+            tracks: crate::car::Tracks::Independent,
             seed: 1,
             duration: 25.0,
         }
@@ -145,7 +172,7 @@ impl CarSettings {
         let mut sc = crate::car::CarScenario { inerter, vehicle: self.vehicle, duration: self.duration, ..Default::default() };
         sc.road.speed = self.speed;
         sc.road.gain = self.gain;
-        sc.road.tracks = crate::car::Tracks::parse(&self.tracks)?;
+        sc.road.tracks = self.tracks;
         sc.road.seed = self.seed;
         sc.validate()?;
         self.design().validate()?;
@@ -158,8 +185,7 @@ impl CarSettings {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct OptimizeScenario {
-    /// `qga`, `ga` or `de`.
-    pub algo: String,
+    pub algo: crate::optimize::Algo,
     pub pop: usize,
     pub gens: usize,
     pub seed: u64,
@@ -169,13 +195,13 @@ pub struct OptimizeScenario {
 
 impl Default for OptimizeScenario {
     fn default() -> Self {
-        Self { algo: "qga".into(), pop: 100, gens: 200, seed: 1, recheck: 5 }
+        Self { algo: crate::optimize::Algo::Qga, pop: 100, gens: 200, seed: 1, recheck: 5 }
     }
 }
 
 impl OptimizeScenario {
     pub fn settings(&self) -> Result<crate::optimize::OptimizeSettings, crate::InputError> {
-        let s = crate::optimize::OptimizeSettings { algo: self.algo.parse()?, pop: self.pop, gens: self.gens, seed: self.seed, ..Default::default() };
+        let s = crate::optimize::OptimizeSettings { algo: self.algo, pop: self.pop, gens: self.gens, seed: self.seed, ..Default::default() };
         s.validate()?;
         if self.recheck > 100 {
             return Err(crate::InputError::new("recheck", "at most 100 fresh roads"));
@@ -197,9 +223,6 @@ impl Scenario {
         crate::effects::Model::parse(&self.bench.effects)?;
         if !self.measure.effects.is_empty() {
             crate::effects::Model::parse(&self.measure.effects)?;
-        }
-        if !["paper", "ideal", "identified"].contains(&self.car.inerter.as_str()) {
-            return Err(crate::InputError::new("car.inerter", "must be paper, ideal or identified"));
         }
         self.car.car_scenario(crate::car::InerterLaw::paper())?;
         self.optimize.settings()?;

@@ -19,7 +19,7 @@ pub fn presets() -> Vec<Preset> {
     };
     let calibrated = |s: &mut Scenario| {
         s.car.gain = crate::car::audit::PAPER_CALIBRATED_GAIN;
-        s.car.tracks = crate::car::audit::PAPER_CALIBRATED_TRACKS.as_str().into();
+        s.car.tracks = crate::car::audit::PAPER_CALIBRATED_TRACKS;
     };
     vec![
         Preset { name: "Table 1", what: "the designed inerter: b, C1, C2 from the channel geometry", scenario: Scenario::default() },

@@ -55,8 +55,8 @@ pub fn bind() {
         dom::set_hidden("car-cancel", true);
         dom::set_text("car-status", "Cancelled.");
     });
-    dom::on("car-preset-literal", "click", |_| preset(1.0, "independent"));
-    dom::on("car-preset-calibrated", "click", |_| preset(PAPER_CALIBRATED_GAIN, PAPER_CALIBRATED_TRACKS.as_str()));
+    dom::on("car-preset-literal", "click", |_| preset(1.0, crate::car::Tracks::Independent));
+    dom::on("car-preset-calibrated", "click", |_| preset(PAPER_CALIBRATED_GAIN, PAPER_CALIBRATED_TRACKS));
     dom::on("car-design-initial", "click", |_| design(crate::car::SuspensionDesign::INITIAL));
     dom::on("car-design-table3", "click", |_| design(crate::car::SuspensionDesign::TABLE3));
     dom::on("car-export-png", "click", |_| {
@@ -76,14 +76,14 @@ pub fn load() {
     for (name, _, _) in Vehicle::INPUTS {
         dom::set_value(&format!("car-v-{name}"), &format!("{}", field(&s.vehicle, name)));
     }
-    dom::set_value("car-inerter", &s.inerter);
-    dom::set_value("car-tracks", &s.tracks);
+    dom::set_value("car-inerter", s.inerter.as_str());
+    dom::set_value("car-tracks", s.tracks.as_str());
 }
 
-fn preset(gain: f64, tracks: &str) {
+fn preset(gain: f64, tracks: crate::car::Tracks) {
     with_app(|app| {
         app.scenario.car.gain = gain;
-        app.scenario.car.tracks = tracks.to_string();
+        app.scenario.car.tracks = tracks;
     });
     load();
     scenario_changed();
@@ -111,8 +111,8 @@ fn read_inputs() -> Result<CarSettings, InputError> {
     for (name, _, _) in Vehicle::INPUTS {
         set_field(&mut s.vehicle, name, num(&format!("car-v-{name}"), name)?);
     }
-    s.inerter = dom::input_value("car-inerter");
-    s.tracks = dom::input_value("car-tracks");
+    s.inerter = crate::scenario::InerterChoice::parse(&dom::input_value("car-inerter"))?;
+    s.tracks = crate::car::Tracks::parse(&dom::input_value("car-tracks"))?;
     s.car_scenario(crate::car::InerterLaw::paper())?;
     Ok(s)
 }

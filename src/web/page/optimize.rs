@@ -122,7 +122,7 @@ pub fn bind() {
 
 pub fn load() {
     let s = with_app(|app| app.scenario.optimize.clone());
-    dom::set_value("optimize-algo", &s.algo);
+    dom::set_value("optimize-algo", s.algo.id());
     dom::set_value("optimize-pop", &s.pop.to_string());
     dom::set_value("optimize-gens", &s.gens.to_string());
     dom::set_value("optimize-seed", &s.seed.to_string());
@@ -135,7 +135,7 @@ fn read_inputs() -> Result<OptimizeScenario, InputError> {
         t.trim().parse::<usize>().map_err(|_| InputError::new(name, format!("'{t}' is not a whole number")))
     };
     let s = OptimizeScenario {
-        algo: dom::input_value("optimize-algo"),
+        algo: dom::input_value("optimize-algo").parse()?,
         pop: int("optimize-pop", "pop")?,
         gens: int("optimize-gens", "gens")?,
         seed: int("optimize-seed", "seed")? as u64,
