@@ -1,0 +1,214 @@
+//! Fit and diagnosis: the requests and what their answers show (report, suggestions, cards).
+use super::*;
+
+/// The current model and geometry for a fit, or `None` (with a message) when nothing is loaded.
+pub(super) fn fit_inputs() -> Option<(String, crate::inerter::Geometry)> {
+    if with_app(|app| app.measure.tests.is_empty()) {
+        dom::set_text("measure-status", "Load bench tests first (your CSV files or a sample campaign).");
+        return None;
+    }
+    Some((current_effects(), with_app(|app| app.scenario.geometry)))
+}
+
+pub(super) fn fit() {
+    let Some((effects, geometry)) = fit_inputs() else { return };
+    busy(true, "Fitting…");
+    send(Job::Fit, |id| Request::Fit { id, effects, geometry });
+}
+
+pub(super) fn diagnose() {
+    let Some((effects, geometry)) = fit_inputs() else { return };
+    busy(true, "Diagnosing: fitting the model plus each missing effect…");
+    dom::clear("diagnose-suggestions");
+    dom::set_text("diagnose-verdict", "");
+    send(Job::Fit, |id| Request::Diagnose { id, effects, geometry });
+}
+
+pub(super) fn busy(on: bool, message: &str) {
+    dom::set_hidden("measure-progress", !on);
+    dom::set_hidden("measure-cancel", !on);
+    if on {
+        dom::set_attr("measure-progress", "value", "0");
+    }
+    for id in ["fit-run", "diagnose-run"] {
+        if let Some(b) = dom::by_id(id) {
+            if on {
+                let _ = b.set_attribute("disabled", "");
+            } else {
+                let _ = b.remove_attribute("disabled");
+            }
+        }
+    }
+    dom::set_text("measure-status", message);
+}
+
+pub fn progress(fraction: f64, message: &str) {
+    dom::set_attr("measure-progress", "value", &format!("{fraction}"));
+    dom::set_text("measure-status", &format!("{:.0} % — {message}", 100.0 * fraction));
+}
+
+pub fn show_error(e: &InputError) {
+    busy(false, &format!("Not run: {e}"));
+}
+
+pub fn show_fit(report: FitReport, plots: DiagnosticPlots) {
+    busy(false, "");
+    let effects = current_effects();
+    with_app(|app| {
+        let delta_bic = app.measure.pending_delta_bic.take();
+        app.measure.waterfall.push(Step {
+            effects: effects.clone(),
+            nrmse: report.nrmse,
+            params: report.params.len(),
+            delta_bic,
+            held_out: None,
+        });
+    });
+    show_report(&report);
+    with_app(|app| {
+        app.measure.report = Some(report);
+        app.measure.plots = Some(plots);
+    });
+    draw_waterfall();
+    draw_plots();
+}
+
+pub fn show_diagnosis(diagnosis: Diagnosis, plots: DiagnosticPlots) {
+    busy(false, "");
+    show_report(&diagnosis.fit);
+    dom::set_text("diagnose-verdict", &diagnosis.verdict);
+    dom::set_text("diagnose-criterion", &format!("Criterion: {}", diagnosis.criterion));
+    dom::clear("diagnose-suggestions");
+    if let Some(ol) = dom::by_id("diagnose-suggestions") {
+        for s in &diagnosis.suggestions {
+            let li = dom::element("li", "");
+            let _ = li.set_attribute("data-testid", "diagnose-suggestion");
+            let _ = li.set_attribute("data-effect", &s.effect);
+            let title = crate::effects::lookup(&s.effect).map(|e| e.info().title).unwrap_or("");
+            let _ = li.append_child(&dom::element("strong", &format!("{title} ({})", s.effect)));
+            let _ = li.append_child(&dom::element("span", &format!("  NRMSE {:.4}, ΔBIC {:.0}", s.nrmse, s.delta_bic)));
+            if !s.equally_good_with.is_empty() {
+                let _ = li.append_child(&dom::element(
+                    "em",
+                    &format!("  — fits as well as: {} (not separable on these data)", s.equally_good_with.join(", ")),
+                ));
+            }
+            let _ = li.append_child(&dom::element("p", &s.evidence));
+            if let Some(info) = crate::effects::lookup(&s.effect).map(|e| e.info()) {
+                let _ = li.append_child(&effect_card(&info, true));
+            }
+            let b = dom::element("button", &format!("Add {} and refit", s.effect));
+            let _ = b.set_attribute("type", "button");
+            let _ = b.set_attribute("data-testid", "diagnose-add");
+            let (effect, dbic) = (s.effect.clone(), s.delta_bic);
+            dom::on_element(&b, "click", move |_| add_effect(&effect, Some(dbic)));
+            let _ = li.append_child(&b);
+            let _ = ol.append_child(&li);
+        }
+    }
+    dom::clear("diagnose-indistinguishable");
+    if let Some(ul) = dom::by_id("diagnose-indistinguishable") {
+        for i in &diagnosis.indistinguishable {
+            let _ = ul.append_child(&dom::element("li", &format!("{} ≈ {}: {}", i.a, i.b, i.why)));
+        }
+    }
+    // Every candidate tried, for the curious.
+    dom::clear("diagnose-candidates");
+    if let Some(tb) = dom::by_id("diagnose-candidates") {
+        for c in &diagnosis.candidates {
+            let tr = dom::element("tr", "");
+            for cell in [
+                c.effect.clone(),
+                format!("{:.4}", c.nrmse),
+                format!("{:.1}", c.delta_bic),
+                if c.earns { "yes".into() } else { "no".into() },
+            ] {
+                let _ = tr.append_child(&dom::element("td", &cell));
+            }
+            let _ = tb.append_child(&tr);
+        }
+    }
+    with_app(|app| {
+        app.measure.diagnosis = Some(diagnosis);
+        app.measure.plots = Some(plots);
+    });
+    draw_plots();
+}
+
+/// An effect explained without hover (touch screens): the physics, its fingerprint in the
+/// loops, the reference; a tap opens it.
+pub(super) fn effect_card(info: &crate::effects::EffectInfo, open: bool) -> web_sys::Element {
+    let d = dom::element("details", "");
+    d.set_class_name("card");
+    let _ = d.set_attribute("data-testid", "effect-card");
+    if open {
+        let _ = d.set_attribute("open", "");
+    }
+    let _ = d.append_child(&dom::element("summary", &format!("What is {}?", info.title.to_lowercase())));
+    for (what, text) in [("Physics", info.explanation), ("Fingerprint in the loops", info.fingerprint), ("Reference", info.reference)] {
+        if text.is_empty() {
+            continue;
+        }
+        let p = dom::element("p", "");
+        let _ = p.append_child(&dom::element("b", &format!("{what}: ")));
+        let _ = p.append_child(&dom::element("span", text));
+        let _ = d.append_child(&p);
+    }
+    d
+}
+
+pub(super) fn add_effect(effect: &str, delta_bic: Option<f64>) {
+    let effects = current_effects();
+    let mut ids = model_ids(&effects);
+    let Some(e) = crate::effects::lookup(effect) else { return };
+    ids.push(e.info().id);
+    let ids = Model::from_ids(&ids).ids();
+    set_model(normalise(&ids), delta_bic);
+}
+
+pub(super) fn show_report(r: &FitReport) {
+    dom::set_text("fit-nrmse", &format!("{:.5}", r.nrmse));
+    dom::set_text("fit-nrmse-pct", &format!("{:.2} %", 100.0 * r.nrmse));
+    dom::set_text("fit-noise", &format!("{:.5}", r.noise_floor));
+    dom::set_text("fit-model", &r.effects.join(" + "));
+    dom::clear("fit-params");
+    if let Some(tb) = dom::by_id("fit-params") {
+        for p in &r.params {
+            let tr = dom::element("tr", "");
+            let ratio = if p.prior.abs() > 0.0 { format!("{:.2}×", p.value / p.prior) } else { String::new() };
+            let se = if p.std_error.is_finite() { format!("± {}", sig(p.std_error)) } else { "—".into() };
+            let flag = if p.at_bound { "at bound" } else { "" };
+            for cell in [p.name.clone(), sig(p.value), se, sig(p.prior), ratio, p.unit.clone(), p.effect.clone(), flag.to_string()] {
+                let _ = tr.append_child(&dom::element("td", &cell));
+            }
+            let _ = tb.append_child(&tr);
+        }
+    }
+    dom::clear("fit-tests");
+    if let Some(tb) = dom::by_id("fit-tests") {
+        for t in &r.tests {
+            let tr = dom::element("tr", "");
+            for cell in [
+                t.file.clone(),
+                format!("{:.2}", t.freq),
+                format!("{:.4}", t.nrmse),
+                format!("{:.2} %", 100.0 * t.amplitude_error),
+                format!("{:.1}", t.rms_residual),
+                format!("{:.1}", t.noise_floor),
+            ] {
+                let _ = tr.append_child(&dom::element("td", &cell));
+            }
+            let _ = tb.append_child(&tr);
+        }
+    }
+    dom::clear("fit-warnings");
+    if let Some(ul) = dom::by_id("fit-warnings") {
+        for w in &r.warnings {
+            let _ = ul.append_child(&dom::element("li", w));
+        }
+    }
+}
+
+pub(super) fn sig(v: f64) -> String {
+    crate::web::page::designer::sig(v, 4)
+}

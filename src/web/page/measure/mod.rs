@@ -1,0 +1,249 @@
+//! Measurements section: load bench data, see where the model fails, find the missing effect,
+//! add it, refit, watch the error fall. The data stay in the worker; the page lists, asks and
+//! draws.
+use super::{dom, export, scenario_changed, send, with_app, Job};
+use crate::effects::{Model, REGISTRY};
+use crate::identify::samples::SampleInfo;
+use crate::identify::{Diagnosis, DiagnosticPlots, FitReport, MAX_FILE_BYTES};
+use crate::plot::Chart;
+use crate::web::plot::{self, Series};
+use crate::web::protocol::{Request, TestSummary};
+use crate::InputError;
+use std::cell::RefCell;
+use std::rc::Rc;
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+use web_sys::{File, FileList, FileReader, HtmlElement};
+
+mod files;
+mod fit;
+mod plots;
+pub use files::*;
+pub use fit::*;
+use plots::*;
+
+/// One step of the error waterfall.
+#[derive(Clone, Debug)]
+pub struct Step {
+    pub effects: String,
+    pub nrmse: f64,
+    pub params: usize,
+    /// ΔBIC the diagnosis gave for the effect added at this step (negative is better).
+    pub delta_bic: Option<f64>,
+    /// NRMSE on data the fit did not see, when the fit reports one (drawn beside the bar).
+    pub held_out: Option<f64>,
+}
+
+#[derive(Default)]
+pub struct MeasureUi {
+    pub tests: Vec<TestSummary>,
+    pub sample: Option<SampleInfo>,
+    pub report: Option<FitReport>,
+    pub plots: Option<DiagnosticPlots>,
+    pub diagnosis: Option<Diagnosis>,
+    pub waterfall: Vec<Step>,
+    /// Model changes, for undo and redo.
+    pub history: crate::history::History<String>,
+    /// ΔBIC of the suggestion being added (kept until its fit arrives).
+    pub pending_delta_bic: Option<f64>,
+    /// The user's files as read, so a restarted worker (cancel, crash) gets them back.
+    pub files: Vec<(String, String)>,
+    /// The next campaign answer only restores a restarted worker: keep the fit and waterfall.
+    pub restoring: bool,
+}
+
+/// Effects a user may add (the printed-eq.-14 variant is only for the bench's demonstration).
+fn addable() -> Vec<&'static str> {
+    REGISTRY.iter().map(|e| e.info().id).filter(|id| *id != "quadratic_as_printed").collect()
+}
+
+fn current_effects() -> String {
+    with_app(|app| if app.scenario.measure.effects.is_empty() { "paper".to_string() } else { app.scenario.measure.effects.clone() })
+}
+
+fn model_ids(effects: &str) -> Vec<&'static str> {
+    Model::parse(effects).map(|m| m.ids()).unwrap_or_default()
+}
+
+pub fn bind() {
+    // Effect checkboxes, one per effect of the library, with its explanation as a tooltip.
+    if let Some(list) = dom::by_id("measure-effects") {
+        for id in addable() {
+            let info = crate::effects::lookup(id).unwrap().info();
+            let label = dom::element("label", "");
+            let cb = dom::element("input", "");
+            let _ = cb.set_attribute("type", "checkbox");
+            let _ = cb.set_attribute("id", &format!("measure-eff-{id}"));
+            let _ = cb.set_attribute("data-effect", id);
+            if id == "offset" {
+                let _ = cb.set_attribute("disabled", "");
+            }
+            let _ = label.append_child(&cb);
+            let _ = label.append_child(&dom::element("span", &format!(" {} ({id})", info.title)));
+            let _ = list.append_child(&label);
+            let _ = list.append_child(&effect_card(&info, false));
+            dom::on_element(&cb, "change", |_| on_effects_changed());
+        }
+    }
+    if let Some(sel) = dom::select("measure-sample") {
+        for s in crate::identify::samples::list() {
+            let o = dom::element("option", &s.title);
+            let _ = o.set_attribute("value", &s.name);
+            let _ = sel.append_child(&o);
+        }
+    }
+    dom::on("measure-sample-load", "click", |_| {
+        let name = dom::input_value("measure-sample");
+        load_sample(&name);
+    });
+    // The empty state's one click: the campaign chosen in the list (the first by default).
+    dom::on("measure-empty-sample", "click", |_| {
+        let name = dom::input_value("measure-sample");
+        load_sample(&name);
+    });
+    dom::on("measurements-input", "change", |_| {
+        if let Some(files) = dom::input("measurements-input").and_then(|i| i.files()) {
+            read_files(&files);
+        }
+    });
+    bind_drop_zone();
+    dom::on("measure-clear", "click", |_| {
+        with_app(|app| {
+            app.measure = MeasureUi::default();
+            app.scenario.measure.sample.clear();
+            app.scenario.measure.files.clear();
+        });
+        send(Job::Measure, |id| Request::MeasureClear { id });
+        scenario_changed();
+    });
+    dom::on("fit-run", "click", |_| fit());
+    dom::on("diagnose-run", "click", |_| diagnose());
+    dom::on("measure-undo", "click", |_| undo());
+    dom::on("measure-redo", "click", |_| redo());
+    dom::on("measure-cancel", "click", |_| {
+        super::restart_worker();
+        busy(false, "Cancelled. The loaded tests are kept.");
+    });
+    dom::on("measure-test", "change", |_| draw_plots());
+    dom::on("measure-reveal", "click", |_| {
+        let answer = with_app(|app| app.measure.sample.as_ref().map(|s| s.answer.clone()));
+        if let Some(a) = answer {
+            dom::set_text("measure-answer", &a);
+        }
+    });
+    dom::on("measure-export-csv", "click", |_| export_csv());
+    dom::on("measure-export-png", "click", |_| {
+        for id in PLOT_IDS {
+            export::canvas_png(id, &format!("inerter-{id}.png"));
+        }
+    });
+    dom::on("measure-export-json", "click", |_| export_json());
+}
+
+pub fn load() {
+    let effects = current_effects();
+    let (sample, files) = with_app(|app| (app.scenario.measure.sample.clone(), app.scenario.measure.files.clone()));
+    let ids = model_ids(&effects);
+    for id in addable() {
+        dom::set_checked(&format!("measure-eff-{id}"), ids.contains(&id));
+    }
+    if !sample.is_empty() {
+        dom::set_value("measure-sample", &sample);
+        let loaded = with_app(|app| app.measure.sample.as_ref().map(|s| s.name == sample).unwrap_or(false));
+        if !loaded {
+            load_sample(&sample);
+        }
+    }
+    if !files.is_empty() && with_app(|app| app.measure.tests.is_empty()) {
+        dom::set_text(
+            "measure-files-note",
+            &format!("This link was made with your own files, which links do not carry. Load them again: {}.", files.join(", ")),
+        );
+    }
+}
+
+fn load_sample(name: &str) {
+    let name = name.to_string();
+    with_app(|app| {
+        app.scenario.measure.sample = name.clone();
+        app.scenario.measure.files.clear();
+        app.measure.waterfall.clear();
+        app.measure.history.clear();
+        app.measure.files.clear();
+        app.measure.diagnosis = None;
+    });
+    dom::set_text("measure-answer", "");
+    dom::set_text("measure-status", "Generating the synthetic campaign…");
+    send(Job::Measure, |id| Request::MeasureSample { id, name });
+    scenario_changed();
+}
+
+fn on_effects_changed() {
+    let mut ids: Vec<&str> = addable().into_iter().filter(|id| dom::checked(&format!("measure-eff-{id}"))).collect();
+    if !ids.contains(&"offset") {
+        ids.push("offset");
+    }
+    let effects = normalise(&ids);
+    set_model(effects, None);
+}
+
+/// `paper,...` when the model contains the paper's four effects, else the plain list.
+fn normalise(ids: &[&str]) -> String {
+    let paper: Vec<&str> = crate::effects::PAPER.into_iter().filter(|e| *e != "offset").collect();
+    if paper.iter().all(|p| ids.contains(p)) {
+        let extra: Vec<&str> = ids.iter().copied().filter(|i| !paper.contains(i) && *i != "offset").collect();
+        if extra.is_empty() {
+            "paper".into()
+        } else {
+            format!("paper,{}", extra.join(","))
+        }
+    } else {
+        ids.iter().copied().filter(|i| *i != "offset").collect::<Vec<_>>().join(",")
+    }
+}
+
+/// Changes the model (remembering the old one for undo) and refits.
+fn set_model(effects: String, delta_bic: Option<f64>) {
+    let old = current_effects();
+    if old == effects {
+        return;
+    }
+    with_app(|app| {
+        app.measure.history.changed(old);
+        app.scenario.measure.effects = effects;
+        app.measure.pending_delta_bic = delta_bic;
+        app.measure.diagnosis = None;
+    });
+    dom::clear("diagnose-suggestions");
+    dom::clear("diagnose-indistinguishable");
+    dom::set_text("diagnose-verdict", "The model changed: run the diagnosis again to see what is still missing.");
+    load();
+    scenario_changed();
+    fit();
+}
+
+fn undo() {
+    let current = current_effects();
+    let Some(prev) = with_app(|app| app.measure.history.undo(current)) else { return };
+    with_app(|app| {
+        app.scenario.measure.effects = prev;
+        app.measure.waterfall.pop();
+        app.measure.waterfall.pop(); // the refit below adds the step back
+        app.measure.pending_delta_bic = None;
+    });
+    load();
+    scenario_changed();
+    fit();
+}
+
+fn redo() {
+    let current = current_effects();
+    let Some(next) = with_app(|app| app.measure.history.redo(current)) else { return };
+    with_app(|app| {
+        app.scenario.measure.effects = next;
+        app.measure.pending_delta_bic = None;
+    });
+    load();
+    scenario_changed();
+    fit();
+}
