@@ -51,7 +51,7 @@ pub fn bench_force_model(n: usize) -> f64 {
     let mut acc = 0.0;
     for i in 0..n {
         let t = i as f64 * 1e-3;
-        let k = Kinematics { t, x: 0.01 * t.sin(), v: 0.05 * t.cos(), a: -0.5 * t.sin() };
+        let k = Kinematics { t, x: 0.01 * t.sin(), v: 0.05 * t.cos(), a: -0.5 * t.sin(), f: 1.0 };
         acc += model.force(&params, &k);
     }
     std::hint::black_box(acc);

@@ -207,7 +207,7 @@ pub fn simulate(test: &BenchTest, model: &Model, params: &[f64], noise: &Noise) 
         rec.v.push(v);
         rec.a.push(a);
     }
-    model.force_series(params, &rec.t, &rec.x, &rec.v, &rec.a, &mut rec.force);
+    model.force_series(params, &crate::effects::TestInfo { freq: test.freq }, &rec.t, &rec.x, &rec.v, &rec.a, &mut rec.force);
     if noise.force > 0.0 || noise.displacement > 0.0 {
         let mut rng = rand::rngs::StdRng::seed_from_u64(noise.seed);
         let nf = Normal::new(0.0, noise.force.max(0.0)).map_err(|e| InputError::new("noise", e.to_string()))?;

@@ -1,7 +1,7 @@
 //! `backlash`: free play of total width δ in the connection; in contact a stiff spring k_bl
 //! with damping 2·ζ·sqrt(k_bl·b), ζ = [`CONTACT_DAMPING_RATIO`], bounded by the spring force
 //! (no force jump at impact). Replaces `series_stiffness`.
-use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec, Stage};
+use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec, Law};
 
 pub struct Backlash;
 
@@ -23,14 +23,15 @@ static INFO: EffectInfo = EffectInfo {
     reference: "Wang & Su, Vehicle System Dynamics 46 (2008) 575 (backlash in ball-screw inerters); Nordin & Gutman, \
         Automatica 38 (2002) 1633.",
     replaces: Some("series_stiffness"),
+    candidate: true,
 };
 
 impl Effect for Backlash {
-    fn info(&self) -> &'static EffectInfo {
+    fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn stage(&self) -> Stage {
-        Stage::Connection
+    fn law(&self) -> Law {
+        Law::Link
     }
     fn prior(&self, _ch: &Channel) -> Vec<f64> {
         vec![0.0, 1.0e8]

@@ -18,13 +18,14 @@ static INFO: EffectInfo = EffectInfo {
         through the origin in the force–velocity loop; dominant in the slow tests.",
     reference: "Shen et al. 2016, eq. 8 and Fig. 4.",
     replaces: None,
+    candidate: true,
 };
 
 impl Effect for Coulomb {
-    fn info(&self) -> &'static EffectInfo {
+    fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn linear(&self) -> &'static [bool] {
+    fn linear(&self) -> &[bool] {
         &[true]
     }
     fn prior(&self, _ch: &Channel) -> Vec<f64> {

@@ -25,6 +25,7 @@ static INFO: EffectInfo = EffectInfo {
     reference: "Dean, Phil. Mag. 5 (1928) 673; White, Proc. R. Soc. A 123 (1929) 645; Berger, Talbot & Yao, Annu. Rev. \
         Fluid Mech. 15 (1983) 461.",
     replaces: None,
+    candidate: true,
 };
 
 /// White's curved-pipe friction ratio φ(De) (laminar), 1 below De = 11.6.
@@ -36,10 +37,10 @@ pub fn white_factor(de: f64) -> f64 {
 }
 
 impl Effect for Dean {
-    fn info(&self) -> &'static EffectInfo {
+    fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn linear(&self) -> &'static [bool] {
+    fn linear(&self) -> &[bool] {
         &[true]
     }
     fn prior(&self, _ch: &Channel) -> Vec<f64> {

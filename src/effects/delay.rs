@@ -1,6 +1,6 @@
 //! `delay`: the force channel lags the displacement channel, F_meas(t) = F(t − τ). A
 //! measurement effect (anti-alias filters, acquisition skew), not physics of the device.
-use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec, Stage};
+use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec, Law};
 
 pub struct Delay;
 
@@ -15,14 +15,15 @@ static INFO: EffectInfo = EffectInfo {
         equivalent damping c_eq from harmonic balance rises like ω²; friction steps arrive τ after the velocity reversal.",
     reference: "Bendat & Piersol, Random Data (2010), ch. 11 (channel time skew); Shen et al. 2016, Fig. 6.",
     replaces: None,
+    candidate: true,
 };
 
 impl Effect for Delay {
-    fn info(&self) -> &'static EffectInfo {
+    fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn stage(&self) -> Stage {
-        Stage::Measurement
+    fn law(&self) -> Law {
+        Law::Lag
     }
     fn prior(&self, _ch: &Channel) -> Vec<f64> {
         vec![0.0]

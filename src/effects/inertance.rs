@@ -14,13 +14,14 @@ static INFO: EffectInfo = EffectInfo {
         force–displacement loop; it grows with the square of frequency and dominates the high-frequency tests.",
     reference: "Shen et al. 2016, eqs. 1–2; Swift et al., Int. J. Control 86 (2013) 2035.",
     replaces: None,
+    candidate: true,
 };
 
 impl Effect for Inertance {
-    fn info(&self) -> &'static EffectInfo {
+    fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn linear(&self) -> &'static [bool] {
+    fn linear(&self) -> &[bool] {
         &[true]
     }
     fn prior(&self, ch: &Channel) -> Vec<f64> {

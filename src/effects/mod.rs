@@ -5,13 +5,15 @@
 //! physical explanation and a reference. Adding an effect = adding a file and one line in
 //! [`REGISTRY`].
 //!
-//! Where an effect acts is its [`Stage`]:
+//! Where an effect acts is its [`Law`], matched exhaustively by [`Model`]:
 //! - `Device`: a force of the device terminal's motion, summed (eq. 14); may carry internal
 //!   state along the test (`thermal`: oil temperature), integrated from the test's start.
-//! - `Connection`: the link between actuator and device (`series_stiffness`, `backlash`); the
+//!   Custom effects ([`custom`]) are device forces too.
+//! - `Link`: the connection between actuator and device (`series_stiffness`, `backlash`); the
 //!   device terminal y then obeys the device law and the model is simulated along the measured
-//!   displacement x (at most one connection per model: a new one replaces the old).
-//! - `Measurement`: what the load cell adds (`offset`) or how the force channel is skewed (`delay`).
+//!   displacement x (at most one link per model: a new one replaces the old).
+//! - `Lag`: the force channel is late (`delay`), F_meas(t) = F(t − τ).
+//! - `Additive`: what the load cell adds whatever the motion (`offset`).
 //!
 //! A [`Model`] is a list of effects plus the channel geometry some laws need (Re, De, heat
 //! capacity); its parameters are laid out flat, effect by effect, in the order of the list.
@@ -22,6 +24,7 @@ use serde::{Deserialize, Serialize};
 
 pub mod backlash;
 pub mod coulomb;
+pub mod custom;
 pub mod dean;
 pub mod delay;
 pub mod inertance;
@@ -49,10 +52,11 @@ pub struct ParamSpec {
 /// Where an effect acts (see the module doc).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
-pub enum Stage {
+pub enum Law {
     Device,
-    Connection,
-    Measurement,
+    Link,
+    Lag,
+    Additive,
 }
 
 /// What an effect is, for people: shown in the page and the CLI.
@@ -69,11 +73,15 @@ pub struct EffectInfo {
     pub reference: &'static str,
     /// Id of the effect this one replaces when added (e.g. `stribeck` replaces `coulomb`).
     pub replaces: Option<&'static str>,
+    /// Whether the diagnosis tries it as a missing effect (false for `offset`, always fitted,
+    /// and for `quadratic_as_printed`, which is not physics).
+    pub candidate: bool,
 }
 
 /// Kinematics of the device's moving terminal at one sample (SI units).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Kinematics {
+    /// Time from the test's first sample, s.
     pub t: f64,
     /// Displacement x, m.
     pub x: f64,
@@ -81,6 +89,8 @@ pub struct Kinematics {
     pub v: f64,
     /// Acceleration ẍ, m/s².
     pub a: f64,
+    /// Main frequency of the test, Hz (0 when unknown).
+    pub f: f64,
 }
 
 /// Channel constants some force laws need (from the geometry, eqs. 2–6, 12–13).
@@ -144,17 +154,17 @@ pub struct Ctx<'a> {
 
 /// One named physical effect.
 pub trait Effect: Sync + Send {
-    fn info(&self) -> &'static EffectInfo;
+    fn info(&self) -> &EffectInfo;
     /// Parameter values the channel geometry predicts (same order as `info().params`).
     fn prior(&self, channel: &Channel) -> Vec<f64>;
-    /// Force contribution at one sample, N (`Device` and additive `Measurement` effects).
+    /// Force contribution at one sample, N (`Device` and `Additive` effects).
     fn force(&self, p: &[f64], k: &Kinematics, cx: &Ctx) -> f64;
-    fn stage(&self) -> Stage {
-        Stage::Device
+    fn law(&self) -> Law {
+        Law::Device
     }
     /// Which parameters the force is linear in, jointly and without a constant term (the
     /// fitter solves those by linear least squares). Empty = none.
-    fn linear(&self) -> &'static [bool] {
+    fn linear(&self) -> &[bool] {
         &[]
     }
     /// Names of other effects' parameters this law reads (e.g. `thermal` reads `c2`).
@@ -170,14 +180,18 @@ pub trait Effect: Sync + Send {
     fn state_series(&self, _p: &[f64], _cx: &Ctx, _t: &[f64], _v: &[f64], out: &mut [f64]) {
         out.fill(0.0);
     }
-    /// `Connection` effects: force through the link at deflection e = x − y and rate ė, with
+    /// `Link` effects: force through the link at deflection e = x − y and rate ė, with
     /// ∂F/∂e and ∂F/∂ė; `mass` is the device's inertance (for contact damping).
     fn connection(&self, _p: &[f64], _e: f64, _ed: f64, _mass: f64) -> (f64, f64, f64) {
         (0.0, 0.0, 0.0)
     }
-    /// `Measurement` effects: lag of the force channel behind the displacement channel, s.
+    /// `Lag` effects: lag of the force channel behind the displacement channel, s.
     fn delay(&self, _p: &[f64]) -> f64 {
         0.0
+    }
+    /// The definition text of a user-written effect (None for the library's).
+    fn custom_text(&self) -> Option<&str> {
+        None
     }
 }
 
@@ -201,11 +215,15 @@ pub static REGISTRY: &[&dyn Effect] = &[
 /// The paper's model, eq. 14, with the load-cell offset.
 pub const PAPER: [&str; 5] = ["inertance", "viscous", "quadratic", "coulomb", "offset"];
 
-/// Effects the diagnosis never suggests (not physics).
-pub const NOT_CANDIDATES: [&str; 2] = ["quadratic_as_printed", "offset"];
-
 pub fn lookup(id: &str) -> Option<&'static dyn Effect> {
     REGISTRY.iter().copied().find(|e| e.info().id == id)
+}
+
+/// What one test gives the force laws besides the kinematics.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TestInfo {
+    /// Main frequency of the test, Hz (`f` of custom effects).
+    pub freq: f64,
 }
 
 /// A device model: an ordered list of effects, the flat layout of their parameters and the
@@ -213,6 +231,9 @@ pub fn lookup(id: &str) -> Option<&'static dyn Effect> {
 #[derive(Clone)]
 pub struct Model {
     effects: Vec<&'static dyn Effect>,
+    /// Custom effects this model knows by name (in use or not): `with`, `parse_with` and the
+    /// diagnosis's candidates find them here.
+    known: Vec<&'static dyn Effect>,
     /// Per effect, flat index of each parameter it reads (None when absent).
     deps: Vec<Vec<Option<usize>>>,
     /// Per effect, offset of its parameters in the flat vector.
@@ -230,29 +251,56 @@ impl Model {
     /// Parses `paper,turbulent`-style lists. `offset` is always included (SPEC). An effect
     /// that replaces another removes it. Duplicates are ignored.
     pub fn parse(list: &str) -> Result<Model, InputError> {
+        Model::parse_with(list, &[])
+    }
+
+    /// As [`Model::parse`], with user-written effects (`NAME=EXPR` definitions, see
+    /// [`custom`]) that the list may name and that the diagnosis tries as candidates.
+    pub fn parse_with(list: &str, customs: &[String]) -> Result<Model, InputError> {
+        let mut known: Vec<&'static dyn Effect> = Vec::new();
+        for c in customs.iter().filter(|c| !c.trim().is_empty()) {
+            let e = custom::define(c)?;
+            if known.iter().any(|k| k.info().id == e.info().id) {
+                return Err(InputError::new("custom", format!("two custom effects are named '{}'", e.info().id)));
+            }
+            known.push(e);
+        }
         let mut ids: Vec<&str> = Vec::new();
         for raw in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
             if raw == "paper" {
                 ids.extend(PAPER);
-            } else if let Some(e) = lookup(raw) {
-                ids.push(e.info().id);
+            } else if lookup(raw).is_some() || known.iter().any(|k| k.info().id == raw) {
+                ids.push(raw);
             } else {
-                let known: Vec<&str> = REGISTRY.iter().map(|e| e.info().id).collect();
-                return Err(InputError::new("effects", format!("unknown effect '{raw}' (known: paper, {})", known.join(", "))));
+                let mut names: Vec<&str> = REGISTRY.iter().map(|e| e.info().id).collect();
+                names.extend(known.iter().map(|k| k.info().id));
+                return Err(InputError::new(
+                    "effects",
+                    format!("unknown effect '{raw}' (known: paper, {}; write your own with --custom NAME=EXPR)", names.join(", ")),
+                ));
             }
         }
         if !ids.contains(&"offset") {
             ids.push("offset");
         }
-        Ok(Model::from_ids(&ids))
+        Ok(Model::build(&ids, known, Channel::default()))
     }
 
     /// Builds a model from known ids (unknown ids are skipped), applying `replaces`; a second
-    /// `Connection` effect replaces the first. Table 1 geometry.
+    /// `Link` effect replaces the first. Table 1 geometry.
     pub fn from_ids(ids: &[&str]) -> Model {
+        Model::build(ids, Vec::new(), Channel::default())
+    }
+
+    fn find(&self, id: &str) -> Option<&'static dyn Effect> {
+        lookup(id).or_else(|| self.known.iter().copied().find(|k| k.info().id == id))
+    }
+
+    fn build(ids: &[&str], known: Vec<&'static dyn Effect>, channel: Channel) -> Model {
+        let probe = Model { effects: Vec::new(), known, deps: Vec::new(), offs: Vec::new(), channel };
         let mut effects: Vec<&'static dyn Effect> = Vec::new();
         for id in ids {
-            let Some(e) = lookup(id) else { continue };
+            let Some(e) = probe.find(id) else { continue };
             if effects.iter().any(|f| f.info().id == e.info().id) {
                 continue;
             }
@@ -262,12 +310,12 @@ impl Model {
             if effects.iter().any(|f| f.info().replaces == Some(e.info().id)) {
                 continue; // already replaced by a later refinement
             }
-            if e.stage() == Stage::Connection {
-                effects.retain(|f| f.stage() != Stage::Connection);
+            if e.law() == Law::Link {
+                effects.retain(|f| f.law() != Law::Link);
             }
             effects.push(e);
         }
-        let mut m = Model { effects, deps: Vec::new(), offs: Vec::new(), channel: Channel::default() };
+        let mut m = Model { effects, ..probe };
         m.resolve_deps();
         m
     }
@@ -296,17 +344,17 @@ impl Model {
         &self.channel
     }
 
-    /// The model with one more effect.
+    /// The model with one more effect (a library id or a custom effect it knows).
     pub fn with(&self, id: &str) -> Model {
         let mut ids = self.ids();
         ids.push(id);
-        Model { channel: self.channel, ..Model::from_ids(&ids) }
+        Model::build(&ids, self.known.clone(), self.channel)
     }
 
     /// The model without effect `id` (offset stays).
     pub fn without(&self, id: &str) -> Model {
         let ids: Vec<&str> = self.ids().into_iter().filter(|i| *i != id || *i == "offset").collect();
-        Model { channel: self.channel, ..Model::from_ids(&ids) }
+        Model::build(&ids, self.known.clone(), self.channel)
     }
 
     pub fn ids(&self) -> Vec<&'static str> {
@@ -315,6 +363,33 @@ impl Model {
 
     pub fn effects(&self) -> &[&'static dyn Effect] {
         &self.effects
+    }
+
+    /// Custom effects this model knows (in use or not).
+    pub fn customs(&self) -> &[&'static dyn Effect] {
+        &self.known
+    }
+
+    /// Definitions of the custom effects it knows, as `parse_with` takes them.
+    pub fn custom_texts(&self) -> Vec<String> {
+        self.known.iter().filter_map(|e| e.custom_text().map(str::to_string)).collect()
+    }
+
+    /// Ids the model's list form would name (`paper` not expanded), for URLs and CLI.
+    pub fn list(&self) -> String {
+        self.ids().join(",")
+    }
+
+    /// Effects that can be tried on top of this model (library candidates and known customs).
+    pub fn candidates(&self) -> Vec<&'static str> {
+        REGISTRY
+            .iter()
+            .chain(self.known.iter())
+            .filter(|e| e.info().candidate)
+            .map(|e| e.info().id)
+            .filter(|id| !self.contains(id))
+            .filter(|id| self.with(id).ids() != self.ids())
+            .collect()
     }
 
     pub fn contains(&self, id: &str) -> bool {
@@ -356,16 +431,22 @@ impl Model {
         Ok(())
     }
 
-    /// The connection effect, if any, with its parameter offset.
+    /// The link effect, if any, with its parameter offset.
     pub fn connection(&self) -> Option<(&'static dyn Effect, usize)> {
         let offs = self.offsets().iter().copied();
-        self.effects.iter().zip(offs).find(|(e, _)| e.stage() == Stage::Connection).map(|(e, o)| (*e, o))
+        self.effects.iter().zip(offs).find(|(e, _)| e.law() == Law::Link).map(|(e, o)| (*e, o))
     }
 
-    /// Whether the force depends on the history (state, connection or delay), not only on the
+    /// Whether the force depends on the history (state, link or lag), not only on the
     /// kinematics of the same sample.
     pub fn has_memory(&self) -> bool {
-        self.effects.iter().any(|e| e.has_state() || e.stage() == Stage::Connection || e.info().id == "delay")
+        self.effects.iter().any(|e| {
+            e.has_state()
+                || match e.law() {
+                    Law::Link | Law::Lag => true,
+                    Law::Device | Law::Additive => false,
+                }
+        })
     }
 
     fn dep_values(&self, i: usize, params: &[f64], buf: &mut [f64; 4]) -> usize {
@@ -376,19 +457,24 @@ impl Model {
         d.len()
     }
 
-    /// Memoryless device force at one sample (eq. 14 and the other `Device` laws with their
-    /// state at its initial value, plus the offset; no connection, no delay).
+    fn ctx<'a>(&'a self, buf: &'a [f64; 4], nd: usize, state: f64) -> Ctx<'a> {
+        Ctx { channel: &self.channel, dep: &buf[..nd], state }
+    }
+
+    /// Memoryless force at one sample: the `Device` laws with their state at its initial
+    /// value, plus the `Additive` ones (no link, no lag).
     pub fn force(&self, params: &[f64], k: &Kinematics) -> f64 {
-        let mut at = 0;
         let mut f = 0.0;
         let mut buf = [0.0; 4];
         for (i, e) in self.effects.iter().enumerate() {
-            let n = e.info().params.len();
-            if e.stage() != Stage::Connection {
-                let nd = self.dep_values(i, params, &mut buf);
-                f += e.force(&params[at..at + n], k, &Ctx { channel: &self.channel, dep: &buf[..nd], state: 0.0 });
+            match e.law() {
+                Law::Device | Law::Additive => {
+                    let nd = self.dep_values(i, params, &mut buf);
+                    let o = self.offs[i];
+                    f += e.force(&params[o..o + e.info().params.len()], k, &self.ctx(&buf, nd, 0.0));
+                }
+                Law::Link | Law::Lag => {}
             }
-            at += n;
         }
         f
     }
@@ -407,7 +493,7 @@ impl Model {
                 let n = e.info().params.len();
                 let nd = self.dep_values(i, params, &mut buf);
                 let mut out = vec![0.0; t.len()];
-                e.state_series(&params[offs[i]..offs[i] + n], &Ctx { channel: &self.channel, dep: &buf[..nd], state: 0.0 }, t, v, &mut out);
+                e.state_series(&params[offs[i]..offs[i] + n], &self.ctx(&buf, nd, 0.0), t, v, &mut out);
                 Some(out)
             })
             .collect()
@@ -420,49 +506,45 @@ impl Model {
         let mut buf = [0.0; 4];
         let nd = self.dep_values(j, params, &mut buf);
         let state = states[j].as_ref().map(|s| s[i]).unwrap_or(0.0);
-        e.force(&params[o..o + e.info().params.len()], k, &Ctx { channel: &self.channel, dep: &buf[..nd], state })
+        e.force(&params[o..o + e.info().params.len()], k, &self.ctx(&buf, nd, state))
     }
 
     /// Force of the `Device` effects at sample `i` of a test whose states are `states`.
     pub fn device_force(&self, params: &[f64], k: &Kinematics, states: &[Option<Vec<f64>>], i: usize) -> f64 {
-        let mut at = 0;
         let mut f = 0.0;
-        let mut buf = [0.0; 4];
         for (j, e) in self.effects.iter().enumerate() {
-            let n = e.info().params.len();
-            if e.stage() == Stage::Device {
-                let nd = self.dep_values(j, params, &mut buf);
-                let state = states[j].as_ref().map(|s| s[i]).unwrap_or(0.0);
-                f += e.force(&params[at..at + n], k, &Ctx { channel: &self.channel, dep: &buf[..nd], state });
+            match e.law() {
+                Law::Device => f += self.effect_force(j, params, k, states, i),
+                Law::Link | Law::Lag | Law::Additive => {}
             }
-            at += n;
         }
         f
     }
 
-    /// Total delay of the force channel, s.
+    /// Total lag of the force channel, s.
     pub fn delay(&self, params: &[f64]) -> f64 {
         let offs = self.offsets().iter().copied();
-        self.effects.iter().zip(offs).map(|(e, o)| e.delay(&params[o..o + e.info().params.len()])).sum()
+        self.effects
+            .iter()
+            .zip(offs)
+            .filter(|(e, _)| e.law() == Law::Lag)
+            .map(|(e, o)| e.delay(&params[o..o + e.info().params.len()]))
+            .sum()
     }
 
     /// Additive measurement force (offset), N.
     pub fn measurement_offset(&self, params: &[f64]) -> f64 {
-        let offs = self.offsets().iter().copied();
         let k = Kinematics::default();
-        self.effects
-            .iter()
-            .zip(offs)
-            .filter(|(e, _)| e.stage() == Stage::Measurement)
-            .map(|(e, o)| e.force(&params[o..o + e.info().params.len()], &k, &Ctx { channel: &self.channel, dep: &[], state: 0.0 }))
-            .sum()
+        let none: Vec<Option<Vec<f64>>> = vec![None; self.effects.len()];
+        (0..self.effects.len()).filter(|&j| self.effects[j].law() == Law::Additive).map(|j| self.effect_force(j, params, &k, &none, 0)).sum()
     }
 
     /// Measured force along one test's displacement history (x, ẋ, ẍ given; uniform or not),
-    /// written to `out`: device laws with their states, simulated through the connection if
-    /// there is one, delayed, plus the offset. The history starts at rest state (ΔT = 0, the
-    /// connection relaxed at the first sample's force).
-    pub fn force_series(&self, params: &[f64], t: &[f64], x: &[f64], v: &[f64], a: &[f64], out: &mut [f64]) {
+    /// written to `out`: device laws with their states, simulated through the link if there is
+    /// one, lagged, plus the additive terms. The history starts at rest state (ΔT = 0, the link
+    /// relaxed at the first sample's force); the laws see time from the first sample.
+    #[allow(clippy::too_many_arguments)]
+    pub fn force_series(&self, params: &[f64], test: &TestInfo, t: &[f64], x: &[f64], v: &[f64], a: &[f64], out: &mut [f64]) {
         let n = t.len();
         if n == 0 {
             return;
@@ -470,13 +552,14 @@ impl Model {
         let states = self.states(params, t, v);
         match self.connection() {
             None => {
+                let t0 = t[0];
                 for i in 0..n {
-                    out[i] = self.device_force(params, &Kinematics { t: t[i], x: x[i], v: v[i], a: a[i] }, &states, i);
+                    out[i] = self.device_force(params, &Kinematics { t: t[i] - t0, x: x[i], v: v[i], a: a[i], f: test.freq }, &states, i);
                 }
             }
             Some((conn, o)) => {
                 let cp = &params[o..o + conn.info().params.len()];
-                simulate_connection(self, params, &states, conn, cp, t, x, v, a, out);
+                simulate_connection(self, params, &states, conn, cp, test, t, x, v, a, out);
             }
         }
         let tau = self.delay(params);
@@ -487,6 +570,14 @@ impl Model {
         if off != 0.0 {
             out.iter_mut().for_each(|f| *f += off);
         }
+    }
+
+    /// The first sample of a test where the force at `params` is not finite (a custom
+    /// expression dividing by zero, ln of a negative number, …): (time, x, v, a).
+    pub fn first_non_finite(&self, params: &[f64], test: &TestInfo, t: &[f64], x: &[f64], v: &[f64], a: &[f64]) -> Option<(f64, f64, f64, f64)> {
+        let mut out = vec![0.0; t.len()];
+        self.force_series(params, test, t, x, v, a, &mut out);
+        out.iter().position(|f| !f.is_finite()).map(|i| (t[i] - t[0], x[i], v[i], a[i]))
     }
 }
 
@@ -530,6 +621,7 @@ fn simulate_connection(
     states: &[Option<Vec<f64>>],
     conn: &dyn Effect,
     cp: &[f64],
+    test: &TestInfo,
     t: &[f64],
     x: &[f64],
     v: &[f64],
@@ -537,8 +629,9 @@ fn simulate_connection(
     out: &mut [f64],
 ) {
     let n = t.len();
-    let g = |i: usize, e: f64, u: f64| m.device_force(params, &Kinematics { t: t[i], x: x[i] - e, v: v[i] - u, a: 0.0 }, states, i);
-    let mass = (m.device_force(params, &Kinematics { t: t[0], x: x[0], v: v[0], a: 1.0 }, states, 0) - g(0, 0.0, 0.0)).max(0.0);
+    let kin = |i: usize, e: f64, u: f64, acc: f64| Kinematics { t: t[i] - t[0], x: x[i] - e, v: v[i] - u, a: acc, f: test.freq };
+    let g = |i: usize, e: f64, u: f64| m.device_force(params, &kin(i, e, u, 0.0), states, i);
+    let mass = (m.device_force(params, &kin(0, 0.0, 0.0, 1.0), states, 0) - g(0, 0.0, 0.0)).max(0.0);
     // Start: device moves with the actuator; the link carries the device force (quasi-static).
     let f0 = mass * a[0] + g(0, 0.0, 0.0);
     let mut e0 = 0.0;
@@ -639,7 +732,7 @@ mod tests {
     fn eq14_force_by_hand() {
         let m = Model::parse("paper").unwrap();
         let p = [370.0, 4000.0, 790.0, 400.0, 5.0];
-        let k = Kinematics { t: 0.0, x: 0.0, v: -0.1, a: 2.0 };
+        let k = Kinematics { t: 0.0, x: 0.0, v: -0.1, a: 2.0, f: 0.0 };
         let expect = 370.0 * 2.0 + 4000.0 * -0.1 + 790.0 * -0.1 * 0.1 - 400.0 + 5.0;
         assert!((m.force(&p, &k) - expect).abs() < 1e-6);
     }
@@ -648,6 +741,23 @@ mod tests {
     fn unknown_effect_is_refused_and_offset_always_fitted() {
         assert!(Model::parse("paper,nonsense").unwrap_err().reason.contains("nonsense"));
         assert_eq!(Model::parse("inertance").unwrap().ids(), vec!["inertance", "offset"]);
+    }
+
+    #[test]
+    fn a_custom_effect_is_named_fitted_like_any_effect_and_kept_through_with_and_without() {
+        let m = Model::parse_with("paper,gas", &["gas=k*x+k3*x^3".to_string()]).unwrap();
+        assert_eq!(m.ids(), vec!["inertance", "viscous", "quadratic", "coulomb", "offset", "gas"]);
+        assert!(m.param_names().contains(&"gas.k3"));
+        let base = m.without("gas");
+        assert!(!base.contains("gas") && base.candidates().contains(&"gas"));
+        assert_eq!(base.with("gas").ids(), m.ids());
+        let mut p = m.prior(&m.channel().derived);
+        m.set_param(&mut p, "gas.k", 1000.0).unwrap();
+        let k = Kinematics { t: 0.0, x: 0.01, v: 0.0, a: 0.0, f: 1.0 };
+        let without = base.force(&p[..p.len() - 2], &k);
+        assert!((m.force(&p, &k) - without - 10.0).abs() < 1e-9);
+        assert!(Model::parse_with("paper,gas", &[]).unwrap_err().reason.contains("--custom"));
+        assert!(Model::parse_with("paper", &["gas=k*x".into(), "gas=q*v".into()]).is_err());
     }
 
     fn sine(n: usize, f: f64, amp: f64, rate: f64) -> [Vec<f64>; 4] {
@@ -665,13 +775,13 @@ mod tests {
         let base = Model::parse("paper").unwrap();
         let p = base.prior(&Geometry::default().derive().unwrap());
         let mut f0 = vec![0.0; t.len()];
-        base.force_series(&p, &t, &x, &v, &a, &mut f0);
+        base.force_series(&p, &TestInfo::default(), &t, &x, &v, &a, &mut f0);
         let m = base.with("series_stiffness");
         let mut q = m.prior(&Geometry::default().derive().unwrap());
         m.set_param(&mut q, "ks", 1e10).unwrap();
         m.set_param(&mut q, "cs", 0.0).unwrap();
         let mut f1 = vec![0.0; t.len()];
-        m.force_series(&q, &t, &x, &v, &a, &mut f1);
+        m.force_series(&q, &TestInfo::default(), &t, &x, &v, &a, &mut f1);
         let amp = |f: &[f64]| f[1000..].iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let rms = |f: &[f64]| (f.iter().map(|v| v * v).sum::<f64>() / f.len() as f64).sqrt();
         let diff: Vec<f64> = f0.iter().zip(&f1).map(|(a, b)| a - b).collect();
@@ -681,7 +791,7 @@ mod tests {
         let b = p[0];
         let ks = 2.0 * b * (2.0 * std::f64::consts::PI * 10.0f64).powi(2);
         m.set_param(&mut q, "ks", ks).unwrap();
-        m.force_series(&q, &t, &x, &v, &a, &mut f1);
+        m.force_series(&q, &TestInfo::default(), &t, &x, &v, &a, &mut f1);
         assert!(amp(&f1) > 1.5 * amp(&f0), "{} {}", amp(&f1), amp(&f0));
     }
 
@@ -691,10 +801,10 @@ mod tests {
         let m = Model::parse("paper,delay").unwrap();
         let mut p = m.prior(&Geometry::default().derive().unwrap());
         let mut f0 = vec![0.0; t.len()];
-        m.force_series(&p, &t, &x, &v, &a, &mut f0);
+        m.force_series(&p, &TestInfo::default(), &t, &x, &v, &a, &mut f0);
         m.set_param(&mut p, "tau", 0.003).unwrap();
         let mut f1 = vec![0.0; t.len()];
-        m.force_series(&p, &t, &x, &v, &a, &mut f1);
+        m.force_series(&p, &TestInfo::default(), &t, &x, &v, &a, &mut f1);
         for i in 10..t.len() {
             assert!((f1[i] - f0[i - 3]).abs() < 1e-9);
         }

@@ -1,5 +1,5 @@
 //! `offset`: load-cell zero offset, a constant force (always fitted).
-use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec, Stage};
+use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec, Law};
 
 pub struct Offset;
 
@@ -12,16 +12,17 @@ static INFO: EffectInfo = EffectInfo {
     fingerprint: "The whole loop shifted up or down; mean force over a cycle not zero.",
     reference: "Standard practice in bench identification.",
     replaces: None,
+    candidate: false,
 };
 
 impl Effect for Offset {
-    fn info(&self) -> &'static EffectInfo {
+    fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn stage(&self) -> Stage {
-        Stage::Measurement
+    fn law(&self) -> Law {
+        Law::Additive
     }
-    fn linear(&self) -> &'static [bool] {
+    fn linear(&self) -> &[bool] {
         &[true]
     }
     fn prior(&self, _ch: &Channel) -> Vec<f64> {

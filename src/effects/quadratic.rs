@@ -21,13 +21,14 @@ static INFO: EffectInfo = EffectInfo {
         ellipse becomes more rectangular at the fast tests.",
     reference: "Shen et al. 2016, eqs. 11–13; Massey, Mechanics of Fluids (1997).",
     replaces: None,
+    candidate: true,
 };
 
 impl Effect for Quadratic {
-    fn info(&self) -> &'static EffectInfo {
+    fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn linear(&self) -> &'static [bool] {
+    fn linear(&self) -> &[bool] {
         &[true]
     }
     fn prior(&self, ch: &Channel) -> Vec<f64> {

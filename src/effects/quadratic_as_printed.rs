@@ -15,13 +15,14 @@ static INFO: EffectInfo = EffectInfo {
     fingerprint: "The force–velocity loop is a parabola symmetric about ẋ = 0; the whole force record is lifted by C1·V²/2.",
     reference: "Shen et al. 2016, eq. 14 (as printed).",
     replaces: Some("quadratic"),
+    candidate: false,
 };
 
 impl Effect for QuadraticAsPrinted {
-    fn info(&self) -> &'static EffectInfo {
+    fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn linear(&self) -> &'static [bool] {
+    fn linear(&self) -> &[bool] {
         &[true]
     }
     fn prior(&self, ch: &Channel) -> Vec<f64> {

@@ -1,6 +1,6 @@
 //! `series_stiffness`: a spring ks parallel a damper cs between the actuator and the device:
 //! F = ks·(x − y) + cs·(ẋ − ẏ), the device terminal y obeying the device law (eq. 14).
-use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec, Stage, OIL_BULK_MODULUS};
+use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec, Law, OIL_BULK_MODULUS};
 
 pub struct SeriesStiffness;
 
@@ -20,14 +20,15 @@ static INFO: EffectInfo = EffectInfo {
     reference: "Swift et al., Int. J. Control 86 (2013) 2035 (fluid inerter compliance); Wang & Su, Vehicle System \
         Dynamics 46 (2008) 575 (elastic effects in inerters).",
     replaces: None,
+    candidate: true,
 };
 
 impl Effect for SeriesStiffness {
-    fn info(&self) -> &'static EffectInfo {
+    fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn stage(&self) -> Stage {
-        Stage::Connection
+    fn law(&self) -> Law {
+        Law::Link
     }
     fn prior(&self, ch: &Channel) -> Vec<f64> {
         let d = &ch.derived;

@@ -19,13 +19,14 @@ static INFO: EffectInfo = EffectInfo {
         loop the friction step through the origin has 'horns' of height fs − f0 that decay within ±vs.",
     reference: "Armstrong-Hélouvry, Dupont, Canudas de Wit, Automatica 30 (1994) 1083; Shen et al. 2016, eq. 8.",
     replaces: Some("coulomb"),
+    candidate: true,
 };
 
 impl Effect for Stribeck {
-    fn info(&self) -> &'static EffectInfo {
+    fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn linear(&self) -> &'static [bool] {
+    fn linear(&self) -> &[bool] {
         &[true, true, false]
     }
     fn prior(&self, _ch: &Channel) -> Vec<f64> {

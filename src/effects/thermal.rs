@@ -21,10 +21,11 @@ static INFO: EffectInfo = EffectInfo {
         damping fall over the test, most in the long and fast tests; a fresh test starts cold again.",
     reference: "Shen et al. 2016, Section 2.3; Reynolds viscosity law (exponential), e.g. Seeton, Tribol. Lett. 22 (2006) 67.",
     replaces: None,
+    candidate: true,
 };
 
 impl Effect for Thermal {
-    fn info(&self) -> &'static EffectInfo {
+    fn info(&self) -> &EffectInfo {
         &INFO
     }
     fn reads(&self) -> &'static [&'static str] {

@@ -22,6 +22,7 @@ static INFO: EffectInfo = EffectInfo {
         transition speed and the equivalent damping c_eq jumps up for the tests whose peak speed passes it.",
     reference: "Shen et al. 2016, Section 2.3; Blasius (1913); White, Fluid Mechanics (2011), §6.4.",
     replaces: None,
+    candidate: true,
 };
 
 /// Excess Darcy friction factor over laminar at Reynolds number `re`, blended at `re_c`.
@@ -34,10 +35,10 @@ pub fn excess_friction_factor(re: f64, re_c: f64) -> f64 {
 }
 
 impl Effect for Turbulent {
-    fn info(&self) -> &'static EffectInfo {
+    fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn linear(&self) -> &'static [bool] {
+    fn linear(&self) -> &[bool] {
         &[false, true]
     }
     fn prior(&self, _ch: &Channel) -> Vec<f64> {

@@ -13,13 +13,14 @@ static INFO: EffectInfo = EffectInfo {
         the origin in the force–velocity loop.",
     reference: "Shen et al. 2016, eqs. 9–10, 13.",
     replaces: None,
+    candidate: true,
 };
 
 impl Effect for Viscous {
-    fn info(&self) -> &'static EffectInfo {
+    fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn linear(&self) -> &'static [bool] {
+    fn linear(&self) -> &[bool] {
         &[true]
     }
     fn prior(&self, ch: &Channel) -> Vec<f64> {

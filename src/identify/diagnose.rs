@@ -9,7 +9,7 @@
 use super::fit::{self, model_force, Prepared};
 use super::plots::{equivalent, Equivalent};
 use super::{merge_start, solve_from_prior, Campaign, FitReport};
-use crate::effects::{self, lookup, Model, REGISTRY};
+use crate::effects::{self, lookup, Model};
 use crate::inerter::Geometry;
 use serde::{Deserialize, Serialize};
 
@@ -70,12 +70,7 @@ pub struct Diagnosis {
 
 /// Effects the diagnosis tries on top of `model`.
 pub fn candidates_for(model: &Model) -> Vec<&'static str> {
-    REGISTRY
-        .iter()
-        .map(|e| e.info().id)
-        .filter(|id| !effects::NOT_CANDIDATES.contains(id) && !model.contains(id))
-        .filter(|id| model.with(id).ids() != model.ids())
-        .collect()
+    model.candidates()
 }
 
 pub fn diagnose(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>, progress: &mut dyn FnMut(f64, &str)) -> Diagnosis {

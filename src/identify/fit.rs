@@ -10,7 +10,7 @@
 use super::derivatives::{self, solve_spd};
 use super::measurement::Measurement;
 use super::{Campaign, Correlation, FitReport, ParamFit, TestFit};
-use crate::effects::{shift_in_time, Kinematics, Model, Stage};
+use crate::effects::{shift_in_time, Kinematics, Law, Model, TestInfo};
 use nalgebra::{DMatrix, DVector};
 
 pub const FIT_MAX_SAMPLES: usize = 4000;
@@ -94,6 +94,13 @@ pub struct Prepared {
     pub gain_v: f64,
 }
 
+impl Prepared {
+    /// What the force laws see of this test.
+    pub fn info(&self) -> TestInfo {
+        TestInfo { freq: self.freq }
+    }
+}
+
 pub fn prepare(c: &Campaign) -> Vec<Prepared> {
     c.tests.iter().map(prepare_one).collect()
 }
@@ -143,7 +150,7 @@ pub fn model_force(model: &Model, p: &[f64], tests: &[Prepared], full: bool) -> 
         .map(|s| {
             let g = if full { &s.whole } else { &s.fit };
             let mut out = vec![0.0; g.len()];
-            model.force_series(p, &g.t, &g.x, &g.v, &g.a, &mut out);
+            model.force_series(p, &s.info(), &g.t, &g.x, &g.v, &g.a, &mut out);
             if full {
                 out.drain(..s.lo);
                 out.truncate(s.full.len());
@@ -163,8 +170,11 @@ pub fn linear_mask(model: &Model) -> Vec<bool> {
         for (k, spec) in e.info().params.iter().enumerate() {
             let l = lin.get(k).copied().unwrap_or(false)
                 && !read.contains(&spec.name)
-                && (!conn || e.stage() == Stage::Measurement)
-                && (e.stage() != Stage::Measurement || e.delay(&[0.0]) == 0.0);
+                && match e.law() {
+                    Law::Additive => true,
+                    Law::Device => !conn,
+                    Law::Link | Law::Lag => false,
+                };
             mask.push(l);
         }
     }
@@ -190,7 +200,7 @@ fn parts(model: &Model, p: &[f64], lin: &[bool], tests: &[Prepared]) -> (Vec<Vec
         let mut r = vec![0.0; n];
         let mut c = vec![vec![0.0; n]; lin_idx.len()];
         if conn {
-            model.force_series(&q, &g.t, &g.x, &g.v, &g.a, &mut r);
+            model.force_series(&q, &s.info(), &g.t, &g.x, &g.v, &g.a, &mut r);
             for (ci, &j) in lin_idx.iter().enumerate() {
                 // Only additive measurement parameters are linear here.
                 let mut e = q.clone();
@@ -208,12 +218,12 @@ fn parts(model: &Model, p: &[f64], lin: &[bool], tests: &[Prepared]) -> (Vec<Vec
                 let np = e.info().params.len();
                 let mine: Vec<(usize, usize)> =
                     lin_idx.iter().enumerate().filter(|(_, &j)| j >= offs[ei] && j < offs[ei] + np).map(|(ci, &j)| (ci, j)).collect();
-                let device = e.stage() == Stage::Device;
+                let device = e.law() == Law::Device;
                 for &(ci, _) in &mine {
                     delayed_col[ci] = device;
                 }
                 for i in 0..n {
-                    let k = Kinematics { t: g.t[i], x: g.x[i], v: g.v[i], a: g.a[i] };
+                    let k = Kinematics { t: g.t[i] - g.t[0], x: g.x[i], v: g.v[i], a: g.a[i], f: s.freq };
                     if mine.is_empty() {
                         let f = model.effect_force(ei, &q, &k, &states, i);
                         if device {

@@ -179,7 +179,7 @@ pub(crate) fn solve_from_prior(model: &Model, tests: &[fit::Prepared]) -> fit::S
     let lin = fit::linear_mask(model);
     let mut core = model.clone();
     for e in model.effects() {
-        if e.has_state() || e.stage() == crate::effects::Stage::Connection {
+        if e.has_state() || e.law() == crate::effects::Law::Link {
             core = core.without(e.info().id);
         }
     }

@@ -1,0 +1,495 @@
+//! Custom effects written by the user (SPEC "Custom effects"): `NAME=EXPR[, p~start]…`, a force in
+//! N of `x` (m), `v` (m/s), `a` (m/s²), `t` (s from the test's start), `f` (the test's main
+//! frequency, Hz); every other identifier is a parameter to fit, reported as `NAME.PARAM`.
+//!
+//! The expression is parsed and evaluated by the `exmex` crate with exactly SPEC's operators
+//! (`+ - * / ^`, `abs sign tanh exp ln sqrt sin cos min max`). Before exmex sees it, a scan of the
+//! text enforces the limits (length, nesting, parameter count), the character set and the names,
+//! so every refusal names a position. Parameters in which the force is linear (jointly, with no
+//! constant term; checked numerically) are solved by least squares, the others by LM.
+//!
+//! A custom effect is an [`Effect`] like the library's: it is interned (one leaked copy per
+//! distinct text), so a [`Model`](super::Model) can hold it as `&'static dyn Effect`.
+use super::{lookup, Channel, Ctx, Effect, EffectInfo, Kinematics, Law, ParamSpec};
+use crate::InputError;
+use exmex::{BinOp, Express, FlatEx, MakeOperators, Operator};
+use std::collections::HashMap;
+use std::sync::Mutex;
+
+/// Longest accepted definition, characters.
+pub const MAX_LENGTH: usize = 400;
+/// Deepest accepted parenthesis nesting.
+pub const MAX_DEPTH: usize = 16;
+/// Most parameters one custom effect may have.
+pub const MAX_PARAMS: usize = 8;
+/// Bound of a parameter without a start value; one with start s is bounded by s ± 1e4·|s|.
+pub const FREE_BOUND: f64 = 1.0e12;
+
+/// SPEC's functions; each is followed by `(`.
+pub const FUNCTIONS: [&str; 10] = ["abs", "sign", "tanh", "exp", "ln", "sqrt", "sin", "cos", "min", "max"];
+/// The inputs an expression may read.
+pub const INPUTS: [&str; 5] = ["x", "v", "a", "t", "f"];
+
+#[derive(Clone, Debug)]
+pub struct SpecOps;
+
+impl MakeOperators<f64> for SpecOps {
+    fn make<'a>() -> Vec<Operator<'a, f64>> {
+        vec![
+            Operator::make_bin("^", BinOp { apply: |a: f64, b: f64| a.powf(b), prio: 4, is_commutative: false }),
+            Operator::make_bin("*", BinOp { apply: |a, b| a * b, prio: 2, is_commutative: true }),
+            Operator::make_bin("/", BinOp { apply: |a, b| a / b, prio: 3, is_commutative: false }),
+            Operator::make_bin_unary("+", BinOp { apply: |a, b| a + b, prio: 0, is_commutative: true }, |a| a),
+            Operator::make_bin_unary("-", BinOp { apply: |a, b| a - b, prio: 1, is_commutative: false }, |a| -a),
+            Operator::make_bin("min", BinOp { apply: |a: f64, b: f64| a.min(b), prio: 0, is_commutative: false }),
+            Operator::make_bin("max", BinOp { apply: |a: f64, b: f64| a.max(b), prio: 0, is_commutative: false }),
+            Operator::make_unary("abs", |a: f64| a.abs()),
+            Operator::make_unary("sign", |a: f64| if a > 0.0 { 1.0 } else if a < 0.0 { -1.0 } else { 0.0 }),
+            Operator::make_unary("tanh", |a: f64| a.tanh()),
+            Operator::make_unary("exp", |a: f64| a.exp()),
+            Operator::make_unary("ln", |a: f64| a.ln()),
+            Operator::make_unary("sqrt", |a: f64| a.sqrt()),
+            Operator::make_unary("sin", |a: f64| a.sin()),
+            Operator::make_unary("cos", |a: f64| a.cos()),
+        ]
+    }
+}
+
+/// Where each of exmex's variables (alphabetical) comes from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Source {
+    X,
+    V,
+    A,
+    T,
+    F,
+    Param(usize),
+}
+
+/// A user-written effect (see the module doc).
+pub struct CustomEffect {
+    /// The definition as given, trimmed (what the URL and exports carry).
+    pub text: String,
+    /// The expression alone.
+    pub expression: String,
+    info: EffectInfo,
+    linear: &'static [bool],
+    start: Vec<f64>,
+    sources: Vec<Source>,
+    expr: FlatEx<f64, SpecOps>,
+}
+
+impl std::fmt::Debug for CustomEffect {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "CustomEffect({})", self.text)
+    }
+}
+
+fn leak(s: String) -> &'static str {
+    Box::leak(s.into_boxed_str())
+}
+
+static INTERNED: Mutex<Option<HashMap<String, &'static CustomEffect>>> = Mutex::new(None);
+
+/// Parses `NAME=EXPR[, p~start]…` (interned: the same text gives the same effect).
+pub fn define(text: &str) -> Result<&'static CustomEffect, InputError> {
+    let text = text.trim();
+    {
+        let g = INTERNED.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(e) = g.as_ref().and_then(|m| m.get(text)) {
+            return Ok(e);
+        }
+    }
+    let e: &'static CustomEffect = Box::leak(Box::new(parse(text)?));
+    let mut g = INTERNED.lock().unwrap_or_else(|e| e.into_inner());
+    Ok(*g.get_or_insert_with(HashMap::new).entry(text.to_string()).or_insert(e))
+}
+
+fn err(pos: usize, reason: impl Into<String>) -> InputError {
+    InputError::new(format!("custom effect, position {}", pos + 1), reason)
+}
+
+/// Identifier and number tokens of the expression, with their char offsets (`base` added).
+struct Token<'a> {
+    at: usize,
+    text: &'a str,
+    ident: bool,
+}
+
+fn tokens(s: &str, base: usize) -> Result<Vec<Token<'_>>, InputError> {
+    let b = s.as_bytes();
+    let mut out = Vec::new();
+    let mut i = 0;
+    let mut depth = 0usize;
+    let mut opens = Vec::new();
+    while i < b.len() {
+        let c = b[i] as char;
+        if c.is_ascii_alphabetic() || c == '_' {
+            let j = (i..b.len()).find(|&j| !(b[j].is_ascii_alphanumeric() || b[j] == b'_')).unwrap_or(b.len());
+            out.push(Token { at: base + i, text: &s[i..j], ident: true });
+            i = j;
+        } else if c.is_ascii_digit() || c == '.' {
+            let mut j = i;
+            while j < b.len() && (b[j].is_ascii_digit() || b[j] == b'.') {
+                j += 1;
+            }
+            if j < b.len() && (b[j] == b'e' || b[j] == b'E') {
+                let mut k = j + 1;
+                if k < b.len() && (b[k] == b'+' || b[k] == b'-') {
+                    k += 1;
+                }
+                if k < b.len() && b[k].is_ascii_digit() {
+                    while k < b.len() && b[k].is_ascii_digit() {
+                        k += 1;
+                    }
+                    j = k;
+                }
+            }
+            let num = &s[i..j];
+            match num.parse::<f64>() {
+                Ok(v) if v.is_finite() => {}
+                Ok(_) => return Err(err(base + i, format!("the number {num} is too large"))),
+                Err(_) => return Err(err(base + i, format!("'{num}' is not a number"))),
+            }
+            if j < b.len() && (b[j].is_ascii_alphabetic() || b[j] == b'_') {
+                return Err(err(base + j, format!("'{num}' runs into a name: write a '*' between a number and a name")));
+            }
+            out.push(Token { at: base + i, text: num, ident: false });
+            i = j;
+        } else {
+            match c {
+                '(' => {
+                    depth += 1;
+                    opens.push(base + i);
+                    if depth > MAX_DEPTH {
+                        return Err(err(base + i, format!("parentheses nested deeper than {MAX_DEPTH}")));
+                    }
+                }
+                ')' => {
+                    if depth == 0 {
+                        return Err(err(base + i, "')' without a matching '('"));
+                    }
+                    depth -= 1;
+                    opens.pop();
+                }
+                '+' | '-' | '*' | '/' | '^' | ',' | ' ' | '\t' => {}
+                _ => {
+                    let ch = s[i..].chars().next().unwrap_or('?');
+                    return Err(err(base + i, format!("the character '{ch}' is not allowed (use numbers, names, + - * / ^, parentheses and commas)")));
+                }
+            }
+            i += 1;
+        }
+    }
+    if let Some(&open) = opens.last() {
+        return Err(err(open, "'(' is never closed"));
+    }
+    Ok(out)
+}
+
+/// Splits at commas outside parentheses.
+fn split_top(s: &str) -> Vec<(usize, &str)> {
+    let mut parts = Vec::new();
+    let (mut depth, mut start) = (0i32, 0usize);
+    for (i, c) in s.char_indices() {
+        match c {
+            '(' => depth += 1,
+            ')' => depth -= 1,
+            ',' if depth == 0 => {
+                parts.push((start, &s[start..i]));
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    parts.push((start, &s[start..]));
+    parts
+}
+
+fn valid_name(n: &str) -> bool {
+    let mut c = n.chars();
+    c.next().is_some_and(|c| c.is_ascii_lowercase()) && c.all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
+}
+
+fn parse(text: &str) -> Result<CustomEffect, InputError> {
+    if text.chars().count() > MAX_LENGTH {
+        return Err(err(MAX_LENGTH, format!("longer than {MAX_LENGTH} characters")));
+    }
+    if !text.is_ascii() {
+        let (i, ch) = text.char_indices().find(|(_, c)| !c.is_ascii()).unwrap_or((0, '?'));
+        return Err(err(text[..i].chars().count(), format!("the character '{ch}' is not allowed")));
+    }
+    let eq = text.find('=').ok_or_else(|| err(0, "write NAME=EXPRESSION, e.g. gas=k*x+k3*x^3"))?;
+    let name = text[..eq].trim();
+    if !valid_name(name) {
+        return Err(err(0, format!("'{name}' is not a valid name: a lower-case letter, then letters, digits or _")));
+    }
+    if name == "paper" || lookup(name).is_some() {
+        return Err(err(0, format!("'{name}' is a library effect: choose another name")));
+    }
+    let body = &text[eq + 1..];
+    let parts = split_top(body);
+    let (expr_at, expr_text) = (eq + 1 + parts[0].0, parts[0].1);
+    if expr_text.trim().is_empty() {
+        return Err(err(eq + 1, "the expression is empty"));
+    }
+    let toks = tokens(expr_text, expr_at)?;
+    let mut params: Vec<String> = Vec::new();
+    for (k, tk) in toks.iter().enumerate() {
+        if !tk.ident {
+            continue;
+        }
+        let next_paren = text[tk.at + tk.text.len()..].trim_start().starts_with('(');
+        if FUNCTIONS.contains(&tk.text) {
+            if !next_paren {
+                return Err(err(tk.at, format!("the function {} needs parentheses: {}(…)", tk.text, tk.text)));
+            }
+        } else if next_paren {
+            return Err(err(tk.at, format!("unknown function '{}' (known: {})", tk.text, FUNCTIONS.join(", "))));
+        } else if !INPUTS.contains(&tk.text) {
+            if !valid_name(tk.text) {
+                return Err(err(tk.at, format!("parameter '{}' must be lower-case letters, digits and _", tk.text)));
+            }
+            if !params.iter().any(|p| p == tk.text) {
+                params.push(tk.text.to_string());
+            }
+        }
+        let _ = k;
+    }
+    if params.is_empty() {
+        return Err(err(expr_at, "the expression has no parameter to fit (every name other than x, v, a, t, f is a parameter)"));
+    }
+    if params.len() > MAX_PARAMS {
+        return Err(err(expr_at, format!("{} parameters; at most {MAX_PARAMS}", params.len())));
+    }
+    // Start values `p~value`.
+    let mut start: Vec<Option<f64>> = vec![None; params.len()];
+    for &(at, part) in &parts[1..] {
+        let at = eq + 1 + at;
+        let (p, v) = part.split_once('~').ok_or_else(|| err(at, format!("'{}' is not a start value: write PARAM~VALUE", part.trim())))?;
+        let p = p.trim();
+        let k = params.iter().position(|q| q == p).ok_or_else(|| err(at, format!("'{p}' is not a parameter of the expression")))?;
+        let v: f64 = v.trim().parse().map_err(|_| err(at, format!("'{}' is not a number", v.trim())))?;
+        if !v.is_finite() {
+            return Err(err(at, "the start value must be finite"));
+        }
+        start[k] = Some(v);
+    }
+    let expr = FlatEx::<f64, SpecOps>::parse(expr_text).map_err(|e| err(expr_at, format!("cannot read the expression: {e}")))?;
+    let sources: Vec<Source> = expr
+        .var_names()
+        .iter()
+        .map(|n| match n.as_str() {
+            "x" => Source::X,
+            "v" => Source::V,
+            "a" => Source::A,
+            "t" => Source::T,
+            "f" => Source::F,
+            p => Source::Param(params.iter().position(|q| q == p).unwrap_or(0)),
+        })
+        .collect();
+    let specs: Vec<ParamSpec> = params
+        .iter()
+        .zip(&start)
+        .map(|(p, s)| {
+            let (lower, upper) = match s {
+                Some(s) if *s != 0.0 => (s - 1.0e4 * s.abs(), s + 1.0e4 * s.abs()),
+                _ => (-FREE_BOUND, FREE_BOUND),
+            };
+            ParamSpec { name: leak(format!("{name}.{p}")), unit: "", description: "parameter of a custom effect", lower, upper }
+        })
+        .collect();
+    let mut e = CustomEffect {
+        text: text.to_string(),
+        expression: expr_text.trim().to_string(),
+        info: EffectInfo {
+            id: leak(name.to_string()),
+            title: leak(format!("Custom: {}", expr_text.trim())),
+            params: Box::leak(specs.into_boxed_slice()),
+            explanation: "An effect written by the user; no physics is claimed for it beyond the expression.",
+            fingerprint: "Whatever the expression makes it.",
+            reference: "User-defined (SPEC, Custom effects).",
+            replaces: None,
+            candidate: true,
+        },
+        linear: &[],
+        start: Vec::new(),
+        sources,
+        expr,
+    };
+    // Linear parameters get start 0 (the least-squares solve does not need one), others 1.
+    let lin = e.detect_linear(&start);
+    e.start = start.iter().zip(&lin).map(|(s, l)| s.unwrap_or(if *l { 0.0 } else { 1.0 })).collect();
+    e.linear = Box::leak(lin.into_boxed_slice());
+    Ok(e)
+}
+
+impl CustomEffect {
+    fn eval(&self, p: &[f64], k: &Kinematics) -> f64 {
+        let mut vals = [0.0f64; MAX_PARAMS + INPUTS.len()];
+        for (slot, s) in vals.iter_mut().zip(&self.sources) {
+            *slot = match s {
+                Source::X => k.x,
+                Source::V => k.v,
+                Source::A => k.a,
+                Source::T => k.t,
+                Source::F => k.f,
+                Source::Param(j) => p[*j],
+            };
+        }
+        match self.expr.eval(&vals[..self.sources.len()]) {
+            Ok(v) if v.is_finite() => v,
+            _ => f64::NAN,
+        }
+    }
+
+    /// Parameters the force is linear in, jointly and with no constant term, checked on random
+    /// kinematics with the nonlinear parameters at their starts (the fitter's contract, see
+    /// `Effect::linear`). All-or-nothing per parameter set: any failure makes every parameter LM.
+    fn detect_linear(&self, start: &[Option<f64>]) -> Vec<bool> {
+        let n = start.len();
+        let probes: Vec<Kinematics> = (0..12)
+            .map(|i| {
+                let s = (i as f64 * 1.618_034).fract() * 2.0 - 1.0;
+                let c = (i as f64 * 2.414_213 + 0.3).fract() * 2.0 - 1.0;
+                Kinematics { t: 0.37 + 0.9 * i as f64, x: 0.01 * s, v: 0.2 * c, a: 30.0 * s * c + 3.0, f: 0.5 + i as f64 }
+            })
+            .collect();
+        let base: Vec<f64> = start.iter().map(|s| s.unwrap_or(1.0)).collect();
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()));
+        // Per parameter: affine along its own axis.
+        let mut lin: Vec<bool> = (0..n)
+            .map(|j| {
+                probes.iter().all(|k| {
+                    let at = |s: f64| {
+                        let mut q = base.clone();
+                        q[j] = s;
+                        self.eval(&q, k)
+                    };
+                    let (f0, f1, f2, f3) = (at(0.0), at(1.3), at(2.6), at(-0.7));
+                    f0.is_finite() && f1.is_finite() && close(f2 - f1, f1 - f0) && close(f3 - f0, -0.7 / 1.3 * (f1 - f0))
+                })
+            })
+            .collect();
+        // Jointly: the linear set at zero gives zero force, and the force is additive over it.
+        let joint = probes.iter().all(|k| {
+            let mut zero = base.clone();
+            let mut one = base.clone();
+            let mut two = base.clone();
+            for j in 0..n {
+                if lin[j] {
+                    zero[j] = 0.0;
+                    one[j] = 0.7 + j as f64;
+                    two[j] = 2.0 * (0.7 + j as f64);
+                }
+            }
+            close(self.eval(&zero, k), 0.0) && close(self.eval(&two, k), 2.0 * self.eval(&one, k))
+        });
+        if !joint {
+            lin.iter_mut().for_each(|l| *l = false);
+        }
+        lin
+    }
+
+    /// The parameter names without the `NAME.` prefix.
+    pub fn short_params(&self) -> Vec<&str> {
+        self.info.params.iter().map(|p| p.name.split_once('.').map(|(_, b)| b).unwrap_or(p.name)).collect()
+    }
+}
+
+impl Effect for CustomEffect {
+    fn info(&self) -> &EffectInfo {
+        &self.info
+    }
+    fn law(&self) -> Law {
+        Law::Device
+    }
+    fn prior(&self, _ch: &Channel) -> Vec<f64> {
+        self.start.clone()
+    }
+    fn linear(&self) -> &[bool] {
+        self.linear
+    }
+    fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
+        self.eval(p, k)
+    }
+    fn custom_text(&self) -> Option<&str> {
+        Some(&self.text)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn k(x: f64, v: f64) -> Kinematics {
+        Kinematics { t: 0.5, x, v, a: 2.0, f: 3.0 }
+    }
+
+    #[test]
+    fn a_gas_spring_is_linear_in_its_parameters_and_evaluates_by_hand() {
+        let e = define("gas=k*x+k3*x^3, k3~1e7").unwrap();
+        assert_eq!(e.info().id, "gas");
+        assert_eq!(e.info().params.iter().map(|p| p.name).collect::<Vec<_>>(), vec!["gas.k", "gas.k3"]);
+        assert_eq!(e.linear(), &[true, true]);
+        assert_eq!(e.prior(&Channel::default()), vec![0.0, 1e7]);
+        let f = e.eval(&[2000.0, 1e7], &k(0.01, 0.1));
+        assert!((f - (2000.0 * 0.01 + 1e7 * 1e-6)).abs() < 1e-9, "{f}");
+        // Interned: the same text is the same effect.
+        assert!(std::ptr::eq(e, define(" gas=k*x+k3*x^3, k3~1e7 ").unwrap()));
+    }
+
+    #[test]
+    fn nonlinear_parameters_are_found_and_inputs_are_read() {
+        let e = define("seal=c*tanh(v/vs)+d*sin(2*3.14159265*f*t), vs~0.01").unwrap();
+        assert_eq!(e.short_params(), vec!["c", "vs", "d"]);
+        assert_eq!(e.linear(), &[false, false, false], "tanh(v/vs) is not linear in vs, so the set is LM");
+        let g = define("hum=c*sin(2*3.14159265*50*t)+d*cos(2*3.14159265*50*t)").unwrap();
+        assert_eq!(g.linear(), &[true, true]);
+        let f = g.eval(&[3.0, 0.0], &Kinematics { t: 0.005, ..k(0.0, 0.0) });
+        assert!((f - 3.0).abs() < 1e-6, "sin(π/2)·3 = {f}");
+        let s = define("stick=q*sign(v)+w*min(abs(x),0.001)").unwrap();
+        assert_eq!(s.eval(&[2.0, 1000.0], &k(-0.5, -1.0)), -2.0 + 1.0);
+    }
+
+    #[test]
+    fn bad_definitions_are_refused_with_a_position_and_a_reason() {
+        let cases = [
+            ("gas", "NAME=EXPRESSION"),
+            ("Gas=k*x", "not a valid name"),
+            ("viscous=k*x", "library effect"),
+            ("g=k*x)", "position 6"),
+            ("g=(k*x", "never closed"),
+            ("g=k*x#2", "'#' is not allowed"),
+            ("g=foo(x)*k", "unknown function 'foo'"),
+            ("g=tanh*k", "needs parentheses"),
+            ("g=2*x", "no parameter"),
+            ("g=k*x, q~1", "'q' is not a parameter"),
+            ("g=k*x, k~abc", "not a number"),
+            ("g=k*x^1e999", "too large"),
+            ("g=2k*x", "runs into a name"),
+            ("g={x}*k", "not allowed"),
+            ("g=k*x+ä", "not allowed"),
+            ("g=", "empty"),
+        ];
+        for (text, want) in cases {
+            let e = define(text).unwrap_err();
+            let msg = format!("{e}");
+            assert!(msg.contains(want), "{text}: {msg}");
+            assert!(e.input.contains("position"), "{text}: {msg}");
+        }
+        let deep = format!("g=k*{}x{}", "(".repeat(40), ")".repeat(40));
+        assert!(format!("{}", define(&deep).unwrap_err()).contains("deeper"));
+        let long = format!("g=k*x{}", "+x".repeat(300));
+        assert!(format!("{}", define(&long).unwrap_err()).contains("longer"));
+        let many = "g=a1*x+a2*x+a3*x+a4*x+a5*x+a6*x+a7*x+a8*x+a9*x";
+        assert!(format!("{}", define(many).unwrap_err()).contains("at most"));
+    }
+
+    #[test]
+    fn division_by_zero_and_domain_errors_give_nan_not_a_panic() {
+        let e = define("d=k/x+q*ln(x)").unwrap();
+        assert!(e.eval(&[1.0, 1.0], &k(0.0, 0.0)).is_nan());
+        assert!(e.eval(&[1.0, 1.0], &k(-1.0, 0.0)).is_nan());
+    }
+}
