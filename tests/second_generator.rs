@@ -1,0 +1,539 @@
+//! Issue 9's acceptance criteria checked on data from a second, independent generator
+//! (`tests/common/rig.rs`, other laws, own integrator; SYNTHETIC), through the CLI's JSON only
+//! (SPEC "Command line"), so these tests do not lean on the library's internal API.
+//! Flags relied on: `diagnose FILES --json`, `diagnose FILES --effects LIST --json`,
+//! `diagnose FILES --effects paper,NAME --custom NAME=EXPR --json`, `fit FILES --effects LIST --json`.
+//! Fields relied on: nrmse, heldout_nrmse, noise_floor, status, signature,
+//! suggestions[].effect, suggestions[].equally_good_with.
+#[path = "common/rig.rs"]
+mod rig;
+
+use rig::{Connection, Laws, Thermal};
+use serde_json::Value;
+use std::f64::consts::PI;
+use std::process::Command;
+use std::time::Instant;
+
+/// An adequate model's error is at most this many noise floors (issue 9).
+const FLOOR_FACTOR: f64 = 1.5;
+/// The lab's noise floor must lie within ±30 % of the force-noise NRMSE the generator knows.
+/// Not tighter: displacement noise (1 µm) reaches the model force through the derived velocity
+/// and acceleration (b·ẍ, C2·ẋ), which adds a little to what is irreducible, and a floor
+/// estimated from the data itself (e.g. from the residual's high-frequency part) has a few
+/// percent of scatter on ~7000 samples. Not looser: a floor off by more than 30 % would let
+/// "adequate" be said of a model missing an effect of the size of the noise.
+const FLOOR_TRUTH_TOLERANCE: f64 = 0.30;
+
+enum Expect {
+    /// The paper's physics: the paper's model is adequate.
+    Adequate,
+    /// One library effect made by another law.
+    Missing(&'static str),
+    /// Two library effects at once.
+    Two(&'static str, &'static str),
+    /// A force outside the library, then explained by a custom effect NAME=EXPR.
+    Custom { name: &'static str, expr: &'static str, signature_mentions: Option<&'static str> },
+}
+
+struct Case {
+    name: &'static str,
+    laws: Laws,
+    expect: Expect,
+}
+
+fn cases() -> Vec<Case> {
+    let p = Laws::paper;
+    let with = |seed: u64, f: &dyn Fn(&mut Laws)| {
+        let mut l = p();
+        l.seed = seed;
+        f(&mut l);
+        l
+    };
+    vec![
+        Case { name: "clean", laws: with(11, &|_| {}), expect: Expect::Adequate },
+        // Seal breakaway 1.5× the sliding friction, Tustin's exponential decay over 10 mm/s.
+        Case { name: "breakaway", laws: with(12, &|l| l.breakaway = Some((600.0, 0.01))), expect: Expect::Missing("stribeck") },
+        // 0.2 mm of free play in a greased rod end: steel Hertz contact, restitution ≈ 0.6 at 0.1 m/s.
+        Case {
+            name: "backlash_hertz",
+            laws: with(13, &|l| l.connection = Connection::HertzGap { delta: 2e-4, k_h: 2e10, alpha: 10.0 }),
+            expect: Expect::Missing("backlash"),
+        },
+        // Transition at Re = 3000 (piston 0.40 m/s): the 8, 12 and 15 Hz tests run turbulent.
+        Case { name: "turbulent_sharp", laws: with(14, &|l| l.blasius_above = Some(3000.0)), expect: Expect::Missing("turbulent") },
+        // A quarter of the fully developed Mishra-Gupta excess (short helix, developing flow).
+        Case { name: "dean_mishra_gupta", laws: with(15, &|l| l.dean_mishra_gupta = Some(0.25)), expect: Expect::Missing("dean") },
+        // Mount + hose compliance 20 MN/m (37 Hz with b), Maxwell damping branch, τ = 3 ms.
+        Case {
+            name: "series_zener",
+            laws: with(16, &|l| l.connection = Connection::Zener { ks: 2e7, km: 6e6, cm: 1.8e4 }),
+            expect: Expect::Missing("series_stiffness"),
+        },
+        // Anti-alias filter, first order, 530 Hz corner (τ = 0.3 ms).
+        Case { name: "lowpass_lag", laws: with(17, &|l| l.lowpass = Some(3e-4)), expect: Expect::Missing("delay") },
+        // Mineral oil β = 0.04/K, channel oil 0.565 kg × 1700 J/(kg K), slow cooling, 3 s between tests.
+        Case {
+            name: "thermal_carried",
+            laws: with(18, &|l| l.thermal = Some(Thermal { beta: 0.04, c_th: 960.0, tau: 120.0, pause: 3.0 })),
+            expect: Expect::Missing("thermal"),
+        },
+        Case {
+            name: "breakaway+lowpass",
+            laws: with(19, &|l| {
+                l.breakaway = Some((600.0, 0.01));
+                l.lowpass = Some(3e-4);
+            }),
+            expect: Expect::Two("stribeck", "delay"),
+        },
+        // A gas-charged accumulator: 600 N + 400 N at 20 mm stroke.
+        Case {
+            name: "gas_spring",
+            laws: with(20, &|l| l.gas = Some((3e4, 5e7))),
+            expect: Expect::Custom { name: "gas", expr: "gas=k*x+k3*x^3", signature_mentions: Some("x") },
+        },
+        // 25 N of 50 Hz mains pick-up on the force channel.
+        Case {
+            name: "mains_hum",
+            laws: with(21, &|l| l.hum = Some((25.0, 50.0))),
+            expect: Expect::Custom { name: "hum", expr: "hum=a*sin(314.1592654*t)+c*cos(314.1592654*t)", signature_mentions: None },
+        },
+    ]
+}
+
+// ---------------------------------------------------------------- CLI and JSON helpers
+
+fn lab(args: &[String]) -> Result<Value, String> {
+    let shown = args.iter().filter(|a| !a.ends_with(".csv")).cloned().collect::<Vec<_>>().join(" ");
+    let out = Command::new(env!("CARGO_BIN_EXE_inerter-lab")).args(args).output().map_err(|e| format!("cannot run inerter-lab: {e}"))?;
+    if !out.status.success() {
+        return Err(format!("`inerter-lab {shown}` exited {:?}: {}", out.status.code(), String::from_utf8_lossy(&out.stderr).trim()));
+    }
+    serde_json::from_slice(&out.stdout)
+        .map_err(|e| format!("`inerter-lab {shown}` printed no JSON object ({e}): {:.200}", String::from_utf8_lossy(&out.stdout)))
+}
+
+fn cmd(sub: &str, files: &[String], extra: &[&str]) -> Vec<String> {
+    let mut a = vec![sub.to_string()];
+    a.extend(files.iter().cloned());
+    a.extend(extra.iter().map(|s| s.to_string()));
+    a.push("--json".into());
+    a
+}
+
+fn num(v: &Value, key: &str) -> Result<f64, String> {
+    match v.get(key) {
+        None => Err(format!("field {key} missing")),
+        Some(x) => x.as_f64().ok_or_else(|| format!("field {key} is not a number: {x}")),
+    }
+}
+
+fn text(v: &Value, key: &str) -> Result<String, String> {
+    match v.get(key) {
+        None => Err(format!("field {key} missing")),
+        Some(x) => x.as_str().map(str::to_string).ok_or_else(|| format!("field {key} is not a string: {x}")),
+    }
+}
+
+/// (first suggestion's effect, its equally_good_with list).
+fn top_suggestion(d: &Value) -> Result<(String, Vec<String>), String> {
+    let s = d.get("suggestions").ok_or("field suggestions missing")?;
+    let first = s.as_array().ok_or("field suggestions is not an array")?.first().ok_or("suggestions is empty")?;
+    let eff = text(first, "effect").map_err(|e| format!("suggestions[0]: {e}"))?;
+    let eq = first
+        .get("equally_good_with")
+        .and_then(Value::as_array)
+        .map(|a| a.iter().filter_map(|x| x.as_str().map(str::to_string)).collect())
+        .unwrap_or_default();
+    Ok((eff, eq))
+}
+
+/// Does the JSON `v` name `word` as a key or a string value (at any depth)?
+fn mentions(v: &Value, word: &str) -> bool {
+    match v {
+        Value::String(s) => s == word || s.split(|c: char| !c.is_alphanumeric() && c != '_').any(|w| w == word),
+        Value::Array(a) => a.iter().any(|x| mentions(x, word)),
+        Value::Object(m) => m.iter().any(|(k, x)| k == word || mentions(x, word)),
+        _ => false,
+    }
+}
+
+// ---------------------------------------------------------------- one campaign
+
+#[derive(Default)]
+struct Row {
+    campaign: String,
+    status: String,
+    top: String,
+    nrmse: Option<f64>,
+    nrmse_after: Option<f64>,
+    heldout: Option<f64>,
+    heldout_after: Option<f64>,
+    floor: Option<f64>,
+    true_floor: f64,
+    seconds: f64,
+    samples: usize,
+}
+
+fn fmt(v: Option<f64>) -> String {
+    v.map_or("-".into(), |x| format!("{x:.5}"))
+}
+
+impl Row {
+    fn line(&self) -> String {
+        format!(
+            "| {:<18} | {:<15} | {:<18} | {} → {} | {} → {} | {} | {:.5} | {:5.1} |",
+            self.campaign,
+            self.status,
+            self.top,
+            fmt(self.nrmse),
+            fmt(self.nrmse_after),
+            fmt(self.heldout),
+            fmt(self.heldout_after),
+            fmt(self.floor),
+            self.true_floor,
+            self.seconds
+        )
+    }
+}
+
+/// Records a diagnose output's verdict fields into failures and checks the property that holds
+/// for every campaign: status adequate ⇒ nrmse ≤ 1.5 × noise_floor.
+fn adequacy_property(case: &str, what: &str, d: &Value, fails: &mut Vec<String>) {
+    if let (Ok(s), Ok(n), Ok(fl)) = (text(d, "status"), num(d, "nrmse"), num(d, "noise_floor")) {
+        if s == "adequate" && n > FLOOR_FACTOR * fl {
+            fails.push(format!("{case}: {what} says adequate with nrmse {n:.5} > {FLOOR_FACTOR} × floor {fl:.5}"));
+        }
+    }
+}
+
+fn run_case(case: &Case) -> (Row, Vec<String>) {
+    let start = Instant::now();
+    let camp = rig::write_campaign(case.name, &case.laws, &rig::short_protocol());
+    let files = &camp.files;
+    let name = case.name;
+    let mut fails: Vec<String> = Vec::new();
+    let mut row = Row { campaign: name.into(), true_floor: camp.true_floor, samples: camp.samples, ..Default::default() };
+    let fail = |fails: &mut Vec<String>, m: String| fails.push(format!("{name}: {m}"));
+
+    let d = match lab(&cmd("diagnose", files, &[])) {
+        Ok(d) => d,
+        Err(e) => {
+            fail(&mut fails, e);
+            row.seconds = start.elapsed().as_secs_f64();
+            return (row, fails);
+        }
+    };
+    row.nrmse = num(&d, "nrmse").ok();
+    row.heldout = num(&d, "heldout_nrmse").ok();
+    row.floor = num(&d, "noise_floor").ok();
+    let status = text(&d, "status");
+    row.status = status.clone().unwrap_or_else(|_| "(missing)".into());
+    row.top = top_suggestion(&d).map(|(e, eq)| if eq.is_empty() { e } else { format!("{e}~{}", eq.join("~")) }).unwrap_or("-".into());
+    for key in ["nrmse", "heldout_nrmse", "noise_floor"] {
+        if let Err(e) = num(&d, key) {
+            fail(&mut fails, format!("diagnose: {e}"));
+        }
+    }
+    if let Err(e) = &status {
+        fail(&mut fails, format!("diagnose: {e}"));
+    }
+    adequacy_property(name, "diagnose --effects paper", &d, &mut fails);
+    // 5. The noise floor against the truth the generator knows.
+    if let Some(fl) = row.floor {
+        if (fl / camp.true_floor - 1.0).abs() > FLOOR_TRUTH_TOLERANCE {
+            fail(
+                &mut fails,
+                format!("noise_floor {fl:.5} is not within ±30 % of the force-noise NRMSE {:.5} (5 N / RMS force)", camp.true_floor),
+            );
+        }
+    }
+    let floor = row.floor.unwrap_or(f64::NAN);
+    // With no status field the failure above says so once; the expectations below then skip it.
+    let status_is = |want: &str| status.as_ref().map_or(true, |s| s == want);
+    let status = status.clone().unwrap_or_default();
+
+    match &case.expect {
+        Expect::Adequate => {
+            if !status_is("adequate") {
+                fail(&mut fails, format!("status {status:?}, expected \"adequate\" (data made by the paper's physics)"));
+            }
+            if let Some(n) = row.nrmse {
+                if !(n <= FLOOR_FACTOR * floor) {
+                    fail(&mut fails, format!("paper model nrmse {n:.5} > {FLOOR_FACTOR} × noise floor {floor:.5}"));
+                }
+                // Leave-one-test-out prediction cannot be much better than the in-sample fit.
+                if let Some(h) = row.heldout {
+                    if h < 0.95 * n {
+                        fail(&mut fails, format!("heldout_nrmse {h:.5} < 0.95 × nrmse {n:.5}"));
+                    }
+                }
+            }
+        }
+        Expect::Missing(id) => {
+            if !status_is("missing_effect") {
+                fail(&mut fails, format!("status {status:?}, expected \"missing_effect\" ({id})"));
+            }
+            match top_suggestion(&d) {
+                Ok((eff, eq)) if eff == *id || eq.iter().any(|e| e == id) => {}
+                Ok((eff, eq)) => fail(&mut fails, format!("first suggestion {eff} (equally good: {eq:?}), expected {id}")),
+                Err(e) => fail(&mut fails, format!("diagnose: {e}")),
+            }
+            let effects = format!("paper,{id}");
+            match lab(&cmd("fit", files, &["--effects", &effects])) {
+                Ok(f) => {
+                    row.nrmse_after = num(&f, "nrmse").ok();
+                    row.heldout_after = num(&f, "heldout_nrmse").ok();
+                    match row.nrmse_after {
+                        Some(n) if n <= FLOOR_FACTOR * floor => {}
+                        Some(n) => fail(&mut fails, format!("fit --effects {effects}: nrmse {n:.5} > {FLOOR_FACTOR} × floor {floor:.5}")),
+                        None => fail(&mut fails, format!("fit --effects {effects}: field nrmse missing")),
+                    }
+                }
+                Err(e) => fail(&mut fails, e),
+            }
+        }
+        Expect::Two(a, b) => {
+            if !status_is("missing_effect") {
+                fail(&mut fails, format!("status {status:?}, expected \"missing_effect\" ({a} and {b})"));
+            }
+            let first = match top_suggestion(&d) {
+                Ok((eff, _)) if eff == *a || eff == *b => eff,
+                Ok((eff, _)) => {
+                    fail(&mut fails, format!("first suggestion {eff}, expected {a} or {b}"));
+                    a.to_string()
+                }
+                Err(e) => {
+                    fail(&mut fails, format!("diagnose: {e}"));
+                    a.to_string()
+                }
+            };
+            let other = if first == *a { *b } else { *a };
+            let effects = format!("paper,{first}");
+            match lab(&cmd("diagnose", files, &["--effects", &effects])) {
+                Ok(d2) => {
+                    adequacy_property(name, &format!("diagnose --effects {effects}"), &d2, &mut fails);
+                    match top_suggestion(&d2) {
+                        Ok((eff, eq)) if eff == other || eq.iter().any(|e| e == other) => {}
+                        Ok((eff, _)) => fail(&mut fails, format!("after adding {first}: first suggestion {eff}, expected {other}")),
+                        Err(e) => fail(&mut fails, format!("diagnose --effects {effects}: {e}")),
+                    }
+                }
+                Err(e) => fail(&mut fails, e),
+            }
+            // Shown in the table, not asserted (issue 9 asks the order above).
+            if let Ok(f) = lab(&cmd("fit", files, &["--effects", &format!("paper,{a},{b}")])) {
+                row.nrmse_after = num(&f, "nrmse").ok();
+                row.heldout_after = num(&f, "heldout_nrmse").ok();
+            }
+        }
+        Expect::Custom { name: cname, expr, signature_mentions } => {
+            if !status_is("unexplained") {
+                fail(&mut fails, format!("status {status:?}, expected \"unexplained\" (a force outside the library)"));
+            }
+            match d.get("signature") {
+                None => fail(&mut fails, "field signature missing".into()),
+                Some(sig) if !sig.is_object() => fail(&mut fails, format!("field signature is not an object: {sig}")),
+                Some(sig) => {
+                    if let Some(w) = signature_mentions {
+                        if !mentions(sig, w) && !mentions(sig, "displacement") {
+                            fail(&mut fails, format!("signature does not say the residual follows {w:?}: {sig}"));
+                        }
+                    }
+                }
+            }
+            let effects = format!("paper,{cname}");
+            match lab(&cmd("diagnose", files, &["--effects", &effects, "--custom", expr])) {
+                Ok(d2) => {
+                    adequacy_property(name, &format!("diagnose --effects {effects} --custom"), &d2, &mut fails);
+                    row.nrmse_after = num(&d2, "nrmse").ok();
+                    row.heldout_after = num(&d2, "heldout_nrmse").ok();
+                    let s2 = text(&d2, "status").unwrap_or_else(|e| format!("({e})"));
+                    let fl2 = num(&d2, "noise_floor").unwrap_or(floor);
+                    if s2 != "adequate" {
+                        fail(&mut fails, format!("with --custom '{expr}': status {s2:?}, expected \"adequate\""));
+                    }
+                    match row.nrmse_after {
+                        Some(n) if n <= FLOOR_FACTOR * fl2 => {}
+                        Some(n) => fail(&mut fails, format!("with --custom '{expr}': nrmse {n:.5} > {FLOOR_FACTOR} × floor {fl2:.5}")),
+                        None => fail(&mut fails, format!("with --custom '{expr}': field nrmse missing")),
+                    }
+                }
+                Err(e) => fail(&mut fails, e),
+            }
+        }
+    }
+    row.seconds = start.elapsed().as_secs_f64();
+    let _ = std::fs::remove_dir_all(std::path::Path::new(&files[0]).parent().unwrap());
+    (row, fails)
+}
+
+/// Issue 9 on the second generator's campaigns: prints one table row per campaign, then fails
+/// with every unmet criterion listed (campaign: what).
+#[test]
+fn issue9_on_second_generator_campaigns() {
+    let t0 = Instant::now();
+    let mut rows = Vec::new();
+    let mut fails = Vec::new();
+    for case in cases() {
+        let (r, f) = run_case(&case);
+        eprintln!("{}", r.line());
+        rows.push(r);
+        fails.extend(f);
+    }
+    println!("\nSecond generator (tests/common/rig.rs), {} samples per campaign at {} Hz:", rows[0].samples, rig::RATE);
+    println!("| campaign | status | top suggestion | nrmse paper → refit | heldout paper → refit | noise floor | true floor | s |");
+    println!("|---|---|---|---|---|---|---|---|");
+    for r in &rows {
+        println!("{}", r.line());
+    }
+    println!("total {:.1} s", t0.elapsed().as_secs_f64());
+    assert!(fails.is_empty(), "{} unmet criteria:\n  {}", fails.len(), fails.join("\n  "));
+}
+
+// ---------------------------------------------------------------- the generator checked by hand
+
+/// Table 1 through eqs. 2-6 and 13 gives the paper's b = 370, C1 = 790, C2 = 4001 (to the
+/// figures the paper prints; hand values b = 370.4, C1 = 790.6, C2 = 4001.6).
+#[test]
+fn table1_constants_by_hand() {
+    let d = rig::Device::from_table1(rig::TABLE1);
+    for (got, want, what) in [(d.b, 370.4, "b"), (d.c1, 790.6, "C1"), (d.c2, 4001.6, "C2")] {
+        assert!((got / want - 1.0).abs() < 5e-4, "{what} = {got}, hand value {want}");
+    }
+}
+
+/// Clean device, no noise: at a sine's peak velocity (x = 0, ẍ = 0) the force is f0 + C2·v + C1·v²
+/// plus the offset, with the hand constants, to 0.1 %.
+#[test]
+fn clean_force_at_peak_velocity_by_hand() {
+    let mut laws = Laws::paper();
+    laws.force_noise = 0.0;
+    laws.disp_noise = 0.0;
+    laws.offset = 0.0;
+    let mut rng = <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(1);
+    for test in [rig::SineTest { freq: 2.5, amp: 0.01, duration: 0.5 }, rig::SineTest { freq: 12.5, amp: 0.005, duration: 0.2 }] {
+        let rec = rig::simulate_test(&laws, &test, 0.0, &mut rng);
+        let v = 2.0 * PI * test.freq * test.amp; // at t = 0
+        let want = 400.0 + 4001.6 * v + 790.6 * v * v;
+        assert_eq!(rec.t[0], 0.0);
+        assert!((rec.f_meas[0] / want - 1.0).abs() < 1e-3, "{} Hz: force {} at v = {v}, by hand {want}", test.freq, rec.f_meas[0]);
+        // Half a period later the velocity is reversed: the force is odd.
+        let k = (0.5 / test.freq * rig::RATE).round() as usize;
+        assert!((rec.f_meas[k] / -want - 1.0).abs() < 1e-3, "{} Hz half a period on: {}", test.freq, rec.f_meas[k]);
+    }
+}
+
+/// One impact of a free mass on the Hertz/Hunt-Crossley contact (RK4 as in the generator):
+/// the rebound speed obeys the exact Hunt-Crossley energy relation
+/// α·v_in − ln(1 + α·v_in) = −α·v_out − ln(1 − α·v_out) (from m·v·dv/(1 + α·v) = −k·pen^1.5·dpen),
+/// so e ≈ 1 − (2/3)·α·v_in for small α·v_in.
+#[test]
+fn hertz_contact_restitution_matches_hunt_crossley() {
+    let (m, k, alpha) = (370.4, 2e10, 1.5);
+    for v_in in [0.05, 0.1, 0.3] {
+        // pen, pen rate; dt small against the contact period.
+        let (mut p, mut w) = (0.0f64, v_in);
+        let h = 2e-7;
+        let acc = |p: f64, w: f64| -rig::hertz_hunt_crossley(p, w, k, alpha) / m;
+        let mut steps = 0;
+        loop {
+            let (k1p, k1w) = (w, acc(p, w));
+            let (k2p, k2w) = (w + 0.5 * h * k1w, acc(p + 0.5 * h * k1p, w + 0.5 * h * k1w));
+            let (k3p, k3w) = (w + 0.5 * h * k2w, acc(p + 0.5 * h * k2p, w + 0.5 * h * k2w));
+            let (k4p, k4w) = (w + h * k3w, acc(p + h * k3p, w + h * k3w));
+            p += h / 6.0 * (k1p + 2.0 * k2p + 2.0 * k3p + k4p);
+            w += h / 6.0 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w);
+            steps += 1;
+            if p < 0.0 || steps > 10_000_000 {
+                break;
+            }
+        }
+        let v_out = -w;
+        let lhs = alpha * v_in - (1.0 + alpha * v_in).ln();
+        let rhs = -alpha * v_out - (1.0 - alpha * v_out).ln();
+        assert!((rhs / lhs - 1.0).abs() < 1e-3, "v_in {v_in}: relation {lhs} vs {rhs}");
+        let e = v_out / v_in;
+        assert!(e < 1.0, "v_in {v_in}: e = {e}");
+        if alpha * v_in <= 0.15 {
+            assert!((e - (1.0 - 2.0 / 3.0 * alpha * v_in)).abs() < 0.01, "v_in {v_in}: e = {e}");
+        }
+    }
+}
+
+/// The effects the campaigns carry stand well above the 5 N noise: RMS of (effect − clean) over
+/// the tests where it shows is several noise sd.
+#[test]
+fn effects_are_visible_above_the_noise() {
+    let tests = rig::short_protocol();
+    let quiet = |mut l: Laws| {
+        l.force_noise = 0.0;
+        l.disp_noise = 0.0;
+        l
+    };
+    let clean = quiet(Laws::paper());
+    let mut rng = <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(2);
+    let base: Vec<_> = tests.iter().map(|t| rig::simulate_test(&clean, t, 0.0, &mut rng)).collect();
+    for case in cases().into_iter().filter(|c| c.name != "clean") {
+        let l = quiet(case.laws.clone());
+        let camp = rig::write_campaign(&format!("vis-{}", case.name), &l, &tests);
+        let best = camp
+            .records
+            .iter()
+            .zip(&base)
+            .map(|(r, b)| {
+                let ss: f64 = r.f_true.iter().zip(&b.f_true).map(|(a, c)| (a - c) * (a - c)).sum();
+                (ss / r.f_true.len() as f64).sqrt()
+            })
+            .fold(0.0, f64::max);
+        eprintln!("{:<18} largest per-test RMS effect {best:8.1} N", case.name);
+        assert!(best > 3.0 * 5.0, "{}: effect RMS {best} N is not several times the 5 N noise", case.name);
+        let _ = std::fs::remove_dir_all(std::path::Path::new(&camp.files[0]).parent().unwrap());
+    }
+}
+
+/// The Zener series compliance, integrated by the generator's RK4 after its run-in, reaches the
+/// linear steady state of the transfer function (friction and C1 off):
+/// F = K·Z/(K + Z)·X, K = ks + km·iωτ/(1 + iωτ), τ = cm/km, Z = −b·ω² + iω·C2.
+#[test]
+fn zener_compliance_matches_its_transfer_function() {
+    let mut l = Laws::paper();
+    let (ks, km, cm) = (2e7, 6e6, 1.8e4);
+    l.connection = Connection::Zener { ks, km, cm };
+    l.f0 = 0.0;
+    l.device.c1 = 0.0;
+    l.force_noise = 0.0;
+    l.disp_noise = 0.0;
+    l.offset = 0.0;
+    let mul = |a: (f64, f64), b: (f64, f64)| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
+    let div = |a: (f64, f64), b: (f64, f64)| {
+        let d = b.0 * b.0 + b.1 * b.1;
+        ((a.0 * b.0 + a.1 * b.1) / d, (a.1 * b.0 - a.0 * b.1) / d)
+    };
+    let mut rng = <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(1);
+    for (freq, amp) in [(2.5, 0.01), (8.0, 0.01), (12.5, 0.005)] {
+        let test = rig::SineTest { freq, amp, duration: 1.0 };
+        let r = rig::simulate_test(&l, &test, 0.0, &mut rng);
+        let om = 2.0 * PI * freq;
+        let tau = cm / km;
+        let maxwell = div((0.0, km * om * tau), (1.0, om * tau));
+        let k = (ks + maxwell.0, maxwell.1);
+        let z = (-l.device.b * om * om, om * l.device.c2);
+        let f = mul(div(mul(k, z), (k.0 + z.0, k.1 + z.1)), (amp, 0.0));
+        // Least-squares sin/cos components over the last whole periods (from 0.5 s on; the periods are whole numbers of samples).
+        let periods = (0.5 * freq).floor();
+        let n = (periods / freq * rig::RATE).round() as usize;
+        let start = r.t.len() - n;
+        let (mut a, mut b) = (0.0, 0.0);
+        for i in start..r.t.len() {
+            a += 2.0 / n as f64 * r.f_true[i] * (om * r.t[i]).sin();
+            b += 2.0 / n as f64 * r.f_true[i] * (om * r.t[i]).cos();
+        }
+        let mag = (f.0 * f.0 + f.1 * f.1).sqrt();
+        assert!(
+            ((a - f.0).powi(2) + (b - f.1).powi(2)).sqrt() < 1e-5 * mag,
+            "{freq} Hz: sim ({a:.1}, {b:.1}), transfer function ({:.1}, {:.1})",
+            f.0,
+            f.1
+        );
+    }
+}
