@@ -3,7 +3,7 @@
 //! (SPEC "Command line"), so these tests do not lean on the library's internal API.
 //! Flags relied on: `diagnose FILES --json`, `diagnose FILES --effects LIST --json`,
 //! `diagnose FILES --effects paper,NAME --custom NAME=EXPR --json`, `fit FILES --effects LIST --json`.
-//! Fields relied on: nrmse, heldout_nrmse, noise_floor, status, signature,
+//! Fields relied on: nrmse, heldout_nrmse, noise_floor, status (and the boolean adequate), signature,
 //! suggestions[].effect, suggestions[].equally_good_with.
 #[path = "common/rig.rs"]
 mod rig;
@@ -31,6 +31,8 @@ enum Expect {
     Missing(&'static str),
     /// Two library effects at once.
     Two(&'static str, &'static str),
+    /// Structure outside every effect, library or custom: never adequate.
+    NotAdequate,
     /// A force outside the library, then explained by a custom effect NAME=EXPR.
     Custom { name: &'static str, expr: &'static str, signature_mentions: Option<&'static str> },
 }
@@ -96,6 +98,18 @@ fn cases() -> Vec<Case> {
             name: "mains_hum",
             laws: with(21, &|l| l.hum = Some((25.0, 50.0))),
             expect: Expect::Custom { name: "hum", expr: "hum=a*sin(314.1592654*t)+c*cos(314.1592654*t)", signature_mentions: None },
+        },
+        // A seal that binds towards the stroke ends: +30 % friction at 20 mm.
+        Case {
+            name: "position_friction",
+            laws: with(22, &|l| l.friction_position = Some(750.0)),
+            expect: Expect::Custom { name: "pf", expr: "pf=k*x^2*sign(v)", signature_mentions: None },
+        },
+        // The load-cell amplifier re-zeroed and re-ranged between tests: gains within ±1.5 %.
+        Case {
+            name: "gain_per_test",
+            laws: with(23, &|l| l.gain_per_test = Some(vec![1.0, 0.985, 1.012, 0.99, 1.015, 0.988, 1.01])),
+            expect: Expect::NotAdequate,
         },
     ]
 }
@@ -181,7 +195,7 @@ fn fmt(v: Option<f64>) -> String {
 impl Row {
     fn line(&self) -> String {
         format!(
-            "| {:<18} | {:<15} | {:<18} | {} → {} | {} → {} | {} | {:.5} | {:5.1} |",
+            "| {:<18} | {:<20} | {:<18} | {} → {} | {} → {} | {} | {:.5} | {:5.1} |",
             self.campaign,
             self.status,
             self.top,
@@ -196,11 +210,12 @@ impl Row {
     }
 }
 
-/// Records a diagnose output's verdict fields into failures and checks the property that holds
-/// for every campaign: status adequate ⇒ nrmse ≤ 1.5 × noise_floor.
+/// The property that holds for every campaign: whenever a diagnose output says adequate (its
+/// `status` is "adequate", or its boolean `adequate` is true), nrmse ≤ 1.5 × noise_floor.
 fn adequacy_property(case: &str, what: &str, d: &Value, fails: &mut Vec<String>) {
-    if let (Ok(s), Ok(n), Ok(fl)) = (text(d, "status"), num(d, "nrmse"), num(d, "noise_floor")) {
-        if s == "adequate" && n > FLOOR_FACTOR * fl {
+    let says = text(d, "status").is_ok_and(|s| s == "adequate") || d.get("adequate").and_then(Value::as_bool) == Some(true);
+    if let (true, Ok(n), Ok(fl)) = (says, num(d, "nrmse"), num(d, "noise_floor")) {
+        if n > FLOOR_FACTOR * fl {
             fails.push(format!("{case}: {what} says adequate with nrmse {n:.5} > {FLOOR_FACTOR} × floor {fl:.5}"));
         }
     }
@@ -227,7 +242,11 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
     row.heldout = num(&d, "heldout_nrmse").ok();
     row.floor = num(&d, "noise_floor").ok();
     let status = text(&d, "status");
-    row.status = status.clone().unwrap_or_else(|_| "(missing)".into());
+    // Without a status field, show the older boolean (`adequate`) so the table still says something.
+    row.status = status.clone().unwrap_or_else(|_| match d.get("adequate").and_then(Value::as_bool) {
+        Some(a) => format!("(none) adequate={a}"),
+        None => "(none)".into(),
+    });
     row.top = top_suggestion(&d).map(|(e, eq)| if eq.is_empty() { e } else { format!("{e}~{}", eq.join("~")) }).unwrap_or("-".into());
     for key in ["nrmse", "heldout_nrmse", "noise_floor"] {
         if let Err(e) = num(&d, key) {
@@ -267,6 +286,14 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
                         fail(&mut fails, format!("heldout_nrmse {h:.5} < 0.95 × nrmse {n:.5}"));
                     }
                 }
+            }
+        }
+        Expect::NotAdequate => {
+            if status_is("adequate") && !status.is_empty() {
+                fail(
+                    &mut fails,
+                    format!("status \"adequate\" for a campaign whose per-test gains no effect explains (nrmse {})", fmt(row.nrmse)),
+                );
             }
         }
         Expect::Missing(id) => {
@@ -363,7 +390,10 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
         }
     }
     row.seconds = start.elapsed().as_secs_f64();
-    let _ = std::fs::remove_dir_all(std::path::Path::new(&files[0]).parent().unwrap());
+    // INERTER_RIG2_KEEP=1 keeps the CSV files (in the temp dir, inerter-lab-rig2-PID-CAMPAIGN) to look at.
+    if std::env::var_os("INERTER_RIG2_KEEP").is_none() {
+        let _ = std::fs::remove_dir_all(std::path::Path::new(&files[0]).parent().unwrap());
+    }
     (row, fails)
 }
 
@@ -412,7 +442,7 @@ fn clean_force_at_peak_velocity_by_hand() {
     laws.offset = 0.0;
     let mut rng = <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(1);
     for test in [rig::SineTest { freq: 2.5, amp: 0.01, duration: 0.5 }, rig::SineTest { freq: 12.5, amp: 0.005, duration: 0.2 }] {
-        let rec = rig::simulate_test(&laws, &test, 0.0, &mut rng);
+        let rec = rig::simulate_test(&laws, &test, 0.0, 1.0, &mut rng);
         let v = 2.0 * PI * test.freq * test.amp; // at t = 0
         let want = 400.0 + 4001.6 * v + 790.6 * v * v;
         assert_eq!(rec.t[0], 0.0);
@@ -472,7 +502,7 @@ fn effects_are_visible_above_the_noise() {
     };
     let clean = quiet(Laws::paper());
     let mut rng = <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(2);
-    let base: Vec<_> = tests.iter().map(|t| rig::simulate_test(&clean, t, 0.0, &mut rng)).collect();
+    let base: Vec<_> = tests.iter().map(|t| rig::simulate_test(&clean, t, 0.0, 1.0, &mut rng)).collect();
     for case in cases().into_iter().filter(|c| c.name != "clean") {
         let l = quiet(case.laws.clone());
         let camp = rig::write_campaign(&format!("vis-{}", case.name), &l, &tests);
@@ -512,7 +542,7 @@ fn zener_compliance_matches_its_transfer_function() {
     let mut rng = <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(1);
     for (freq, amp) in [(2.5, 0.01), (8.0, 0.01), (12.5, 0.005)] {
         let test = rig::SineTest { freq, amp, duration: 1.0 };
-        let r = rig::simulate_test(&l, &test, 0.0, &mut rng);
+        let r = rig::simulate_test(&l, &test, 0.0, 1.0, &mut rng);
         let om = 2.0 * PI * freq;
         let tau = cm / km;
         let maxwell = div((0.0, km * om * tau), (1.0, om * tau));

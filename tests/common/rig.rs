@@ -10,7 +10,9 @@
 //! (Ito-type) Dean correlation instead of White's; a Zener (standard linear solid) series
 //! compliance instead of a Kelvin-Voigt one; thermal thinning whose heat (friction included) is
 //! carried from one test to the next; a first-order low-pass force channel instead of a pure
-//! delay; and forces no library effect holds (gas spring k·x + k3·x³, 50 Hz mains hum).
+//! delay; and what no library effect holds (gas spring k·x + k3·x³, 50 Hz mains hum,
+//! position-dependent seal friction, a load-cell gain that differs per test). Tests are
+//! recorded after a run-in, so stateful connections are in their periodic state at t = 0.
 #![allow(dead_code)]
 
 use rand::SeedableRng;
@@ -115,6 +117,11 @@ pub struct Laws {
     pub gas: Option<(f64, f64)>,
     /// Mains hum on the force channel: (amplitude N, frequency Hz).
     pub hum: Option<(f64, f64)>,
+    /// Position-dependent seal friction: the friction amplitude times (1 + kx·y²), kx 1/m²
+    /// (a seal that binds towards the ends of the stroke).
+    pub friction_position: Option<f64>,
+    /// Load-cell gain of each test in turn (a gain re-set between tests), 1 when None.
+    pub gain_per_test: Option<Vec<f64>>,
     /// Load-cell zero offset, N.
     pub offset: f64,
     /// Sensor noise: force sd N, displacement sd m.
@@ -142,6 +149,8 @@ impl Laws {
             lowpass: None,
             gas: None,
             hum: None,
+            friction_position: None,
+            gain_per_test: None,
             offset: 12.0,
             force_noise: 5.0,
             disp_noise: 1e-6,
@@ -192,6 +201,12 @@ impl Laws {
         if let Some((a, f)) = self.hum {
             v.push(format!("mains hum (not a library effect): {a} N at {f} Hz on the force channel"));
         }
+        if let Some(kx) = self.friction_position {
+            v.push(format!("position-dependent friction (not a library effect): friction times (1 + {kx}*x^2)"));
+        }
+        if let Some(g) = &self.gain_per_test {
+            v.push(format!("load-cell gain per test (not a library effect): {g:?}"));
+        }
         v.push(
             if self.run_in {
                 "recorded after a run-in of max(1 period, 0.25 s) (periodic connection state)"
@@ -208,13 +223,13 @@ impl Laws {
     }
 
     /// Friction at piston speed v; `smooth` when the piston has its own dynamics.
-    fn friction(&self, v: f64, smooth: bool) -> f64 {
+    fn friction(&self, v: f64, y: f64, smooth: bool) -> f64 {
         let s = if smooth { (v / self.sign_speed).tanh() } else { sign(v) };
         let amp = match self.breakaway {
             Some((fs, vs)) => self.f0 + (fs - self.f0) * (-v.abs() / vs).exp(),
             None => self.f0,
         };
-        amp * s
+        amp * s * self.friction_position.map_or(1.0, |kx| 1.0 + kx * y * y)
     }
 
     /// Channel (Poiseuille or Blasius) loss at piston speed v and oil temperature rise dT, N.
@@ -246,8 +261,8 @@ impl Laws {
     }
 
     /// Dissipative force of the device (everything but inertia and the gas spring).
-    fn loss(&self, v: f64, dt: f64, smooth: bool) -> f64 {
-        self.channel(v, dt) + self.device.c1 * v * v.abs() + self.friction(v, smooth)
+    fn loss(&self, v: f64, y: f64, dt: f64, smooth: bool) -> f64 {
+        self.channel(v, dt) + self.device.c1 * v * v.abs() + self.friction(v, y, smooth)
     }
 
     fn gas_force(&self, y: f64) -> f64 {
@@ -328,11 +343,11 @@ fn rhs(laws: &Laws, test: &SineTest, t: f64, s: &State) -> (f64, State) {
     let (x, xd, xdd) = actuator(test, t);
     let b = laws.device.b;
     let (f, y, w, dy, dw, dq) = match laws.connection {
-        Connection::Rigid => (b * xdd + laws.loss(xd, s[2], false) + laws.gas_force(x), x, xd, 0.0, 0.0, 0.0),
+        Connection::Rigid => (b * xdd + laws.loss(xd, x, s[2], false) + laws.gas_force(x), x, xd, 0.0, 0.0, 0.0),
         Connection::Zener { ks, km, cm } => {
             let f = ks * (x - s[0]) + km * s[3];
             let dq = (xd - s[1]) - km * s[3] / cm;
-            let dw = (f - laws.loss(s[1], s[2], true) - laws.gas_force(s[0])) / b;
+            let dw = (f - laws.loss(s[1], s[0], s[2], true) - laws.gas_force(s[0])) / b;
             (f, s[0], s[1], s[1], dw, dq)
         }
         Connection::HertzGap { delta, k_h, alpha } => {
@@ -346,13 +361,12 @@ fn rhs(laws: &Laws, test: &SineTest, t: f64, s: &State) -> (f64, State) {
             } else {
                 0.0
             };
-            let dw = (f - laws.loss(s[1], s[2], true) - laws.gas_force(s[0])) / b;
+            let dw = (f - laws.loss(s[1], s[0], s[2], true) - laws.gas_force(s[0])) / b;
             (f, s[0], s[1], s[1], dw, 0.0)
         }
     };
-    let _ = y;
     let ddt = match laws.thermal {
-        Some(th) => laws.loss(w, s[2], !matches!(laws.connection, Connection::Rigid)) * w / th.c_th - s[2] / th.tau,
+        Some(th) => laws.loss(w, y, s[2], !matches!(laws.connection, Connection::Rigid)) * w / th.c_th - s[2] / th.tau,
         None => 0.0,
     };
     let dff = laws.lowpass.map_or(0.0, |tau| (f - s[4]) / tau);
@@ -379,8 +393,8 @@ fn rk4(laws: &Laws, test: &SineTest, t: f64, s: &State, h: f64) -> State {
 }
 
 /// Simulates one test, recording from t = 0 (after a run-in when `laws.run_in`); `dt0` is the
-/// temperature rise carried in. The sensors sample at `RATE`.
-pub fn simulate_test(laws: &Laws, test: &SineTest, dt0: f64, rng: &mut rand::rngs::StdRng) -> TestRecord {
+/// temperature rise carried in; `gain` the load-cell gain. The sensors sample at `RATE`.
+pub fn simulate_test(laws: &Laws, test: &SineTest, dt0: f64, gain: f64, rng: &mut rand::rngs::StdRng) -> TestRecord {
     let h = 1.0 / (RATE * SUBSTEPS as f64);
     let lead_samples = if laws.run_in { ((1.0 / test.freq).max(0.25) * RATE).ceil() as usize } else { 0 };
     let n = (test.duration * RATE).round() as usize;
@@ -407,7 +421,7 @@ pub fn simulate_test(laws: &Laws, test: &SineTest, dt0: f64, rng: &mut rand::rng
             let f_ch = if laws.lowpass.is_some() { s[4] } else { f };
             let hum = laws.hum.map_or(0.0, |(a, hz)| a * (2.0 * PI * hz * tk + 0.7).sin());
             let x = actuator(test, t).0;
-            let f_clean = f_ch + laws.offset + hum;
+            let f_clean = gain * f_ch + laws.offset + hum;
             let (ef, ex) = if laws.force_noise > 0.0 { (nf.sample(rng), nx.sample(rng)) } else { (0.0, 0.0) };
             rec.t.push(tk);
             rec.x_true.push(x);
@@ -452,7 +466,8 @@ pub fn write_campaign(name: &str, laws: &Laws, tests: &[SineTest]) -> Campaign {
         if let (Some(th), true) = (laws.thermal, i > 0) {
             dt *= (-th.pause / th.tau).exp();
         }
-        let rec = simulate_test(laws, test, dt, &mut rng);
+        let gain = laws.gain_per_test.as_ref().map_or(1.0, |g| g[i % g.len()]);
+        let rec = simulate_test(laws, test, dt, gain, &mut rng);
         dt = rec.dt_end;
         let mut text = String::new();
         let _ = writeln!(
