@@ -453,6 +453,36 @@ fn clean_force_at_peak_velocity_by_hand() {
     }
 }
 
+/// The channel laws at a sine's peak velocity, by hand: below Re_c = 3000 the paper's laminar
+/// C2·v; above it the Blasius factor, i.e. C2·v·(0.316·Re^−0.25)/(64/Re) (the ratio of Darcy
+/// factors); the Mishra-Gupta Dean factor 1 + k·0.033·(log10 De)^4 on C2·v. Re = ρ·(S1/S2)·v·2r3/μ
+/// with S1/S2 = 25.6 exactly for Table 1.
+#[test]
+fn channel_laws_at_peak_velocity_by_hand() {
+    let quiet = |f: &dyn Fn(&mut Laws)| {
+        let mut l = Laws::paper();
+        l.force_noise = 0.0;
+        l.disp_noise = 0.0;
+        l.offset = 0.0;
+        f(&mut l);
+        l
+    };
+    let re = |v: f64| 800.0 * 25.6 * v * 0.01 / 0.027;
+    let mut rng = <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(1);
+    let turb = quiet(&|l| l.blasius_above = Some(3000.0));
+    let dean = quiet(&|l| l.dean_mishra_gupta = Some(0.25));
+    for (laws, freq, amp, factor) in [
+        (&turb, 3.0, 0.01, &(|_v: f64| 1.0) as &dyn Fn(f64) -> f64),
+        (&turb, 15.0, 0.005, &|v: f64| 0.316 * re(v).powf(-0.25) / (64.0 / re(v))),
+        (&dean, 8.0, 0.01, &|v: f64| 1.0 + 0.25 * 0.033 * (re(v) * 0.05f64.sqrt()).log10().powi(4)),
+    ] {
+        let rec = rig::simulate_test(laws, &rig::SineTest { freq, amp, duration: 0.2 }, 0.0, 1.0, &mut rng);
+        let v = 2.0 * PI * freq * amp;
+        let want = 400.0 + 4001.6 * v * factor(v) + 790.6 * v * v;
+        assert!((rec.f_meas[0] / want - 1.0).abs() < 1e-3, "{freq} Hz: {} vs by hand {want} (Re {:.0})", rec.f_meas[0], re(v));
+    }
+}
+
 /// One impact of a free mass on the Hertz/Hunt-Crossley contact (RK4 as in the generator):
 /// the rebound speed obeys the exact Hunt-Crossley energy relation
 /// α·v_in − ln(1 + α·v_in) = −α·v_out − ln(1 − α·v_out) (from m·v·dv/(1 + α·v) = −k·pen^1.5·dpen),
@@ -521,35 +551,32 @@ fn effects_are_visible_above_the_noise() {
     }
 }
 
-/// The Zener series compliance, integrated by the generator's RK4 after its run-in, reaches the
-/// linear steady state of the transfer function (friction and C1 off):
-/// F = K·Z/(K + Z)·X, K = ks + km·iωτ/(1 + iωτ), τ = cm/km, Z = −b·ω² + iω·C2.
-#[test]
-fn zener_compliance_matches_its_transfer_function() {
-    let mut l = Laws::paper();
-    let (ks, km, cm) = (2e7, 6e6, 1.8e4);
-    l.connection = Connection::Zener { ks, km, cm };
+type Cx = (f64, f64);
+fn cmul(a: Cx, b: Cx) -> Cx {
+    (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0)
+}
+fn cdiv(a: Cx, b: Cx) -> Cx {
+    let d = b.0 * b.0 + b.1 * b.1;
+    ((a.0 * b.0 + a.1 * b.1) / d, (a.1 * b.0 - a.0 * b.1) / d)
+}
+
+/// `laws` made linear (friction, C1, noise and offset off), simulated by the generator's RK4
+/// after its run-in, must reach the steady state F = H(ω)·X of the transfer function `h`, to
+/// 1e-5 of |F|, at 2.5, 8 and 12.5 Hz (periods of whole samples at 1 kHz).
+fn check_linear_steady_state(mut l: Laws, h: &dyn Fn(f64) -> Cx) {
     l.f0 = 0.0;
     l.device.c1 = 0.0;
     l.force_noise = 0.0;
     l.disp_noise = 0.0;
     l.offset = 0.0;
-    let mul = |a: (f64, f64), b: (f64, f64)| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
-    let div = |a: (f64, f64), b: (f64, f64)| {
-        let d = b.0 * b.0 + b.1 * b.1;
-        ((a.0 * b.0 + a.1 * b.1) / d, (a.1 * b.0 - a.0 * b.1) / d)
-    };
     let mut rng = <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(1);
     for (freq, amp) in [(2.5, 0.01), (8.0, 0.01), (12.5, 0.005)] {
         let test = rig::SineTest { freq, amp, duration: 1.0 };
         let r = rig::simulate_test(&l, &test, 0.0, 1.0, &mut rng);
         let om = 2.0 * PI * freq;
-        let tau = cm / km;
-        let maxwell = div((0.0, km * om * tau), (1.0, om * tau));
-        let k = (ks + maxwell.0, maxwell.1);
-        let z = (-l.device.b * om * om, om * l.device.c2);
-        let f = mul(div(mul(k, z), (k.0 + z.0, k.1 + z.1)), (amp, 0.0));
-        // Least-squares sin/cos components over the last whole periods (from 0.5 s on; the periods are whole numbers of samples).
+        // x = amp·sin ωt = Im(amp·e^{iωt}), so F = Re(H·amp)·sin ωt + Im(H·amp)·cos ωt.
+        let f = cmul(h(om), (amp, 0.0));
+        // Sin/cos components over the last whole periods (from 0.5 s on).
         let periods = (0.5 * freq).floor();
         let n = (periods / freq * rig::RATE).round() as usize;
         let start = r.t.len() - n;
@@ -566,4 +593,29 @@ fn zener_compliance_matches_its_transfer_function() {
             f.1
         );
     }
+}
+
+/// Zener series compliance: H = K·Z/(K + Z), K = ks + km·iωτ/(1 + iωτ), τ = cm/km, Z = −b·ω² + iω·C2.
+#[test]
+fn zener_compliance_matches_its_transfer_function() {
+    let mut l = Laws::paper();
+    let (ks, km, cm) = (2e7, 6e6, 1.8e4);
+    l.connection = Connection::Zener { ks, km, cm };
+    let (b, c2) = (l.device.b, l.device.c2);
+    check_linear_steady_state(l, &|om| {
+        let maxwell = cdiv((0.0, km * om * cm / km), (1.0, om * cm / km));
+        let k = (ks + maxwell.0, maxwell.1);
+        let z = (-b * om * om, om * c2);
+        cdiv(cmul(k, z), (k.0 + z.0, k.1 + z.1))
+    });
+}
+
+/// First-order low-pass force channel on the rigid device: H = Z/(1 + iωτ).
+#[test]
+fn lowpass_channel_matches_its_transfer_function() {
+    let mut l = Laws::paper();
+    let tau = 3e-4;
+    l.lowpass = Some(tau);
+    let (b, c2) = (l.device.b, l.device.c2);
+    check_linear_steady_state(l, &|om| cdiv((-b * om * om, om * c2), (1.0, om * tau)));
 }
