@@ -20,6 +20,10 @@ pub struct Args {
     /// Effects of the simulated device (ids or `paper`, comma separated)
     #[arg(long, default_value = "paper")]
     effects: String,
+    /// A user-written effect NAME=EXPR (SPEC "Custom effects"), simulated when --effects names
+    /// it; its parameters are NAME.PARAM (set them with --set). Repeatable.
+    #[arg(long = "custom", value_name = "NAME=EXPR")]
+    custom: Vec<String>,
     /// Override a parameter, e.g. --set f0=350 (repeatable)
     #[arg(long = "set", value_name = "NAME=VALUE")]
     set: Vec<String>,
@@ -52,7 +56,7 @@ pub fn run(a: Args) -> Result<Report, CliError> {
             return Err(InputError::new(name, "must be zero or positive").into());
         }
     }
-    let model = Model::parse(&a.effects)?;
+    let model = Model::parse_with(&a.effects, &a.custom)?;
     let derived = Geometry::default().derive()?;
     let mut params = model.prior(&derived);
     for (name, v) in parse_sets(&a.set)? {

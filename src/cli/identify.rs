@@ -13,6 +13,16 @@ pub struct FitArgs {
     /// Effects of the model (ids or `paper`, comma separated)
     #[arg(long, default_value = "paper")]
     effects: String,
+    /// A user-written effect NAME=EXPR (SPEC "Custom effects"), e.g. 'gas=k*x+k3*x^3, k3~1e7';
+    /// fitted when --effects names it, a candidate of `diagnose` otherwise. Repeatable.
+    #[arg(long = "custom", value_name = "NAME=EXPR")]
+    custom: Vec<String>,
+}
+
+impl FitArgs {
+    fn model(&self) -> Result<Model, CliError> {
+        Ok(Model::parse_with(&self.effects, &self.custom)?)
+    }
 }
 
 #[derive(clap::Args)]
@@ -48,11 +58,12 @@ fn fit_json(r: &FitReport) -> Value {
         .tests
         .iter()
         .map(|t| {
-            json!({"file": t.file, "nrmse": t.nrmse, "amplitude_error": t.amplitude_error, "freq": t.freq,
-                   "rms_residual": t.rms_residual, "samples": t.samples})
+            json!({"file": t.file, "nrmse": t.nrmse, "heldout_nrmse": finite(t.heldout_nrmse), "amplitude_error": t.amplitude_error,
+                   "freq": t.freq, "rms_residual": t.rms_residual, "noise_sd": t.noise_floor, "samples": t.samples})
         })
         .collect();
-    json!({"effects": r.effects, "params": params, "std_errors": se, "priors": prior, "nrmse": r.nrmse, "tests": tests,
+    json!({"effects": r.effects, "params": params, "std_errors": se, "priors": prior, "nrmse": r.nrmse,
+           "heldout_nrmse": finite(r.heldout_nrmse), "noise_floor": r.noise_floor, "noise": r.noise, "tests": tests,
            "warnings": r.warnings, "samples": r.samples})
 }
 
@@ -69,7 +80,12 @@ fn fit_rows(r: &FitReport) -> Vec<(String, String, String)> {
             format!("{}  geometry {:.4e}", p.unit, p.prior),
         ));
     }
-    rows.push(("NRMSE".into(), format!("{:.5}", r.nrmse), String::new()));
+    rows.push(("NRMSE".into(), format!("{:.5}", r.nrmse), format!("held out (leave one test out) {:.5}", r.heldout_nrmse)));
+    rows.push((
+        "noise floor".into(),
+        format!("{:.5}", r.noise_floor),
+        format!("cycle-to-cycle {:.5}, high-pass {:.5}: {}", r.noise.cycles, r.noise.highpass, r.noise.note),
+    ));
     for t in &r.tests {
         rows.push((
             format!("  {}", t.file),
@@ -83,16 +99,24 @@ fn fit_rows(r: &FitReport) -> Vec<(String, String, String)> {
     rows
 }
 
+/// Refuses a model whose force is not finite along a test (a custom expression dividing by
+/// zero, ln of a negative number, …) before anything is fitted.
+fn check_finite(c: &Campaign, model: &Model) -> Result<(), CliError> {
+    Ok(identify::check_model(c, model)?)
+}
+
 pub fn run_fit(a: FitArgs) -> Result<Report, CliError> {
-    let model = Model::parse(&a.effects)?;
+    let model = a.model()?;
     let c = load(&a.files)?;
+    check_finite(&c, &model)?;
     let r = identify::fit(&c, &model, None);
     Ok(Report { json: fit_json(&r), table: table(&fit_rows(&r)) })
 }
 
 pub fn run_diagnose(a: DiagnoseArgs) -> Result<Report, CliError> {
-    let model = Model::parse(&a.fit.effects)?;
+    let model = a.fit.model()?;
     let c = load(&a.fit.files)?;
+    check_finite(&c, &model)?;
     let quiet = std::env::args().any(|x| x == "--json");
     let d = identify::diagnose(&c, &model, None, &mut |f, what| {
         if !quiet {
@@ -105,14 +129,17 @@ pub fn run_diagnose(a: DiagnoseArgs) -> Result<Report, CliError> {
     let mut json = fit_json(&d.fit);
     let o = json.as_object_mut().expect("object");
     o.insert("noise_floor".into(), json!(d.noise_floor));
+    o.insert("status".into(), json!(d.status));
     o.insert("adequate".into(), json!(d.adequate));
+    o.insert("checks".into(), json!(d.checks));
+    o.insert("signature".into(), json!(d.signature));
     o.insert(
         "suggestions".into(),
         json!(d
             .suggestions
             .iter()
-            .map(|s| json!({"effect": s.effect, "nrmse": s.nrmse, "evidence": s.evidence, "delta_bic": s.delta_bic,
-                             "equally_good_with": s.equally_good_with}))
+            .map(|s| json!({"effect": s.effect, "nrmse": s.nrmse, "heldout_nrmse": finite(s.heldout_nrmse), "evidence": s.evidence,
+                             "delta_bic": s.delta_bic, "adequate_after": s.adequate_after, "equally_good_with": s.equally_good_with}))
             .collect::<Vec<_>>()),
     );
     o.insert(
@@ -120,20 +147,33 @@ pub fn run_diagnose(a: DiagnoseArgs) -> Result<Report, CliError> {
         json!(d
             .candidates
             .iter()
-            .map(|c| json!({"effect": c.effect, "nrmse": c.nrmse, "delta_bic": c.delta_bic, "earns": c.earns}))
+            .map(|c| json!({"effect": c.effect, "nrmse": c.nrmse, "heldout_nrmse": finite(c.heldout_nrmse), "delta_bic": c.delta_bic,
+                             "explained_excess": c.explained_excess, "earns": c.earns}))
             .collect::<Vec<_>>()),
     );
     o.insert("indistinguishable".into(), json!(d.indistinguishable));
     o.insert("criterion".into(), json!(d.criterion));
     o.insert("verdict".into(), json!(d.verdict));
     let mut rows = fit_rows(&d.fit);
-    rows.push(("noise floor".into(), format!("{:.5}", d.noise_floor), "NRMSE".into()));
+    rows.push(("status".into(), d.status.as_str().into(), String::new()));
+    for ch in &d.checks {
+        rows.push((format!("check {}", ch.name), if ch.pass { "pass".into() } else { "FAIL".into() }, ch.what.clone()));
+    }
     rows.push(("verdict".into(), String::new(), d.verdict.clone()));
+    if let Some(p) = d.signature.as_ref().and_then(|s| s.proposal.as_ref()) {
+        rows.push(("proposed term".into(), String::new(), format!("--custom '{}'", p.definition)));
+    }
     for c in &d.candidates {
         rows.push((
             format!("+ {}", c.effect),
             format!("{:.5}", c.nrmse),
-            format!("ΔBIC {:.0}{}", c.delta_bic, if c.earns { "  earns its parameters" } else { "" }),
+            format!(
+                "held out {:.5}, ΔBIC {:.0}, explains {:.0} % of the excess{}",
+                c.heldout_nrmse,
+                c.delta_bic,
+                100.0 * c.explained_excess,
+                if c.earns { "  earns its parameters" } else { "" }
+            ),
         ));
     }
     for s in &d.suggestions {

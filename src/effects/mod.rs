@@ -351,6 +351,17 @@ impl Model {
         Model::build(&ids, self.known.clone(), self.channel)
     }
 
+    /// The model with a custom effect defined by `text` added (and known).
+    pub fn with_custom(&self, text: &str) -> Result<Model, InputError> {
+        let e = custom::define(text)?;
+        let mut known = self.known.clone();
+        known.retain(|k| k.info().id != e.info().id);
+        known.push(e);
+        let mut ids = self.ids();
+        ids.push(e.info().id);
+        Ok(Model::build(&ids, known, self.channel))
+    }
+
     /// The model without effect `id` (offset stays).
     pub fn without(&self, id: &str) -> Model {
         let ids: Vec<&str> = self.ids().into_iter().filter(|i| *i != id || *i == "offset").collect();

@@ -1,13 +1,21 @@
-//! Which effect is missing? Fit the model plus each effect it lacks, rank by BIC.
+//! Is the model adequate, and if not, which effect is missing? Three outcomes ([`Status`]):
 //!
-//! Criterion: BIC = N_eff·ln(RSS/N) + k·ln(N_eff) over all samples, with N_eff the effective
-//! number of independent residuals (AR(1) correction, so coloured noise is not counted as
-//! evidence). A candidate earns its parameters when ΔBIC < −[`BIC_STRONG`] (strong evidence,
-//! Kass & Raftery 1995) and it removes at least [`MATERIAL_FRACTION`] of the residual variance.
-//! "Adequate" = none earns. Candidates whose NRMSE is within [`EQUAL_NRMSE`] of the best are
-//! presented as equally good, and pairs the data cannot separate are listed.
+//! - `adequate`: every check of [`verdict::checks`] passes — the error is at the noise floor
+//!   (cycle-to-cycle estimate), the residual is white against the noise's own colour and
+//!   independent of x, ẋ, ẍ. Never said of an error well above the floor.
+//! - `missing_effect`: a candidate (library effect or the user's custom one) earns: BIC =
+//!   N_eff·ln(RSS/N) + k·ln(N_eff) falls by more than [`BIC_STRONG`] (N_eff the effective
+//!   number of independent residuals, AR(1); strong evidence, Kass & Raftery 1995), it removes
+//!   at least [`MATERIAL_FRACTION`] of the residual variance and at least [`EXPLAINED_EXCESS`]
+//!   of the error above the noise floor, and it lowers the held-out (leave one test out) error.
+//! - `unexplained`: structure is left that no candidate explains; the [`Signature`] says what
+//!   the residual follows and proposes a custom effect from a sparse regression on probe terms.
+//!
+//! Candidates whose NRMSE is within [`EQUAL_NRMSE`] of the best are presented as equally good,
+//! and pairs the data cannot separate are listed.
 use super::fit::{self, model_force, Prepared};
 use super::plots::{equivalent, Equivalent};
+use super::verdict::{self, Check, Signature};
 use super::{merge_start, solve_from_prior, Campaign, FitReport};
 use crate::effects::{self, lookup, Model};
 use crate::inerter::Geometry;
@@ -16,12 +24,37 @@ use serde::{Deserialize, Serialize};
 pub const BIC_STRONG: f64 = 10.0;
 pub const MATERIAL_FRACTION: f64 = 0.02;
 pub const EQUAL_NRMSE: f64 = 0.01;
+/// Share of the error above the noise floor (in variance) a candidate must remove to be the
+/// missing effect rather than a partial stand-in for something else.
+pub const EXPLAINED_EXCESS: f64 = 2.0 / 3.0;
+
+/// SPEC `status`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    Adequate,
+    MissingEffect,
+    Unexplained,
+}
+
+impl Status {
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Status::Adequate => "adequate",
+            Status::MissingEffect => "missing_effect",
+            Status::Unexplained => "unexplained",
+        }
+    }
+}
 
 /// One suggestion (SPEC `diagnose` JSON).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Suggestion {
     pub effect: String,
     pub nrmse: f64,
+    pub heldout_nrmse: f64,
+    /// Whether the model with it passes every check (reaches the floor, no structure left).
+    pub adequate_after: bool,
     pub evidence: String,
     pub delta_bic: f64,
     /// Other candidates that fit as well (not separable on these data).
@@ -34,9 +67,13 @@ pub struct Candidate {
     pub effect: String,
     pub title: String,
     pub nrmse: f64,
+    pub heldout_nrmse: f64,
     pub delta_bic: f64,
     /// Fraction of the residual variance it removes.
     pub variance_reduction: f64,
+    /// Fraction of the error above the noise floor (variance) it removes.
+    pub explained_excess: f64,
+    pub adequate_after: bool,
     pub earns: bool,
     pub equally_good_with: Vec<String>,
     pub evidence: String,
@@ -56,8 +93,14 @@ pub struct Indistinguishable {
 pub struct Diagnosis {
     pub fit: FitReport,
     pub noise_floor: f64,
+    pub status: Status,
+    /// `status == Adequate`.
     pub adequate: bool,
-    /// Earning candidates, best first (empty when adequate).
+    /// The stated checks of the current model's residual.
+    pub checks: Vec<Check>,
+    /// What the residual follows (None when adequate).
+    pub signature: Option<Signature>,
+    /// Earning candidates, best first (empty when adequate or unexplained).
     pub suggestions: Vec<Suggestion>,
     /// All candidates, best first.
     pub candidates: Vec<Candidate>,
@@ -84,6 +127,8 @@ pub fn diagnose(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>,
     let base_sol = solve_from_prior(&model, &tests);
     let base = fit::report(&model, &tests, &base_sol);
     let base_f = model_force(&model, &base_sol.params, &tests, true);
+    let base_checks = checks_of(&tests, &base, &base_f);
+    let base_adequate = base_checks.iter().all(|c| c.pass);
     let base_eq: Vec<Equivalent> = tests.iter().zip(&base_f).map(|(s, f)| equivalent(s, f)).collect();
     let named: Vec<(String, f64)> = base.params.iter().map(|p| (p.name.clone(), p.value)).collect();
     let ids = candidates_for(&model);
@@ -104,14 +149,23 @@ pub fn diagnose(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>,
         let ratio = (rep.rss / base.rss.max(1e-300)).max(1e-300);
         let delta_bic = n_eff * ratio.ln() + dk * n_eff.ln();
         let reduction = 1.0 - ratio;
-        let earns = delta_bic < -BIC_STRONG && reduction >= MATERIAL_FRACTION;
+        let excess = base.nrmse.powi(2) - base.noise_floor.powi(2);
+        let explained_excess = if excess > 0.0 { (base.nrmse.powi(2) - rep.nrmse.powi(2)) / excess } else { 0.0 };
+        // Held-out: with one test there is none (NaN), and the in-sample criteria decide alone.
+        let heldout_better = !(rep.heldout_nrmse >= base.heldout_nrmse);
+        let earns =
+            delta_bic < -BIC_STRONG && reduction >= MATERIAL_FRACTION && explained_excess >= EXPLAINED_EXCESS && heldout_better;
+        let adequate_after = checks_of(&tests, &rep, &forces).iter().all(|c| c.pass);
         let evidence = evidence(id, &tests, &base, &rep, &base_f, &forces, &base_eq, &eq, &cm, &sol.params);
         Candidate {
             effect: id.to_string(),
-            title: lookup(id).map(|e| e.info().title.to_string()).unwrap_or_default(),
+            title: cm.effects().iter().find(|e| e.info().id == id).map(|e| e.info().title.to_string()).unwrap_or_default(),
             nrmse: rep.nrmse,
+            heldout_nrmse: rep.heldout_nrmse,
             delta_bic,
             variance_reduction: reduction,
+            explained_excess,
+            adequate_after,
             earns,
             equally_good_with: Vec::new(),
             evidence,
@@ -205,50 +259,124 @@ pub fn diagnose(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>,
             }
         }
     }
+    let status = if base_adequate {
+        Status::Adequate
+    } else if cands.iter().any(|c| c.earns) {
+        Status::MissingEffect
+    } else {
+        Status::Unexplained
+    };
     let suggestions: Vec<Suggestion> = cands
         .iter()
-        .filter(|c| c.earns)
+        .filter(|c| c.earns && status == Status::MissingEffect)
         .map(|c| Suggestion {
             effect: c.effect.clone(),
             nrmse: c.nrmse,
+            heldout_nrmse: c.heldout_nrmse,
+            adequate_after: c.adequate_after,
             evidence: c.evidence.clone(),
             delta_bic: c.delta_bic,
             equally_good_with: c.equally_good_with.clone(),
         })
         .collect();
-    let adequate = suggestions.is_empty();
-    let verdict = if adequate {
-        format!(
-            "The model is adequate: NRMSE {:.4} against a noise floor of {:.4}; no missing effect lowers the error enough to earn its parameters (BIC).",
+    let adequate = status == Status::Adequate;
+    let signature = (!adequate).then(|| {
+        progress(0.97, "reading what the residual follows");
+        let res = verdict::residuals(&tests, &base_f);
+        let mut sig = verdict::signature(&tests, &res, &base.noise, &base_f, base.effective_samples);
+        if status == Status::Unexplained {
+            let taken: Vec<&str> = model.ids().into_iter().chain(model.customs().iter().map(|e| e.info().id)).collect();
+            sig.proposal = verdict::propose(&tests, &res, sig.fixed_frequency, &taken).map(|mut p| {
+                if let Ok(pm) = model.with_custom(&p.definition) {
+                    p.nrmse = Some(fit::report(&pm, &tests, &solve_from_prior(&pm, &tests)).nrmse);
+                }
+                p
+            });
+        }
+        sig
+    });
+    let ratio = base.nrmse / base.noise_floor.max(1e-300);
+    let failed: Vec<&str> = base_checks.iter().filter(|c| !c.pass).map(|c| c.name.as_str()).collect();
+    let verdict = match status {
+        Status::Adequate => format!(
+            "The model is adequate: NRMSE {:.4} is at the noise floor {:.4} ({ratio:.2}×, cycle-to-cycle), the residual is white against the noise's own colour and independent of x, ẋ, ẍ.",
             base.nrmse, base.noise_floor
-        )
-    } else {
-        let s = &suggestions[0];
-        let eq = if s.equally_good_with.is_empty() {
-            String::new()
-        } else {
-            format!(" ({} fits equally well: these data cannot tell them apart)", s.equally_good_with.join(", "))
-        };
-        format!(
-            "Something is missing: NRMSE {:.4} against a noise floor of {:.4}. Best candidate: {}{eq}, NRMSE {:.4}.",
-            base.nrmse, base.noise_floor, s.effect, s.nrmse
-        )
+        ),
+        Status::MissingEffect => {
+            let s = &suggestions[0];
+            let eq = if s.equally_good_with.is_empty() {
+                String::new()
+            } else {
+                format!(" ({} fits equally well: these data cannot tell them apart)", s.equally_good_with.join(", "))
+            };
+            let after = if s.adequate_after {
+                "with it the model reaches the noise floor".to_string()
+            } else {
+                "structure is still left with it: diagnose again after adding it".to_string()
+            };
+            format!(
+                "Something is missing: NRMSE {:.4} against a noise floor of {:.4} ({ratio:.1}×; failed: {}). Best candidate: {}{eq}, NRMSE {:.4}, held out {:.4}; {after}.",
+                base.nrmse,
+                base.noise_floor,
+                failed.join(", "),
+                s.effect,
+                s.nrmse,
+                s.heldout_nrmse
+            )
+        }
+        Status::Unexplained => {
+            let sig = signature.as_ref().expect("signature when not adequate");
+            let prop = match &sig.proposal {
+                Some(p) => format!(
+                    " A sparse regression on probe terms proposes `{}`{}.",
+                    p.definition,
+                    p.nrmse.map(|n| format!(" (NRMSE {n:.4} with it)")).unwrap_or_default()
+                ),
+                None => " No probe term explains it stably across the tests.".to_string(),
+            };
+            format!(
+                "Something is left that no effect in the library explains: NRMSE {:.4} against a noise floor of {:.4} ({ratio:.1}×; failed: {}). {}; {}.{prop}",
+                base.nrmse,
+                base.noise_floor,
+                failed.join(", "),
+                capitalise(&sig.words),
+                sig.term_kind
+            )
+        }
     };
     progress(1.0, "done");
     Diagnosis {
         noise_floor: base.noise_floor,
         fit: base,
+        status,
         adequate,
+        checks: base_checks,
+        signature,
         suggestions,
         candidates: cands,
         indistinguishable: indist,
         criterion: format!(
-            "BIC with the effective number of independent residuals; a candidate earns its parameters when BIC falls by more than {BIC_STRONG} and it removes at least {:.0} % of the residual variance",
-            MATERIAL_FRACTION * 100.0
+            "adequate: every check passes (level ≤ {}× the floor, whiteness, independence of x, ẋ, ẍ). A candidate earns when BIC with the effective number of independent residuals falls by more than {BIC_STRONG}, it removes at least {:.0} % of the residual variance and {:.0} % of the error above the floor, and it lowers the held-out (leave one test out) error",
+            verdict::LEVEL_FACTOR,
+            MATERIAL_FRACTION * 100.0,
+            EXPLAINED_EXCESS * 100.0
         ),
         verdict,
         equivalent: base_eq,
     }
+}
+
+fn capitalise(s: &str) -> String {
+    let mut c = s.chars();
+    c.next().map(|f| f.to_uppercase().collect::<String>() + c.as_str()).unwrap_or_default()
+}
+
+/// The stated checks of a fit whose full-grid forces are `forces`.
+fn checks_of(tests: &[Prepared], rep: &FitReport, forces: &[Vec<f64>]) -> Vec<Check> {
+    let res = verdict::residuals(tests, forces);
+    let highpass: Vec<f64> = rep.noise.tests.iter().map(|t| t.sigma_highpass).collect();
+    let (floor, diffs) = verdict::noise_floor(tests, &res, &highpass);
+    verdict::checks(tests, &res, &floor, &diffs, rep.nrmse, rep.effective_samples)
 }
 
 fn rms(v: impl Iterator<Item = f64>) -> f64 {

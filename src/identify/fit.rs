@@ -583,14 +583,44 @@ pub fn force_amplitude(f: &[f64], rate: f64, freq: f64) -> f64 {
     0.5 * (q(0.995) - q(0.005))
 }
 
-/// Full report of a solved model: all-sample errors, per test, standard errors, warnings.
+/// LM iterations of each leave-one-test-out refit (started from the full fit).
+pub const HELDOUT_ITERATIONS: usize = 12;
+
+/// Leave one test out: each test predicted by the model refitted to the others (started from
+/// `sol`, no multi-start). Per test (Σ weighted residual², Σ weighted force²); NaN with one test.
+pub fn heldout(model: &Model, tests: &[Prepared], sol: &Solution) -> Vec<(f64, f64)> {
+    if tests.len() < 2 {
+        return vec![(f64::NAN, f64::NAN); tests.len()];
+    }
+    let fold = |k: usize| -> (f64, f64) {
+        let others: Vec<Prepared> = tests.iter().enumerate().filter(|(i, _)| *i != k).map(|(_, s)| s.clone()).collect();
+        let s = solve(model, &others, &sol.params, &[], HELDOUT_ITERATIONS);
+        let t = &tests[k];
+        let f = &model_force(model, &s.params, std::slice::from_ref(t), true)[0];
+        let g = &t.full;
+        let r: f64 = (0..g.len()).map(|i| (g.w[i] * (g.f[i] - f[i])).powi(2)).sum();
+        let ff: f64 = (0..g.len()).map(|i| (g.w[i] * g.f[i]).powi(2)).sum();
+        (if r.is_finite() { r } else { f64::INFINITY }, ff)
+    };
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        use rayon::prelude::*;
+        (0..tests.len()).into_par_iter().map(fold).collect()
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        (0..tests.len()).map(fold).collect()
+    }
+}
+
+/// Full report of a solved model: all-sample errors, per test, standard errors, warnings,
+/// the noise floor by cycles and by high-pass, and the held-out error.
 pub fn report(model: &Model, tests: &[Prepared], sol: &Solution) -> FitReport {
     let p = &sol.params;
     let specs = model.param_specs();
     let full = model_force(model, p, tests, true);
     let (mut ss_res, mut ss_f) = (0.0, 0.0);
     let mut test_fits = Vec::new();
-    let mut floor_num = 0.0;
     let b_eff = model.param_names().iter().position(|n| *n == "b").map(|i| p[i]).unwrap_or(0.0);
     let c_eff = model.param_names().iter().position(|n| *n == "c2").map(|i| p[i]).unwrap_or(0.0);
     for (s, fm) in tests.iter().zip(&full) {
@@ -601,7 +631,6 @@ pub fn report(model: &Model, tests: &[Prepared], sol: &Solution) -> FitReport {
         ss_f += ff;
         let n = g.w.iter().map(|w| w * w).sum::<f64>().max(1.0);
         let floor_var = s.noise_force.powi(2) + (b_eff * s.gain_a * s.noise_x).powi(2) + (c_eff * s.gain_v * s.noise_x).powi(2);
-        floor_num += n * floor_var;
         let a_meas = force_amplitude(&s.full.f, s.rate, s.freq);
         let a_model = force_amplitude(fm, s.rate, s.freq);
         test_fits.push(TestFit {
@@ -612,6 +641,7 @@ pub fn report(model: &Model, tests: &[Prepared], sol: &Solution) -> FitReport {
             noise_floor: floor_var.sqrt(),
             amplitude_measured: a_meas,
             amplitude_model: a_model,
+            heldout_nrmse: f64::NAN,
             freq: s.freq,
             samples: n as usize,
             window: 2 * s.half_width + 1,
@@ -716,11 +746,29 @@ pub fn report(model: &Model, tests: &[Prepared], sol: &Solution) -> FitReport {
         );
     }
     let samples = n_all;
+    // Noise floor: cycle-to-cycle variation of this fit's residual, high-pass as cross-check.
+    let highpass: Vec<f64> = test_fits.iter().map(|t| t.noise_floor).collect();
+    let res = super::verdict::residuals(tests, &full);
+    let (noise, _) = super::verdict::noise_floor(tests, &res, &highpass);
+    for (t, tn) in test_fits.iter_mut().zip(&noise.tests) {
+        t.noise_floor = tn.sigma_cycles.unwrap_or(tn.sigma_highpass);
+    }
+    let held = heldout(model, tests, sol);
+    for (t, (r, ff)) in test_fits.iter_mut().zip(&held) {
+        t.heldout_nrmse = (r / ff.max(1e-300)).sqrt();
+    }
+    let heldout_nrmse = if tests.len() < 2 {
+        f64::NAN
+    } else {
+        (held.iter().map(|h| h.0).sum::<f64>() / held.iter().map(|h| h.1).sum::<f64>().max(1e-300)).sqrt()
+    };
     FitReport {
         effects: model.ids().iter().map(|s| s.to_string()).collect(),
         params,
         nrmse: (ss_res / ss_f.max(1e-300)).sqrt(),
-        noise_floor: (floor_num / ss_f.max(1e-300)).sqrt(),
+        noise_floor: noise.nrmse,
+        heldout_nrmse,
+        noise,
         rss: ss_res,
         samples,
         fit_samples: n_fit,

@@ -39,6 +39,7 @@ pub mod fit;
 pub mod measurement;
 pub mod plots;
 pub mod samples;
+pub mod verdict;
 
 pub use diagnose::{diagnose, Candidate, Diagnosis, Suggestion};
 pub use measurement::{parse_measurement, parse_measurement_bytes, Measurement, MAX_FILE_BYTES, MIN_SAMPLES, SAMPLING_TOLERANCE};
@@ -102,8 +103,11 @@ pub struct TestFit {
     pub amplitude_model: f64,
     /// RMS residual, N.
     pub rms_residual: f64,
-    /// Noise floor of this test, N: force-sensor noise plus displacement noise through b·ẍ, C2·ẋ.
+    /// Noise of this test, N: the residual's cycle-to-cycle σ where there are two cycles, else
+    /// the high-pass estimate (force-sensor noise plus displacement noise through b·ẍ, C2·ẋ).
     pub noise_floor: f64,
+    /// This test predicted by a fit to the other tests (NaN with one test).
+    pub heldout_nrmse: f64,
     /// Main frequency of the displacement, Hz.
     pub freq: f64,
     pub samples: usize,
@@ -125,8 +129,11 @@ pub struct FitReport {
     pub params: Vec<ParamFit>,
     /// SPEC: RMS(measured − model)/RMS(measured) over all samples of all tests.
     pub nrmse: f64,
-    /// NRMSE the noise alone would give (estimated from the records).
+    /// NRMSE the noise alone would give (`noise.nrmse`, see [`verdict::NoiseFloor`]).
     pub noise_floor: f64,
+    /// SPEC `heldout_nrmse`: each test predicted by a fit to the others (leave one test out).
+    pub heldout_nrmse: f64,
+    pub noise: verdict::NoiseFloor,
     /// Residual sum of squares over all samples, N².
     pub rss: f64,
     pub samples: usize,
@@ -161,6 +168,28 @@ pub fn fit(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>) -> F
     let tests = fit::prepare(campaign);
     let sol = solve_from_prior(&model, &tests);
     fit::report(&model, &tests, &sol)
+}
+
+/// Refuses a model whose force at its start values is not finite somewhere along a test (a
+/// custom expression dividing by zero, ln of a negative number, …): the reason names the
+/// file, the time and the kinematics there, so no NaN ever reaches the fit.
+pub fn check_model(campaign: &Campaign, model: &Model) -> Result<(), crate::InputError> {
+    if model.customs().is_empty() {
+        return Ok(());
+    }
+    let p = model.prior(&model.channel().derived);
+    for s in fit::prepare(campaign) {
+        let g = &s.whole;
+        if let Some((t, x, v, a)) = model.first_non_finite(&p, &s.info(), &g.t, &g.x, &g.v, &g.a) {
+            return Err(crate::InputError::new(
+                s.file.clone(),
+                format!(
+                    "the model's force is not finite at t = {t:.4} s (x = {x:.3e} m, ẋ = {v:.3e} m/s, ẍ = {a:.3e} m/s²) with the start values: check the custom expression there (division by zero, ln or sqrt of a negative number) or give start values with ~"
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Start values by name from `from` (a fitted model), the model's prior for the rest.
