@@ -111,19 +111,18 @@ fn random_scenarios_survive_the_url_round_trip() {
     assert!(kept > 300, "only {kept} valid random scenarios");
 }
 
-#[test]
-fn mutated_csv_files_are_refused_or_read_never_panic() {
-    let mut good = String::from("# synthetic\ntime_s,displacement_m,force_N\n");
-    for i in 0..400 {
-        let t = i as f64 * 1e-3;
-        good.push_str(&format!("{t},{},{}\n", 0.01 * (6.0 * t).sin(), 400.0 * (6.0 * t).cos()));
-    }
-    assert!(parse_measurement("good.csv", &good).is_ok());
-    let mut rng = StdRng::seed_from_u64(99);
-    let junk = ["", ",", "\n", "\"", "nan", "inf", "-", "1e999", "x", "\r\n", ";", "#", "0x10", "٣", "\u{feff}"];
+/// Mutates `good` `n` times (byte removal, junk insertion, random bytes): every mutant is read
+/// with finite, increasing values or refused with an error naming the file.
+fn fuzz_csv(good: &str, seed: u64, n: usize) {
+    assert!(parse_measurement("good.csv", good).is_ok());
+    let mut rng = StdRng::seed_from_u64(seed);
+    let junk = [
+        "", ",", "\n", "\"", "nan", "inf", "-", "1e999", "x", "\r\n", ";", "#", "0x10", "٣", "\u{feff}", "\t", "(mm)", "[kN]", " (s)", ",5",
+        "1.5", "Load", "_kN",
+    ];
     let (mut ok, mut refused) = (0, 0);
-    for _ in 0..1500 {
-        let mut bytes = good.clone().into_bytes();
+    for _ in 0..n {
+        let mut bytes = good.as_bytes().to_vec();
         for _ in 0..rng.random_range(1..6) {
             let at = rng.random_range(0..bytes.len());
             match rng.random_range(0..3) {
@@ -142,6 +141,7 @@ fn mutated_csv_files_are_refused_or_read_never_panic() {
             Ok(m) => {
                 assert!(m.t.iter().chain(&m.x).chain(&m.force).all(|v| v.is_finite()), "non-finite value accepted");
                 assert!(m.t.windows(2).all(|w| w[1] > w[0]), "time not increasing accepted");
+                assert_eq!(m.columns.len(), 3, "every file read says what its three columns were");
                 ok += 1;
             }
             Err(e) => {
@@ -151,4 +151,35 @@ fn mutated_csv_files_are_refused_or_read_never_panic() {
         }
     }
     assert!(ok > 0 && refused > 0, "ok {ok}, refused {refused}");
+}
+
+/// 400 samples of a synthetic 1 Hz record (x = 10 mm·sin 6t, F = 400 N·cos 6t).
+fn synthetic_rows(row: impl Fn(f64, f64, f64) -> String) -> String {
+    (0..400)
+        .map(|i| {
+            let t = i as f64 * 1e-3;
+            row(t, 0.01 * (6.0 * t).sin(), 400.0 * (6.0 * t).cos())
+        })
+        .collect()
+}
+
+#[test]
+fn mutated_csv_files_are_refused_or_read_never_panic() {
+    let good = format!("# synthetic\ntime_s,displacement_m,force_N\n{}", synthetic_rows(|t, x, f| format!("{t},{x},{f}\n")));
+    fuzz_csv(&good, 99, 1500);
+}
+
+/// The rig layouts: `;` with decimal commas and a units row; quoted INSTRON-style headers in kN.
+#[test]
+fn mutated_rig_layouts_are_refused_or_read_never_panic() {
+    let europe = format!(
+        "# synthetic\nTime;Position;Load\n[s];[mm];[kN]\n{}",
+        synthetic_rows(|t, x, f| format!("{};{};{}\n", t, x * 1e3, f / 1e3).replace('.', ","))
+    );
+    fuzz_csv(&europe, 5, 500);
+    let instron = format!(
+        "\"Time (s)\",\"Position (mm)\",\"Load (kN)\"\n{}",
+        synthetic_rows(|t, x, f| format!("\"{t}\",\"{}\",\"{}\"\n", x * 1e3, f / 1e3))
+    );
+    fuzz_csv(&instron, 6, 500);
 }

@@ -235,9 +235,10 @@ pub fn write_csv<W: std::io::Write>(rec: &BenchRecord, comments: &[String], out:
     out.flush()
 }
 
-/// Peak-to-peak half amplitude of the force over the last full period (the paper's
-/// "force amplitude", Fig. 5).
-pub fn force_amplitude(rec: &BenchRecord, test: &BenchTest) -> f64 {
+/// Half the peak-to-peak force over the last full period: the paper's "force amplitude"
+/// (Fig. 5) read off a simulated record. Measured records, with noise and spikes, are read
+/// by quantiles instead (`identify::fit::force_amplitude`).
+pub fn half_peak_to_peak_last_period(rec: &BenchRecord, test: &BenchTest) -> f64 {
     let per = (test.rate / test.freq).round() as usize;
     let n = rec.force.len();
     let from = n.saturating_sub(per + 1);
@@ -316,7 +317,7 @@ mod tests {
             let test = BenchTest { wave: Wave::Sine, freq: f, amp: a, duration: 4.0 / f, rate: 20000.0 };
             let m = Model::parse("paper").unwrap();
             let rec = simulate(&test, &m, &paper_params(&m), &Noise::default()).unwrap();
-            let sim = force_amplitude(&rec, &test);
+            let sim = half_peak_to_peak_last_period(&rec, &test);
             assert!((sim - hand).abs() / hand < 2e-3, "{f} Hz: sim {sim} hand {hand}");
         }
     }

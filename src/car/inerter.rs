@@ -3,17 +3,17 @@
 //! F = b·(Z̈_bi − Z̈_i0) + C2·ẏ + C1·ẏ·|ẏ| + friction(ẏ), ẏ = Ż_bi − Ż_i0.
 //! Eq. 20 prints C1·ẏ² (as eq. 14); the lab uses C1·ẏ·|ẏ| so the loss opposes the motion
 //! (see `effects::quadratic`).
-use crate::effects::Model;
+use crate::effects::{coulomb::PAPER_F0, Model};
 use crate::InputError;
 use serde::{Deserialize, Serialize};
 
 use super::CarError;
 
-/// Bench inerter of Section 2.3 (Table 1): b = 370 kg, C1 = 790 N·s²/m², C2 = 4001 N·s/m, f0 = 400 N.
+/// Bench inerter of Section 2.3 (Table 1): b = 370 kg, C1 = 790 N·s²/m², C2 = 4001 N·s/m; its
+/// friction f0 = 400 N is the Coulomb effect's [`PAPER_F0`] (Fig. 4).
 pub const PAPER_B: f64 = 370.0;
 pub const PAPER_C1: f64 = 790.0;
 pub const PAPER_C2: f64 = 4001.0;
-pub const PAPER_F0: f64 = 400.0;
 
 /// The inerter's force law as the car sees it.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

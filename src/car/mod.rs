@@ -472,16 +472,6 @@ pub fn evaluate(sc: &CarScenario, road: &Road, design: &SuspensionDesign) -> Res
     dynamics::run(sc, road, design, None, &mut |_| {}).map(|r| r.0)
 }
 
-/// [`evaluate`] reporting the fraction done (0..1) now and then.
-pub fn evaluate_with_progress(
-    sc: &CarScenario,
-    road: &Road,
-    design: &SuspensionDesign,
-    progress: &mut dyn FnMut(f64),
-) -> Result<CarMetrics, CarError> {
-    dynamics::run(sc, road, design, None, progress).map(|r| r.0)
-}
-
 /// A run with decimated time series and PSDs, for plots.
 pub fn simulate(sc: &CarScenario, road: &Road, design: &SuspensionDesign) -> Result<CarRun, CarError> {
     simulate_with_progress(sc, road, design, &mut |_| {})

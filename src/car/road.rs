@@ -251,15 +251,27 @@ mod tests {
     use super::*;
 
     #[test]
-    fn seeded_and_track_options_share_the_front_left_track() {
+    fn seeded_and_track_options_share_the_front_tracks() {
         let v = Vehicle::default();
         let o = RoadOptions::default();
         let a = Road::generate_for(&o, &v, 2.0);
         let b = Road::generate_for(&o, &v, 2.0);
         assert_eq!(a, b);
+        // Four independent tracks: the front wheels keep the default's two tracks (same seed,
+        // same track index); the rear wheels get tracks 2 and 3 of their own, not the front
+        // ones delayed, so they differ from the default's rear wheels and from each other.
         let c = Road::generate_for(&RoadOptions { tracks: Tracks::Four, ..o }, &v, 2.0);
         assert_eq!(a.wheels[0], c.wheels[0]);
-        assert_ne!(a.wheels[1], c.wheels[1].iter().map(|_| 0.0).collect::<Vec<_>>());
+        assert_eq!(a.wheels[1], c.wheels[1]);
+        let shift = Road::rear_delay_steps(&o, &v);
+        assert!(shift > 0 && a.wheels[2][..shift].iter().all(|&q| q == 0.0), "default rear wheels start flat");
+        for w in 2..4 {
+            assert_ne!(a.wheels[w], c.wheels[w], "wheel {w}");
+            assert!(c.wheels[w][1..shift].iter().all(|&q| q != 0.0), "wheel {w} is rough from the start with four tracks");
+        }
+        for (i, j) in [(0, 1), (0, 2), (1, 3), (2, 3)] {
+            assert_ne!(c.wheels[i], c.wheels[j], "wheels {i} and {j} share a track");
+        }
         let d = Road::generate_for(&RoadOptions { seed: 2, ..o }, &v, 2.0);
         assert_ne!(a.wheels[0], d.wheels[0]);
     }

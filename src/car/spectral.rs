@@ -1,44 +1,7 @@
-//! Power spectral densities: radix-2 FFT and Welch's method (Hann window, 50 % overlap).
+//! Power spectral densities by Welch's method (Hann window, 50 % overlap); the transform of
+//! each segment is `realfft`'s real-to-complex FFT.
+use realfft::RealFftPlanner;
 use std::f64::consts::PI;
-
-/// In-place radix-2 complex FFT (forward, e^{−i2πkn/N}); `re.len()` must be a power of two.
-pub fn fft(re: &mut [f64], im: &mut [f64]) {
-    let n = re.len();
-    assert!(n.is_power_of_two() && im.len() == n);
-    let mut j = 0;
-    for i in 1..n {
-        let mut bit = n >> 1;
-        while j & bit != 0 {
-            j ^= bit;
-            bit >>= 1;
-        }
-        j |= bit;
-        if i < j {
-            re.swap(i, j);
-            im.swap(i, j);
-        }
-    }
-    let mut len = 2;
-    while len <= n {
-        let ang = -2.0 * PI / len as f64;
-        let (wr, wi) = (ang.cos(), ang.sin());
-        for start in (0..n).step_by(len) {
-            let (mut cr, mut ci) = (1.0, 0.0);
-            for k in 0..len / 2 {
-                let (a, b) = (start + k, start + k + len / 2);
-                let (xr, xi) = (re[b] * cr - im[b] * ci, re[b] * ci + im[b] * cr);
-                re[b] = re[a] - xr;
-                im[b] = im[a] - xi;
-                re[a] += xr;
-                im[a] += xi;
-                let t = cr * wr - ci * wi;
-                ci = cr * wi + ci * wr;
-                cr = t;
-            }
-        }
-        len <<= 1;
-    }
-}
 
 /// A Welch segment length for a record of `n` samples at `fs`: ≈ 4 s (0.25 Hz resolution),
 /// a power of two, at most n.
@@ -62,19 +25,21 @@ pub fn welch_psd(x: &[f64], fs: f64, seg: usize) -> (Vec<f64>, Vec<f64>) {
     let wss: f64 = w.iter().map(|v| v * v).sum();
     let half = seg / 2;
     let mut acc = vec![0.0; half + 1];
-    let (mut re, mut im) = (vec![0.0; seg], vec![0.0; seg]);
+    let fft = RealFftPlanner::<f64>::new().plan_fft_forward(seg);
+    let (mut input, mut spectrum) = (fft.make_input_vec(), fft.make_output_vec());
+    let mut scratch = fft.make_scratch_vec();
     let mut count = 0usize;
     let mut start = 0;
     while start + seg <= x.len() {
         let s = &x[start..start + seg];
         let mean = s.iter().sum::<f64>() / seg as f64;
         for i in 0..seg {
-            re[i] = (s[i] - mean) * w[i];
-            im[i] = 0.0;
+            input[i] = (s[i] - mean) * w[i];
         }
-        fft(&mut re, &mut im);
-        for k in 0..=half {
-            acc[k] += re[k] * re[k] + im[k] * im[k];
+        // Lengths come from the plan itself, so this cannot fail.
+        fft.process_with_scratch(&mut input, &mut spectrum, &mut scratch).expect("buffers made by the plan");
+        for (a, c) in acc.iter_mut().zip(&spectrum) {
+            *a += c.norm_sqr();
         }
         count += 1;
         start += half;
@@ -89,14 +54,81 @@ pub fn welch_psd(x: &[f64], fs: f64, seg: usize) -> (Vec<f64>, Vec<f64>) {
 mod tests {
     use super::*;
 
+    /// The lab's former hand-written transform (in-place radix-2, forward, e^{−i2πkn/N}), kept
+    /// here only as the reference the crate's results are checked against.
+    fn radix2_fft(re: &mut [f64], im: &mut [f64]) {
+        let n = re.len();
+        assert!(n.is_power_of_two() && im.len() == n);
+        let mut j = 0;
+        for i in 1..n {
+            let mut bit = n >> 1;
+            while j & bit != 0 {
+                j ^= bit;
+                bit >>= 1;
+            }
+            j |= bit;
+            if i < j {
+                re.swap(i, j);
+                im.swap(i, j);
+            }
+        }
+        let mut len = 2;
+        while len <= n {
+            let ang = -2.0 * PI / len as f64;
+            let (wr, wi) = (ang.cos(), ang.sin());
+            for start in (0..n).step_by(len) {
+                let (mut cr, mut ci) = (1.0, 0.0);
+                for k in 0..len / 2 {
+                    let (a, b) = (start + k, start + k + len / 2);
+                    let (xr, xi) = (re[b] * cr - im[b] * ci, re[b] * ci + im[b] * cr);
+                    re[b] = re[a] - xr;
+                    im[b] = im[a] - xi;
+                    re[a] += xr;
+                    im[a] += xi;
+                    let t = cr * wr - ci * wi;
+                    ci = cr * wi + ci * wr;
+                    cr = t;
+                }
+            }
+            len <<= 1;
+        }
+    }
+
     #[test]
-    fn fft_of_a_cosine_and_parseval_theorem() {
+    fn reference_fft_of_a_cosine() {
         let n = 64;
         let mut re: Vec<f64> = (0..n).map(|i| (2.0 * PI * 5.0 * i as f64 / n as f64).cos()).collect();
         let mut im = vec![0.0; n];
-        fft(&mut re, &mut im);
+        radix2_fft(&mut re, &mut im);
         assert!((re[5] - 32.0).abs() < 1e-9 && (re[59] - 32.0).abs() < 1e-9);
         assert!(re.iter().enumerate().all(|(k, v)| k == 5 || k == 59 || v.abs() < 1e-9));
+    }
+
+    /// The crate's spectrum equals the former radix-2 transform's, bin by bin (to rounding), on
+    /// a fixed pseudo-random record (a linear congruential sequence, the same on every platform)
+    /// plus a tone, at the segment lengths Welch uses.
+    #[test]
+    fn realfft_equals_the_former_radix2_transform() {
+        let mut state: u64 = 12345;
+        let x: Vec<f64> = (0..1024)
+            .map(|i| {
+                state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5 + (2.0 * PI * 0.037 * i as f64).sin()
+            })
+            .collect();
+        let mut planner = RealFftPlanner::<f64>::new();
+        for n in [16, 256, 1024] {
+            let fft = planner.plan_fft_forward(n);
+            let (mut input, mut spectrum) = (x[..n].to_vec(), fft.make_output_vec());
+            fft.process(&mut input, &mut spectrum).unwrap();
+            let (mut re, mut im) = (x[..n].to_vec(), vec![0.0; n]);
+            radix2_fft(&mut re, &mut im);
+            assert_eq!(spectrum.len(), n / 2 + 1);
+            let scale = re.iter().zip(&im).map(|(a, b)| a.hypot(*b)).fold(0.0, f64::max);
+            for (k, c) in spectrum.iter().enumerate() {
+                assert!((c.re - re[k]).abs() <= 1e-12 * scale && (c.im - im[k]).abs() <= 1e-12 * scale, "n {n} bin {k}: {c} vs {} {}", re[k], im[k]);
+            }
+        }
     }
 
     #[test]

@@ -43,7 +43,8 @@ pub struct Args {
     out: Option<std::path::PathBuf>,
 }
 
-pub fn run(a: Args) -> Result<Report, CliError> {
+/// `as_json`: the global `--json` flag (without it and without `--out`, the CSV goes to stdout).
+pub fn run(a: Args, as_json: bool) -> Result<Report, CliError> {
     let wave: Wave = a.wave.parse()?;
     let test = BenchTest { wave, freq: a.freq, amp: a.amp, duration: a.duration, rate: a.rate };
     test.validate()?;
@@ -69,13 +70,13 @@ pub fn run(a: Args) -> Result<Report, CliError> {
         format!("device parameters: {}", param_text.join(" ")),
         format!("noise: force sd {} N, displacement sd {} m, seed {}", a.noise, a.x_noise, a.seed),
     ];
-    let amplitude = bench::force_amplitude(&rec, &test);
+    let amplitude = bench::half_peak_to_peak_last_period(&rec, &test);
     match &a.out {
         Some(path) => {
             let f = std::fs::File::create(path).map_err(|e| InputError::new(path.display().to_string(), e.to_string()))?;
             bench::write_csv(&rec, &comments, f)?;
         }
-        None if !std::env::args().any(|x| x == "--json") => {
+        None if !as_json => {
             bench::write_csv(&rec, &comments, std::io::stdout().lock())?;
             return Ok(Report { json: json!({}), table: String::new() });
         }

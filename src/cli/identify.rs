@@ -83,17 +83,25 @@ fn fit_rows(r: &FitReport) -> Vec<(String, String, String)> {
     rows
 }
 
+/// Which column of each file was read as time, displacement and force, with what unit.
+fn reading_rows(c: &Campaign) -> Vec<(String, String, String)> {
+    c.tests.iter().map(|m| (format!("read {}", m.file), String::new(), m.reading())).collect()
+}
+
 pub fn run_fit(a: FitArgs) -> Result<Report, CliError> {
     let model = Model::parse(&a.effects)?;
     let c = load(&a.files)?;
     let r = identify::fit(&c, &model, None);
-    Ok(Report { json: fit_json(&r), table: table(&fit_rows(&r)) })
+    let mut rows = reading_rows(&c);
+    rows.extend(fit_rows(&r));
+    Ok(Report { json: fit_json(&r), table: table(&rows) })
 }
 
-pub fn run_diagnose(a: DiagnoseArgs) -> Result<Report, CliError> {
+/// `json`: the global `--json` flag (then no progress on stderr).
+pub fn run_diagnose(a: DiagnoseArgs, json: bool) -> Result<Report, CliError> {
     let model = Model::parse(&a.fit.effects)?;
     let c = load(&a.fit.files)?;
-    let quiet = std::env::args().any(|x| x == "--json");
+    let quiet = json;
     let d = identify::diagnose(&c, &model, None, &mut |f, what| {
         if !quiet {
             eprint!("\r{:3.0} % {what:<50}", 100.0 * f);
@@ -126,7 +134,8 @@ pub fn run_diagnose(a: DiagnoseArgs) -> Result<Report, CliError> {
     o.insert("indistinguishable".into(), json!(d.indistinguishable));
     o.insert("criterion".into(), json!(d.criterion));
     o.insert("verdict".into(), json!(d.verdict));
-    let mut rows = fit_rows(&d.fit);
+    let mut rows = reading_rows(&c);
+    rows.extend(fit_rows(&d.fit));
     rows.push(("noise floor".into(), format!("{:.5}", d.noise_floor), "NRMSE".into()));
     rows.push(("verdict".into(), String::new(), d.verdict.clone()));
     for c in &d.candidates {

@@ -17,7 +17,7 @@ mod scenario;
     about = "Nonlinear fluid inerter lab (Shen et al. 2016): designer, bench, identification, full car, optimisation"
 )]
 struct Cli {
-    /// Print exactly one JSON object on stdout instead of a table.
+    /// Print exactly one JSON object on stdout instead of a table (and no progress on stderr).
     #[arg(long, global = true)]
     json: bool,
     #[command(subcommand)]
@@ -80,12 +80,12 @@ pub fn main() -> i32 {
     };
     let result = match cli.cmd {
         Cmd::Geometry(a) => geometry::run(a),
-        Cmd::Bench(a) => bench::run(a),
+        Cmd::Bench(a) => bench::run(a, cli.json),
         Cmd::Fit(a) => identify::run_fit(a),
-        Cmd::Diagnose(a) => identify::run_diagnose(a),
+        Cmd::Diagnose(a) => identify::run_diagnose(a, cli.json),
         Cmd::Campaign(a) => identify::run_campaign(a),
         Cmd::Car(a) => car::run(a),
-        Cmd::Optimize(a) => optimize::run(a),
+        Cmd::Optimize(a) => optimize::run(a, cli.json),
         Cmd::Scenario(a) => scenario::run(a),
         Cmd::BenchSuite(a) => bench_suite::run(a),
     };

@@ -42,11 +42,6 @@ pub struct Args {
     no_cache: bool,
 }
 
-/// `--json` is global (parsed in `cli/mod.rs`); progress goes to stderr only without it.
-fn json_mode() -> bool {
-    std::env::args().any(|a| a == "--json")
-}
-
 fn scenario(a: &Args) -> Result<CarScenario, InputError> {
     let mut sc = CarScenario::default();
     sc.duration = a.duration;
@@ -94,7 +89,8 @@ fn rms_json(r: &inerter_lab::car::Rms) -> Value {
     json!({"heave": r.heave, "pitch": r.pitch, "roll": r.roll})
 }
 
-pub fn run(a: Args) -> Result<Report, CliError> {
+/// `json`: the global `--json` flag; progress goes to stderr only without it.
+pub fn run(a: Args, json: bool) -> Result<Report, CliError> {
     let algo: Algo = a.algo.parse()?;
     let sc = scenario(&a)?;
     let settings = OptimizeSettings { algo, pop: a.pop, gens: a.gens, seed: a.seed, cache: !a.no_cache, ..Default::default() };
@@ -102,9 +98,9 @@ pub fn run(a: Args) -> Result<Report, CliError> {
     let t0 = std::time::Instant::now();
     let problem = CarProblem::new(&sc).map_err(car_err)?;
     if let Some(n) = a.compare {
-        return compare(&a, &settings, &problem, n);
+        return compare(&a, &settings, &problem, n, json);
     }
-    let quiet = json_mode();
+    let quiet = json;
     if !quiet && !problem.baseline.constraints_ok {
         eprintln!(
             "note: the initial design violates a 3σ limit on this road (deflection {:.1} cm, tire load {:.0} N); designs are ranked by Deb's rules",
@@ -188,11 +184,10 @@ fn report(a: &Args, s: &CarOptimization, total: f64) -> Report {
 }
 
 /// The three algorithms, optimiser seeds seed..seed+n, same road and budget.
-fn compare(a: &Args, base: &OptimizeSettings, problem: &CarProblem, n: usize) -> Result<Report, CliError> {
+fn compare(a: &Args, base: &OptimizeSettings, problem: &CarProblem, n: usize, quiet: bool) -> Result<Report, CliError> {
     if n == 0 || n > 1000 {
         return Err(InputError::new("compare", format!("{n} seeds: use 1..=1000")).into());
     }
-    let quiet = json_mode();
     let table3 = problem.metrics(&inerter_lab::car::SuspensionDesign::TABLE3).map_err(car_err)?;
     let j3 = car_problem::objective(&table3, &problem.baseline);
     let mut algos = Vec::new();

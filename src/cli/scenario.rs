@@ -36,7 +36,7 @@ pub fn run(a: Args) -> Result<Report, CliError> {
     let test = s.bench.bench_test();
     let model = Model::parse(&s.bench.effects)?;
     let rec = bench::simulate(&test, &model, &model.prior(&d), &Noise::default())?;
-    let amplitude = bench::force_amplitude(&rec, &test);
+    let amplitude = bench::half_peak_to_peak_last_period(&rec, &test);
     let inerter = if s.car.inerter == "ideal" { InerterLaw::ideal(InerterLaw::paper().b) } else { InerterLaw::paper() };
     let sc = s.car.car_scenario(inerter)?;
     let m = car::evaluate(&sc, &Road::generate(&sc), &s.car.design()).map_err(|e| CliError::Other(e.to_string()))?;

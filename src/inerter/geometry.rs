@@ -210,11 +210,16 @@ mod tests {
     fn reynolds_and_dean_by_hand() {
         let g = Geometry::default();
         let d = g.derive().unwrap();
-        // 10 mm, 3 Hz sine: peak speed 2π·3·0.01 m/s.
-        let f = g.flow(&d, 2.0 * PI * 3.0 * 0.01);
-        let u = 25.6 * 2.0 * PI * 3.0 * 0.01;
-        assert!(close(f.reynolds, 800.0 * u * 0.01 / 0.027, 1e-12));
-        assert!(close(f.dean, f.reynolds * (0.05f64).sqrt(), 1e-12));
+        // Table 1 at a piston speed of 0.1 m/s, worked by hand:
+        //   S1/S2 = (28² − 12²)/5² = 640/25 = 25.6, so u = 25.6 · 0.1 = 2.56 m/s (eq. 12);
+        //   Re = ρ·u·2r3/μ = 800 · 2.56 · 0.010 / 0.027 = 20.48/0.027 = 758.518…;
+        //   De = Re·sqrt(r3/r4) = 758.518 · sqrt(0.005/0.100) = 758.518 · 0.2236068 = 169.610.
+        let f = g.flow(&d, -0.1); // the sign of the speed does not matter
+        assert!(close(f.channel_velocity, 2.56, 1e-12), "u = {}", f.channel_velocity);
+        assert!((f.reynolds - 758.518).abs() < 1e-3, "Re = {}", f.reynolds);
+        assert!((f.dean - 169.610).abs() < 1e-3, "De = {}", f.dean);
+        // Laminar by the usual criterion up to ẋ = 2300/758.518 · 0.1 = 0.3032 m/s.
+        assert!(g.flow(&d, 0.303).reynolds < REYNOLDS_CRITICAL && g.flow(&d, 0.304).reynolds > REYNOLDS_CRITICAL);
     }
 
     #[test]

@@ -302,8 +302,8 @@ fn run_bench(s: &Scenario, progress: &mut dyn FnMut(f64, &str)) -> Result<BenchR
         force_ideal: pick(&rec_ideal.force),
         force_model: pick(&rec.force),
         effects: model.ids().iter().map(|s| s.to_string()).collect(),
-        amplitude_ideal: bench::force_amplitude(&rec_ideal, &test),
-        amplitude_model: bench::force_amplitude(&rec, &test),
+        amplitude_ideal: bench::half_peak_to_peak_last_period(&rec_ideal, &test),
+        amplitude_model: bench::half_peak_to_peak_last_period(&rec, &test),
         mean_force_model,
         flow: s.geometry.flow(&derived, test.peak_speed()),
     })

@@ -149,7 +149,8 @@ export const tests = [
       await page.getByTestId('measurements-input').setInputFiles([bad]);
       await page.waitForSelector('#measure-errors:not([hidden])');
       const err = await page.textContent('#measure-errors');
-      assert(err.includes('bad.csv') && /3/.test(err), 'error names file and line: ' + err);
+      // The reader's message for line 3 of bad.csv: "bad.csv:3: force 'abc' is not a number".
+      assert(/bad\.csv:3: force 'abc' is not a number/.test(err), 'error names file, line and reason: ' + err);
       assert((await page.locator('#measure-tests tr').count()) === 1, 'the good file is still loaded');
       fs.rmSync(dir, { recursive: true, force: true });
     },
