@@ -11,12 +11,21 @@ fn json_has_spec_fields() {
     let (code, out, err) = car(&["--config", "linear", "--duration", "5", "--json"]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
-    for k in ["heave", "pitch", "roll"] {
-        assert!(v["rms"][k].as_f64().unwrap() > 0.0);
+    // The same run through the library: the CLI prints its numbers, not others.
+    use inerter_lab::car::{self, CarConfig, CarScenario, Road};
+    let sc = CarScenario { duration: 5.0, ..CarScenario::for_config(CarConfig::Linear) };
+    let m = car::evaluate(&sc, &Road::generate(&sc), &CarConfig::Linear.design()).unwrap();
+    // serde_json's default float parsing may differ from the printed value in the last bit.
+    let same = |got: &serde_json::Value, want: f64, what: &str| {
+        let g = got.as_f64().unwrap();
+        assert!((g - want).abs() <= 1e-14 * want.abs(), "{what}: CLI {g}, library {want}");
+    };
+    for (k, want) in ["heave", "pitch", "roll"].iter().zip(m.rms.as_array()) {
+        same(&v["rms"][k], want, k);
     }
-    assert!(v["deflection_3sigma"].as_f64().unwrap() > 0.0);
-    assert!(v["tire_load_3sigma"].as_f64().unwrap() > 0.0);
-    assert!(v["constraints_ok"].is_boolean());
+    same(&v["deflection_3sigma"], m.deflection_3sigma, "deflection");
+    same(&v["tire_load_3sigma"], m.tire_load_3sigma, "tire load");
+    assert_eq!(v["constraints_ok"].as_bool().unwrap(), m.constraints_ok);
     assert_eq!(v["corners"].as_array().unwrap().len(), 4);
 }
 

@@ -190,3 +190,45 @@ fn spec_rules_hold_in_the_new_layouts() {
     let short: String = short.lines().take(12).map(|l| format!("{l}\n")).collect();
     refused("short.tsv", &short, "short.tsv", &["only 10 samples"]);
 }
+
+/// The CLI's `fit` and `diagnose` tables say which column was read as what; `--json` (a clap
+/// flag, here before the subcommand) gives one JSON object and no progress on stderr. The
+/// file is a SYNTHETIC bench test (`inerter-lab bench`, 3 Hz, 10 mm, 2 s, 2 N noise) rewritten
+/// as a European rig export.
+#[test]
+fn cli_tables_name_the_columns_read() {
+    let bin = env!("CARGO_BIN_EXE_inerter-lab");
+    let dir = std::env::temp_dir().join(format!("inerter-lab-formats-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let spec = dir.join("spec.csv");
+    let out = std::process::Command::new(bin)
+        .args(["bench", "--freq", "3", "--amp", "0.01", "--duration", "2", "--noise", "2", "--out"])
+        .arg(&spec)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let m = parse_measurement("spec.csv", &std::fs::read_to_string(&spec).unwrap()).unwrap();
+    let mut rig = String::from("Time [s];Position [mm];Load [kN]\n");
+    for i in 0..m.len() {
+        rig.push_str(&format!("{:.6};{:.6};{:.6}\n", m.t[i], m.x[i] * 1e3, m.force[i] / 1e3).replace('.', ","));
+    }
+    let rig_path = dir.join("rig.csv");
+    std::fs::write(&rig_path, rig).unwrap();
+
+    let table = std::process::Command::new(bin).args(["fit", "--effects", "paper"]).arg(&rig_path).output().unwrap();
+    assert!(table.status.success(), "{}", String::from_utf8_lossy(&table.stderr));
+    let table = String::from_utf8(table.stdout).unwrap();
+    for want in ["time = 'Time [s]' (column 1, s)", "displacement = 'Position [mm]' (column 2, mm)", "force = 'Load [kN]' (column 3, kN)", "';'-separated, decimal comma"] {
+        assert!(table.contains(want), "'{want}' not in the fit table:\n{table}");
+    }
+
+    let quiet = std::process::Command::new(bin).args(["--json", "diagnose"]).arg(&rig_path).output().unwrap();
+    assert!(quiet.status.success(), "{}", String::from_utf8_lossy(&quiet.stderr));
+    assert!(quiet.stderr.is_empty(), "progress printed with --json: {}", String::from_utf8_lossy(&quiet.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&quiet.stdout).expect("one JSON object");
+    assert!(v["verdict"].is_string());
+    let loud = std::process::Command::new(bin).arg("diagnose").arg(&rig_path).output().unwrap();
+    assert!(String::from_utf8_lossy(&loud.stderr).contains('%'), "progress on stderr without --json");
+    assert!(String::from_utf8_lossy(&loud.stdout).contains("read "), "the diagnose table names the columns too");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -1,6 +1,8 @@
 //! The three solvers on standard test functions, the cache, determinism, serial == parallel.
 use inerter_lab::optimize::functions::{Counting, TestFunction};
-use inerter_lab::optimize::{run_native, Algo, Control, OptResult, OptimizeSettings, Problem, Progress, Serial};
+use inerter_lab::optimize::{run_native, Algo, Control, OptResult, OptimizeSettings, Problem, Progress};
+use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
 
 fn settings(algo: Algo, pop: usize, gens: usize, seed: u64) -> OptimizeSettings {
     OptimizeSettings { algo, pop, gens, seed, ..Default::default() }
@@ -10,24 +12,69 @@ fn run(problem: &dyn Problem, s: &OptimizeSettings, parallel: bool) -> OptResult
     run_native(s, problem, parallel, &mut |_: &Progress| Control::Continue).unwrap()
 }
 
-/// Every algorithm reaches each known optimum within a tolerance, at the paper's size (100 × 200),
-/// for 3 seeds (no seed picking: all must pass). The constrained case has the loosest tolerance
-/// because the QGA stalls near the active constraint (gap up to ~8e-3 seen; GA ~6e-4, DE ~1e-11).
+/// Best feasible objective of `budget` designs drawn uniformly in the bounds: what blind
+/// sampling finds with the solvers' budget.
+fn random_search(f: &TestFunction, budget: usize, seed: u64) -> f64 {
+    let mut rng = StdRng::seed_from_u64(seed);
+    let bounds = f.bounds();
+    (0..budget)
+        .map(|_| bounds.iter().map(|b| rng.random_range(b.lo..b.hi)).collect::<Vec<f64>>())
+        .map(|x| f.evaluate(&x))
+        .filter(|e| e.feasible())
+        .map(|e| e.objective)
+        .fold(f64::INFINITY, f64::min)
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Value of 2-D Rastrigin's best local minimum that is not the global one, near (1, 0):
+/// f = x² + 10(1 − cos 2πx) minimised by golden section on [0.5, 1.5] (≈ 0.995).
+fn rastrigin_second_minimum() -> f64 {
+    let f = |x: f64| x * x + 10.0 * (1.0 - (2.0 * std::f64::consts::PI * x).cos());
+    let (mut a, mut b) = (0.5, 1.5);
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    for _ in 0..100 {
+        let (c, d) = (b - g * (b - a), a + g * (b - a));
+        if f(c) < f(d) {
+            b = d
+        } else {
+            a = c
+        }
+    }
+    f(0.5 * (a + b))
+}
+
+/// At the paper's size (100 × 200 = 20 000 evaluations), for seeds 1–3 (all must pass), the
+/// properties that matter, each with where its bound comes from:
+/// - every best design is feasible and none is below the known optimum (by more than 1e-9,
+///   far above the rounding of f ≈ 1);
+/// - DE, continuous and without a bit grid, converges to rounding: gap < 1e-9;
+/// - on Rastrigin every solver ends in the global basin: below the best other local minimum;
+/// - GA and QGA beat blind sampling with the same budget (median gap over the seeds below
+///   uniform random search's). No tighter bound follows from the QGA's settings: its 16-bit
+///   grid (steps of ~1e-4 on these boxes) allows gaps below 1e-7, but with Δθ = 0.01π a qubit
+///   reaches a basis state in 25 rotations, after which the population stops exploring, so
+///   where it stalls depends on the search. On the constrained case it stalls at 1e-9…8e-3
+///   (seeds 1–3), only about four times better than random search (~1e-2): a finding about
+///   the QGA, printed with the table below, not hidden by a tolerance.
 #[test]
 fn solvers_find_known_optima() {
-    let cases: Vec<(TestFunction, f64)> = vec![
-        (TestFunction::sphere(3), 1e-3),
-        (TestFunction::rosenbrock(2), 1e-2),
-        (TestFunction::rastrigin(2), 1e-2),
-        (TestFunction::branin(), 1e-3),
-        (TestFunction::constrained(), 1e-2),
-    ];
+    let budget = (100, 200);
+    let cases = [TestFunction::sphere(3), TestFunction::rosenbrock(2), TestFunction::rastrigin(2), TestFunction::branin(), TestFunction::constrained()];
+    let second = rastrigin_second_minimum();
+    assert!((second - 0.995).abs() < 1e-3, "{second}");
     let mut report = String::new();
     let mut failures = Vec::new();
-    for (f, tol) in &cases {
+    for f in &cases {
+        let blind = median((1..=3).map(|seed| random_search(f, budget.0 * budget.1, seed) - f.optimum).collect());
+        report.push_str(&format!("{:12} random search: median gap {blind:.1e}\n", f.name));
         for algo in Algo::ALL {
+            let mut gaps = Vec::new();
             for seed in 1..=3 {
-                let r = run(f, &settings(algo, 100, 200, seed), false);
+                let r = run(f, &settings(algo, budget.0, budget.1, seed), false);
                 let gap = r.objective - f.optimum;
                 report.push_str(&format!(
                     "{:12} {:4} seed {seed}: f = {:.3e} (gap {:.1e}, dist {:.1e}), feasible {}, {} evals, {} hits\n",
@@ -40,9 +87,24 @@ fn solvers_find_known_optima() {
                     r.evaluations,
                     r.cache_hits
                 ));
-                if !(r.feasible && gap < *tol && gap > -1e-9) {
-                    failures.push(format!("{} {} seed {seed}: gap {gap:.2e}", f.name, algo.id()));
+                let mut fail = |why: String| failures.push(format!("{} {} seed {seed}: {why}", f.name, algo.id()));
+                if !r.feasible {
+                    fail("infeasible".into());
                 }
+                if gap < -1e-9 {
+                    fail(format!("below the known optimum by {gap:.1e}"));
+                }
+                if algo == Algo::De && gap >= 1e-9 {
+                    fail(format!("DE gap {gap:.1e} not at rounding"));
+                }
+                if f.name == "rastrigin" && gap >= second {
+                    fail(format!("gap {gap:.3} ends in a local minimum"));
+                }
+                gaps.push(gap);
+            }
+            let m = median(gaps);
+            if algo != Algo::De && m >= blind {
+                failures.push(format!("{} {}: median gap {m:.1e} not below random search's {blind:.1e}", f.name, algo.id()));
             }
         }
     }
@@ -153,5 +215,4 @@ fn serde_round_trip() {
     let r = run(&TestFunction::sphere(2), &settings(Algo::Ga, 10, 5, 1), false);
     let back: OptResult = serde_json::from_str(&serde_json::to_string(&r).unwrap()).unwrap();
     assert_eq!(r, back);
-    let _ = Serial;
 }

@@ -70,14 +70,8 @@ impl From<std::io::Error> for CliError {
 }
 
 pub fn main() -> i32 {
-    let cli = match Cli::try_parse() {
-        Ok(c) => c,
-        Err(e) => {
-            let code = if e.use_stderr() { 2 } else { 0 };
-            let _ = e.print();
-            return code;
-        }
-    };
+    // A usage error exits with 2 and its message on stderr; --help and --version with 0.
+    let cli = Cli::try_parse().unwrap_or_else(|e| e.exit());
     let result = match cli.cmd {
         Cmd::Geometry(a) => geometry::run(a),
         Cmd::Bench(a) => bench::run(a, cli.json),
