@@ -69,7 +69,12 @@ fn readme_claims_on_the_calibrated_road() {
     for (claim, stated) in a.claims[..3].iter().zip([10.9, 10.5, 8.6]) {
         let s = sem(claim.lab_pct.std);
         assert!(claim.direction_reproduced, "{}", claim.text);
-        assert!((claim.lab_pct.mean - stated).abs() <= 2.0 * s, "{}: lab {:+.2} ± {s:.2} %, README {stated}", claim.text, claim.lab_pct.mean);
+        assert!(
+            (claim.lab_pct.mean - stated).abs() <= 2.0 * s,
+            "{}: lab {:+.2} ± {s:.2} %, README {stated}",
+            claim.text,
+            claim.lab_pct.mean
+        );
     }
     // Table 3's design is not better than the initial design (its change is within ±2 %).
     for claim in &a.claims[3..] {

@@ -46,8 +46,24 @@ fn corpus_fragments_are_inert() {
 fn random_fragments_never_break_the_decoder() {
     let mut rng = StdRng::seed_from_u64(2026);
     let keys = [
-        "v", "section", "geometry.r1", "geometry.r3", "geometry.turns", "bench.test", "bench.freq", "bench.as_printed", "bench.effects",
-        "measure.sample", "measure.files", "car.k1", "car.seed", "car.tracks", "car.vehicle.ix", "optimize.pop", "optimize.algo", "x.y",
+        "v",
+        "section",
+        "geometry.r1",
+        "geometry.r3",
+        "geometry.turns",
+        "bench.test",
+        "bench.freq",
+        "bench.as_printed",
+        "bench.effects",
+        "measure.sample",
+        "measure.files",
+        "car.k1",
+        "car.seed",
+        "car.tracks",
+        "car.vehicle.ix",
+        "optimize.pop",
+        "optimize.algo",
+        "x.y",
     ];
     let pieces = ["%", "%2", "%41", "&", "=", "<", ">", "\"", "'", "1e400", "-0", "NaN", "inf", "0.004", "paper", "é", "💥", ",", ".", " "];
     let mut tried = 0;
@@ -117,8 +133,8 @@ fn fuzz_csv(good: &str, seed: u64, n: usize) {
     assert!(parse_measurement("good.csv", good).is_ok());
     let mut rng = StdRng::seed_from_u64(seed);
     let junk = [
-        "", ",", "\n", "\"", "nan", "inf", "-", "1e999", "x", "\r\n", ";", "#", "0x10", "٣", "\u{feff}", "\t", "(mm)", "[kN]", " (s)", ",5",
-        "1.5", "Load", "_kN",
+        "", ",", "\n", "\"", "nan", "inf", "-", "1e999", "x", "\r\n", ";", "#", "0x10", "٣", "\u{feff}", "\t", "(mm)", "[kN]", " (s)",
+        ",5", "1.5", "Load", "_kN",
     ];
     let (mut ok, mut refused) = (0, 0);
     for _ in 0..n {

@@ -4,8 +4,8 @@
 //!
 //! The record is SYNTHETIC: 200 samples at 1 kHz of a 3 Hz sine, x = 10 mm·sin(2π·3t),
 //! F = 400 N·cos(2π·3t) + 50 N, written with 6 significant decimals in each layout.
-use inerter_lab::identify::parse_measurement;
 use inerter_lab::identify::measurement::Measurement;
+use inerter_lab::identify::parse_measurement;
 
 const N: usize = 200;
 
@@ -43,20 +43,22 @@ fn same_record(m: &Measurement, x_step: f64, f_step: f64) {
     assert!((m.rate - 1000.0).abs() < 1e-6);
 }
 
-fn quantities(m: &Measurement) -> Vec<(String, usize, String)> {
-    m.columns.iter().map(|c| (c.quantity.clone(), c.column, c.unit.clone())).collect()
-}
-
-fn reading(q: &str, col: usize, unit: &str) -> (String, usize, String) {
-    (q.to_string(), col, unit.to_string())
+/// Reads `text`, checks it against the synthetic record (force to `f_step` N, the printed
+/// precision) and checks which (column, unit) was read as time, displacement and force.
+fn read_as(name: &str, text: &str, f_step: f64, columns: [(usize, &str); 3]) -> Measurement {
+    let m = parse_measurement(name, text).unwrap();
+    same_record(&m, 1e-9, f_step);
+    let got: Vec<(&str, usize, &str)> = m.columns.iter().map(|c| (c.quantity.as_str(), c.column, c.unit.as_str())).collect();
+    let want: Vec<(&str, usize, &str)> = ["time", "displacement", "force"].iter().zip(columns).map(|(q, (c, u))| (*q, c, u)).collect();
+    assert_eq!(got, want, "{name}");
+    m
 }
 
 #[test]
 fn spec_format_reports_its_columns() {
-    let text = file("# SYNTHETIC\ntime_s,displacement_m,force_N\n", ",", |t, x, f| [format!("{t:.6}"), format!("{x:.9}"), format!("{f:.6}")]);
-    let m = parse_measurement("spec.csv", &text).unwrap();
-    same_record(&m, 1e-9, 1e-6);
-    assert_eq!(quantities(&m), vec![reading("time", 1, "s"), reading("displacement", 2, "m"), reading("force", 3, "N")]);
+    let text =
+        file("# SYNTHETIC\ntime_s,displacement_m,force_N\n", ",", |t, x, f| [format!("{t:.6}"), format!("{x:.9}"), format!("{f:.6}")]);
+    let m = read_as("spec.csv", &text, 1e-6, [(1, "s"), (2, "m"), (3, "N")]);
     assert_eq!((m.layout.separator, m.layout.decimal_comma, m.layout.units_line), (',', false, None));
     assert_eq!(
         m.reading(),
@@ -70,9 +72,7 @@ fn instron_headers_with_units_in_parentheses() {
     let text = file("\"Time (s)\",\"Position (mm)\",\"Load (kN)\"\n", ",", |t, x, f| {
         [format!("\"{t:.6}\""), format!("\"{:.6}\"", x * 1e3), format!("\"{:.6}\"", f / 1e3)]
     });
-    let m = parse_measurement("instron.csv", &text).unwrap();
-    same_record(&m, 1e-9, 1e-3);
-    assert_eq!(quantities(&m), vec![reading("time", 1, "s"), reading("displacement", 2, "mm"), reading("force", 3, "kN")]);
+    let m = read_as("instron.csv", &text, 1e-3, [(1, "s"), (2, "mm"), (3, "kN")]);
     assert_eq!(m.columns[2].header, "Load (kN)");
     assert_eq!(m.columns[2].to_si, 1e3);
 }
@@ -83,9 +83,7 @@ fn instron_headers_with_units_in_parentheses() {
 fn channel_qualified_headers_extra_columns_and_a_units_row() {
     let head = "Total Time (s),Elapsed Cycles,Position(Linear:Position) (mm),Load(Linear:Load) (kN)\n(s),,(mm),(kN)\n";
     let text = file(head, ",", |t, x, f| [format!("{t:.6},7"), format!("{:.6}", x * 1e3), format!("{:.6}", f / 1e3)]);
-    let m = parse_measurement("wavematrix.csv", &text).unwrap();
-    same_record(&m, 1e-9, 1e-3);
-    assert_eq!(quantities(&m), vec![reading("time", 1, "s"), reading("displacement", 3, "mm"), reading("force", 4, "kN")]);
+    let m = read_as("wavematrix.csv", &text, 1e-3, [(1, "s"), (3, "mm"), (4, "kN")]);
     assert_eq!(m.layout.units_line, Some(2));
 }
 
@@ -95,9 +93,7 @@ fn units_row_under_a_plain_header() {
     let text = file("# SYNTHETIC\nTime,Extension,Load\ns,[mm],N\n", ",", |t, x, f| {
         [format!("{t:.6}"), format!("{:.6}", x * 1e3), format!("{f:.6}")]
     });
-    let m = parse_measurement("units-row.csv", &text).unwrap();
-    same_record(&m, 1e-9, 1e-6);
-    assert_eq!(quantities(&m), vec![reading("time", 1, "s"), reading("displacement", 2, "mm"), reading("force", 3, "N")]);
+    let m = read_as("units-row.csv", &text, 1e-6, [(1, "s"), (2, "mm"), (3, "N")]);
     assert_eq!(m.layout.units_line, Some(3));
 }
 
@@ -109,30 +105,29 @@ fn semicolon_separated_with_decimal_commas() {
         [comma(format!("{:.3}", t * 1e3)), comma(format!("{:.6}", x * 1e3)), comma(format!("{:.6}", f / 1e3))]
     });
     assert!(text.contains("\n1,000;"), "the file really has decimal commas");
-    let m = parse_measurement("europe.csv", &text).unwrap();
-    same_record(&m, 1e-9, 1e-3);
+    let m = read_as("europe.csv", &text, 1e-3, [(1, "ms"), (2, "mm"), (3, "kN")]);
     assert!(m.layout.decimal_comma && m.layout.separator == ';');
-    assert_eq!(quantities(&m), vec![reading("time", 1, "ms"), reading("displacement", 2, "mm"), reading("force", 3, "kN")]);
     assert!(m.reading().ends_with("';'-separated, decimal comma"), "{}", m.reading());
 }
 
 #[test]
 fn tab_separated_with_a_units_row_and_columns_in_another_order() {
     let text = file("Load\tStroke\tTime\n(N)\t(m)\t(s)\n", "\t", |t, x, f| [format!("{f:.6}"), format!("{x:.9}"), format!("{t:.6}")]);
-    let m = parse_measurement("tabs.txt", &text).unwrap();
-    same_record(&m, 1e-9, 1e-6);
+    let m = read_as("tabs.txt", &text, 1e-6, [(3, "s"), (2, "m"), (1, "N")]);
     assert_eq!(m.layout.separator, '\t');
-    assert_eq!(quantities(&m), vec![reading("time", 3, "s"), reading("displacement", 2, "m"), reading("force", 1, "N")]);
 }
 
 /// In a `,`-separated file a decimal comma is unambiguous inside quotes.
 #[test]
 fn quoted_decimal_commas_in_a_comma_separated_file() {
     let text = file("Time (s),Position (mm),Load (N)\n", ",", |t, x, f| {
-        [format!("\"{}\"", comma(format!("{t:.6}"))), format!("\"{}\"", comma(format!("{:.6}", x * 1e3))), format!("\"{}\"", comma(format!("{f:.6}")))]
+        [
+            format!("\"{}\"", comma(format!("{t:.6}"))),
+            format!("\"{}\"", comma(format!("{:.6}", x * 1e3))),
+            format!("\"{}\"", comma(format!("{f:.6}"))),
+        ]
     });
-    let m = parse_measurement("quoted.csv", &text).unwrap();
-    same_record(&m, 1e-9, 1e-6);
+    let m = read_as("quoted.csv", &text, 1e-6, [(1, "s"), (2, "mm"), (3, "N")]);
     assert!(m.layout.decimal_comma);
 }
 
@@ -149,16 +144,22 @@ fn refused(name: &str, text: &str, input: &str, words: &[&str]) {
 fn what_stays_ambiguous_is_refused_with_the_reason() {
     let rows = |sep: &str| file("", sep, |t, x, f| [format!("{t:.6}"), format!("{:.6}", x * 1e3), format!("{f:.6}")]);
     // Two columns could be the force.
-    refused("two.csv", &format!("Time (s),Position (mm),Load (kN),Force (N)\n{}", rows(",")), "two.csv:1", &[
-        "2 columns could be the force",
-        "'Load (kN)' (column 3)",
-        "'Force (N)' (column 4)",
-    ]);
+    refused(
+        "two.csv",
+        &format!("Time (s),Position (mm),Load (kN),Force (N)\n{}", rows(",")),
+        "two.csv:1",
+        &["2 columns could be the force", "'Load (kN)' (column 3)", "'Force (N)' (column 4)"],
+    );
     // A unit the reader does not know.
     refused("lbf.csv", &format!("Time (s),Position (mm),Load (lbf)\n{}", rows(",")), "lbf.csv:1", &["unknown unit 'lbf'", "N, kN"]);
     refused("in.csv", &format!("Time,Position,Load\ns,in,N\n{}", rows(",")), "in.csv:2", &["unknown unit 'in'", "displacement"]);
     // No unit at all: m or mm, N or kN cannot be guessed.
-    refused("bare.csv", &format!("Time (s),Position,Load (N)\n{}", rows(",")), "bare.csv:1", &["'Position' (column 2) has no unit", "m or mm"]);
+    refused(
+        "bare.csv",
+        &format!("Time (s),Position,Load (N)\n{}", rows(",")),
+        "bare.csv:1",
+        &["'Position' (column 2) has no unit", "m or mm"],
+    );
     // Header and units row disagree.
     refused("clash.csv", &format!("Time (s),Position (mm),Load (N)\ns,m,N\n{}", rows(",")), "clash.csv:2", &["'mm' in the header but 'm'"]);
     // Decimal commas in a `,`-separated file, unquoted: cells and decimals cannot be told apart.
@@ -172,9 +173,19 @@ fn what_stays_ambiguous_is_refused_with_the_reason() {
     });
     mixed.push_str("0,2;0,0;1.500\n");
     refused("mixed.csv", &mixed, &format!("mixed.csv:{}", N + 2), &["force '1.500' has a decimal point", "one decimal mark"]);
-    refused("thousands.csv", &format!("Time (s);Position (mm);Load (N)\n0;0;1.234,5\n{}", rows(";")), "thousands.csv:2", &["both '.' and ','"]);
+    refused(
+        "thousands.csv",
+        &format!("Time (s);Position (mm);Load (N)\n0;0;1.234,5\n{}", rows(";")),
+        "thousands.csv:2",
+        &["both '.' and ','"],
+    );
     // A time column in a length unit.
-    refused("mm-time.csv", &format!("Time (mm),Position (mm),Load (N)\n{}", rows(",")), "mm-time.csv:1", &["unknown unit 'mm' for the time"]);
+    refused(
+        "mm-time.csv",
+        &format!("Time (mm),Position (mm),Load (N)\n{}", rows(",")),
+        "mm-time.csv:1",
+        &["unknown unit 'mm' for the time"],
+    );
 }
 
 /// The SPEC rules hold in every layout: the error names file and line; a bad cell in a
@@ -218,7 +229,12 @@ fn cli_tables_name_the_columns_read() {
     let table = std::process::Command::new(bin).args(["fit", "--effects", "paper"]).arg(&rig_path).output().unwrap();
     assert!(table.status.success(), "{}", String::from_utf8_lossy(&table.stderr));
     let table = String::from_utf8(table.stdout).unwrap();
-    for want in ["time = 'Time [s]' (column 1, s)", "displacement = 'Position [mm]' (column 2, mm)", "force = 'Load [kN]' (column 3, kN)", "';'-separated, decimal comma"] {
+    for want in [
+        "time = 'Time [s]' (column 1, s)",
+        "displacement = 'Position [mm]' (column 2, mm)",
+        "force = 'Load [kN]' (column 3, kN)",
+        "';'-separated, decimal comma",
+    ] {
         assert!(table.contains(want), "'{want}' not in the fit table:\n{table}");
     }
 

@@ -63,7 +63,13 @@ fn rastrigin_second_minimum() -> f64 {
 #[test]
 fn solvers_find_known_optima() {
     let budget = (100, 200);
-    let cases = [TestFunction::sphere(3), TestFunction::rosenbrock(2), TestFunction::rastrigin(2), TestFunction::branin(), TestFunction::constrained()];
+    let cases = [
+        TestFunction::sphere(3),
+        TestFunction::rosenbrock(2),
+        TestFunction::rastrigin(2),
+        TestFunction::branin(),
+        TestFunction::constrained(),
+    ];
     let second = rastrigin_second_minimum();
     assert!((second - 0.995).abs() < 1e-3, "{second}");
     let mut report = String::new();

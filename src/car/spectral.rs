@@ -126,7 +126,12 @@ mod tests {
             assert_eq!(spectrum.len(), n / 2 + 1);
             let scale = re.iter().zip(&im).map(|(a, b)| a.hypot(*b)).fold(0.0, f64::max);
             for (k, c) in spectrum.iter().enumerate() {
-                assert!((c.re - re[k]).abs() <= 1e-12 * scale && (c.im - im[k]).abs() <= 1e-12 * scale, "n {n} bin {k}: {c} vs {} {}", re[k], im[k]);
+                assert!(
+                    (c.re - re[k]).abs() <= 1e-12 * scale && (c.im - im[k]).abs() <= 1e-12 * scale,
+                    "n {n} bin {k}: {c} vs {} {}",
+                    re[k],
+                    im[k]
+                );
             }
         }
     }
