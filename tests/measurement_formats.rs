@@ -75,6 +75,9 @@ fn instron_headers_with_units_in_parentheses() {
     let m = read_as("instron.csv", &text, 1e-3, [(1, "s"), (2, "mm"), (3, "kN")]);
     assert_eq!(m.columns[2].header, "Load (kN)");
     assert_eq!(m.columns[2].to_si, 1e3);
+    // Windows tools often start the file with a byte-order mark, here before a quote.
+    let m = read_as("bom.csv", &format!("\u{feff}{text}"), 1e-3, [(1, "s"), (2, "mm"), (3, "kN")]);
+    assert_eq!(m.columns[0].header, "Time (s)");
 }
 
 /// A WaveMatrix-style export: channel names in brackets before the unit, extra columns, a

@@ -55,9 +55,11 @@ fn rastrigin_second_minimum() -> f64 {
 /// - on Rastrigin every solver ends in the global basin: below the best other local minimum;
 /// - GA and QGA beat blind sampling with the same budget (median gap over the seeds below
 ///   uniform random search's). No tighter bound follows from the QGA's settings: its 16-bit
-///   grid (steps of ~1e-4 on these boxes) allows gaps below 1e-7, but with Δθ = 0.01π a qubit
-///   reaches a basis state in 25 rotations, after which the population stops exploring, so
-///   where it stalls depends on the search. On the constrained case it stalls at 1e-9…8e-3
+///   grid allows gaps from ~1e-9 (constrained) to 2.4e-6 (Rastrigin, whose optimum lies half a
+///   grid step of 1.6e-4 from the nearest point: (1 + 20π²)·2·(7.8e-5)²; the QGA reaches that
+///   floor on all three seeds, and may not go below it), but with Δθ = 0.01π a qubit reaches
+///   a basis state in 25 rotations, after which the population stops exploring, so where it
+///   stalls depends on the search. On the constrained case it stalls at 1e-9…8e-3
 ///   (seeds 1–3), only about four times better than random search (~1e-2): a finding about
 ///   the QGA, printed with the table below, not hidden by a tolerance.
 #[test]
@@ -71,6 +73,10 @@ fn solvers_find_known_optima() {
         TestFunction::constrained(),
     ];
     let second = rastrigin_second_minimum();
+    // The QGA's 16-bit grid on Rastrigin's box: the optimum 0 lies half a step from the
+    // nearest grid value in each coordinate.
+    let half_step = 0.5 * 10.24 / (65535.0);
+    let rastrigin_grid_floor = 2.0 * (half_step * half_step + 10.0 * (1.0 - (2.0 * std::f64::consts::PI * half_step).cos()));
     assert!((second - 0.995).abs() < 1e-3, "{second}");
     let mut report = String::new();
     let mut failures = Vec::new();
@@ -105,6 +111,9 @@ fn solvers_find_known_optima() {
                 }
                 if f.name == "rastrigin" && gap >= second {
                     fail(format!("gap {gap:.3} ends in a local minimum"));
+                }
+                if f.name == "rastrigin" && algo == Algo::Qga && gap < rastrigin_grid_floor * (1.0 - 1e-9) {
+                    fail(format!("gap {gap:.4e} below its own grid's floor {rastrigin_grid_floor:.4e}"));
                 }
                 gaps.push(gap);
             }
