@@ -1,5 +1,7 @@
 //! Measurement import (SPEC "Measurement files"): one CSV per bench test, parsed from text so
-//! the page can pass what the browser read; no filesystem here.
+//! the page can pass what the browser read; no filesystem here. Besides SPEC's layout it reads
+//! what rig software exports (headers with units, a units row, `;` or tab separators, decimal
+//! commas, quoted cells) and records which column was read as what ([`ColumnReading`]).
 use crate::InputError;
 use serde::{Deserialize, Serialize};
 
