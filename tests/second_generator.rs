@@ -97,7 +97,7 @@ fn cases() -> Vec<Case> {
         Case {
             name: "mains_hum",
             laws: with(21, &|l| l.hum = Some((25.0, 50.0))),
-            expect: Expect::Custom { name: "hum", expr: "hum=a*sin(314.1592654*t)+c*cos(314.1592654*t)", signature_mentions: None },
+            expect: Expect::Custom { name: "hum", expr: "hum=hs*sin(314.1592654*t)+hc*cos(314.1592654*t)", signature_mentions: None },
         },
         // A seal that binds towards the stroke ends: +30 % friction at 20 mm.
         Case {

@@ -207,7 +207,32 @@ pub fn simulate(test: &BenchTest, model: &Model, params: &[f64], noise: &Noise) 
         rec.v.push(v);
         rec.a.push(a);
     }
-    model.force_series(params, &crate::effects::TestInfo { freq: test.freq }, &rec.t, &rec.x, &rec.v, &rec.a, &mut rec.force);
+    let info = crate::effects::TestInfo { freq: test.freq };
+    if model.connection().is_some() {
+        // A rig records a test already running: the link is run in over whole periods (at
+        // least RUN_IN s) of the same motion first, so it starts in its periodic state.
+        let period = 1.0 / test.freq;
+        let m = ((crate::identify::fit::RUN_IN / period).ceil().max(1.0) * period * test.rate).round() as usize;
+        let shift = (m as f64 / test.rate / period).ceil() * period;
+        let mut ext = [Vec::with_capacity(m + n), Vec::with_capacity(m + n), Vec::with_capacity(m + n), Vec::with_capacity(m + n)];
+        for i in 0..m {
+            let t = (i as f64 - m as f64) / test.rate;
+            let (x, v, a) = test.kinematics(t + shift);
+            for (e, val) in ext.iter_mut().zip([t, x, v, a]) {
+                e.push(val);
+            }
+        }
+        for i in 0..n {
+            for (e, val) in ext.iter_mut().zip([rec.t[i], rec.x[i], rec.v[i], rec.a[i]]) {
+                e.push(val);
+            }
+        }
+        let mut f = vec![0.0; m + n];
+        model.force_series(params, &info, &ext[0], &ext[1], &ext[2], &ext[3], &mut f);
+        rec.force.copy_from_slice(&f[m..]);
+    } else {
+        model.force_series(params, &info, &rec.t, &rec.x, &rec.v, &rec.a, &mut rec.force);
+    }
     if noise.force > 0.0 || noise.displacement > 0.0 {
         let mut rng = rand::rngs::StdRng::seed_from_u64(noise.seed);
         let nf = Normal::new(0.0, noise.force.max(0.0)).map_err(|e| InputError::new("noise", e.to_string()))?;

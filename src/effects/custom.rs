@@ -345,7 +345,8 @@ impl CustomEffect {
 
     /// Parameters the force is linear in, jointly and with no constant term, checked on random
     /// kinematics with the nonlinear parameters at their starts (the fitter's contract, see
-    /// `Effect::linear`). All-or-nothing per parameter set: any failure makes every parameter LM.
+    /// `Effect::linear`): each parameter affine along its own axis, then the set of those jointly
+    /// homogeneous (zero force at zero, additive); if the joint test fails every parameter is LM.
     fn detect_linear(&self, start: &[Option<f64>]) -> Vec<bool> {
         let n = start.len();
         let probes: Vec<Kinematics> = (0..12)
@@ -443,7 +444,7 @@ mod tests {
     fn nonlinear_parameters_are_found_and_inputs_are_read() {
         let e = define("seal=c*tanh(v/vs)+d*sin(2*3.14159265*f*t), vs~0.01").unwrap();
         assert_eq!(e.short_params(), vec!["c", "vs", "d"]);
-        assert_eq!(e.linear(), &[false, false, false], "tanh(v/vs) is not linear in vs, so the set is LM");
+        assert_eq!(e.linear(), &[true, false, true], "c and d by least squares, vs (inside tanh) by LM");
         let g = define("hum=c*sin(2*3.14159265*50*t)+d*cos(2*3.14159265*50*t)").unwrap();
         assert_eq!(g.linear(), &[true, true]);
         let f = g.eval(&[3.0, 0.0], &Kinematics { t: 0.005, ..k(0.0, 0.0) });

@@ -1,18 +1,24 @@
-//! `delay`: the force channel lags the displacement channel, F_meas(t) = F(t − τ). A
-//! measurement effect (anti-alias filters, acquisition skew), not physics of the device.
-use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec, Law};
+//! `delay`: the force channel lags the displacement channel: a first-order low-pass τ_f (an
+//! anti-alias or amplifier filter) and a pure delay τ (acquisition skew), F_meas = LP(F)(t − τ).
+//! A measurement effect, not physics of the device.
+use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, Law, ParamSpec};
 
 pub struct Delay;
 
 static INFO: EffectInfo = EffectInfo {
     id: "delay",
-    title: "Delay between force and displacement channels",
-    params: &[ParamSpec { name: "tau", unit: "s", description: "lag of the force channel τ", lower: -0.02, upper: 0.02 }],
+    title: "Lag between force and displacement channels",
+    params: &[
+        ParamSpec { name: "tau", unit: "s", description: "pure delay of the force channel τ", lower: -0.02, upper: 0.02 },
+        ParamSpec { name: "tau_f", unit: "s", description: "first-order low-pass of the force channel τ_f", lower: 0.0, upper: 0.01 },
+    ],
     explanation: "Force and displacement come through different amplifiers and filters, and are sometimes sampled by \
         different cards. A lag τ of the force record shifts every harmonic by ω·τ: on the inertia force b·ẍ it shows as an \
-        apparent damping b·ω²·τ that grows with the square of frequency, which no device damping does.",
+        apparent damping b·ω²·τ that grows with the square of frequency, which no device damping does. A first-order \
+        filter (τ_f) lags like a delay at low frequency but also rounds the friction steps.",
     fingerprint: "The force–displacement line of the fast tests opens into a thin ellipse even with no damping; the \
-        equivalent damping c_eq from harmonic balance rises like ω²; friction steps arrive τ after the velocity reversal.",
+        equivalent damping c_eq from harmonic balance rises like ω²; friction steps arrive τ after the velocity reversal \
+        (and are rounded over τ_f).",
     reference: "Bendat & Piersol, Random Data (2010), ch. 11 (channel time skew); Shen et al. 2016, Fig. 6.",
     replaces: None,
     candidate: true,
@@ -26,12 +32,35 @@ impl Effect for Delay {
         Law::Lag
     }
     fn prior(&self, _ch: &Channel) -> Vec<f64> {
-        vec![0.0]
+        vec![0.0, 0.0]
     }
     fn force(&self, _p: &[f64], _k: &Kinematics, _cx: &Ctx) -> f64 {
         0.0
     }
     fn delay(&self, p: &[f64]) -> f64 {
         p[0]
+    }
+    fn lowpass(&self, p: &[f64]) -> f64 {
+        p[1]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::effects::lowpass_in_time;
+
+    #[test]
+    fn the_low_pass_has_the_first_order_gain_and_phase_on_a_sine() {
+        // |H| = 1/sqrt(1 + (ωτ)²), phase −atan(ωτ): check the steady state at 15 Hz, τ = 1 ms.
+        let (f, tau, rate) = (15.0, 1e-3, 1000.0);
+        let w = 2.0 * std::f64::consts::PI * f;
+        let t: Vec<f64> = (0..3000).map(|i| i as f64 / rate).collect();
+        let mut y: Vec<f64> = t.iter().map(|t| (w * t).sin()).collect();
+        lowpass_in_time(&t, &mut y, tau);
+        let (g, ph) = (1.0 / (1.0 + (w * tau).powi(2)).sqrt(), (w * tau).atan());
+        for i in 2000..3000 {
+            let want = g * (w * t[i] - ph).sin();
+            assert!((y[i] - want).abs() < 2e-3, "{i}: {} vs {want}", y[i]);
+        }
     }
 }

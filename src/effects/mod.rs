@@ -189,6 +189,10 @@ pub trait Effect: Sync + Send {
     fn delay(&self, _p: &[f64]) -> f64 {
         0.0
     }
+    /// `Lag` effects: time constant of a first-order low-pass on the force channel, s.
+    fn lowpass(&self, _p: &[f64]) -> f64 {
+        0.0
+    }
     /// The definition text of a user-written effect (None for the library's).
     fn custom_text(&self) -> Option<&str> {
         None
@@ -543,6 +547,30 @@ impl Model {
             .sum()
     }
 
+    /// Total first-order low-pass time constant of the force channel, s.
+    pub fn lowpass(&self, params: &[f64]) -> f64 {
+        let offs = self.offsets().iter().copied();
+        self.effects
+            .iter()
+            .zip(offs)
+            .filter(|(e, _)| e.law() == Law::Lag)
+            .map(|(e, o)| e.lowpass(&params[o..o + e.info().params.len()]))
+            .sum()
+    }
+
+    /// What the force channel does to a force history: the low-pass, then the delay (the
+    /// `Lag` effects; a linear operation, so it applies to basis columns as well).
+    pub fn apply_lag(&self, params: &[f64], t: &[f64], f: &mut [f64]) {
+        let tf = self.lowpass(params);
+        if tf > 0.0 {
+            lowpass_in_time(t, f, tf);
+        }
+        let tau = self.delay(params);
+        if tau != 0.0 {
+            shift_in_time(t, f, tau);
+        }
+    }
+
     /// Additive measurement force (offset), N.
     pub fn measurement_offset(&self, params: &[f64]) -> f64 {
         let k = Kinematics::default();
@@ -573,10 +601,7 @@ impl Model {
                 simulate_connection(self, params, &states, conn, cp, test, t, x, v, a, out);
             }
         }
-        let tau = self.delay(params);
-        if tau != 0.0 {
-            shift_in_time(t, out, tau);
-        }
+        self.apply_lag(params, t, out);
         let off = self.measurement_offset(params);
         if off != 0.0 {
             out.iter_mut().for_each(|f| *f += off);
@@ -589,6 +614,24 @@ impl Model {
         let mut out = vec![0.0; t.len()];
         self.force_series(params, test, t, x, v, a, &mut out);
         out.iter().position(|f| !f.is_finite()).map(|i| (t[i] - t[0], x[i], v[i], a[i]))
+    }
+}
+
+/// First-order low-pass τ·ẏ + y = f, exact for f linear between samples (first-order hold),
+/// started at y = f(t0).
+pub fn lowpass_in_time(t: &[f64], f: &mut [f64], tau: f64) {
+    if f.len() < 2 {
+        return;
+    }
+    let mut y = f[0];
+    let mut prev = f[0];
+    for i in 1..f.len() {
+        let h = t[i] - t[i - 1];
+        let e = (-h / tau).exp();
+        let u = f[i];
+        y = e * y + (1.0 - e) * prev + (u - prev) * (1.0 - tau * (1.0 - e) / h);
+        prev = u;
+        f[i] = y;
     }
 }
 

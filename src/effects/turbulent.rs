@@ -1,7 +1,9 @@
-//! `turbulent`: non-laminar channel flow. Darcy friction factor 64/Re below Re_c (the laminar
-//! loss that `viscous` already models, eq. 9), Blasius 0.316·Re^−0.25 above; the effect is the
-//! excess over laminar, k_tu·S1·(f − 64/Re)·(l/2r3)·ρu²/2, u = (S1/S2)·ẋ (eq. 12), Re = ρu·2r3/μ.
-//! The switch is blended over ±5 % of Re_c (logistic) so the fit sees a smooth law.
+//! `turbulent`: non-laminar channel flow. Below Re_c the channel loss is the laminar C2·ẋ that
+//! `viscous` fits (eqs. 9–10, 13); above it the Darcy friction factor follows Blasius,
+//! 0.316·Re^−0.25, and the channel loss is k_tu·S1·f·(l/2r3)·ρu²/2, u = (S1/S2)·ẋ (eq. 12),
+//! Re = ρu·2r3/μ. The effect is the change from the *fitted* laminar loss to that:
+//! s(Re)·(k_tu·F_Blasius(ẋ) − C2·ẋ), s a logistic switch at Re_c whose width (a fraction of
+//! Re_c) is fitted too: a real channel's transition is neither a step nor a fixed blend.
 use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec};
 use crate::inerter::geometry::REYNOLDS_CRITICAL;
 
@@ -12,7 +14,8 @@ static INFO: EffectInfo = EffectInfo {
     title: "Turbulent channel flow (high Reynolds number)",
     params: &[
         ParamSpec { name: "re_c", unit: "", description: "critical Reynolds number of the channel", lower: 300.0, upper: 2.0e4 },
-        ParamSpec { name: "k_tu", unit: "", description: "scale of the turbulent excess loss (1 = Blasius)", lower: 0.0, upper: 50.0 },
+        ParamSpec { name: "k_tu", unit: "", description: "scale of the turbulent channel loss (1 = Blasius)", lower: 0.0, upper: 50.0 },
+        ParamSpec { name: "w_tu", unit: "", description: "width of the transition, fraction of Re_c", lower: 0.003, upper: 0.5 },
     ],
     explanation: "Eq. 9 assumes laminar (Hagen–Poiseuille) flow. Above a critical Reynolds number (≈ 2300 in a straight \
         pipe) the flow in the channel becomes turbulent and the friction factor follows Blasius' law 0.316·Re^−0.25 instead \
@@ -25,27 +28,75 @@ static INFO: EffectInfo = EffectInfo {
     candidate: true,
 };
 
-/// Excess Darcy friction factor over laminar at Reynolds number `re`, blended at `re_c`.
-pub fn excess_friction_factor(re: f64, re_c: f64) -> f64 {
-    if re <= 1.0 {
-        return 0.0;
+/// Blasius' friction factor of turbulent pipe flow (smooth wall, 4e3 < Re < 1e5).
+pub fn blasius_friction_factor(re: f64) -> f64 {
+    0.316 * re.powf(-0.25)
+}
+
+/// Logistic switch from laminar (0) to turbulent (1) at `re_c`, width `w`·re_c.
+pub fn transition(re: f64, re_c: f64, w: f64) -> f64 {
+    let z = (re - re_c) / (w * re_c);
+    if z > 40.0 {
+        1.0
+    } else if z < -40.0 {
+        0.0
+    } else {
+        1.0 / (1.0 + (-z).exp())
     }
-    let s = 1.0 / (1.0 + (-(re - re_c) / (0.05 * re_c)).exp());
-    (s * (0.316 * re.powf(-0.25) - 64.0 / re)).max(0.0)
 }
 
 impl Effect for Turbulent {
     fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn linear(&self) -> &[bool] {
-        &[false, true]
+    /// Reads the fitted laminar loss C2, so c2 is fitted by LM with it.
+    fn reads(&self) -> &'static [&'static str] {
+        &["c2"]
     }
     fn prior(&self, _ch: &Channel) -> Vec<f64> {
-        vec![REYNOLDS_CRITICAL, 1.0]
+        vec![REYNOLDS_CRITICAL, 1.0, 0.05]
     }
     fn force(&self, p: &[f64], k: &Kinematics, cx: &Ctx) -> f64 {
         let re = cx.channel.reynolds(k.v);
-        p[1] * cx.channel.darcy_force(excess_friction_factor(re, p[0]), k.v)
+        if re <= 1.0 {
+            return 0.0;
+        }
+        let s = transition(re, p[0], p[2]);
+        if s == 0.0 {
+            return 0.0;
+        }
+        s * (p[1] * cx.channel.darcy_force(blasius_friction_factor(re), k.v) - cx.dep[0] * k.v)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn blasius_against_the_moody_chart_value() {
+        // Smooth pipe at Re = 1e4: f = 0.0316 (Blasius; Moody's smooth curve reads 0.0309).
+        assert!((blasius_friction_factor(1e4) - 0.0316).abs() < 5e-5);
+    }
+
+    #[test]
+    fn above_the_transition_the_channel_loss_is_blasius_and_below_it_is_laminar() {
+        let ch = Channel::default();
+        let v_c = ch.speed_at_reynolds(2300.0);
+        let k = |v: f64| Kinematics { v, ..Default::default() };
+        let c2 = ch.derived.c2;
+        let cx = Ctx { channel: &ch, dep: &[c2], state: 0.0 };
+        let p = [2300.0, 1.0, 0.01];
+        assert!(Turbulent.force(&p, &k(0.5 * v_c), &cx).abs() < 1e-9 * c2);
+        // Well above: laminar C2·v + effect = the Blasius loss (the laminar part is replaced).
+        let v = 2.0 * v_c;
+        let total = c2 * v + Turbulent.force(&p, &k(v), &cx);
+        let re = ch.reynolds(v);
+        assert!((total - ch.darcy_force(blasius_friction_factor(re), v)).abs() < 1e-9 * total.abs());
+        // Odd in v.
+        assert!((Turbulent.force(&p, &k(-v), &cx) + Turbulent.force(&p, &k(v), &cx)).abs() < 1e-9);
+        // 64/Re is the laminar law: the Darcy force of 64/Re equals C2·v (eq. 13's laminar term).
+        let lam = ch.darcy_force(64.0 / ch.reynolds(0.1), 0.1);
+        assert!((lam - c2 * 0.1).abs() < 1e-6 * lam, "{lam} vs {}", c2 * 0.1);
     }
 }

@@ -10,7 +10,7 @@
 use super::derivatives::{self, solve_spd};
 use super::measurement::Measurement;
 use super::{Campaign, Correlation, FitReport, ParamFit, TestFit};
-use crate::effects::{shift_in_time, Kinematics, Law, Model, TestInfo};
+use crate::effects::{Kinematics, Law, Model, TestInfo};
 use nalgebra::{DMatrix, DVector};
 
 pub const FIT_MAX_SAMPLES: usize = 4000;
@@ -92,6 +92,79 @@ pub struct Prepared {
     pub noise_x: f64,
     pub gain_a: f64,
     pub gain_v: f64,
+    /// Run-in before the record for models with a link (`whole`'s and `fit`'s rates): the
+    /// displacement's harmonic series continued backwards over [`RUN_IN`] or one period,
+    /// so the link starts in its periodic state, as on a rig already running when recording.
+    pub pre_whole: Series,
+    pub pre_fit: Series,
+}
+
+/// Least duration of the run-in before a record for models with a link, s.
+pub const RUN_IN: f64 = 0.3;
+/// Harmonics of the displacement's series used for the run-in.
+pub const RUN_IN_HARMONICS: usize = 15;
+
+/// x, ẋ, ẍ of the least-squares harmonic series of `x(t)` (period 1/freq), evaluated on `times`.
+fn harmonic_continuation(t: &[f64], x: &[f64], freq: f64, rate: f64, times: &[f64]) -> Series {
+    let w = 2.0 * std::f64::consts::PI * freq;
+    let h = RUN_IN_HARMONICS.min(((rate / freq) / 4.0).floor().max(1.0) as usize);
+    let stride = (t.len() / 20_000).max(1);
+    let rows: Vec<usize> = (0..t.len()).step_by(stride).collect();
+    let a = DMatrix::from_fn(rows.len(), 2 * h + 1, |r, c| {
+        let tt = t[rows[r]];
+        if c == 0 {
+            1.0
+        } else {
+            let k = ((c + 1) / 2) as f64;
+            if c % 2 == 1 {
+                (k * w * tt).cos()
+            } else {
+                (k * w * tt).sin()
+            }
+        }
+    });
+    let b = DVector::from_iterator(rows.len(), rows.iter().map(|&i| x[i]));
+    let coef = a.svd(true, true).solve(&b, 1e-12).unwrap_or_else(|_| DVector::zeros(2 * h + 1));
+    let mut s = Series::default();
+    for &tt in times {
+        let (mut xx, mut vv, mut aa) = (coef[0], 0.0, 0.0);
+        for k in 1..=h {
+            let (c, sn) = (coef[2 * k - 1], coef[2 * k]);
+            let kw = k as f64 * w;
+            let (co, si) = ((kw * tt).cos(), (kw * tt).sin());
+            xx += c * co + sn * si;
+            vv += kw * (-c * si + sn * co);
+            aa += -kw * kw * (c * co + sn * si);
+        }
+        s.t.push(tt);
+        s.x.push(xx);
+        s.v.push(vv);
+        s.a.push(aa);
+        s.f.push(0.0);
+        s.w.push(0.0);
+    }
+    s
+}
+
+fn concat(a: &Series, b: &Series) -> Series {
+    let j = |p: &Vec<f64>, q: &Vec<f64>| p.iter().chain(q).copied().collect();
+    Series { t: j(&a.t, &b.t), x: j(&a.x, &b.x), v: j(&a.v, &b.v), a: j(&a.a, &b.a), f: j(&a.f, &b.f), w: j(&a.w, &b.w) }
+}
+
+/// The model's force on a test's `whole` (full = true) or `fit` grid, the link models run in
+/// over the pre-roll first.
+fn simulate(model: &Model, p: &[f64], s: &Prepared, full: bool, out: &mut Vec<f64>) {
+    let (g, pre) = if full { (&s.whole, &s.pre_whole) } else { (&s.fit, &s.pre_fit) };
+    if model.connection().is_some() && !pre.is_empty() {
+        let ext = concat(pre, g);
+        let mut f = vec![0.0; ext.len()];
+        model.force_series(p, &s.info(), &ext.t, &ext.x, &ext.v, &ext.a, &mut f);
+        out.clear();
+        out.extend_from_slice(&f[pre.len()..]);
+    } else {
+        out.resize(g.len(), 0.0);
+        model.force_series(p, &s.info(), &g.t, &g.x, &g.v, &g.a, out);
+    }
 }
 
 impl Prepared {
@@ -111,7 +184,6 @@ pub fn prepare_one(m: &Measurement) -> Prepared {
     let freq = derivatives::main_frequency(&m.t, &m.x).max(1e-6);
     let d = derivatives::derivatives(&m.x, m.rate, freq);
     let hw = d.half_width;
-    let _ = h;
     // The first and last m samples have one-sided windows: left out of fit and errors.
     let (lo, hi) = if n > 4 * hw + 8 { (hw, n - hw) } else { (0, n) };
     // At a velocity reversal the sign of the friction cannot be read from noisy displacement
@@ -127,6 +199,15 @@ pub fn prepare_one(m: &Measurement) -> Prepared {
     let per_period = m.rate / freq;
     let stride = ((n as f64 / FIT_MAX_SAMPLES as f64).ceil() as usize).min((per_period / FIT_MIN_PER_PERIOD).floor() as usize).max(1);
     let fit = whole.thin(stride);
+    let periods = (RUN_IN * freq).ceil().max(1.0);
+    let lead = periods / freq;
+    let t0 = m.t[0];
+    let times = |step: f64| -> Vec<f64> {
+        let k = (lead / step).round().max(1.0) as usize;
+        (0..k).map(|i| t0 - k as f64 * step + i as f64 * step).collect()
+    };
+    let pre_whole = harmonic_continuation(&whole.t, &whole.x, freq, m.rate, &times(h));
+    let pre_fit = harmonic_continuation(&whole.t, &whole.x, freq, m.rate, &times(h * stride as f64));
     Prepared {
         file: m.file.clone(),
         full,
@@ -140,6 +221,8 @@ pub fn prepare_one(m: &Measurement) -> Prepared {
         noise_x,
         gain_a: d.gain_a,
         gain_v: d.gain_v,
+        pre_whole,
+        pre_fit,
     }
 }
 
@@ -148,9 +231,8 @@ pub fn model_force(model: &Model, p: &[f64], tests: &[Prepared], full: bool) -> 
     tests
         .iter()
         .map(|s| {
-            let g = if full { &s.whole } else { &s.fit };
-            let mut out = vec![0.0; g.len()];
-            model.force_series(p, &s.info(), &g.t, &g.x, &g.v, &g.a, &mut out);
+            let mut out = Vec::new();
+            simulate(model, p, s, full, &mut out);
             if full {
                 out.drain(..s.lo);
                 out.truncate(s.full.len());
@@ -200,7 +282,7 @@ fn parts(model: &Model, p: &[f64], lin: &[bool], tests: &[Prepared]) -> (Vec<Vec
         let mut r = vec![0.0; n];
         let mut c = vec![vec![0.0; n]; lin_idx.len()];
         if conn {
-            model.force_series(&q, &s.info(), &g.t, &g.x, &g.v, &g.a, &mut r);
+            simulate(model, &q, s, false, &mut r);
             for (ci, &j) in lin_idx.iter().enumerate() {
                 // Only additive measurement parameters are linear here.
                 let mut e = q.clone();
@@ -240,12 +322,11 @@ fn parts(model: &Model, p: &[f64], lin: &[bool], tests: &[Prepared]) -> (Vec<Vec
                     }
                 }
             }
-            let tau = model.delay(&q);
-            if tau != 0.0 {
-                shift_in_time(&g.t, &mut dr, tau);
+            if model.delay(&q) != 0.0 || model.lowpass(&q) > 0.0 {
+                model.apply_lag(&q, &g.t, &mut dr);
                 for (ci, col) in c.iter_mut().enumerate() {
                     if delayed_col[ci] {
-                        shift_in_time(&g.t, col, tau);
+                        model.apply_lag(&q, &g.t, col);
                     }
                 }
             }
@@ -751,7 +832,7 @@ pub fn report(model: &Model, tests: &[Prepared], sol: &Solution) -> FitReport {
     let res = super::verdict::residuals(tests, &full);
     let (noise, _) = super::verdict::noise_floor(tests, &res, &highpass);
     for (t, tn) in test_fits.iter_mut().zip(&noise.tests) {
-        t.noise_floor = tn.sigma_cycles.unwrap_or(tn.sigma_highpass);
+        t.noise_floor = tn.sigma();
     }
     let held = heldout(model, tests, sol);
     for (t, (r, ff)) in test_fits.iter_mut().zip(&held) {

@@ -26,8 +26,9 @@ pub const LEVEL_FACTOR: f64 = 1.2;
 pub const STRUCTURE_SHARE: f64 = 0.1;
 /// Bins per variable for the independence check.
 pub const BINS: usize = 24;
-/// Lags of the whiteness comparison.
+/// Lags of the whiteness comparison, and its band in standard deviations.
 pub const ACF_LAGS: usize = 20;
+pub const WHITENESS_SD: f64 = 3.5;
 /// A probe term must contribute at least this fraction of the residual RMS (STLSQ threshold).
 pub const PROBE_THRESHOLD: f64 = 0.08;
 /// Bootstrap resamples of the tests for the probe regression, and the share a term must survive.
@@ -47,12 +48,22 @@ pub struct TestNoise {
     pub offset: f64,
 }
 
+impl TestNoise {
+    /// The σ the verdict uses (see [`NoiseFloor::nrmse`]).
+    pub fn sigma(&self) -> f64 {
+        self.sigma_cycles.map_or(self.sigma_highpass, |c| c.min(self.sigma_highpass))
+    }
+}
+
 /// The noise floor, as an NRMSE, by both estimates.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct NoiseFloor {
-    /// What the verdict uses: per test the cycle estimate where there is one, else the high-pass.
+    /// What the verdict uses: per test the smaller of the cycle and high-pass estimates (each is
+    /// fooled only upwards: by disturbances not locked to the motion, by impacts), the
+    /// high-pass alone where a test has fewer than two cycles.
     pub nrmse: f64,
-    /// From cycles only (tests with two cycles or more; NaN if none), and from the high-pass.
+    /// From cycles (the high-pass for tests with fewer than two cycles; NaN if no test has
+    /// two), and from the high-pass alone.
     pub cycles: f64,
     pub highpass: f64,
     pub tests: Vec<TestNoise>,
@@ -124,7 +135,14 @@ fn median(mut v: Vec<f64>) -> f64 {
 /// Median of χ²₁ (robust variance of Gaussian samples = median(d²)/this).
 const MEDIAN_CHI2_1: f64 = 0.454_936_4;
 
-/// Cycle differences of residual `r` (on `s.full`): d_i = r_i − r(t_i + k·T), with weights.
+/// Cubic Lagrange weights at u ∈ [0, 1) on the nodes −1, 0, 1, 2.
+fn lagrange4(u: f64) -> [f64; 4] {
+    [-u * (u - 1.0) * (u - 2.0) / 6.0, (u + 1.0) * (u - 1.0) * (u - 2.0) / 2.0, -(u + 1.0) * u * (u - 2.0) / 2.0, (u + 1.0) * u * (u - 1.0) / 6.0]
+}
+
+/// Cycle differences of residual `r` (on `s.full`): d_i = r_i − r(t_i + k·T), the later value
+/// by cubic interpolation when k·T is not a whole number of samples (error ~ h⁴·r'''' even for
+/// a large smooth residual), normalised to the noise σ (white-noise variance factor 1 + Σw²).
 /// Returns (σ, the normalised differences, periods k, fractional offset).
 pub fn cycle_differences(s: &Prepared, r: &[f64]) -> Option<(f64, Vec<f64>, usize, f64)> {
     let n = r.len();
@@ -134,25 +152,27 @@ pub fn cycle_differences(s: &Prepared, r: &[f64]) -> Option<(f64, Vec<f64>, usiz
         return None;
     }
     // k·T closest to a whole number of samples.
-    let (k, lag, w) = (1..cycles)
+    let (k, lag, u) = (1..cycles)
         .map(|k| {
             let l = k as f64 * per;
-            let w = l - l.floor();
-            (k, l.floor() as usize, w)
+            let u = l - l.floor();
+            (k, l.floor() as usize, u)
         })
         .min_by(|a, b| (a.2.min(1.0 - a.2)).total_cmp(&b.2.min(1.0 - b.2)))?;
-    let (lag, w) = if w > 0.5 { (lag + 1, w - 1.0) } else { (lag, w) };
-    let factor = 1.0 + (1.0 - w.abs()).powi(2) + w * w;
+    let exact = u.min(1.0 - u) < 1e-6;
+    let (lag, u) = if exact && u > 0.5 { (lag + 1, 0.0) } else { (lag, u) };
+    let wts = if exact { [0.0, 1.0, 0.0, 0.0] } else { lagrange4(u) };
+    let factor = 1.0 + wts.iter().map(|w| w * w).sum::<f64>();
     let mut d = Vec::new();
     for i in 0..n {
         let j = i + lag;
-        let (j0, j1, ww) = if w >= 0.0 { (j, j + 1, w) } else { (j - 1, j, 1.0 + w) };
-        if j1 >= n || j0 == 0 || s.full.w[i] == 0.0 || s.full.w[j0] == 0.0 || s.full.w[j1] == 0.0 {
+        if j + 2 >= n || j < 1 || s.full.w[i] == 0.0 || (j - 1..=j + 2).any(|q| s.full.w[q] == 0.0) {
             continue;
         }
-        let other = if w == 0.0 { r[j] } else { r[j0] * (1.0 - ww) + r[j1] * ww };
+        let other: f64 = (0..4).map(|q| wts[q] * r[j - 1 + q]).sum();
         d.push((r[i] - other) / factor.sqrt());
     }
+    let w = u;
     if d.len() < 20 {
         return None;
     }
@@ -175,7 +195,7 @@ fn used(s: &Prepared) -> f64 {
 
 /// Noise floor of a fit whose residuals are `res`; `highpass` is each test's high-pass σ, N.
 pub fn noise_floor(tests: &[Prepared], res: &[Vec<f64>], highpass: &[f64]) -> (NoiseFloor, Vec<Option<Vec<f64>>>) {
-    let (mut num, mut num_c, mut den_c, mut num_h, mut den) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    let (mut num, mut num_c, mut num_h, mut den) = (0.0, 0.0, 0.0, 0.0);
     let mut per_test = Vec::new();
     let mut diffs = Vec::new();
     for ((s, r), &hp) in tests.iter().zip(res).zip(highpass) {
@@ -185,11 +205,10 @@ pub fn noise_floor(tests: &[Prepared], res: &[Vec<f64>], highpass: &[f64]) -> (N
         num_h += n * hp * hp;
         let c = cycle_differences(s, r);
         let sigma_c = c.as_ref().map(|c| c.0);
-        if let Some(sc) = sigma_c {
-            num_c += n * sc * sc;
-            den_c += ff;
-        }
-        let sigma = sigma_c.unwrap_or(hp);
+        num_c += n * sigma_c.unwrap_or(hp).powi(2);
+        // The smaller of the two: cycles count disturbances not locked to the motion as noise,
+        // the high-pass counts impacts and friction steps as noise; neither errs low.
+        let sigma = sigma_c.map_or(hp, |c| c.min(hp));
         num += n * sigma * sigma;
         per_test.push(TestNoise {
             file: s.file.clone(),
@@ -201,7 +220,8 @@ pub fn noise_floor(tests: &[Prepared], res: &[Vec<f64>], highpass: &[f64]) -> (N
         diffs.push(c.map(|c| c.1));
     }
     let nrmse = (num / den.max(1e-300)).sqrt();
-    let cycles = if den_c > 0.0 { (num_c / den_c).sqrt() } else { f64::NAN };
+    let any_cycles = per_test.iter().any(|t| t.sigma_cycles.is_some());
+    let cycles = if any_cycles { (num_c / den.max(1e-300)).sqrt() } else { f64::NAN };
     let highpass = (num_h / den.max(1e-300)).sqrt();
     // Compare on the tests that have both.
     let (mut a, mut b) = (0.0, 0.0);
@@ -407,28 +427,31 @@ pub fn checks(tests: &[Prepared], res: &[Vec<f64>], floor: &NoiseFloor, diffs: &
             (LEVEL_FACTOR * LEVEL_FACTOR - 1.0) * 100.0
         ),
     }];
-    // Whiteness against the noise's own colour.
-    let (mut dev, mut count) = (0.0f64, 0usize);
+    // Whiteness against the noise's own colour: per test, the residual's ACF against the ACF
+    // of its cycle differences (noise only), each with Bartlett's variance (1 + 2Σρ²)/n of the
+    // noise; 3.5 sd keeps the chance of a false alarm over ~100 lag-test pairs near 5 %.
+    let mut worst: Option<(f64, usize, String)> = None;
     for ((s, r), d) in tests.iter().zip(res).zip(diffs) {
         let Some(d) = d else { continue };
         let rr: Vec<f64> = r.iter().zip(&s.full.w).filter(|(_, w)| **w > 0.0).map(|(v, _)| *v).collect();
         let (ar, ad) = (acf(&rr, ACF_LAGS), acf(d, ACF_LAGS));
+        let bartlett = 1.0 + 2.0 * ad.iter().map(|p| p * p).sum::<f64>();
+        let sd = (bartlett / rr.len().max(1) as f64 + bartlett / d.len().max(1) as f64).sqrt();
         for k in 0..ACF_LAGS {
-            dev = dev.max((ar[k] - ad[k]).abs());
+            let z = (ar[k] - ad[k]).abs() / (WHITENESS_SD * sd);
+            if worst.as_ref().is_none_or(|w| z > w.0) {
+                worst = Some((z, k + 1, s.file.clone()));
+            }
         }
-        count += 1;
     }
-    if count > 0 {
-        // Each ACF value has sd ≈ 1/sqrt(n) (more for coloured noise: the band uses n_eff per test).
-        let per_test_n = (n_eff / tests.len() as f64).max(10.0);
-        let band = 3.0 * (2.0 / per_test_n).sqrt();
+    if let Some((z, lag, file)) = worst {
         out.push(Check {
             name: "whiteness".into(),
-            statistic: dev,
-            limit: band,
-            pass: dev <= band,
+            statistic: z,
+            limit: 1.0,
+            pass: z <= 1.0,
             what: format!(
-                "largest gap between the residual's autocorrelation and the noise's own (from cycle differences), lags 1–{ACF_LAGS}: {dev:.3} (band ±{band:.3})"
+                "the residual's autocorrelation against the noise's own (from cycle differences), lags 1–{ACF_LAGS}: largest gap {z:.2}× the {WHITENESS_SD}-sd band (lag {lag}, {file}); at most 1 passes"
             ),
         });
     }
@@ -466,7 +489,7 @@ fn pooled(tests: &[Prepared], res: &[Vec<f64>], floor: &NoiseFloor) -> ([Vec<f64
     let mut u: [Vec<f64>; 3] = [Vec::new(), Vec::new(), Vec::new()];
     let mut z = Vec::new();
     for ((s, r), tn) in tests.iter().zip(res).zip(&floor.tests) {
-        let sigma = tn.sigma_cycles.unwrap_or(tn.sigma_highpass).max(1e-12);
+        let sigma = tn.sigma().max(1e-12);
         for i in 0..r.len() {
             if s.full.w[i] == 0.0 {
                 continue;
@@ -516,7 +539,7 @@ pub fn signature(tests: &[Prepared], res: &[Vec<f64>], floor: &NoiseFloor, model
     let mut speed = Vec::new();
     for ((s, r), tn) in tests.iter().zip(res).zip(&floor.tests) {
         let n = used(s);
-        let sigma = tn.sigma_cycles.unwrap_or(tn.sigma_highpass);
+        let sigma = tn.sigma();
         excess.push(r.iter().map(|v| v * v).sum::<f64>() / n - sigma * sigma);
         freq.push(s.freq);
         speed.push(s.full.v.iter().fold(0.0f64, |m, v| m.max(v.abs())));
@@ -633,23 +656,38 @@ fn probe_value(term: &str, x: f64, v: f64, a: f64, t: f64) -> f64 {
     }
 }
 
-/// STLSQ on one set of rows: indexes of surviving terms and their coefficients.
+/// The paper's own terms (eq. 14: ẍ, ẋ, ẋ|ẋ|, sign ẋ, a constant), always in the regression
+/// and never thresholded, so a probe term does not stand in for a readjusted b, C1, C2, f0.
+const KEPT: usize = 5;
+
+fn kept_value(j: usize, v: f64, a: f64) -> f64 {
+    match j {
+        0 => a,
+        1 => v,
+        2 => v * v.abs(),
+        3 => crate::effects::smooth_sign(v),
+        _ => 1.0,
+    }
+}
+
+/// STLSQ on one set of rows: indexes of surviving probe terms (after the [`KEPT`] columns)
+/// and their coefficients.
 fn stlsq(cols: &[Vec<f64>], y: &[f64], rows: &[usize]) -> Vec<(usize, f64)> {
     let k = cols.len();
     let rms_y = (rows.iter().map(|&i| y[i] * y[i]).sum::<f64>() / rows.len().max(1) as f64).sqrt().max(1e-300);
     let scale: Vec<f64> = cols.iter().map(|c| (rows.iter().map(|&i| c[i] * c[i]).sum::<f64>() / rows.len().max(1) as f64).sqrt()).collect();
     let mut active: Vec<usize> = (0..k).filter(|&j| scale[j] > 0.0).collect();
     for _ in 0..10 {
-        if active.is_empty() {
+        if active.iter().all(|&j| j < KEPT) {
             return Vec::new();
         }
         let m = active.len();
         let a = DMatrix::from_fn(rows.len(), m, |r, j| cols[active[j]][rows[r]] / scale[active[j]]);
         let b = DVector::from_iterator(rows.len(), rows.iter().map(|&i| y[i]));
         let Ok(sol) = a.clone().svd(true, true).solve(&b, 1e-10) else { return Vec::new() };
-        let keep: Vec<usize> = (0..m).filter(|&j| sol[j].abs() >= PROBE_THRESHOLD * rms_y).map(|j| active[j]).collect();
+        let keep: Vec<usize> = (0..m).filter(|&j| active[j] < KEPT || sol[j].abs() >= PROBE_THRESHOLD * rms_y).map(|j| active[j]).collect();
         if keep.len() == active.len() {
-            return active.iter().enumerate().map(|(j, &c)| (c, sol[j] / scale[c])).collect();
+            return active.iter().enumerate().filter(|(_, &c)| c >= KEPT).map(|(j, &c)| (c - KEPT, sol[j] / scale[c])).collect();
         }
         active = keep;
     }
@@ -660,8 +698,9 @@ fn stlsq(cols: &[Vec<f64>], y: &[f64], rows: &[usize]) -> Vec<(usize, f64)> {
 /// tests: the proposed custom effect, or None when no term survives.
 pub fn propose(tests: &[Prepared], res: &[Vec<f64>], line: Option<f64>, taken: &[&str]) -> Option<Proposal> {
     let terms = probe_terms(line);
-    // Rows: used samples, at most ~4000 per test (evenly thinned).
-    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); terms.len()];
+    // Rows: used samples, at most ~4000 per test (evenly thinned). Columns: the kept paper
+    // terms, then the probes.
+    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); KEPT + terms.len()];
     let mut y = Vec::new();
     let mut test_rows: Vec<Vec<usize>> = Vec::new();
     for (s, r) in tests.iter().zip(res) {
@@ -672,8 +711,8 @@ pub fn propose(tests: &[Prepared], res: &[Vec<f64>], line: Option<f64>, taken: &
                 continue;
             }
             let (x, v, a, t) = (s.full.x[i], s.full.v[i], s.full.a[i], s.full.t[i] - s.full.t[0]);
-            for (c, term) in cols.iter_mut().zip(&terms) {
-                c.push(probe_value(term, x, v, a, t));
+            for (j, c) in cols.iter_mut().enumerate() {
+                c.push(if j < KEPT { kept_value(j, v, a) } else { probe_value(&terms[j - KEPT], x, v, a, t) });
             }
             rows.push(y.len());
             y.push(r[i]);
