@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs what inerter-lab needs on a fresh machine of this kind and skips what is there.
 # Called by ./lab (serve, build, test, bench). Safe to run again: quick when all is present.
+#   scripts/bootstrap.sh          everything: build tools, Chromium, Firefox ESR, npm packages
+#   scripts/bootstrap.sh build    only what building dist/ needs (no browsers; used by CI deploys)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -29,17 +31,25 @@ if [ "$(wasm-bindgen --version 2>/dev/null | awk '{print $2}')" != "$WASM_BINDGE
     cargo install wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION"
 fi
 
-if ! command -v chromium >/dev/null 2>&1; then
-  say "installing Debian chromium"
-  export DEBIAN_FRONTEND=noninteractive
-  apt-get update -qq
-  apt-get install -y -qq --no-install-recommends chromium >/dev/null
+# The two test browsers, both Debian packages (no browser download): chromium for
+# playwright-core, firefox-esr for puppeteer-core (WebDriver BiDi).
+if [ "${1:-}" != build ]; then
+  missing=()
+  command -v chromium >/dev/null 2>&1 || missing+=(chromium)
+  command -v firefox-esr >/dev/null 2>&1 || missing+=(firefox-esr)
+  if [ ${#missing[@]} -gt 0 ]; then
+    say "installing Debian ${missing[*]}"
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq
+    apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  fi
 fi
 
-# npm tools for tests and the release build: playwright-core (drives chromium) and binaryen
-# (wasm-opt; Debian's binaryen 108 produces broken .wasm).
+# npm tools for tests and the release build: playwright-core (drives chromium), puppeteer-core
+# (drives firefox-esr) and binaryen (wasm-opt; Debian's binaryen 108 produces broken .wasm).
 if [ ! -x tests/e2e/node_modules/.bin/wasm-opt ] || [ ! -d tests/e2e/node_modules/playwright-core ] \
+   || [ ! -d tests/e2e/node_modules/puppeteer-core ] \
    || [ tests/e2e/package-lock.json -nt tests/e2e/node_modules/.package-lock.json ]; then
-  say "installing npm packages (playwright-core, binaryen)"
+  say "installing npm packages (playwright-core, puppeteer-core, binaryen)"
   (cd tests/e2e && npm ci --no-audit --no-fund --loglevel=error)
 fi

@@ -1,14 +1,64 @@
-// Benchmarks in headless Chromium (the page as users run it): the library's workloads in
-// wasm on the page thread, the full diagnosis of a 10-test campaign in the worker, and a
-// paper-size optimisation on the worker pool. Usage: node tests/bench/browser-bench.mjs DIST [--quick]
+// Benchmarks in headless browsers (the page as users run it): first b (navigation to the
+// first computed inertance) in Chromium and Firefox; then, in Chromium, the library's
+// workloads in wasm on the page thread, the full diagnosis of a 10-test campaign in the
+// worker, and a paper-size optimisation on the worker pool.
+// Usage: node tests/bench/browser-bench.mjs DIST [--quick] [--first-b-only]
 import { chromium } from '../e2e/node_modules/playwright-core/index.mjs';
+import puppeteer from '../e2e/node_modules/puppeteer-core/lib/puppeteer/puppeteer-core.js';
 import { serve } from '../e2e/serve.mjs';
 
 const dist = process.argv[2] || 'dist';
 const quick = process.argv.includes('--quick');
 const server = await serve(dist, 0);
 const base = `http://127.0.0.1:${server.address().port}/`;
-const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync'] });
+const chromiumArgs = ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync'];
+
+// First b: time from navigation start (performance.now() = 0) to the moment the designer's b
+// first shows a number, seen by a MutationObserver installed before any page script runs.
+// Cold = a fresh profile (network, no service worker); warm = a reload of it (service worker cache).
+function watchFirstB() {
+  new MutationObserver((_, obs) => {
+    const t = document.querySelector('[data-testid="geometry-b"]')?.textContent.trim();
+    if (t && Number.isFinite(Number(t))) { window.__firstB = performance.now(); obs.disconnect(); }
+  }).observe(document, { subtree: true, childList: true, characterData: true });
+}
+const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+async function firstB(engine, newProfile, loads = 5) {
+  const cold = [], warm = [];
+  for (let i = 0; i < loads; i++) {
+    const { page, close } = await newProfile();
+    const read = () => page.waitForFunction(() => window.__firstB, { polling: 20, timeout: 20000 }).then(() => page.evaluate(() => window.__firstB));
+    await page.goto(base);
+    cold.push(await read());
+    await page.waitForFunction(async () => !!(await navigator.serviceWorker.ready).active, { polling: 50, timeout: 20000 });
+    await page.reload();
+    warm.push(await read());
+    await close();
+  }
+  const f = (xs) => (median(xs) / 1000).toFixed(3);
+  console.log(`first b in ${engine.padEnd(8)}: ${f(cold)} s cold, ${f(warm)} s warm (median of ${loads}; cold ${cold.map((x) => (x / 1000).toFixed(2)).join(' ')})`);
+  return median(cold);
+}
+console.log('== first b: navigation to the first computed b (budget 1 s) ==');
+{
+  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: chromiumArgs });
+  await firstB('Chromium', async () => {
+    const ctx = await browser.newContext();
+    await ctx.addInitScript(watchFirstB);
+    const page = await ctx.newPage();
+    return { page: { goto: (u) => page.goto(u), reload: () => page.reload(), evaluate: (f) => page.evaluate(f), waitForFunction: (f, o) => page.waitForFunction(f, null, o) }, close: () => ctx.close() };
+  });
+  await browser.close();
+  await firstB('Firefox', async () => {
+    const ff = await puppeteer.launch({ browser: 'firefox', executablePath: '/usr/bin/firefox-esr', headless: true });
+    const page = await ff.newPage();
+    await page.evaluateOnNewDocument(watchFirstB);
+    return { page: { goto: (u) => page.goto(u), reload: () => page.reload(), evaluate: (f) => page.evaluate(f), waitForFunction: (f, o) => page.waitForFunction(f, o) }, close: () => ff.close() };
+  });
+}
+if (process.argv.includes('--first-b-only')) { server.close(); process.exit(0); }
+
+const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: chromiumArgs });
 const page = await browser.newPage();
 const open = async (hash) => { await page.goto(base + '#' + hash); await page.waitForSelector('#app[data-ready="1"]'); };
 

@@ -7,6 +7,8 @@ import os from 'node:os';
 import path from 'node:path';
 import { serve } from './serve.mjs';
 import { tests } from './tests.mjs';
+import { offlineTests } from './offline.mjs';
+import { runSuite } from './harness.mjs';
 
 const dist = process.argv[2] || 'dist';
 const filter = process.argv[3] || '';
@@ -24,40 +26,6 @@ async function freshContext() {
   return { ctx, dir };
 }
 
-let passed = 0, failed = 0;
-for (const t of tests.filter((t) => t.name.includes(filter))) {
-  const { ctx, dir } = await freshContext();
-  const errors = [];
-  const open = async (hash = '') => {
-    const page = ctx.pages()[0] || await ctx.newPage();
-    page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
-    page.on('pageerror', (e) => errors.push(String(e)));
-    await page.goto(base + (hash ? '#' + hash.replace(/^#/, '') : ''));
-    await page.waitForSelector('#app[data-ready="1"]', { timeout: 20000 });
-    return page;
-  };
-  const started = Date.now();
-  try {
-    await t.run({ open, ctx, base, errors, freshContext });
-    if (errors.length && !t.allowConsoleErrors) throw new Error('console errors: ' + errors.join(' | '));
-    passed++;
-    console.log(`ok   ${t.name} (${((Date.now() - started) / 1000).toFixed(1)} s)`);
-  } catch (e) {
-    failed++;
-    console.log(`FAIL ${t.name}: ${e.stack || e}`);
-    try {
-      const p = ctx.pages()[0];
-      if (p) {
-        const out = path.join(path.dirname(new URL(import.meta.url).pathname), 'artifacts');
-        fs.mkdirSync(out, { recursive: true });
-        await p.screenshot({ path: path.join(out, `${t.name.replace(/\W+/g, '_')}.png`), fullPage: true });
-      }
-    } catch {}
-  } finally {
-    await ctx.close();
-    fs.rmSync(dir, { recursive: true, force: true });
-  }
-}
+const failed = await runSuite({ tests: [...tests, ...offlineTests].filter((t) => t.name.includes(filter)), freshContext, base, dist });
 server.close();
-console.log(`e2e: ${passed} passed, ${failed} failed`);
 process.exit(failed ? 1 : 0);
