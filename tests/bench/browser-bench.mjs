@@ -36,7 +36,8 @@ async function firstB(engine, newProfile, loads = 5) {
     await close();
   }
   const f = (xs) => (median(xs) / 1000).toFixed(3);
-  console.log(`first b in ${engine.padEnd(8)}: ${f(cold)} s cold, ${f(warm)} s warm (median of ${loads}; cold ${cold.map((x) => (x / 1000).toFixed(2)).join(' ')})`);
+  const over = median(cold) > 1000 ? '  OVER THE 1 s BUDGET' : '';
+  console.log(`first b in ${engine.padEnd(8)}: ${f(cold)} s cold, ${f(warm)} s warm (median of ${loads}; cold ${cold.map((x) => (x / 1000).toFixed(2)).join(' ')})${over}`);
   return median(cold);
 }
 console.log('== first b: navigation to the first computed b (budget 1 s) ==');
