@@ -91,6 +91,8 @@ pub struct MeasureScenario {
     pub effects: String,
     /// Names of user files that were loaded when the link was made.
     pub files: Vec<String>,
+    /// User-written effects, `NAME=EXPR[, p~start]` (SPEC "Custom effects"); `effects` may name them.
+    pub customs: Vec<String>,
 }
 
 /// Suspension section: the design, the vehicle, the inerter and the road (SPEC "Full car").
@@ -283,8 +285,8 @@ impl Scenario {
         self.geometry.validate()?;
         self.bench.bench_test().validate()?;
         crate::effects::Model::parse(&self.bench.effects)?;
-        if !self.measure.effects.is_empty() {
-            crate::effects::Model::parse(&self.measure.effects)?;
+        if !self.measure.effects.is_empty() || !self.measure.customs.is_empty() {
+            crate::effects::Model::parse_with(if self.measure.effects.is_empty() { "paper" } else { &self.measure.effects }, &self.measure.customs)?;
         }
         if !["paper", "ideal", "identified"].contains(&self.car.inerter.as_str()) {
             return Err(crate::InputError::new("car.inerter", "must be paper, ideal or identified"));

@@ -199,3 +199,73 @@ fn mutated_rig_layouts_are_refused_or_read_never_panic() {
     );
     fuzz_csv(&instron, 6, 500);
 }
+
+/// Custom-effect definitions (SPEC "Custom effects") are the third door: random expressions
+/// from the grammar, then mutated (cut, doubled, nested, characters swapped in). Each is
+/// accepted or refused with a position and a reason, never a panic or a hang; an accepted one
+/// evaluates to a finite force or is refused by `check_model` before any fit (no NaN gets in).
+#[test]
+fn random_custom_effects_are_read_or_refused_never_break() {
+    use inerter_lab::effects::{custom, Model};
+    use inerter_lab::identify::{check_model, Campaign, Measurement};
+    let mut rng = StdRng::seed_from_u64(77);
+    let atoms = ["x", "v", "a", "t", "f", "k", "k3", "vs", "0", "1e7", "1e308", "1e-300", "2.5", "-1"];
+    let funcs = ["abs", "sign", "tanh", "exp", "ln", "sqrt", "sin", "cos", "min", "max", "foo"];
+    let ops = ["+", "-", "*", "/", "^"];
+    fn gen(rng: &mut StdRng, depth: usize, atoms: &[&str], funcs: &[&str], ops: &[&str]) -> String {
+        let pick = |rng: &mut StdRng, v: &[&str]| v[rng.random_range(0..v.len())].to_string();
+        if depth == 0 || rng.random_range(0..3) == 0 {
+            return pick(rng, atoms);
+        }
+        match rng.random_range(0..3) {
+            0 => format!("{}{}{}", gen(rng, depth - 1, atoms, funcs, ops), pick(rng, ops), gen(rng, depth - 1, atoms, funcs, ops)),
+            1 => {
+                let f = pick(rng, funcs);
+                if f == "min" || f == "max" {
+                    format!("{f}({},{})", gen(rng, depth - 1, atoms, funcs, ops), gen(rng, depth - 1, atoms, funcs, ops))
+                } else {
+                    format!("{f}({})", gen(rng, depth - 1, atoms, funcs, ops))
+                }
+            }
+            _ => format!("({})", gen(rng, depth - 1, atoms, funcs, ops)),
+        }
+    }
+    // A tiny campaign to evaluate accepted effects on.
+    let t: Vec<f64> = (0..400).map(|i| i as f64 / 200.0).collect();
+    let x: Vec<f64> = t.iter().map(|t| 0.01 * (2.0 * std::f64::consts::PI * 2.0 * t).sin()).collect();
+    let f: Vec<f64> = x.iter().map(|x| 1e5 * x).collect();
+    let campaign = Campaign::new(vec![Measurement::from_arrays("fuzz.csv", t, x, f).unwrap()]);
+    let (mut accepted, mut refused) = (0, 0);
+    let started = std::time::Instant::now();
+    for i in 0..1500 {
+        let mut body = gen(&mut rng, 5, &atoms, &funcs, &ops);
+        match i % 6 {
+            0 => body = format!("{}{}{}", "(".repeat(rng.random_range(0..40)), body, ")".repeat(rng.random_range(0..40))),
+            1 => body = body.repeat(rng.random_range(1..60)),
+            2 if !body.is_empty() => {
+                let cut = rng.random_range(0..body.len());
+                body.truncate(cut);
+            }
+            3 => body.insert(rng.random_range(0..=body.len()), ['#', '{', 'é', '~', ',', '=', '\0'][rng.random_range(0..7)]),
+            _ => {}
+        }
+        let text = format!("fz{i}={body}");
+        match custom::define(&text) {
+            Ok(e) => {
+                accepted += 1;
+                let m = Model::parse_with(&format!("paper,fz{i}"), &[text.clone()]).expect("defined effect is usable");
+                assert!(m.contains(inerter_lab::effects::Effect::info(e).id));
+                if check_model(&campaign, &m).is_ok() {
+                    let r = inerter_lab::identify::fit(&campaign, &m, None);
+                    assert!(r.nrmse.is_finite(), "{text}: accepted, checked, but the fit is not finite");
+                }
+            }
+            Err(e) => {
+                refused += 1;
+                assert!(e.input.contains("position") && !e.reason.is_empty(), "{text}: {e}");
+            }
+        }
+    }
+    println!("custom effects: {accepted} accepted, {refused} refused in {:.1} s", started.elapsed().as_secs_f64());
+    assert!(accepted > 100 && refused > 100, "the generator should exercise both doors: {accepted} / {refused}");
+}

@@ -1,6 +1,7 @@
-//! Issue 3 acceptance: every effect of the library, hidden in a synthetic campaign, is
-//! diagnosed on top and adding it brings the NRMSE near the noise floor; a clean campaign is
-//! judged adequate; the inertance estimate stays unbiased with displacement noise.
+//! Identification on the lab's own synthetic campaigns: every effect of the library, hidden in
+//! a campaign, is diagnosed on top (status `missing_effect`) and adding it brings the NRMSE to
+//! the noise floor; a clean campaign is judged adequate; the inertance estimate stays unbiased
+//! with displacement noise. (Campaigns from an independent simulator: tests/second_generator.rs.)
 //! Short campaigns (paper protocol, half the durations, 500 Hz) keep the suite fast.
 use inerter_lab::effects::{Model, PAPER};
 use inerter_lab::identify::{self, samples, Campaign, Diagnosis};
@@ -26,7 +27,9 @@ fn check_hidden(id: &str, set: &[(&str, f64)], seed: u64, near_floor: f64) {
     let c = short(Some(id), set, seed);
     let model = Model::parse("paper").unwrap();
     let d = diagnose(&c, &model);
-    let ranked: Vec<(&str, f64, f64)> = d.candidates.iter().map(|c| (c.effect.as_str(), c.nrmse, c.delta_bic)).collect();
+    let ranked: Vec<(&str, f64, f64, f64, f64, bool)> =
+        d.candidates.iter().map(|c| (c.effect.as_str(), c.nrmse, c.heldout_nrmse, c.delta_bic, c.explained_excess, c.earns)).collect();
+    println!("{id}: {:?} base NRMSE {:.5} held out {:.5}; {ranked:?}", d.status, d.fit.nrmse, d.fit.heldout_nrmse);
     assert!(!d.adequate, "{id}: judged adequate ({ranked:?})");
     assert!(on_top(&d, id), "{id}: not on top: {ranked:?}");
     let cand = d.candidates.iter().find(|c| c.effect == id).unwrap();
@@ -74,7 +77,7 @@ fn hidden_series_stiffness_is_found() {
 
 #[test]
 fn hidden_backlash_is_found() {
-    check_hidden("backlash", &[("delta", 3e-4), ("k_bl", 1e8)], 7, 1.3);
+    check_hidden("backlash", &[("delta", 3e-4), ("k_bl", 2e8), ("n_bl", 1.5), ("alpha_bl", 5.0)], 7, 1.3);
 }
 
 #[test]
@@ -150,9 +153,17 @@ fn diagnostics_are_decimated_plain_data() {
         assert!(t.t.len() <= identify::PLOT_MAX_POINTS && t.t.len() == t.residual.len() && t.measured.len() == t.model.len());
         assert_eq!(t.residual_harmonics.len(), 7);
     }
-    // The lag shows as measured damping above the model's at the fastest test.
-    let fast = p.equivalent.last().unwrap();
-    assert!(fast.c_measured.is_finite() && fast.b_measured > 0.0);
+    // The lag adds b·ω²·τ to the measured damping; the model's one C2 absorbs a constant part,
+    // so the excess (measured − model) grows from the slowest sine to the fastest by
+    // b·τ·(ω_fast² − ω_slow²). Half of that is asked (the rest of the fit moves a little too).
+    let sines: Vec<_> = p.equivalent.iter().filter(|e| e.c_measured.is_finite()).collect();
+    let (slow, fast) = (sines.iter().min_by(|a, b| a.freq.total_cmp(&b.freq)).unwrap(), sines.iter().max_by(|a, b| a.freq.total_cmp(&b.freq)).unwrap());
+    let b = r.param("b").unwrap();
+    let w = |f: f64| 2.0 * std::f64::consts::PI * f;
+    let expected = b * 8e-4 * (w(fast.freq).powi(2) - w(slow.freq).powi(2));
+    let grown = (fast.c_measured - fast.c_model) - (slow.c_measured - slow.c_model);
+    assert!(fast.c_measured > fast.c_model, "fastest test: measured c_eq {} not above the model's {}", fast.c_measured, fast.c_model);
+    assert!(grown > 0.5 * expected, "excess damping grew by {grown:.0} N·s/m from {} Hz to {} Hz; the lag predicts {expected:.0}", slow.freq, fast.freq);
     let json = serde_json::to_string(&p).unwrap();
     assert!(json.contains("residual_harmonics"));
 }

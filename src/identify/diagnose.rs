@@ -7,7 +7,8 @@
 //!   N_eff·ln(RSS/N) + k·ln(N_eff) falls by more than [`BIC_STRONG`] (N_eff the effective
 //!   number of independent residuals, AR(1); strong evidence, Kass & Raftery 1995), it removes
 //!   at least [`MATERIAL_FRACTION`] of the residual variance and at least [`EXPLAINED_EXCESS`]
-//!   of the error above the noise floor, and it lowers the held-out (leave one test out) error.
+//!   of the error above the noise floor, and it lowers the held-out (leave one test out) error
+//!   of most tests.
 //! - `unexplained`: structure is left that no candidate explains; the [`Signature`] says what
 //!   the residual follows and proposes a custom effect from a sparse regression on probe terms.
 //!
@@ -125,7 +126,8 @@ pub fn diagnose(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>,
     let tests = fit::prepare(campaign);
     progress(0.05, "fitting the current model");
     let base_sol = solve_from_prior(&model, &tests);
-    let base = fit::report(&model, &tests, &base_sol);
+    let mut base = fit::report(&model, &tests, &base_sol);
+    fit::add_heldout(&model, &tests, &base_sol, &mut base);
     let base_f = model_force(&model, &base_sol.params, &tests, true);
     let base_checks = checks_of(&tests, &base, &base_f);
     let base_adequate = base_checks.iter().all(|c| c.pass);
@@ -140,7 +142,7 @@ pub fn diagnose(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>,
         let names = cm.param_names();
         let search: Vec<usize> = (0..names.len()).filter(|&j| !lin[j] && !named.iter().any(|(n, _)| n == names[j])).collect();
         let sol = fit::solve(&cm, &tests, &start, &search, 30);
-        let rep = fit::report(&cm, &tests, &sol);
+        let mut rep = fit::report(&cm, &tests, &sol);
         let forces = model_force(&cm, &sol.params, &tests, true);
         let eq: Vec<Equivalent> = tests.iter().zip(&forces).map(|(s, f)| equivalent(s, f)).collect();
         // On all samples: BIC with the candidate's effective sample count.
@@ -151,12 +153,19 @@ pub fn diagnose(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>,
         let reduction = 1.0 - ratio;
         let excess = base.nrmse.powi(2) - base.noise_floor.powi(2);
         let explained_excess = if excess > 0.0 { (base.nrmse.powi(2) - rep.nrmse.powi(2)) / excess } else { 0.0 };
-        // Held-out: with one test there is none (NaN), and the in-sample criteria decide alone.
-        let heldout_better = !(rep.heldout_nrmse >= base.heldout_nrmse);
-        let earns =
-            delta_bic < -BIC_STRONG && reduction >= MATERIAL_FRACTION && explained_excess >= EXPLAINED_EXCESS && heldout_better;
+        // Held-out (refits per test, so only for candidates the in-sample criteria pass): with
+        // one test there is none (NaN), and the in-sample criteria decide alone.
+        let in_sample = delta_bic < -BIC_STRONG && reduction >= MATERIAL_FRACTION && explained_excess >= EXPLAINED_EXCESS;
+        if in_sample {
+            fit::add_heldout(&cm, &tests, &sol, &mut rep);
+        }
+        // Lower held out in most tests: one test that alone carries an effect's evidence (the
+        // fastest, for a link) can make its own fold explode without the effect being wrong.
+        let better = rep.tests.iter().zip(&base.tests).filter(|(c, b)| c.heldout_nrmse < b.heldout_nrmse).count();
+        let heldout_better = base.heldout_nrmse.is_nan() || 2 * better > rep.tests.len();
+        let earns = in_sample && heldout_better;
         let adequate_after = checks_of(&tests, &rep, &forces).iter().all(|c| c.pass);
-        let evidence = evidence(id, &tests, &base, &rep, &base_f, &forces, &base_eq, &eq, &cm, &sol.params);
+        let evidence = evidence(id, &tests, &base, &rep, &base_f, &forces, &base_eq, &cm, &sol.params);
         Candidate {
             effect: id.to_string(),
             title: cm.effects().iter().find(|e| e.info().id == id).map(|e| e.info().title.to_string()).unwrap_or_default(),
@@ -356,7 +365,7 @@ pub fn diagnose(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>,
         candidates: cands,
         indistinguishable: indist,
         criterion: format!(
-            "adequate: every check passes (level ≤ {}× the floor, whiteness, independence of x, ẋ, ẍ). A candidate earns when BIC with the effective number of independent residuals falls by more than {BIC_STRONG}, it removes at least {:.0} % of the residual variance and {:.0} % of the error above the floor, and it lowers the held-out (leave one test out) error",
+            "adequate: every check passes (level ≤ {}× the floor, whiteness, independence of x, ẋ, ẍ). A candidate earns when BIC with the effective number of independent residuals falls by more than {BIC_STRONG}, it removes at least {:.0} % of the residual variance and {:.0} % of the error above the floor, and it lowers the held-out (leave one test out) error of most tests",
             verdict::LEVEL_FACTOR,
             MATERIAL_FRACTION * 100.0,
             EXPLAINED_EXCESS * 100.0
@@ -420,7 +429,6 @@ fn evidence(
     base_f: &[Vec<f64>],
     cand_f: &[Vec<f64>],
     base_eq: &[Equivalent],
-    cand_eq: &[Equivalent],
     cm: &Model,
     p: &[f64],
 ) -> String {
@@ -581,6 +589,5 @@ fn evidence(
             format!("The fit finds {}. {}", parts.join(", "), e.map(|e| e.info().fingerprint).unwrap_or(""))
         }
     };
-    let _ = cand_eq;
     format!("{specific} {general}")
 }

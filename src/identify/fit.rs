@@ -93,8 +93,8 @@ pub struct Prepared {
     pub gain_a: f64,
     pub gain_v: f64,
     /// Run-in before the record for models with a link (`whole`'s and `fit`'s rates): the
-    /// displacement's harmonic series continued backwards over [`RUN_IN`] or one period,
-    /// so the link starts in its periodic state, as on a rig already running when recording.
+    /// record's motion continued backwards by whole periods over at least [`RUN_IN`] s, so
+    /// the link starts in its periodic state, as on a rig already running when recording.
     pub pre_whole: Series,
     pub pre_fit: Series,
 }
@@ -144,6 +144,38 @@ fn harmonic_continuation(t: &[f64], x: &[f64], freq: f64, rate: f64, times: &[f6
         s.w.push(0.0);
     }
     s
+}
+
+/// The record itself continued backwards by whole periods (cubic interpolation between its
+/// samples), on `times` before its start; None when it holds no whole period.
+fn periodic_continuation(g: &Series, freq: f64, times: &[f64]) -> Option<Series> {
+    let n = g.len();
+    if n < 8 {
+        return None;
+    }
+    let (t0, h) = (g.t[0], (g.t[n - 1] - g.t[0]) / (n - 1) as f64);
+    let period = 1.0 / freq;
+    let whole = ((g.t[n - 1] - t0) / period).floor();
+    if whole < 1.0 {
+        return None;
+    }
+    let span = whole * period;
+    let mut s = Series::default();
+    for &tt in times {
+        let src = (tt - t0).rem_euclid(span);
+        let pos = src / h;
+        let j = (pos.floor() as usize).clamp(1, n - 3);
+        let u = pos - j as f64;
+        let w = [-u * (u - 1.0) * (u - 2.0) / 6.0, (u + 1.0) * (u - 1.0) * (u - 2.0) / 2.0, -(u + 1.0) * u * (u - 2.0) / 2.0, (u + 1.0) * u * (u - 1.0) / 6.0];
+        let at = |v: &Vec<f64>| (0..4).map(|q| w[q] * v[j - 1 + q]).sum::<f64>();
+        s.t.push(tt);
+        s.x.push(at(&g.x));
+        s.v.push(at(&g.v));
+        s.a.push(at(&g.a));
+        s.f.push(0.0);
+        s.w.push(0.0);
+    }
+    Some(s)
 }
 
 fn concat(a: &Series, b: &Series) -> Series {
@@ -206,8 +238,16 @@ pub fn prepare_one(m: &Measurement) -> Prepared {
         let k = (lead / step).round().max(1.0) as usize;
         (0..k).map(|i| t0 - k as f64 * step + i as f64 * step).collect()
     };
-    let pre_whole = harmonic_continuation(&whole.t, &whole.x, freq, m.rate, &times(h));
-    let pre_fit = harmonic_continuation(&whole.t, &whole.x, freq, m.rate, &times(h * stride as f64));
+    // The record's own periods where it has one whole period (exact for any periodic motion),
+    // else the harmonic series of x.
+    let pre = |step: f64| {
+        let ts = times(step);
+        periodic_continuation(&whole, freq, &ts).unwrap_or_else(|| harmonic_continuation(&whole.t, &whole.x, freq, m.rate, &ts))
+    };
+    // The fit grid's run-in is thinned like the fit grid (dense through reversals), so the link
+    // reaches the record's start in the same state on both grids.
+    let pre_whole = pre(h);
+    let pre_fit = pre_whole.thin(stride);
     Prepared {
         file: m.file.clone(),
         full,
@@ -552,14 +592,12 @@ pub fn solve(model: &Model, tests: &[Prepared], start: &[f64], search: &[usize],
         iterations += 1;
         // Forward-difference Jacobian of the projected residual.
         let mut jac: Vec<Vec<f64>> = Vec::with_capacity(m);
-        let mut steps = vec![0.0; m];
         for k in 0..m {
             let c = &coords[k];
             let mut step = 1e-5 * z[k].abs().max(if c.log { 1.0 } else { 1e-3 });
             if z[k] + step > c.hi {
                 step = -step;
             }
-            steps[k] = step;
             let mut zt = z.clone();
             zt[k] += step;
             let mut t2 = theta.clone();
@@ -628,7 +666,6 @@ pub fn solve(model: &Model, tests: &[Prepared], start: &[f64], search: &[usize],
                 break;
             }
         }
-        let _ = &steps;
         if !improved || converged {
             converged = true;
             break;
@@ -664,14 +701,17 @@ pub fn force_amplitude(f: &[f64], rate: f64, freq: f64) -> f64 {
     0.5 * (q(0.995) - q(0.005))
 }
 
-/// LM iterations of each leave-one-test-out refit (started from the full fit).
-pub const HELDOUT_ITERATIONS: usize = 12;
+/// LM iterations of each leave-one-test-out refit (started from the full fit; parameters the
+/// force is linear in are re-solved exactly at every step).
+pub const HELDOUT_ITERATIONS: usize = 6;
 
-/// Leave one test out: each test predicted by the model refitted to the others (started from
-/// `sol`, no multi-start). Per test (Σ weighted residual², Σ weighted force²); NaN with one test.
-pub fn heldout(model: &Model, tests: &[Prepared], sol: &Solution) -> Vec<(f64, f64)> {
+/// Leave one test out: each test predicted by the model refitted to the others, started from
+/// `sol` (no multi-start). Fills `heldout_nrmse` of the report and of each test; NaN with one
+/// test. (A one-step linearisation was tried and rejected: for links and transitions it was
+/// off by 10–600×.)
+pub fn add_heldout(model: &Model, tests: &[Prepared], sol: &Solution, rep: &mut FitReport) {
     if tests.len() < 2 {
-        return vec![(f64::NAN, f64::NAN); tests.len()];
+        return;
     }
     let fold = |k: usize| -> (f64, f64) {
         let others: Vec<Prepared> = tests.iter().enumerate().filter(|(i, _)| *i != k).map(|(_, s)| s.clone()).collect();
@@ -684,18 +724,20 @@ pub fn heldout(model: &Model, tests: &[Prepared], sol: &Solution) -> Vec<(f64, f
         (if r.is_finite() { r } else { f64::INFINITY }, ff)
     };
     #[cfg(not(target_arch = "wasm32"))]
-    {
+    let held: Vec<(f64, f64)> = {
         use rayon::prelude::*;
         (0..tests.len()).into_par_iter().map(fold).collect()
-    }
+    };
     #[cfg(target_arch = "wasm32")]
-    {
-        (0..tests.len()).map(fold).collect()
+    let held: Vec<(f64, f64)> = (0..tests.len()).map(fold).collect();
+    for (t, (r, ff)) in rep.tests.iter_mut().zip(&held) {
+        t.heldout_nrmse = (r / ff.max(1e-300)).sqrt();
     }
+    rep.heldout_nrmse = (held.iter().map(|h| h.0).sum::<f64>() / held.iter().map(|h| h.1).sum::<f64>().max(1e-300)).sqrt();
 }
 
 /// Full report of a solved model: all-sample errors, per test, standard errors, warnings,
-/// the noise floor by cycles and by high-pass, and the held-out error.
+/// the noise floor by cycles and by high-pass (held-out errors: [`add_heldout`]).
 pub fn report(model: &Model, tests: &[Prepared], sol: &Solution) -> FitReport {
     let p = &sol.params;
     let specs = model.param_specs();
@@ -834,15 +876,7 @@ pub fn report(model: &Model, tests: &[Prepared], sol: &Solution) -> FitReport {
     for (t, tn) in test_fits.iter_mut().zip(&noise.tests) {
         t.noise_floor = tn.sigma();
     }
-    let held = heldout(model, tests, sol);
-    for (t, (r, ff)) in test_fits.iter_mut().zip(&held) {
-        t.heldout_nrmse = (r / ff.max(1e-300)).sqrt();
-    }
-    let heldout_nrmse = if tests.len() < 2 {
-        f64::NAN
-    } else {
-        (held.iter().map(|h| h.0).sum::<f64>() / held.iter().map(|h| h.1).sum::<f64>().max(1e-300)).sqrt()
-    };
+    let heldout_nrmse = f64::NAN; // filled by `add_heldout` where it is wanted
     FitReport {
         effects: model.ids().iter().map(|s| s.to_string()).collect(),
         params,

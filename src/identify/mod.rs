@@ -1,4 +1,4 @@
-//! Measurement vs model (issue 3): load bench tests, fit a model of named effects to all of
+//! Measurement vs model: load bench tests, fit a model of named effects to all of
 //! them jointly, see where it fails, find the missing effect.
 //!
 //! Public API (plain serde structs; no filesystem, no threads, no clock: the web worker calls
@@ -167,7 +167,9 @@ pub fn fit(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>) -> F
     };
     let tests = fit::prepare(campaign);
     let sol = solve_from_prior(&model, &tests);
-    fit::report(&model, &tests, &sol)
+    let mut rep = fit::report(&model, &tests, &sol);
+    fit::add_heldout(&model, &tests, &sol, &mut rep);
+    rep
 }
 
 /// Refuses a model whose force at its start values is not finite somewhere along a test (a
