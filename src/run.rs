@@ -51,8 +51,8 @@ pub fn bench(s: &Scenario, progress: &mut dyn FnMut(f64, &str)) -> Result<BenchR
     progress(0.5, "simulating nonlinear inerter");
     let record = bench::simulate(&test, &model, &model.prior(&derived), &Noise::default())?;
     Ok(BenchRun {
-        amplitude_ideal: bench::force_amplitude(&ideal, &test),
-        amplitude_model: bench::force_amplitude(&record, &test),
+        amplitude_ideal: bench::half_peak_to_peak_last_period(&ideal, &test),
+        amplitude_model: bench::half_peak_to_peak_last_period(&record, &test),
         mean_force_model: record.force.iter().sum::<f64>() / record.force.len().max(1) as f64,
         flow: s.geometry.flow(&derived, test.peak_speed()),
         test,

@@ -46,8 +46,24 @@ fn corpus_fragments_are_inert() {
 fn random_fragments_never_break_the_decoder() {
     let mut rng = StdRng::seed_from_u64(2026);
     let keys = [
-        "v", "section", "geometry.r1", "geometry.r3", "geometry.turns", "bench.test", "bench.freq", "bench.as_printed", "bench.effects",
-        "measure.sample", "measure.files", "car.k1", "car.seed", "car.tracks", "car.vehicle.ix", "optimize.pop", "optimize.algo", "x.y",
+        "v",
+        "section",
+        "geometry.r1",
+        "geometry.r3",
+        "geometry.turns",
+        "bench.test",
+        "bench.freq",
+        "bench.as_printed",
+        "bench.effects",
+        "measure.sample",
+        "measure.files",
+        "car.k1",
+        "car.seed",
+        "car.tracks",
+        "car.vehicle.ix",
+        "optimize.pop",
+        "optimize.algo",
+        "x.y",
     ];
     let pieces = ["%", "%2", "%41", "&", "=", "<", ">", "\"", "'", "1e400", "-0", "NaN", "inf", "0.004", "paper", "é", "💥", ",", ".", " "];
     let mut tried = 0;
@@ -111,19 +127,18 @@ fn random_scenarios_survive_the_url_round_trip() {
     assert!(kept > 300, "only {kept} valid random scenarios");
 }
 
-#[test]
-fn mutated_csv_files_are_refused_or_read_never_panic() {
-    let mut good = String::from("# synthetic\ntime_s,displacement_m,force_N\n");
-    for i in 0..400 {
-        let t = i as f64 * 1e-3;
-        good.push_str(&format!("{t},{},{}\n", 0.01 * (6.0 * t).sin(), 400.0 * (6.0 * t).cos()));
-    }
-    assert!(parse_measurement("good.csv", &good).is_ok());
-    let mut rng = StdRng::seed_from_u64(99);
-    let junk = ["", ",", "\n", "\"", "nan", "inf", "-", "1e999", "x", "\r\n", ";", "#", "0x10", "٣", "\u{feff}"];
+/// Mutates `good` `n` times (byte removal, junk insertion, random bytes): every mutant is read
+/// with finite, increasing values or refused with an error naming the file.
+fn fuzz_csv(good: &str, seed: u64, n: usize) {
+    assert!(parse_measurement("good.csv", good).is_ok());
+    let mut rng = StdRng::seed_from_u64(seed);
+    let junk = [
+        "", ",", "\n", "\"", "nan", "inf", "-", "1e999", "x", "\r\n", ";", "#", "0x10", "٣", "\u{feff}", "\t", "(mm)", "[kN]", " (s)",
+        ",5", "1.5", "Load", "_kN",
+    ];
     let (mut ok, mut refused) = (0, 0);
-    for _ in 0..1500 {
-        let mut bytes = good.clone().into_bytes();
+    for _ in 0..n {
+        let mut bytes = good.as_bytes().to_vec();
         for _ in 0..rng.random_range(1..6) {
             let at = rng.random_range(0..bytes.len());
             match rng.random_range(0..3) {
@@ -142,6 +157,7 @@ fn mutated_csv_files_are_refused_or_read_never_panic() {
             Ok(m) => {
                 assert!(m.t.iter().chain(&m.x).chain(&m.force).all(|v| v.is_finite()), "non-finite value accepted");
                 assert!(m.t.windows(2).all(|w| w[1] > w[0]), "time not increasing accepted");
+                assert_eq!(m.columns.len(), 3, "every file read says what its three columns were");
                 ok += 1;
             }
             Err(e) => {
@@ -151,4 +167,105 @@ fn mutated_csv_files_are_refused_or_read_never_panic() {
         }
     }
     assert!(ok > 0 && refused > 0, "ok {ok}, refused {refused}");
+}
+
+/// 400 samples of a synthetic 1 Hz record (x = 10 mm·sin 6t, F = 400 N·cos 6t).
+fn synthetic_rows(row: impl Fn(f64, f64, f64) -> String) -> String {
+    (0..400)
+        .map(|i| {
+            let t = i as f64 * 1e-3;
+            row(t, 0.01 * (6.0 * t).sin(), 400.0 * (6.0 * t).cos())
+        })
+        .collect()
+}
+
+#[test]
+fn mutated_csv_files_are_refused_or_read_never_panic() {
+    let good = format!("# synthetic\ntime_s,displacement_m,force_N\n{}", synthetic_rows(|t, x, f| format!("{t},{x},{f}\n")));
+    fuzz_csv(&good, 99, 1500);
+}
+
+/// The rig layouts: `;` with decimal commas and a units row; quoted INSTRON-style headers in kN.
+#[test]
+fn mutated_rig_layouts_are_refused_or_read_never_panic() {
+    let europe = format!(
+        "# synthetic\nTime;Position;Load\n[s];[mm];[kN]\n{}",
+        synthetic_rows(|t, x, f| format!("{};{};{}\n", t, x * 1e3, f / 1e3).replace('.', ","))
+    );
+    fuzz_csv(&europe, 5, 500);
+    let instron = format!(
+        "\"Time (s)\",\"Position (mm)\",\"Load (kN)\"\n{}",
+        synthetic_rows(|t, x, f| format!("\"{t}\",\"{}\",\"{}\"\n", x * 1e3, f / 1e3))
+    );
+    fuzz_csv(&instron, 6, 500);
+}
+
+/// Custom-effect definitions (SPEC "Custom effects") are the third door: random expressions
+/// from the grammar, then mutated (cut, doubled, nested, characters swapped in). Each is
+/// accepted or refused with a position and a reason, never a panic or a hang; an accepted one
+/// evaluates to a finite force or is refused by `check_model` before any fit (no NaN gets in).
+#[test]
+fn random_custom_effects_are_read_or_refused_never_break() {
+    use inerter_lab::effects::{custom, Model};
+    use inerter_lab::identify::{check_model, Campaign, Measurement};
+    let mut rng = StdRng::seed_from_u64(77);
+    let atoms = ["x", "v", "a", "t", "f", "k", "k3", "vs", "0", "1e7", "1e308", "1e-300", "2.5", "-1"];
+    let funcs = ["abs", "sign", "tanh", "exp", "ln", "sqrt", "sin", "cos", "min", "max", "foo"];
+    let ops = ["+", "-", "*", "/", "^"];
+    fn gen(rng: &mut StdRng, depth: usize, atoms: &[&str], funcs: &[&str], ops: &[&str]) -> String {
+        let pick = |rng: &mut StdRng, v: &[&str]| v[rng.random_range(0..v.len())].to_string();
+        if depth == 0 || rng.random_range(0..3) == 0 {
+            return pick(rng, atoms);
+        }
+        match rng.random_range(0..3) {
+            0 => format!("{}{}{}", gen(rng, depth - 1, atoms, funcs, ops), pick(rng, ops), gen(rng, depth - 1, atoms, funcs, ops)),
+            1 => {
+                let f = pick(rng, funcs);
+                if f == "min" || f == "max" {
+                    format!("{f}({},{})", gen(rng, depth - 1, atoms, funcs, ops), gen(rng, depth - 1, atoms, funcs, ops))
+                } else {
+                    format!("{f}({})", gen(rng, depth - 1, atoms, funcs, ops))
+                }
+            }
+            _ => format!("({})", gen(rng, depth - 1, atoms, funcs, ops)),
+        }
+    }
+    // A tiny campaign to evaluate accepted effects on.
+    let t: Vec<f64> = (0..400).map(|i| i as f64 / 200.0).collect();
+    let x: Vec<f64> = t.iter().map(|t| 0.01 * (2.0 * std::f64::consts::PI * 2.0 * t).sin()).collect();
+    let f: Vec<f64> = x.iter().map(|x| 1e5 * x).collect();
+    let campaign = Campaign::new(vec![Measurement::from_arrays("fuzz.csv", t, x, f).unwrap()]);
+    let (mut accepted, mut refused) = (0, 0);
+    let started = std::time::Instant::now();
+    for i in 0..1500 {
+        let mut body = gen(&mut rng, 5, &atoms, &funcs, &ops);
+        match i % 6 {
+            0 => body = format!("{}{}{}", "(".repeat(rng.random_range(0..40)), body, ")".repeat(rng.random_range(0..40))),
+            1 => body = body.repeat(rng.random_range(1..60)),
+            2 if !body.is_empty() => {
+                let cut = rng.random_range(0..body.len());
+                body.truncate(cut);
+            }
+            3 => body.insert(rng.random_range(0..=body.len()), ['#', '{', 'é', '~', ',', '=', '\0'][rng.random_range(0..7)]),
+            _ => {}
+        }
+        let text = format!("fz{i}={body}");
+        match custom::define(&text) {
+            Ok(e) => {
+                accepted += 1;
+                let m = Model::parse_with(&format!("paper,fz{i}"), &[text.clone()]).expect("defined effect is usable");
+                assert!(m.contains(inerter_lab::effects::Effect::info(e).id));
+                if check_model(&campaign, &m).is_ok() {
+                    let r = inerter_lab::identify::fit(&campaign, &m, None);
+                    assert!(r.nrmse.is_finite(), "{text}: accepted, checked, but the fit is not finite");
+                }
+            }
+            Err(e) => {
+                refused += 1;
+                assert!(e.input.contains("position") && !e.reason.is_empty(), "{text}: {e}");
+            }
+        }
+    }
+    println!("custom effects: {accepted} accepted, {refused} refused in {:.1} s", started.elapsed().as_secs_f64());
+    assert!(accepted > 100 && refused > 100, "the generator should exercise both doors: {accepted} / {refused}");
 }

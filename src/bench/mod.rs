@@ -207,7 +207,32 @@ pub fn simulate(test: &BenchTest, model: &Model, params: &[f64], noise: &Noise) 
         rec.v.push(v);
         rec.a.push(a);
     }
-    model.force_series(params, &rec.t, &rec.x, &rec.v, &rec.a, &mut rec.force);
+    let info = crate::effects::TestInfo { freq: test.freq };
+    if model.connection().is_some() {
+        // A rig records a test already running: the link is run in over whole periods (at
+        // least RUN_IN s) of the same motion first, so it starts in its periodic state.
+        let period = 1.0 / test.freq;
+        let m = ((crate::identify::fit::RUN_IN / period).ceil().max(1.0) * period * test.rate).round() as usize;
+        let shift = (m as f64 / test.rate / period).ceil() * period;
+        let mut ext = [Vec::with_capacity(m + n), Vec::with_capacity(m + n), Vec::with_capacity(m + n), Vec::with_capacity(m + n)];
+        for i in 0..m {
+            let t = (i as f64 - m as f64) / test.rate;
+            let (x, v, a) = test.kinematics(t + shift);
+            for (e, val) in ext.iter_mut().zip([t, x, v, a]) {
+                e.push(val);
+            }
+        }
+        for i in 0..n {
+            for (e, val) in ext.iter_mut().zip([rec.t[i], rec.x[i], rec.v[i], rec.a[i]]) {
+                e.push(val);
+            }
+        }
+        let mut f = vec![0.0; m + n];
+        model.force_series(params, &info, &ext[0], &ext[1], &ext[2], &ext[3], &mut f);
+        rec.force.copy_from_slice(&f[m..]);
+    } else {
+        model.force_series(params, &info, &rec.t, &rec.x, &rec.v, &rec.a, &mut rec.force);
+    }
     if noise.force > 0.0 || noise.displacement > 0.0 {
         let mut rng = rand::rngs::StdRng::seed_from_u64(noise.seed);
         let nf = Normal::new(0.0, noise.force.max(0.0)).map_err(|e| InputError::new("noise", e.to_string()))?;
@@ -235,9 +260,10 @@ pub fn write_csv<W: std::io::Write>(rec: &BenchRecord, comments: &[String], out:
     out.flush()
 }
 
-/// Peak-to-peak half amplitude of the force over the last full period (the paper's
-/// "force amplitude", Fig. 5).
-pub fn force_amplitude(rec: &BenchRecord, test: &BenchTest) -> f64 {
+/// Half the peak-to-peak force over the last full period: the paper's "force amplitude"
+/// (Fig. 5) read off a simulated record. Measured records, with noise and spikes, are read
+/// by quantiles instead (`identify::fit::force_amplitude`).
+pub fn half_peak_to_peak_last_period(rec: &BenchRecord, test: &BenchTest) -> f64 {
     let per = (test.rate / test.freq).round() as usize;
     let n = rec.force.len();
     let from = n.saturating_sub(per + 1);
@@ -316,7 +342,7 @@ mod tests {
             let test = BenchTest { wave: Wave::Sine, freq: f, amp: a, duration: 4.0 / f, rate: 20000.0 };
             let m = Model::parse("paper").unwrap();
             let rec = simulate(&test, &m, &paper_params(&m), &Noise::default()).unwrap();
-            let sim = force_amplitude(&rec, &test);
+            let sim = half_peak_to_peak_last_period(&rec, &test);
             assert!((sim - hand).abs() / hand < 2e-3, "{f} Hz: sim {sim} hand {hand}");
         }
     }

@@ -20,6 +20,10 @@ pub struct Args {
     /// Effects of the simulated device (ids or `paper`, comma separated)
     #[arg(long, default_value = "paper")]
     effects: String,
+    /// A user-written effect NAME=EXPR (SPEC "Custom effects"), simulated when --effects names
+    /// it; its parameters are NAME.PARAM (set them with --set). Repeatable.
+    #[arg(long = "custom", value_name = "NAME=EXPR")]
+    custom: Vec<String>,
     /// Override a parameter, e.g. --set f0=350 (repeatable)
     #[arg(long = "set", value_name = "NAME=VALUE")]
     set: Vec<String>,
@@ -43,7 +47,8 @@ pub struct Args {
     out: Option<std::path::PathBuf>,
 }
 
-pub fn run(a: Args) -> Result<Report, CliError> {
+/// `as_json`: the global `--json` flag (without it and without `--out`, the CSV goes to stdout).
+pub fn run(a: Args, as_json: bool) -> Result<Report, CliError> {
     let wave: Wave = a.wave.parse()?;
     let test = BenchTest { wave, freq: a.freq, amp: a.amp, duration: a.duration, rate: a.rate };
     test.validate()?;
@@ -52,7 +57,7 @@ pub fn run(a: Args) -> Result<Report, CliError> {
             return Err(InputError::new(name, "must be zero or positive").into());
         }
     }
-    let model = Model::parse(&a.effects)?;
+    let model = Model::parse_with(&a.effects, &a.custom)?;
     let derived = Geometry::default().derive()?;
     let mut params = model.prior(&derived);
     for (name, v) in parse_sets(&a.set)? {
@@ -69,13 +74,13 @@ pub fn run(a: Args) -> Result<Report, CliError> {
         format!("device parameters: {}", param_text.join(" ")),
         format!("noise: force sd {} N, displacement sd {} m, seed {}", a.noise, a.x_noise, a.seed),
     ];
-    let amplitude = bench::force_amplitude(&rec, &test);
+    let amplitude = bench::half_peak_to_peak_last_period(&rec, &test);
     match &a.out {
         Some(path) => {
             let f = std::fs::File::create(path).map_err(|e| InputError::new(path.display().to_string(), e.to_string()))?;
             bench::write_csv(&rec, &comments, f)?;
         }
-        None if !std::env::args().any(|x| x == "--json") => {
+        None if !as_json => {
             bench::write_csv(&rec, &comments, std::io::stdout().lock())?;
             return Ok(Report { json: json!({}), table: String::new() });
         }

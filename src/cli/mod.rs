@@ -17,7 +17,7 @@ mod scenario;
     about = "Nonlinear fluid inerter lab (Shen et al. 2016): designer, bench, identification, full car, optimisation"
 )]
 struct Cli {
-    /// Print exactly one JSON object on stdout instead of a table.
+    /// Print exactly one JSON object on stdout instead of a table (and no progress on stderr).
     #[arg(long, global = true)]
     json: bool,
     #[command(subcommand)]
@@ -70,22 +70,16 @@ impl From<std::io::Error> for CliError {
 }
 
 pub fn main() -> i32 {
-    let cli = match Cli::try_parse() {
-        Ok(c) => c,
-        Err(e) => {
-            let code = if e.use_stderr() { 2 } else { 0 };
-            let _ = e.print();
-            return code;
-        }
-    };
+    // A usage error exits with 2 and its message on stderr; --help and --version with 0.
+    let cli = Cli::try_parse().unwrap_or_else(|e| e.exit());
     let result = match cli.cmd {
         Cmd::Geometry(a) => geometry::run(a),
-        Cmd::Bench(a) => bench::run(a),
+        Cmd::Bench(a) => bench::run(a, cli.json),
         Cmd::Fit(a) => identify::run_fit(a),
-        Cmd::Diagnose(a) => identify::run_diagnose(a),
+        Cmd::Diagnose(a) => identify::run_diagnose(a, cli.json),
         Cmd::Campaign(a) => identify::run_campaign(a),
         Cmd::Car(a) => car::run(a),
-        Cmd::Optimize(a) => optimize::run(a),
+        Cmd::Optimize(a) => optimize::run(a, cli.json),
         Cmd::Scenario(a) => scenario::run(a),
         Cmd::BenchSuite(a) => bench_suite::run(a),
     };

@@ -10,7 +10,7 @@
 use super::derivatives::{self, solve_spd};
 use super::measurement::Measurement;
 use super::{Campaign, Correlation, FitReport, ParamFit, TestFit};
-use crate::effects::{shift_in_time, Kinematics, Model, Stage};
+use crate::effects::{Kinematics, Law, Model, TestInfo};
 use nalgebra::{DMatrix, DVector};
 
 pub const FIT_MAX_SAMPLES: usize = 4000;
@@ -92,6 +92,118 @@ pub struct Prepared {
     pub noise_x: f64,
     pub gain_a: f64,
     pub gain_v: f64,
+    /// Run-in before the record for models with a link (`whole`'s and `fit`'s rates): the
+    /// record's motion continued backwards by whole periods over at least [`RUN_IN`] s, so
+    /// the link starts in its periodic state, as on a rig already running when recording.
+    pub pre_whole: Series,
+    pub pre_fit: Series,
+}
+
+/// Least duration of the run-in before a record for models with a link, s.
+pub const RUN_IN: f64 = 0.3;
+/// Harmonics of the displacement's series used for the run-in.
+pub const RUN_IN_HARMONICS: usize = 15;
+
+/// x, ẋ, ẍ of the least-squares harmonic series of `x(t)` (period 1/freq), evaluated on `times`.
+fn harmonic_continuation(t: &[f64], x: &[f64], freq: f64, rate: f64, times: &[f64]) -> Series {
+    let w = 2.0 * std::f64::consts::PI * freq;
+    let h = RUN_IN_HARMONICS.min(((rate / freq) / 4.0).floor().max(1.0) as usize);
+    let stride = (t.len() / 20_000).max(1);
+    let rows: Vec<usize> = (0..t.len()).step_by(stride).collect();
+    let a = DMatrix::from_fn(rows.len(), 2 * h + 1, |r, c| {
+        let tt = t[rows[r]];
+        if c == 0 {
+            1.0
+        } else {
+            let k = ((c + 1) / 2) as f64;
+            if c % 2 == 1 {
+                (k * w * tt).cos()
+            } else {
+                (k * w * tt).sin()
+            }
+        }
+    });
+    let b = DVector::from_iterator(rows.len(), rows.iter().map(|&i| x[i]));
+    let coef = a.svd(true, true).solve(&b, 1e-12).unwrap_or_else(|_| DVector::zeros(2 * h + 1));
+    let mut s = Series::default();
+    for &tt in times {
+        let (mut xx, mut vv, mut aa) = (coef[0], 0.0, 0.0);
+        for k in 1..=h {
+            let (c, sn) = (coef[2 * k - 1], coef[2 * k]);
+            let kw = k as f64 * w;
+            let (co, si) = ((kw * tt).cos(), (kw * tt).sin());
+            xx += c * co + sn * si;
+            vv += kw * (-c * si + sn * co);
+            aa += -kw * kw * (c * co + sn * si);
+        }
+        s.t.push(tt);
+        s.x.push(xx);
+        s.v.push(vv);
+        s.a.push(aa);
+        s.f.push(0.0);
+        s.w.push(0.0);
+    }
+    s
+}
+
+/// The record itself continued backwards by whole periods (cubic interpolation between its
+/// samples), on `times` before its start; None when it holds no whole period.
+fn periodic_continuation(g: &Series, freq: f64, times: &[f64]) -> Option<Series> {
+    let n = g.len();
+    if n < 8 {
+        return None;
+    }
+    let (t0, h) = (g.t[0], (g.t[n - 1] - g.t[0]) / (n - 1) as f64);
+    let period = 1.0 / freq;
+    let whole = ((g.t[n - 1] - t0) / period).floor();
+    if whole < 1.0 {
+        return None;
+    }
+    let span = whole * period;
+    let mut s = Series::default();
+    for &tt in times {
+        let src = (tt - t0).rem_euclid(span);
+        let pos = src / h;
+        let j = (pos.floor() as usize).clamp(1, n - 3);
+        let u = pos - j as f64;
+        let w = [-u * (u - 1.0) * (u - 2.0) / 6.0, (u + 1.0) * (u - 1.0) * (u - 2.0) / 2.0, -(u + 1.0) * u * (u - 2.0) / 2.0, (u + 1.0) * u * (u - 1.0) / 6.0];
+        let at = |v: &Vec<f64>| (0..4).map(|q| w[q] * v[j - 1 + q]).sum::<f64>();
+        s.t.push(tt);
+        s.x.push(at(&g.x));
+        s.v.push(at(&g.v));
+        s.a.push(at(&g.a));
+        s.f.push(0.0);
+        s.w.push(0.0);
+    }
+    Some(s)
+}
+
+fn concat(a: &Series, b: &Series) -> Series {
+    let j = |p: &Vec<f64>, q: &Vec<f64>| p.iter().chain(q).copied().collect();
+    Series { t: j(&a.t, &b.t), x: j(&a.x, &b.x), v: j(&a.v, &b.v), a: j(&a.a, &b.a), f: j(&a.f, &b.f), w: j(&a.w, &b.w) }
+}
+
+/// The model's force on a test's `whole` (full = true) or `fit` grid, the link models run in
+/// over the pre-roll first.
+fn simulate(model: &Model, p: &[f64], s: &Prepared, full: bool, out: &mut Vec<f64>) {
+    let (g, pre) = if full { (&s.whole, &s.pre_whole) } else { (&s.fit, &s.pre_fit) };
+    if model.connection().is_some() && !pre.is_empty() {
+        let ext = concat(pre, g);
+        let mut f = vec![0.0; ext.len()];
+        model.force_series(p, &s.info(), &ext.t, &ext.x, &ext.v, &ext.a, &mut f);
+        out.clear();
+        out.extend_from_slice(&f[pre.len()..]);
+    } else {
+        out.resize(g.len(), 0.0);
+        model.force_series(p, &s.info(), &g.t, &g.x, &g.v, &g.a, out);
+    }
+}
+
+impl Prepared {
+    /// What the force laws see of this test.
+    pub fn info(&self) -> TestInfo {
+        TestInfo { freq: self.freq }
+    }
 }
 
 pub fn prepare(c: &Campaign) -> Vec<Prepared> {
@@ -104,7 +216,6 @@ pub fn prepare_one(m: &Measurement) -> Prepared {
     let freq = derivatives::main_frequency(&m.t, &m.x).max(1e-6);
     let d = derivatives::derivatives(&m.x, m.rate, freq);
     let hw = d.half_width;
-    let _ = h;
     // The first and last m samples have one-sided windows: left out of fit and errors.
     let (lo, hi) = if n > 4 * hw + 8 { (hw, n - hw) } else { (0, n) };
     // At a velocity reversal the sign of the friction cannot be read from noisy displacement
@@ -120,6 +231,23 @@ pub fn prepare_one(m: &Measurement) -> Prepared {
     let per_period = m.rate / freq;
     let stride = ((n as f64 / FIT_MAX_SAMPLES as f64).ceil() as usize).min((per_period / FIT_MIN_PER_PERIOD).floor() as usize).max(1);
     let fit = whole.thin(stride);
+    let periods = (RUN_IN * freq).ceil().max(1.0);
+    let lead = periods / freq;
+    let t0 = m.t[0];
+    let times = |step: f64| -> Vec<f64> {
+        let k = (lead / step).round().max(1.0) as usize;
+        (0..k).map(|i| t0 - k as f64 * step + i as f64 * step).collect()
+    };
+    // The record's own periods where it has one whole period (exact for any periodic motion),
+    // else the harmonic series of x.
+    let pre = |step: f64| {
+        let ts = times(step);
+        periodic_continuation(&whole, freq, &ts).unwrap_or_else(|| harmonic_continuation(&whole.t, &whole.x, freq, m.rate, &ts))
+    };
+    // The fit grid's run-in is thinned like the fit grid (dense through reversals), so the link
+    // reaches the record's start in the same state on both grids.
+    let pre_whole = pre(h);
+    let pre_fit = pre_whole.thin(stride);
     Prepared {
         file: m.file.clone(),
         full,
@@ -133,6 +261,8 @@ pub fn prepare_one(m: &Measurement) -> Prepared {
         noise_x,
         gain_a: d.gain_a,
         gain_v: d.gain_v,
+        pre_whole,
+        pre_fit,
     }
 }
 
@@ -141,9 +271,8 @@ pub fn model_force(model: &Model, p: &[f64], tests: &[Prepared], full: bool) -> 
     tests
         .iter()
         .map(|s| {
-            let g = if full { &s.whole } else { &s.fit };
-            let mut out = vec![0.0; g.len()];
-            model.force_series(p, &g.t, &g.x, &g.v, &g.a, &mut out);
+            let mut out = Vec::new();
+            simulate(model, p, s, full, &mut out);
             if full {
                 out.drain(..s.lo);
                 out.truncate(s.full.len());
@@ -163,8 +292,11 @@ pub fn linear_mask(model: &Model) -> Vec<bool> {
         for (k, spec) in e.info().params.iter().enumerate() {
             let l = lin.get(k).copied().unwrap_or(false)
                 && !read.contains(&spec.name)
-                && (!conn || e.stage() == Stage::Measurement)
-                && (e.stage() != Stage::Measurement || e.delay(&[0.0]) == 0.0);
+                && match e.law() {
+                    Law::Additive => true,
+                    Law::Device => !conn,
+                    Law::Link | Law::Lag => false,
+                };
             mask.push(l);
         }
     }
@@ -190,7 +322,7 @@ fn parts(model: &Model, p: &[f64], lin: &[bool], tests: &[Prepared]) -> (Vec<Vec
         let mut r = vec![0.0; n];
         let mut c = vec![vec![0.0; n]; lin_idx.len()];
         if conn {
-            model.force_series(&q, &g.t, &g.x, &g.v, &g.a, &mut r);
+            simulate(model, &q, s, false, &mut r);
             for (ci, &j) in lin_idx.iter().enumerate() {
                 // Only additive measurement parameters are linear here.
                 let mut e = q.clone();
@@ -208,12 +340,12 @@ fn parts(model: &Model, p: &[f64], lin: &[bool], tests: &[Prepared]) -> (Vec<Vec
                 let np = e.info().params.len();
                 let mine: Vec<(usize, usize)> =
                     lin_idx.iter().enumerate().filter(|(_, &j)| j >= offs[ei] && j < offs[ei] + np).map(|(ci, &j)| (ci, j)).collect();
-                let device = e.stage() == Stage::Device;
+                let device = e.law() == Law::Device;
                 for &(ci, _) in &mine {
                     delayed_col[ci] = device;
                 }
                 for i in 0..n {
-                    let k = Kinematics { t: g.t[i], x: g.x[i], v: g.v[i], a: g.a[i] };
+                    let k = Kinematics { t: g.t[i] - g.t[0], x: g.x[i], v: g.v[i], a: g.a[i], f: s.freq };
                     if mine.is_empty() {
                         let f = model.effect_force(ei, &q, &k, &states, i);
                         if device {
@@ -230,12 +362,11 @@ fn parts(model: &Model, p: &[f64], lin: &[bool], tests: &[Prepared]) -> (Vec<Vec
                     }
                 }
             }
-            let tau = model.delay(&q);
-            if tau != 0.0 {
-                shift_in_time(&g.t, &mut dr, tau);
+            if model.delay(&q) != 0.0 || model.lowpass(&q) > 0.0 {
+                model.apply_lag(&q, &g.t, &mut dr);
                 for (ci, col) in c.iter_mut().enumerate() {
                     if delayed_col[ci] {
-                        shift_in_time(&g.t, col, tau);
+                        model.apply_lag(&q, &g.t, col);
                     }
                 }
             }
@@ -461,14 +592,12 @@ pub fn solve(model: &Model, tests: &[Prepared], start: &[f64], search: &[usize],
         iterations += 1;
         // Forward-difference Jacobian of the projected residual.
         let mut jac: Vec<Vec<f64>> = Vec::with_capacity(m);
-        let mut steps = vec![0.0; m];
         for k in 0..m {
             let c = &coords[k];
             let mut step = 1e-5 * z[k].abs().max(if c.log { 1.0 } else { 1e-3 });
             if z[k] + step > c.hi {
                 step = -step;
             }
-            steps[k] = step;
             let mut zt = z.clone();
             zt[k] += step;
             let mut t2 = theta.clone();
@@ -537,7 +666,6 @@ pub fn solve(model: &Model, tests: &[Prepared], start: &[f64], search: &[usize],
                 break;
             }
         }
-        let _ = &steps;
         if !improved || converged {
             converged = true;
             break;
@@ -573,14 +701,49 @@ pub fn force_amplitude(f: &[f64], rate: f64, freq: f64) -> f64 {
     0.5 * (q(0.995) - q(0.005))
 }
 
-/// Full report of a solved model: all-sample errors, per test, standard errors, warnings.
+/// LM iterations of each leave-one-test-out refit (started from the full fit; parameters the
+/// force is linear in are re-solved exactly at every step).
+pub const HELDOUT_ITERATIONS: usize = 6;
+
+/// Leave one test out: each test predicted by the model refitted to the others, started from
+/// `sol` (no multi-start). Fills `heldout_nrmse` of the report and of each test; NaN with one
+/// test. (A one-step linearisation was tried and rejected: for links and transitions it was
+/// off by 10–600×.)
+pub fn add_heldout(model: &Model, tests: &[Prepared], sol: &Solution, rep: &mut FitReport) {
+    if tests.len() < 2 {
+        return;
+    }
+    let fold = |k: usize| -> (f64, f64) {
+        let others: Vec<Prepared> = tests.iter().enumerate().filter(|(i, _)| *i != k).map(|(_, s)| s.clone()).collect();
+        let s = solve(model, &others, &sol.params, &[], HELDOUT_ITERATIONS);
+        let t = &tests[k];
+        let f = &model_force(model, &s.params, std::slice::from_ref(t), true)[0];
+        let g = &t.full;
+        let r: f64 = (0..g.len()).map(|i| (g.w[i] * (g.f[i] - f[i])).powi(2)).sum();
+        let ff: f64 = (0..g.len()).map(|i| (g.w[i] * g.f[i]).powi(2)).sum();
+        (if r.is_finite() { r } else { f64::INFINITY }, ff)
+    };
+    #[cfg(not(target_arch = "wasm32"))]
+    let held: Vec<(f64, f64)> = {
+        use rayon::prelude::*;
+        (0..tests.len()).into_par_iter().map(fold).collect()
+    };
+    #[cfg(target_arch = "wasm32")]
+    let held: Vec<(f64, f64)> = (0..tests.len()).map(fold).collect();
+    for (t, (r, ff)) in rep.tests.iter_mut().zip(&held) {
+        t.heldout_nrmse = (r / ff.max(1e-300)).sqrt();
+    }
+    rep.heldout_nrmse = (held.iter().map(|h| h.0).sum::<f64>() / held.iter().map(|h| h.1).sum::<f64>().max(1e-300)).sqrt();
+}
+
+/// Full report of a solved model: all-sample errors, per test, standard errors, warnings,
+/// the noise floor by cycles and by high-pass (held-out errors: [`add_heldout`]).
 pub fn report(model: &Model, tests: &[Prepared], sol: &Solution) -> FitReport {
     let p = &sol.params;
     let specs = model.param_specs();
     let full = model_force(model, p, tests, true);
     let (mut ss_res, mut ss_f) = (0.0, 0.0);
     let mut test_fits = Vec::new();
-    let mut floor_num = 0.0;
     let b_eff = model.param_names().iter().position(|n| *n == "b").map(|i| p[i]).unwrap_or(0.0);
     let c_eff = model.param_names().iter().position(|n| *n == "c2").map(|i| p[i]).unwrap_or(0.0);
     for (s, fm) in tests.iter().zip(&full) {
@@ -591,7 +754,6 @@ pub fn report(model: &Model, tests: &[Prepared], sol: &Solution) -> FitReport {
         ss_f += ff;
         let n = g.w.iter().map(|w| w * w).sum::<f64>().max(1.0);
         let floor_var = s.noise_force.powi(2) + (b_eff * s.gain_a * s.noise_x).powi(2) + (c_eff * s.gain_v * s.noise_x).powi(2);
-        floor_num += n * floor_var;
         let a_meas = force_amplitude(&s.full.f, s.rate, s.freq);
         let a_model = force_amplitude(fm, s.rate, s.freq);
         test_fits.push(TestFit {
@@ -602,6 +764,7 @@ pub fn report(model: &Model, tests: &[Prepared], sol: &Solution) -> FitReport {
             noise_floor: floor_var.sqrt(),
             amplitude_measured: a_meas,
             amplitude_model: a_model,
+            heldout_nrmse: f64::NAN,
             freq: s.freq,
             samples: n as usize,
             window: 2 * s.half_width + 1,
@@ -706,11 +869,21 @@ pub fn report(model: &Model, tests: &[Prepared], sol: &Solution) -> FitReport {
         );
     }
     let samples = n_all;
+    // Noise floor: cycle-to-cycle variation of this fit's residual, high-pass as cross-check.
+    let highpass: Vec<f64> = test_fits.iter().map(|t| t.noise_floor).collect();
+    let res = super::verdict::residuals(tests, &full);
+    let (noise, _) = super::verdict::noise_floor(tests, &res, &highpass);
+    for (t, tn) in test_fits.iter_mut().zip(&noise.tests) {
+        t.noise_floor = tn.sigma();
+    }
+    let heldout_nrmse = f64::NAN; // filled by `add_heldout` where it is wanted
     FitReport {
         effects: model.ids().iter().map(|s| s.to_string()).collect(),
         params,
         nrmse: (ss_res / ss_f.max(1e-300)).sqrt(),
-        noise_floor: (floor_num / ss_f.max(1e-300)).sqrt(),
+        noise_floor: noise.nrmse,
+        heldout_nrmse,
+        noise,
         rss: ss_res,
         samples,
         fit_samples: n_fit,

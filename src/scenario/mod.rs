@@ -90,6 +90,8 @@ pub struct MeasureScenario {
     pub effects: String,
     /// Names of user files that were loaded when the link was made.
     pub files: Vec<String>,
+    /// User-written effects, `NAME=EXPR[, p~start]` (SPEC "Custom effects"); `effects` may name them.
+    pub customs: Vec<String>,
 }
 
 /// The car's inerter (in links and JSON: `paper`, `ideal`, `identified`).
@@ -221,8 +223,9 @@ impl Scenario {
         self.geometry.validate()?;
         self.bench.bench_test().validate()?;
         crate::effects::Model::parse(&self.bench.effects)?;
-        if !self.measure.effects.is_empty() {
-            crate::effects::Model::parse(&self.measure.effects)?;
+        if !self.measure.effects.is_empty() || !self.measure.customs.is_empty() {
+            let list = if self.measure.effects.is_empty() { "paper" } else { &self.measure.effects };
+            crate::effects::Model::parse_with(list, &self.measure.customs)?;
         }
         self.car.car_scenario(crate::car::InerterLaw::paper())?;
         self.optimize.settings()?;

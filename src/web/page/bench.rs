@@ -12,7 +12,7 @@ use wasm_bindgen::JsCast;
 /// The device effects of eq. 14 the bench can switch: the paper's model without the load
 /// cell's offset (a measurement term, not a force of the device).
 fn paper_effects() -> impl Iterator<Item = &'static str> {
-    crate::effects::PAPER.into_iter().filter(|e| !crate::effects::NOT_CANDIDATES.contains(e))
+    crate::effects::PAPER.into_iter().filter(|e| crate::effects::lookup(e).is_some_and(|e| e.info().candidate))
 }
 
 pub fn bind() {
