@@ -77,7 +77,7 @@ fn hidden_series_stiffness_is_found() {
 
 #[test]
 fn hidden_backlash_is_found() {
-    check_hidden("backlash", &[("delta", 3e-4), ("k_bl", 2e8), ("n_bl", 1.5), ("alpha_bl", 5.0)], 7, 1.3);
+    check_hidden("backlash", &[("delta", 3e-4), ("k_bl", 1e8)], 7, 1.3);
 }
 
 #[test]

@@ -1,4 +1,5 @@
-//! `stribeck`: static friction above sliding friction, F = (f0 + (fs − f0)·exp(−(ẋ/vs)²))·sign(ẋ).
+//! `stribeck`: static friction above sliding friction, F = (f0 + (fs − f0)·exp(−|ẋ/vs|^δ))·sign(ẋ),
+//! the Stribeck shape exponent δ fitted (δ = 2 Gaussian, δ = 1 Tustin's exponential).
 //! Replaces `coulomb` (f0 keeps its meaning: the sliding level of eq. 8). sign as in `coulomb`.
 use super::{smooth_sign, Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec};
 
@@ -11,13 +12,15 @@ static INFO: EffectInfo = EffectInfo {
         ParamSpec { name: "f0", unit: "N", description: "sliding (Coulomb) friction", lower: 0.0, upper: 1.0e5 },
         ParamSpec { name: "fs", unit: "N", description: "static (breakaway) friction", lower: 0.0, upper: 1.0e5 },
         ParamSpec { name: "vs", unit: "m/s", description: "Stribeck speed", lower: 1.0e-3, upper: 0.2 },
+        ParamSpec { name: "d_st", unit: "", description: "Stribeck shape exponent δ", lower: 0.5, upper: 3.0 },
     ],
     explanation: "A seal at rest sticks: the lubricant film is squeezed out and the force needed to start sliding \
         (fs) is larger than the force to keep sliding (f0). As the speed grows the film builds up again and the friction \
         falls from fs to f0 over a speed of the order vs (the Stribeck curve). Eq. 8 is the limit fs = f0.",
     fingerprint: "Spikes of the force just after each velocity reversal, largest in the slow tests; in the force–velocity \
         loop the friction step through the origin has 'horns' of height fs − f0 that decay within ±vs.",
-    reference: "Armstrong-Hélouvry, Dupont, Canudas de Wit, Automatica 30 (1994) 1083; Shen et al. 2016, eq. 8.",
+    reference: "Armstrong-Hélouvry, Dupont, Canudas de Wit, Automatica 30 (1994) 1083 (shape exponent 0.5–2); Tustin, \
+        J. IEE 94 (1947) 143; Shen et al. 2016, eq. 8.",
     replaces: Some("coulomb"),
     candidate: true,
 };
@@ -27,14 +30,14 @@ impl Effect for Stribeck {
         &INFO
     }
     fn linear(&self) -> &[bool] {
-        &[true, true, false]
+        &[true, true, false, false]
     }
     fn prior(&self, _ch: &Channel) -> Vec<f64> {
         // No geometry prior: start from the paper's f0 with no excess.
-        vec![super::coulomb::PAPER_F0, super::coulomb::PAPER_F0, 5e-3]
+        vec![super::coulomb::PAPER_F0, super::coulomb::PAPER_F0, 5e-3, 2.0]
     }
     fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
-        let e = (-(k.v / p[2]).powi(2)).exp();
+        let e = (-(k.v / p[2]).abs().powf(p[3])).exp();
         (p[0] * (1.0 - e) + p[1] * e) * smooth_sign(k.v)
     }
 }

@@ -174,9 +174,73 @@ pub fn savitzky_golay(x: &[f64], h: f64, m: usize) -> Derivatives {
     out
 }
 
-/// Main frequency of a record, Hz, from the spacing of its mean crossings, both directions
-/// (with a hysteresis of 20 % of the amplitude); fewer than two crossings give 1/(2·duration).
+/// Main frequency of a record, Hz: the frequency of the least-squares sine (with a constant)
+/// that fits the record best, searched on a log grid from 0.05 cycles per record to an eighth
+/// of the sample rate, then refined by golden section. Works on records shorter than one
+/// period (a 1-s record of a 0.3-Hz test), where counting crossings cannot.
 pub fn main_frequency(t: &[f64], x: &[f64]) -> f64 {
+    let n = x.len();
+    if n < 8 {
+        return main_frequency_by_crossings(t, x);
+    }
+    let duration = (t[n - 1] - t[0]).max(1e-12);
+    let rate = (n - 1) as f64 / duration;
+    let stride = (n / 3000).max(1);
+    let idx: Vec<usize> = (0..n).step_by(stride).collect();
+    let t0 = t[0];
+    // Residual sum of squares of x ≈ c + a·cos ωt + b·sin ωt.
+    let rss = |f: f64| -> f64 {
+        let w = 2.0 * std::f64::consts::PI * f;
+        let mut m = nalgebra::Matrix3::<f64>::zeros();
+        let mut r = nalgebra::Vector3::<f64>::zeros();
+        let mut yy = 0.0;
+        for &i in &idx {
+            let ph = w * (t[i] - t0);
+            let basis = nalgebra::Vector3::new(1.0, ph.cos(), ph.sin());
+            m += basis * basis.transpose();
+            r += basis * x[i];
+            yy += x[i] * x[i];
+        }
+        match m.try_inverse() {
+            Some(inv) => yy - (r.transpose() * inv * r)[0],
+            None => f64::INFINITY,
+        }
+    };
+    let (lo, hi) = ((0.05 / duration).ln(), (rate / 8.0).ln());
+    let grid = 400;
+    let mut best = (f64::INFINITY, 0usize);
+    let fs: Vec<f64> = (0..=grid).map(|k| (lo + (hi - lo) * k as f64 / grid as f64).exp()).collect();
+    for (k, &f) in fs.iter().enumerate() {
+        let e = rss(f);
+        if e < best.0 {
+            best = (e, k);
+        }
+    }
+    let (mut a, mut b) = (fs[best.1.saturating_sub(1)], fs[(best.1 + 1).min(grid)]);
+    let g = 0.618_033_988_75;
+    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+    let (mut fc, mut fd) = (rss(c), rss(d));
+    for _ in 0..60 {
+        if fc < fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - g * (b - a);
+            fc = rss(c);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + g * (b - a);
+            fd = rss(d);
+        }
+    }
+    0.5 * (a + b)
+}
+
+/// Main frequency from the spacing of mean crossings, both directions (hysteresis 20 % of the
+/// amplitude); fewer than two crossings give 1/(2·duration).
+pub fn main_frequency_by_crossings(t: &[f64], x: &[f64]) -> f64 {
     let n = x.len();
     let duration = (t[n - 1] - t[0]).max(1e-12);
     let mean = x.iter().sum::<f64>() / n as f64;
