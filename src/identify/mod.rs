@@ -41,7 +41,7 @@ pub mod plots;
 pub mod samples;
 pub mod verdict;
 
-pub use diagnose::{diagnose, Candidate, Diagnosis, Suggestion};
+pub use diagnose::{diagnose, Candidate, Diagnosis, Status, Suggestion};
 pub use measurement::{parse_measurement, parse_measurement_bytes, Measurement, MAX_FILE_BYTES, MIN_SAMPLES, SAMPLING_TOLERANCE};
 pub use plots::{diagnostics, DiagnosticPlots, PLOT_MAX_POINTS};
 

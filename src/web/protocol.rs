@@ -29,9 +29,22 @@ pub enum Request {
     MeasureRemove { id: u32, file: String },
     MeasureClear { id: u32 },
     /// Fit `effects` to the loaded tests (geometry gives the prior).
-    Fit { id: u32, effects: String, geometry: Geometry },
-    /// Fit, then try each missing effect.
-    Diagnose { id: u32, effects: String, geometry: Geometry },
+    /// `customs`: the user's own effects (`NAME=EXPR`), which `effects` may name.
+    Fit {
+        id: u32,
+        effects: String,
+        #[serde(default)]
+        customs: Vec<String>,
+        geometry: Geometry,
+    },
+    /// Fit, then try each missing effect (the customs not in the model are candidates too).
+    Diagnose {
+        id: u32,
+        effects: String,
+        #[serde(default)]
+        customs: Vec<String>,
+        geometry: Geometry,
+    },
     /// Suspension: the car with the chosen inerter and design, beside the ideal inerter with
     /// the same design and the nonlinear inerter with Table 3's design (Table 4's columns).
     /// `identified` is the measurement section's fitted model (effects, params by name).
@@ -200,7 +213,7 @@ pub fn handle(state: &mut WorkerState, req: Request, progress: &mut dyn FnMut(f6
             *state = WorkerState::default();
             campaign_response(id, state, Vec::new())
         }
-        Request::Fit { id, effects, geometry } => match fit_inputs(state, &effects, &geometry) {
+        Request::Fit { id, effects, customs, geometry } => match fit_inputs(state, &effects, &customs, &geometry) {
             Ok(model) => {
                 progress(0.1, "fitting");
                 let report = identify::fit(&state.campaign, &model, Some(&geometry));
@@ -244,7 +257,7 @@ pub fn handle(state: &mut WorkerState, req: Request, progress: &mut dyn FnMut(f6
                 Err(error) => Response::Error { id, error },
             }
         }
-        Request::Diagnose { id, effects, geometry } => match fit_inputs(state, &effects, &geometry) {
+        Request::Diagnose { id, effects, customs, geometry } => match fit_inputs(state, &effects, &customs, &geometry) {
             Ok(model) => {
                 let diagnosis = identify::diagnose(&state.campaign, &model, Some(&geometry), &mut |f, m| progress(0.95 * f, m));
                 progress(0.97, "computing diagnostics");
@@ -256,12 +269,14 @@ pub fn handle(state: &mut WorkerState, req: Request, progress: &mut dyn FnMut(f6
     }
 }
 
-fn fit_inputs(state: &WorkerState, effects: &str, geometry: &Geometry) -> Result<Model, InputError> {
+fn fit_inputs(state: &WorkerState, effects: &str, customs: &[String], geometry: &Geometry) -> Result<Model, InputError> {
     if state.campaign.tests.is_empty() {
         return Err(InputError::new("measurements", "no bench tests are loaded: load CSV files or a sample campaign first"));
     }
     geometry.validate()?;
-    Model::parse(effects)
+    let model = Model::parse_with(effects, customs)?.with_geometry(geometry);
+    identify::check_model(&state.campaign, &model)?;
+    Ok(model)
 }
 
 fn campaign_response(id: u32, state: &WorkerState, errors: Vec<InputError>) -> Response {

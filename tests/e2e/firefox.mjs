@@ -20,6 +20,7 @@ const WANTED = [
   'suspension: the car run fills the table with the CLI numbers',
   'optimise: progress advances and the optimum equals the native one for the seed',
   'presets and keyboard: a preset link opens its section, arrow keys move between tabs',
+  'measurements: a force outside the library is unexplained; a custom effect brings it to the floor, is in the link',
 ];
 
 const dist = process.argv[2] || 'dist';

@@ -213,6 +213,60 @@ export const tests = [
   },
 
   {
+    name: 'measurements: a force outside the library is unexplained; a custom effect brings it to the floor, is in the link',
+    async run({ open, freshContext }) {
+      // SYNTHETIC tests: the lab's bench simulator on the paper's device plus a gas spring
+      // k·x + k3·x³ (a custom effect the library does not hold), with sensor noise.
+      const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'inerter-gas-'));
+      const files = [];
+      for (const [f, a] of [['0.5', '0.02'], ['3', '0.01'], ['5', '0.01'], ['8', '0.01']]) {
+        const out = path.join(dir, `sine-${f}hz.csv`);
+        execFileSync(cli, ['bench', '--freq', f, '--amp', a, '--duration', '2', '--rate', '500', '--effects', 'paper,gas',
+          '--custom', 'gas=k*x+k3*x^3', '--set', 'gas.k=30000', '--set', 'gas.k3=5e7', '--noise', '5', '--x-noise', '1e-6', '--out', out]);
+        files.push(out);
+      }
+      const page = await open('v=1&section=measure');
+      await page.getByTestId('measurements-input').setInputFiles(files);
+      const before = await waitNum(page, 'fit-nrmse', (v) => v > 0, 'a first fit', 60000);
+      const status = async () => {
+        await page.waitForFunction(() => document.querySelector('[data-testid="diagnose-status"]').dataset.status !== '', null, { timeout: 120000 });
+        return page.getAttribute('[data-testid="diagnose-status"]', 'data-status');
+      };
+      await page.getByTestId('diagnose-run').click();
+      const first = await status();
+      assert(first === 'unexplained', `status ${first}, expected unexplained (a force the library lacks)`);
+      assert((await page.locator('[data-testid="diagnose-suggestion"]').count()) === 0, 'no library suggestion when unexplained');
+      // A bad expression is refused with its position; the loaded tests stay.
+      await page.getByTestId('custom-effect-input').fill('gas=k*x)');
+      await page.getByTestId('custom-effect-add').click();
+      const err = await page.textContent('#custom-effect-error');
+      assert(/position 8/.test(err) && /without a matching/.test(err), 'error names position and reason: ' + err);
+      assert((await page.locator('#measure-tests tr').count()) === 4, 'tests kept');
+      // The right term: the error falls to the noise floor and the verdict is adequate.
+      await page.getByTestId('custom-effect-input').fill('gas=k*x+k3*x^3');
+      await page.getByTestId('custom-effect-add').click();
+      const after = await waitNum(page, 'fit-nrmse', (v) => v < 0.1 * before, `NRMSE below a tenth of ${before}`, 60000);
+      const floor = Number((await page.textContent('#fit-noise')).trim());
+      assert(after <= 1.2 * floor, `with the custom term NRMSE ${after} should be at the floor ${floor}`);
+      await page.getByTestId('diagnose-run').click();
+      const second = await status();
+      assert(second === 'adequate', `status ${second} with the custom term, expected adequate`);
+      await page.waitForFunction(() => location.hash.includes('measure.customs='));
+      const url = page.url();
+      const { ctx } = await freshContext();
+      try {
+        const p2 = await ctx.newPage();
+        await p2.goto(url);
+        await p2.waitForSelector('#app[data-ready="1"]');
+        await p2.click('#tab-measure');
+        const listed = await p2.textContent('#custom-effects');
+        assert(listed.includes('gas=k*x+k3*x^3'), 'the custom effect comes back from the link: ' + listed);
+        assert(await p2.evaluate(() => document.getElementById('measure-eff-gas')?.checked === true), 'and is in the model');
+      } finally { await ctx.close(); }
+      fs.rmSync(dir, { recursive: true, force: true });
+    },
+  },
+  {
     name: 'measurements: a running diagnosis can be cancelled, the loaded tests stay, undo and redo the model',
     async run({ open }) {
       const page = await open('v=1&section=measure&measure.sample=mystery-a');

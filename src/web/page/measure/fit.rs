@@ -1,27 +1,30 @@
 //! Fit and diagnosis: the requests and what their answers show (report, suggestions, cards).
 use super::*;
+use crate::effects::Effect;
 
 /// The current model and geometry for a fit, or `None` (with a message) when nothing is loaded.
-pub(super) fn fit_inputs() -> Option<(String, crate::inerter::Geometry)> {
+pub(super) fn fit_inputs() -> Option<(String, Vec<String>, crate::inerter::Geometry)> {
     if with_app(|app| app.measure.tests.is_empty()) {
         dom::set_text("measure-status", "Load bench tests first (your CSV files or a sample campaign).");
         return None;
     }
-    Some((current_effects(), with_app(|app| app.scenario.geometry)))
+    Some((current_effects(), current_customs(), with_app(|app| app.scenario.geometry)))
 }
 
 pub(super) fn fit() {
-    let Some((effects, geometry)) = fit_inputs() else { return };
+    let Some((effects, customs, geometry)) = fit_inputs() else { return };
     busy(true, "Fitting…");
-    send(Job::Fit, |id| Request::Fit { id, effects, geometry });
+    send(Job::Fit, |id| Request::Fit { id, effects, customs, geometry });
 }
 
 pub(super) fn diagnose() {
-    let Some((effects, geometry)) = fit_inputs() else { return };
+    let Some((effects, customs, geometry)) = fit_inputs() else { return };
     busy(true, "Diagnosing: fitting the model plus each missing effect…");
     dom::clear("diagnose-suggestions");
     dom::set_text("diagnose-verdict", "");
-    send(Job::Fit, |id| Request::Diagnose { id, effects, geometry });
+    dom::set_attr("diagnose-status", "data-status", "");
+    dom::set_text("diagnose-status", "");
+    send(Job::Fit, |id| Request::Diagnose { id, effects, customs, geometry });
 }
 
 pub(super) fn busy(on: bool, message: &str) {
@@ -61,7 +64,7 @@ pub fn show_fit(report: FitReport, plots: DiagnosticPlots) {
             nrmse: report.nrmse,
             params: report.params.len(),
             delta_bic,
-            held_out: None,
+            held_out: report.heldout_nrmse.is_finite().then_some(report.heldout_nrmse),
         });
     });
     show_report(&report);
@@ -77,6 +80,49 @@ pub fn show_diagnosis(diagnosis: Diagnosis, plots: DiagnosticPlots) {
     busy(false, "");
     show_report(&diagnosis.fit);
     dom::set_text("diagnose-verdict", &diagnosis.verdict);
+    let status = diagnosis.status.as_str();
+    dom::set_attr("diagnose-status", "data-status", status);
+    dom::set_text(
+        "diagnose-status",
+        match diagnosis.status {
+            crate::identify::Status::Adequate => "adequate: at the noise floor, no structure left",
+            crate::identify::Status::MissingEffect => "missing effect: a candidate explains what is left",
+            crate::identify::Status::Unexplained => "unexplained: structure is left that no effect explains",
+        },
+    );
+    dom::clear("diagnose-checks");
+    if let Some(ul) = dom::by_id("diagnose-checks") {
+        for c in &diagnosis.checks {
+            let li = dom::element("li", &format!("{} {}: {}", if c.pass { "✓" } else { "✗" }, c.name, c.what));
+            li.set_class_name(if c.pass { "pass" } else { "fail" });
+            let _ = ul.append_child(&li);
+        }
+    }
+    dom::clear("diagnose-signature");
+    if let Some(box_) = dom::by_id("diagnose-signature") {
+        if let Some(sig) = &diagnosis.signature {
+            let _ = box_.append_child(&dom::element("p", &format!("What the residual follows: {}; {}.", sig.words, sig.term_kind)));
+            if let Some(p) = &sig.proposal {
+                let line = dom::element("p", "");
+                let _ = line.append_child(&dom::element("span", "A sparse regression on probe terms proposes "));
+                let _ = line.append_child(&dom::element("code", &p.definition));
+                if let Some(n) = p.nrmse {
+                    let _ = line.append_child(&dom::element("span", &format!(" (NRMSE {n:.4} with it). ")));
+                }
+                let b = dom::element("button", "Add this term and refit");
+                let _ = b.set_attribute("type", "button");
+                let _ = b.set_attribute("data-testid", "diagnose-proposal-add");
+                let def = p.definition.clone();
+                dom::on_element(&b, "click", move |_| {
+                    if let Err(e) = add_custom(&def) {
+                        dom::set_text("custom-effect-error", &e.to_string());
+                    }
+                });
+                let _ = line.append_child(&b);
+                let _ = box_.append_child(&line);
+            }
+        }
+    }
     dom::set_text("diagnose-criterion", &format!("Criterion: {}", diagnosis.criterion));
     dom::clear("diagnose-suggestions");
     if let Some(ol) = dom::by_id("diagnose-suggestions") {
@@ -84,9 +130,13 @@ pub fn show_diagnosis(diagnosis: Diagnosis, plots: DiagnosticPlots) {
             let li = dom::element("li", "");
             let _ = li.set_attribute("data-testid", "diagnose-suggestion");
             let _ = li.set_attribute("data-effect", &s.effect);
-            let title = crate::effects::lookup(&s.effect).map(|e| e.info().title).unwrap_or("");
+            let title = crate::effects::lookup(&s.effect).map(|e| e.info().title).unwrap_or("your own effect");
             let _ = li.append_child(&dom::element("strong", &format!("{title} ({})", s.effect)));
-            let _ = li.append_child(&dom::element("span", &format!("  NRMSE {:.4}, ΔBIC {:.0}", s.nrmse, s.delta_bic)));
+            let after = if s.adequate_after { "; reaches the noise floor" } else { "; structure still left with it" };
+            let _ = li.append_child(&dom::element(
+                "span",
+                &format!("  NRMSE {:.4}, held out {:.4}, ΔBIC {:.0}{after}", s.nrmse, s.heldout_nrmse, s.delta_bic),
+            ));
             if !s.equally_good_with.is_empty() {
                 let _ = li.append_child(&dom::element(
                     "em",
@@ -120,7 +170,9 @@ pub fn show_diagnosis(diagnosis: Diagnosis, plots: DiagnosticPlots) {
             for cell in [
                 c.effect.clone(),
                 format!("{:.4}", c.nrmse),
+                if c.heldout_nrmse.is_finite() { format!("{:.4}", c.heldout_nrmse) } else { "—".into() },
                 format!("{:.1}", c.delta_bic),
+                format!("{:.0} %", 100.0 * c.explained_excess),
                 if c.earns { "yes".into() } else { "no".into() },
             ] {
                 let _ = tr.append_child(&dom::element("td", &cell));
@@ -158,18 +210,84 @@ pub(super) fn effect_card(info: &crate::effects::EffectInfo, open: bool) -> web_
 }
 
 pub(super) fn add_effect(effect: &str, delta_bic: Option<f64>) {
-    let effects = current_effects();
-    let mut ids = model_ids(&effects);
-    let Some(e) = crate::effects::lookup(effect) else { return };
-    ids.push(e.info().id);
-    let ids = Model::from_ids(&ids).ids();
-    set_model(normalise(&ids), delta_bic);
+    let Ok(model) = Model::parse_with(&current_effects(), &current_customs()) else { return };
+    set_model(normalise(&model.with(effect).ids()), delta_bic);
+}
+
+/// Adds (or replaces, by name) a user-written effect and refits with it. A bad definition is
+/// refused with its position and reason; nothing loaded is touched.
+pub(super) fn add_custom(text: &str) -> Result<(), InputError> {
+    let e = crate::effects::custom::define(text)?;
+    let name = e.info().id;
+    let mut customs = current_customs();
+    customs.retain(|c| crate::effects::custom::define(c).map(|k| k.info().id != name).unwrap_or(false));
+    customs.push(e.text.clone());
+    Model::parse_with(&current_effects(), &customs)?;
+    with_app(|app| app.scenario.measure.customs = customs);
+    dom::set_text("custom-effect-error", "");
+    show_customs();
+    add_effect(name, None);
+    Ok(())
+}
+
+/// Removes a user-written effect from the list and from the model.
+pub(super) fn remove_custom(name: &str) {
+    let customs: Vec<String> =
+        current_customs().into_iter().filter(|c| crate::effects::custom::define(c).map(|k| k.info().id != name).unwrap_or(false)).collect();
+    let ids: Vec<&str> = model_ids(&current_effects()).into_iter().filter(|i| *i != name).collect();
+    with_app(|app| app.scenario.measure.customs = customs);
+    show_customs();
+    set_model(normalise(&ids), None);
+}
+
+/// The list of user-written effects: a checkbox each (in the model or not) and a remove button.
+pub(super) fn show_customs() {
+    dom::clear("custom-effects");
+    let Some(ul) = dom::by_id("custom-effects") else { return };
+    let ids = model_ids(&current_effects());
+    for text in current_customs() {
+        let Ok(e) = crate::effects::custom::define(&text) else { continue };
+        let name = e.info().id;
+        let li = dom::element("li", "");
+        let label = dom::element("label", "");
+        let cb = dom::element("input", "");
+        let _ = cb.set_attribute("type", "checkbox");
+        let _ = cb.set_attribute("id", &format!("measure-eff-{name}"));
+        let _ = cb.set_attribute("data-effect", name);
+        if ids.contains(&name) {
+            let _ = cb.set_attribute("checked", "");
+        }
+        dom::on_element(&cb, "change", |_| on_effects_changed());
+        let _ = label.append_child(&cb);
+        let _ = label.append_child(&dom::element("code", &text));
+        let _ = li.append_child(&label);
+        let params: Vec<String> = with_app(|app| {
+            app.measure.report.as_ref().map(|r| {
+                r.params.iter().filter(|p| p.effect == name).map(|p| format!("{} = {}", p.name, sig(p.value))).collect()
+            })
+        })
+        .unwrap_or_default();
+        if !params.is_empty() {
+            let _ = li.append_child(&dom::element("span", &format!("  fitted: {}", params.join(", "))));
+        }
+        let b = dom::element("button", "Remove");
+        let _ = b.set_attribute("type", "button");
+        let n = name.to_string();
+        dom::on_element(&b, "click", move |_| remove_custom(&n));
+        let _ = li.append_child(&b);
+        let _ = ul.append_child(&li);
+    }
 }
 
 pub(super) fn show_report(r: &FitReport) {
     dom::set_text("fit-nrmse", &format!("{:.5}", r.nrmse));
     dom::set_text("fit-nrmse-pct", &format!("{:.2} %", 100.0 * r.nrmse));
     dom::set_text("fit-noise", &format!("{:.5}", r.noise_floor));
+    dom::set_text(
+        "fit-noise-detail",
+        &format!("cycle-to-cycle {:.5}, high-pass {:.5}: {}", r.noise.cycles, r.noise.highpass, r.noise.note),
+    );
+    dom::set_text("fit-heldout", &if r.heldout_nrmse.is_finite() { format!("{:.5}", r.heldout_nrmse) } else { "— (one test)".into() });
     dom::set_text("fit-model", &r.effects.join(" + "));
     dom::clear("fit-params");
     if let Some(tb) = dom::by_id("fit-params") {

@@ -2,7 +2,7 @@
 //! add it, refit, watch the error fall. The data stay in the worker; the page lists, asks and
 //! draws.
 use super::{dom, export, scenario_changed, send, with_app, Job};
-use crate::effects::{Model, REGISTRY};
+use crate::effects::{Effect, Model, REGISTRY};
 use crate::identify::samples::SampleInfo;
 use crate::identify::{Diagnosis, DiagnosticPlots, FitReport, MAX_FILE_BYTES};
 use crate::plot::Chart;
@@ -61,8 +61,12 @@ fn current_effects() -> String {
     with_app(|app| if app.scenario.measure.effects.is_empty() { "paper".to_string() } else { app.scenario.measure.effects.clone() })
 }
 
+fn current_customs() -> Vec<String> {
+    with_app(|app| app.scenario.measure.customs.clone())
+}
+
 fn model_ids(effects: &str) -> Vec<&'static str> {
-    Model::parse(effects).map(|m| m.ids()).unwrap_or_default()
+    Model::parse_with(effects, &current_customs()).map(|m| m.ids()).unwrap_or_default()
 }
 
 pub fn bind() {
@@ -117,6 +121,19 @@ pub fn bind() {
         scenario_changed();
     });
     dom::on("fit-run", "click", |_| fit());
+    let add = || {
+        let text = dom::input_value("custom-effect-input");
+        match add_custom(&text) {
+            Ok(()) => dom::set_value("custom-effect-input", ""),
+            Err(e) => dom::set_text("custom-effect-error", &format!("Not added: {e}")),
+        }
+    };
+    dom::on("custom-effect-add", "click", move |_| add());
+    dom::on("custom-effect-input", "keydown", move |ev| {
+        if ev.dyn_ref::<web_sys::KeyboardEvent>().is_some_and(|k| k.key() == "Enter") {
+            add();
+        }
+    });
     dom::on("diagnose-run", "click", |_| diagnose());
     dom::on("measure-undo", "click", |_| undo());
     dom::on("measure-redo", "click", |_| redo());
@@ -147,6 +164,7 @@ pub fn load() {
     for id in addable() {
         dom::set_checked(&format!("measure-eff-{id}"), ids.contains(&id));
     }
+    show_customs();
     if !sample.is_empty() {
         dom::set_value("measure-sample", &sample);
         let loaded = with_app(|app| app.measure.sample.as_ref().map(|s| s.name == sample).unwrap_or(false));
@@ -179,7 +197,9 @@ fn load_sample(name: &str) {
 }
 
 fn on_effects_changed() {
-    let mut ids: Vec<&str> = addable().into_iter().filter(|id| dom::checked(&format!("measure-eff-{id}"))).collect();
+    let customs: Vec<&'static str> = current_customs().iter().filter_map(|c| crate::effects::custom::define(c).ok()).map(|e| e.info().id).collect();
+    let mut ids: Vec<&str> =
+        addable().into_iter().chain(customs).filter(|id| dom::checked(&format!("measure-eff-{id}"))).collect();
     if !ids.contains(&"offset") {
         ids.push("offset");
     }
