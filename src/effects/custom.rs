@@ -317,6 +317,7 @@ fn parse(text: &str) -> Result<CustomEffect, InputError> {
         sources,
         expr,
     };
+    e.check_influence(&start).map_err(|p| err(expr_at, format!("the force does not depend on the parameter '{p}' (it cannot be fitted)")))?;
     // Linear parameters get start 0 (the least-squares solve does not need one), others 1.
     let lin = e.detect_linear(&start);
     e.start = start.iter().zip(&lin).map(|(s, l)| s.unwrap_or(if *l { 0.0 } else { 1.0 })).collect();
@@ -390,6 +391,33 @@ impl CustomEffect {
             lin.iter_mut().for_each(|l| *l = false);
         }
         lin
+    }
+
+    /// Err(name) of the first parameter that changes the force at none of the probe points.
+    fn check_influence(&self, start: &[Option<f64>]) -> Result<(), String> {
+        let base: Vec<f64> = start.iter().map(|s| s.unwrap_or(1.0)).collect();
+        let probes: Vec<Kinematics> = (0..16)
+            .map(|i| {
+                let s = (i as f64 * 1.618_034).fract() * 2.0 - 1.0;
+                let c = (i as f64 * 2.414_213 + 0.3).fract() * 2.0 - 1.0;
+                Kinematics { t: 0.11 + 0.7 * i as f64, x: 0.01 * s, v: 0.2 * c, a: 30.0 * s * c + 3.0, f: 0.5 + i as f64 }
+            })
+            .collect();
+        for (j, spec) in self.info.params.iter().enumerate() {
+            let moved = probes.iter().any(|k| {
+                let f0 = self.eval(&base, k);
+                [2.0, -1.5, 0.3].iter().any(|m| {
+                    let mut q = base.clone();
+                    q[j] = if q[j] == 0.0 { *m } else { q[j] * m };
+                    let f1 = self.eval(&q, k);
+                    f0.is_finite() && f1.is_finite() && f1 != f0 || (f0.is_finite() != f1.is_finite())
+                })
+            });
+            if !moved {
+                return Err(spec.name.split_once('.').map(|(_, b)| b).unwrap_or(spec.name).to_string());
+            }
+        }
+        Ok(())
     }
 
     /// The parameter names without the `NAME.` prefix.
@@ -472,6 +500,7 @@ mod tests {
             ("g={x}*k", "not allowed"),
             ("g=k*x+ä", "not allowed"),
             ("g=", "empty"),
+            ("g=0*k3+x*q", "does not depend on the parameter 'k3'"),
         ];
         for (text, want) in cases {
             let e = define(text).unwrap_err();

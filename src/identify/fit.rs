@@ -107,7 +107,10 @@ pub const RUN_IN_HARMONICS: usize = 15;
 /// x, ẋ, ẍ of the least-squares harmonic series of `x(t)` (period 1/freq), evaluated on `times`.
 fn harmonic_continuation(t: &[f64], x: &[f64], freq: f64, rate: f64, times: &[f64]) -> Series {
     let w = 2.0 * std::f64::consts::PI * freq;
-    let h = RUN_IN_HARMONICS.min(((rate / freq) / 4.0).floor().max(1.0) as usize);
+    // A record shorter than two periods pins down only the fundamental: more harmonics would
+    // be extrapolated wildly backwards.
+    let periods = (t[t.len() - 1] - t[0]) * freq;
+    let h = if periods < 2.0 { 1 } else { RUN_IN_HARMONICS.min(((rate / freq) / 4.0).floor().max(1.0) as usize) };
     let stride = (t.len() / 20_000).max(1);
     let rows: Vec<usize> = (0..t.len()).step_by(stride).collect();
     let a = DMatrix::from_fn(rows.len(), 2 * h + 1, |r, c| {
@@ -155,7 +158,7 @@ fn periodic_continuation(g: &Series, freq: f64, times: &[f64]) -> Option<Series>
     }
     let (t0, h) = (g.t[0], (g.t[n - 1] - g.t[0]) / (n - 1) as f64);
     let period = 1.0 / freq;
-    let whole = ((g.t[n - 1] - t0) / period).floor();
+    let whole = ((g.t[n - 1] - t0) / period + 1e-6).floor();
     if whole < 1.0 {
         return None;
     }
@@ -387,7 +390,10 @@ fn bounded_lls(cols: &[Vec<f64>], y: &[f64], lower: &[f64], upper: &[f64]) -> Ve
         return Vec::new();
     }
     // Gram matrix with column scaling.
-    let scale: Vec<f64> = cols.iter().map(|c| c.iter().map(|v| v * v).sum::<f64>().sqrt().max(1e-300)).collect();
+    let scale: Vec<f64> = cols.iter().map(|c| c.iter().map(|v| v * v).sum::<f64>().sqrt()).collect();
+    // A column without influence (all zero) is held at 0: it would make the system singular.
+    let dead: Vec<bool> = scale.iter().map(|s| !(*s > 1e-300)).collect();
+    let scale: Vec<f64> = scale.iter().map(|s| s.max(1e-300)).collect();
     let mut g = DMatrix::zeros(k, k);
     let mut b = DVector::zeros(k);
     for i in 0..k {
@@ -398,7 +404,7 @@ fn bounded_lls(cols: &[Vec<f64>], y: &[f64], lower: &[f64], upper: &[f64]) -> Ve
         }
         b[i] = cols[i].iter().zip(y).map(|(a, c)| a * c).sum::<f64>() / scale[i];
     }
-    let mut fixed: Vec<Option<f64>> = vec![None; k];
+    let mut fixed: Vec<Option<f64>> = dead.iter().map(|d| d.then_some(0.0)).collect();
     for _ in 0..=k {
         let free: Vec<usize> = (0..k).filter(|&i| fixed[i].is_none()).collect();
         let mut theta = vec![0.0; k];

@@ -220,7 +220,7 @@ pub(crate) fn solve_from_prior(model: &Model, tests: &[fit::Prepared]) -> fit::S
         let named: Vec<(String, f64)> = core.param_names().iter().map(|n| n.to_string()).zip(cs.params).collect();
         let start = merge_start(model, &named);
         let search: Vec<usize> = (0..names.len()).filter(|&j| !lin[j] && !named.iter().any(|(n, _)| n == names[j])).collect();
-        return fit::solve(model, tests, &start, &search, 40);
+        return fit::solve(model, tests, &start, &search, 80);
     }
     let start = model.prior(&model.channel().derived);
     let search: Vec<usize> = (0..names.len()).filter(|&j| !lin[j]).collect();
