@@ -325,6 +325,18 @@ fn parse(text: &str) -> Result<CustomEffect, InputError> {
     Ok(e)
 }
 
+/// Kinematics spread over a bench test's range (x ±10 mm, ẋ ±0.2 m/s, ẍ up to ±33 m/s²),
+/// deterministic, for the numerical checks of an expression.
+fn probes(n: usize) -> Vec<Kinematics> {
+    (0..n)
+        .map(|i| {
+            let s = (i as f64 * 1.618_034).fract() * 2.0 - 1.0;
+            let c = (i as f64 * 2.414_213 + 0.3).fract() * 2.0 - 1.0;
+            Kinematics { t: 0.37 + 0.9 * i as f64, x: 0.01 * s, v: 0.2 * c, a: 30.0 * s * c + 3.0, f: 0.5 + i as f64 }
+        })
+        .collect()
+}
+
 impl CustomEffect {
     fn eval(&self, p: &[f64], k: &Kinematics) -> f64 {
         let mut vals = [0.0f64; MAX_PARAMS + INPUTS.len()];
@@ -350,13 +362,7 @@ impl CustomEffect {
     /// homogeneous (zero force at zero, additive); if the joint test fails every parameter is LM.
     fn detect_linear(&self, start: &[Option<f64>]) -> Vec<bool> {
         let n = start.len();
-        let probes: Vec<Kinematics> = (0..12)
-            .map(|i| {
-                let s = (i as f64 * 1.618_034).fract() * 2.0 - 1.0;
-                let c = (i as f64 * 2.414_213 + 0.3).fract() * 2.0 - 1.0;
-                Kinematics { t: 0.37 + 0.9 * i as f64, x: 0.01 * s, v: 0.2 * c, a: 30.0 * s * c + 3.0, f: 0.5 + i as f64 }
-            })
-            .collect();
+        let probes = probes(12);
         let base: Vec<f64> = start.iter().map(|s| s.unwrap_or(1.0)).collect();
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()));
         // Per parameter: affine along its own axis.
@@ -396,13 +402,7 @@ impl CustomEffect {
     /// Err(name) of the first parameter that changes the force at none of the probe points.
     fn check_influence(&self, start: &[Option<f64>]) -> Result<(), String> {
         let base: Vec<f64> = start.iter().map(|s| s.unwrap_or(1.0)).collect();
-        let probes: Vec<Kinematics> = (0..16)
-            .map(|i| {
-                let s = (i as f64 * 1.618_034).fract() * 2.0 - 1.0;
-                let c = (i as f64 * 2.414_213 + 0.3).fract() * 2.0 - 1.0;
-                Kinematics { t: 0.11 + 0.7 * i as f64, x: 0.01 * s, v: 0.2 * c, a: 30.0 * s * c + 3.0, f: 0.5 + i as f64 }
-            })
-            .collect();
+        let probes = probes(16);
         for (j, spec) in self.info.params.iter().enumerate() {
             let moved = probes.iter().any(|k| {
                 let f0 = self.eval(&base, k);

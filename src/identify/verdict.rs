@@ -136,7 +136,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 const MEDIAN_CHI2_1: f64 = 0.454_936_4;
 
 /// Cubic Lagrange weights at u ∈ [0, 1) on the nodes −1, 0, 1, 2.
-fn lagrange4(u: f64) -> [f64; 4] {
+pub(crate) fn lagrange4(u: f64) -> [f64; 4] {
     [-u * (u - 1.0) * (u - 2.0) / 6.0, (u + 1.0) * (u - 1.0) * (u - 2.0) / 2.0, -(u + 1.0) * u * (u - 2.0) / 2.0, (u + 1.0) * u * (u - 1.0) / 6.0]
 }
 

@@ -140,7 +140,9 @@ fn set_path(root: &mut Value, path: &str, text: &str) -> Result<(), String> {
                 .split(',')
                 .filter(|s| !s.is_empty())
                 .map(|s| {
-                    let s = percent_decode(s);
+                    // Elements were escaped once more (only % and ,) inside the decoded value:
+                    // undo that alone, so a '+' in an element (a custom effect) stays a '+'.
+                    let s = percent_decode_str(s).decode_utf8_lossy().into_owned();
                     if elem_is_num {
                         s.parse::<f64>()
                             .ok()
@@ -182,6 +184,17 @@ mod tests {
     fn default_encodes_to_version_only() {
         assert_eq!(Scenario::default().to_fragment(), "v=1");
         assert_eq!(Scenario::from_fragment("#v=1"), (Scenario::default(), vec![]));
+    }
+
+    #[test]
+    fn custom_effects_round_trip_with_their_operators_and_commas() {
+        let mut s = Scenario::default();
+        s.measure.effects = "paper,gas".into();
+        s.measure.customs = vec!["gas=k*x+k3*x^3, k3~1e7".into(), "hum=hs*sin(314.159*t)+hc*cos(314.159*t)".into()];
+        let f = s.to_fragment();
+        let (back, notices) = Scenario::from_fragment(&f);
+        assert!(notices.is_empty(), "{notices:?} for {f}");
+        assert_eq!(back.measure.customs, s.measure.customs, "{f}");
     }
 
     #[test]
