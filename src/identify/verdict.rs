@@ -143,7 +143,9 @@ pub(crate) fn lagrange4(u: f64) -> [f64; 4] {
 /// Cycle differences of residual `r` (on `s.full`): d_i = r_i − r(t_i + k·T), the later value
 /// by cubic interpolation when k·T is not a whole number of samples (error ~ h⁴·r'''' even for
 /// a large smooth residual), normalised to the noise σ (white-noise variance factor 1 + Σw²).
-/// Returns (σ, the normalised differences, periods k, fractional offset).
+/// Returns (σ, the differences for the whiteness check, periods k, fractional offset). The
+/// whiteness check takes the nearest-sample differences (r_i − r_{i+round(kP)}): interpolation
+/// would correlate neighbouring differences (Σ w_k·w_{k+1}) and look like colour.
 pub fn cycle_differences(s: &Prepared, r: &[f64]) -> Option<(f64, Vec<f64>, usize, f64)> {
     let n = r.len();
     let per = s.rate / s.freq;
@@ -164,6 +166,8 @@ pub fn cycle_differences(s: &Prepared, r: &[f64]) -> Option<(f64, Vec<f64>, usiz
     let wts = if exact { [0.0, 1.0, 0.0, 0.0] } else { lagrange4(u) };
     let factor = 1.0 + wts.iter().map(|w| w * w).sum::<f64>();
     let mut d = Vec::new();
+    let mut nearest = Vec::new();
+    let near = if u > 0.5 { lag + 1 } else { lag };
     for i in 0..n {
         let j = i + lag;
         if j + 2 >= n || j < 1 || s.full.w[i] == 0.0 || (j - 1..=j + 2).any(|q| s.full.w[q] == 0.0) {
@@ -171,13 +175,14 @@ pub fn cycle_differences(s: &Prepared, r: &[f64]) -> Option<(f64, Vec<f64>, usiz
         }
         let other: f64 = (0..4).map(|q| wts[q] * r[j - 1 + q]).sum();
         d.push((r[i] - other) / factor.sqrt());
+        nearest.push((r[i] - r[i + near]) / std::f64::consts::SQRT_2);
     }
     let w = u;
     if d.len() < 20 {
         return None;
     }
     let sigma = (median(d.iter().map(|v| v * v).collect()) / MEDIAN_CHI2_1).sqrt();
-    Some((sigma, d, k, w))
+    Some((sigma, nearest, k, w))
 }
 
 /// Residuals of each test on its `full` grid, zero where the sample is not used.
@@ -301,9 +306,12 @@ fn parity(odd: f64, even: f64) -> String {
     }
 }
 
-/// Share of the residual explained by one column per test (fitted per test).
+/// Share of the residual explained by one column with a coefficient of its own in each test,
+/// beyond what one coefficient common to all tests explains (that part the model's own
+/// parameters could take): what *differs* between tests.
 fn per_test_share(res: &[Vec<f64>], col: impl Fn(usize, usize) -> f64, tests: &[Prepared]) -> f64 {
     let (mut expl, mut tot) = (0.0, 0.0);
+    let (mut all_cc, mut all_cr) = (0.0, 0.0);
     for (k, (s, r)) in tests.iter().zip(res).enumerate() {
         let (mut cc, mut cr, mut rr) = (0.0, 0.0, 0.0);
         for i in 0..r.len() {
@@ -318,9 +326,12 @@ fn per_test_share(res: &[Vec<f64>], col: impl Fn(usize, usize) -> f64, tests: &[
         if cc > 0.0 {
             expl += cr * cr / cc;
         }
+        all_cc += cc;
+        all_cr += cr;
         tot += rr;
     }
-    expl / tot.max(1e-300)
+    let common = if all_cc > 0.0 { all_cr * all_cr / all_cc } else { 0.0 };
+    ((expl - common) / tot.max(1e-300)).max(0.0)
 }
 
 fn pearson(a: &[f64], b: &[f64]) -> f64 {
@@ -495,7 +506,10 @@ fn pooled(tests: &[Prepared], res: &[Vec<f64>], floor: &NoiseFloor) -> ([Vec<f64
                 continue;
             }
             u[0].push(s.full.x[i]);
-            u[1].push(s.full.v[i]);
+            // Velocity on a signed log scale (1 mm/s knee): what happens at low speed (friction
+            // near reversals) gets bins of its own instead of sharing the central one.
+            let v = s.full.v[i];
+            u[1].push(v.signum() * (1.0 + v.abs() / 1e-3).ln());
             u[2].push(s.full.a[i]);
             z.push(r[i] / sigma);
         }
@@ -595,7 +609,7 @@ fn describe(follows: &[Follows], line: Option<f64>, tf: f64, ts: f64) -> (String
         ("x", Some("odd")) => "consistent with a spring-like force odd in x (k·x, k3·x³: a gas charge or an end stop)".to_string(),
         ("x", Some("even")) => "consistent with a force even in x (x², |x|: a one-sided preload, or friction that depends on position when it also changes sign with ẋ)".to_string(),
         ("x", _) => "consistent with a position-dependent force (terms in x, x², x³, possibly times sign(ẋ))".to_string(),
-        ("v", Some("odd")) => "consistent with a damping law of another shape (ẋ³, ẋ·|ẋ|^n, tanh)".to_string(),
+        ("v", Some("odd")) => "consistent with a friction or damping law of another shape in ẋ (a friction that changes with speed near reversals, ẋ³, ẋ·|ẋ|^n, tanh)".to_string(),
         ("v", _) => "consistent with a force even in ẋ (ẋ², |ẋ|), which no passive loss gives: check the sign conventions (eq. 14 as printed)".to_string(),
         ("a", _) => "consistent with an inertia-like term that differs between tests (a mass or compliance effect)".to_string(),
         ("t", _) => "consistent with a drift within each test (heating, a creeping zero)".to_string(),
