@@ -22,6 +22,16 @@ async function waitNum(page, testid, pred, what, timeout = 15000) {
   throw new Error(`${testid} = ${v}: expected ${what}`);
 }
 const close = (a, b, rel) => Math.abs(a - b) <= rel * Math.abs(b);
+// Opens `url` in a fresh profile (a shared link), waits for the app, runs `check(page)`.
+async function reopen(freshContext, url, check) {
+  const { ctx } = await freshContext();
+  try {
+    const p2 = await ctx.newPage();
+    await p2.goto(url);
+    await p2.waitForSelector('#app[data-ready="1"]');
+    await check(p2);
+  } finally { await ctx.close(); }
+}
 
 export const tests = [
   {
@@ -90,17 +100,12 @@ export const tests = [
       await page.selectOption('[data-testid="bench-test"]', 'sine-3hz');
       await page.waitForFunction(() => location.hash.includes('bench.test=sine-3hz'));
       const b = await waitNum(page, 'geometry-b', (v) => !close(v, 370.4, 1e-3), 'b changed');
-      const url = page.url();
-      const { ctx } = await freshContext();
-      try {
-        const p2 = await ctx.newPage();
-        await p2.goto(url);
-        await p2.waitForSelector('#app[data-ready="1"]');
+      await reopen(freshContext, page.url(), async (p2) => {
         assert((await p2.getByTestId('geometry-input-r3').inputValue()) === '0.0045', 'r3 restored');
         assert(await p2.isVisible('#section-bench'), 'bench section open');
         assert((await p2.inputValue('[data-testid="bench-test"]')) === 'sine-3hz', 'test restored');
         await waitNum(p2, 'geometry-b', (v) => v === b, `b = ${b}`);
-      } finally { await ctx.close(); }
+      });
     },
   },
   {
@@ -252,17 +257,12 @@ export const tests = [
       const second = await status();
       assert(second === 'adequate', `status ${second} with the custom term, expected adequate`);
       await page.waitForFunction(() => location.hash.includes('measure.customs='));
-      const url = page.url();
-      const { ctx } = await freshContext();
-      try {
-        const p2 = await ctx.newPage();
-        await p2.goto(url);
-        await p2.waitForSelector('#app[data-ready="1"]');
+      await reopen(freshContext, page.url(), async (p2) => {
         await p2.click('#tab-measure');
         const listed = await p2.textContent('#custom-effects');
         assert(listed.includes('gas=k*x+k3*x^3'), 'the custom effect comes back from the link: ' + listed);
         assert(await p2.evaluate(() => document.getElementById('measure-eff-gas')?.checked === true), 'and is in the model');
-      } finally { await ctx.close(); }
+      });
       fs.rmSync(dir, { recursive: true, force: true });
     },
   },
