@@ -442,9 +442,6 @@ impl Effect for CustomEffect {
     fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
         self.eval(p, k)
     }
-    fn custom_text(&self) -> Option<&str> {
-        Some(&self.text)
-    }
 }
 
 #[cfg(test)]

@@ -193,10 +193,6 @@ pub trait Effect: Sync + Send {
     fn lowpass(&self, _p: &[f64]) -> f64 {
         0.0
     }
-    /// The definition text of a user-written effect (None for the library's).
-    fn custom_text(&self) -> Option<&str> {
-        None
-    }
 }
 
 /// Every effect the lab knows, by id.
@@ -383,16 +379,6 @@ impl Model {
     /// Custom effects this model knows (in use or not).
     pub fn customs(&self) -> &[&'static dyn Effect] {
         &self.known
-    }
-
-    /// Definitions of the custom effects it knows, as `parse_with` takes them.
-    pub fn custom_texts(&self) -> Vec<String> {
-        self.known.iter().filter_map(|e| e.custom_text().map(str::to_string)).collect()
-    }
-
-    /// Ids the model's list form would name (`paper` not expanded), for URLs and CLI.
-    pub fn list(&self) -> String {
-        self.ids().join(",")
     }
 
     /// Effects that can be tried on top of this model (library candidates and known customs).
