@@ -235,7 +235,7 @@ fn parse(text: &str) -> Result<CustomEffect, InputError> {
     }
     let toks = tokens(expr_text, expr_at)?;
     let mut params: Vec<String> = Vec::new();
-    for (k, tk) in toks.iter().enumerate() {
+    for tk in &toks {
         if !tk.ident {
             continue;
         }
@@ -254,7 +254,6 @@ fn parse(text: &str) -> Result<CustomEffect, InputError> {
                 params.push(tk.text.to_string());
             }
         }
-        let _ = k;
     }
     if params.is_empty() {
         return Err(err(expr_at, "the expression has no parameter to fit (every name other than x, v, a, t, f is a parameter)"));

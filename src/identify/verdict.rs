@@ -177,12 +177,11 @@ pub fn cycle_differences(s: &Prepared, r: &[f64]) -> Option<(f64, Vec<f64>, usiz
         d.push((r[i] - other) / factor.sqrt());
         nearest.push((r[i] - r[i + near]) / std::f64::consts::SQRT_2);
     }
-    let w = u;
     if d.len() < 20 {
         return None;
     }
     let sigma = (median(d.iter().map(|v| v * v).collect()) / MEDIAN_CHI2_1).sqrt();
-    Some((sigma, nearest, k, w))
+    Some((sigma, nearest, k, u))
 }
 
 /// Residuals of each test on its `full` grid, zero where the sample is not used.
