@@ -49,6 +49,10 @@ export async function openSection(page, name) {
   for (const id of MUST_DRAW[name]) {
     await page.waitForSelector(`#${id}[data-drawn="1"]`, { state: 'visible', timeout: 120000 });
   }
+  // The designer's readouts come from the worker: wait for b, as a user would see it.
+  if (name === 'designer') {
+    await page.waitForFunction(() => Number.isFinite(Number(document.querySelector('[data-testid="geometry-b"]').textContent)), null, { timeout: 60000 });
+  }
   // Two animation frames: ResizeObserver callbacks run before the next paint.
   await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
 }
