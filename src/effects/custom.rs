@@ -337,7 +337,7 @@ fn probes(n: usize) -> Vec<Kinematics> {
 }
 
 impl CustomEffect {
-    fn eval(&self, p: &[f64], k: &Kinematics) -> f64 {
+    fn force_at(&self, p: &[f64], k: &Kinematics) -> f64 {
         let mut vals = [0.0f64; MAX_PARAMS + INPUTS.len()];
         for (slot, s) in vals.iter_mut().zip(&self.sources) {
             *slot = match s {
@@ -349,7 +349,7 @@ impl CustomEffect {
                 Source::Param(j) => p[*j],
             };
         }
-        match self.expr.eval(&vals[..self.sources.len()]) {
+        match self.expr.eval_relaxed(&vals[..self.sources.len()]) {
             Ok(v) if v.is_finite() => v,
             _ => f64::NAN,
         }
@@ -371,7 +371,7 @@ impl CustomEffect {
                     let at = |s: f64| {
                         let mut q = base.clone();
                         q[j] = s;
-                        self.eval(&q, k)
+                        self.force_at(&q, k)
                     };
                     let (f0, f1, f2, f3) = (at(0.0), at(1.3), at(2.6), at(-0.7));
                     f0.is_finite() && f1.is_finite() && close(f2 - f1, f1 - f0) && close(f3 - f0, -0.7 / 1.3 * (f1 - f0))
@@ -390,7 +390,7 @@ impl CustomEffect {
                     two[j] = 2.0 * (0.7 + j as f64);
                 }
             }
-            close(self.eval(&zero, k), 0.0) && close(self.eval(&two, k), 2.0 * self.eval(&one, k))
+            close(self.force_at(&zero, k), 0.0) && close(self.force_at(&two, k), 2.0 * self.force_at(&one, k))
         });
         if !joint {
             lin.iter_mut().for_each(|l| *l = false);
@@ -404,11 +404,11 @@ impl CustomEffect {
         let probes = probes(16);
         for (j, spec) in self.info.params.iter().enumerate() {
             let moved = probes.iter().any(|k| {
-                let f0 = self.eval(&base, k);
+                let f0 = self.force_at(&base, k);
                 [2.0, -1.5, 0.3].iter().any(|m| {
                     let mut q = base.clone();
                     q[j] = if q[j] == 0.0 { *m } else { q[j] * m };
-                    let f1 = self.eval(&q, k);
+                    let f1 = self.force_at(&q, k);
                     f0.is_finite() && f1.is_finite() && f1 != f0 || (f0.is_finite() != f1.is_finite())
                 })
             });
@@ -439,7 +439,7 @@ impl Effect for CustomEffect {
         self.linear
     }
     fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
-        self.eval(p, k)
+        self.force_at(p, k)
     }
 }
 
@@ -458,7 +458,7 @@ mod tests {
         assert_eq!(e.info().params.iter().map(|p| p.name).collect::<Vec<_>>(), vec!["gas.k", "gas.k3"]);
         assert_eq!(e.linear(), &[true, true]);
         assert_eq!(e.prior(&Channel::default()), vec![0.0, 1e7]);
-        let f = e.eval(&[2000.0, 1e7], &k(0.01, 0.1));
+        let f = e.force_at(&[2000.0, 1e7], &k(0.01, 0.1));
         assert!((f - (2000.0 * 0.01 + 1e7 * 1e-6)).abs() < 1e-9, "{f}");
         // Interned: the same text is the same effect.
         assert!(std::ptr::eq(e, define(" gas=k*x+k3*x^3, k3~1e7 ").unwrap()));
@@ -471,10 +471,10 @@ mod tests {
         assert_eq!(e.linear(), &[true, false, true], "c and d by least squares, vs (inside tanh) by LM");
         let g = define("hum=c*sin(2*3.14159265*50*t)+d*cos(2*3.14159265*50*t)").unwrap();
         assert_eq!(g.linear(), &[true, true]);
-        let f = g.eval(&[3.0, 0.0], &Kinematics { t: 0.005, ..k(0.0, 0.0) });
+        let f = g.force_at(&[3.0, 0.0], &Kinematics { t: 0.005, ..k(0.0, 0.0) });
         assert!((f - 3.0).abs() < 1e-6, "sin(π/2)·3 = {f}");
         let s = define("stick=q*sign(v)+w*min(abs(x),0.001)").unwrap();
-        assert_eq!(s.eval(&[2.0, 1000.0], &k(-0.5, -1.0)), -2.0 + 1.0);
+        assert_eq!(s.force_at(&[2.0, 1000.0], &k(-0.5, -1.0)), -2.0 + 1.0);
     }
 
     #[test]
@@ -515,7 +515,7 @@ mod tests {
     #[test]
     fn division_by_zero_and_domain_errors_give_nan_not_a_panic() {
         let e = define("d=k/x+q*ln(x)").unwrap();
-        assert!(e.eval(&[1.0, 1.0], &k(0.0, 0.0)).is_nan());
-        assert!(e.eval(&[1.0, 1.0], &k(-1.0, 0.0)).is_nan());
+        assert!(e.force_at(&[1.0, 1.0], &k(0.0, 0.0)).is_nan());
+        assert!(e.force_at(&[1.0, 1.0], &k(-1.0, 0.0)).is_nan());
     }
 }
