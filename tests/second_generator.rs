@@ -642,3 +642,23 @@ fn lowpass_channel_matches_its_transfer_function() {
     let (b, c2) = (l.device.b, l.device.c2);
     check_linear_steady_state(l, &|om| cdiv((-b * om * om, om * c2), (1.0, om * tau)));
 }
+
+/// Writes every campaign's files for a developer to inspect or to run the CLI on
+/// (`cargo test --test second_generator write_campaigns -- --ignored`): target/rig2/NAME/*.csv.
+#[test]
+#[ignore]
+fn write_campaigns_for_inspection() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/rig2");
+    for case in cases() {
+        let camp = rig::write_campaign(case.name, &case.laws, &rig::short_protocol());
+        let dir = root.join(case.name);
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("target/rig2");
+        for f in &camp.files {
+            let p = std::path::Path::new(f);
+            std::fs::copy(p, dir.join(p.file_name().unwrap())).expect("copy campaign file");
+        }
+        let _ = std::fs::remove_dir_all(std::path::Path::new(&camp.files[0]).parent().unwrap());
+        println!("{}: {} files in {}", case.name, camp.files.len(), dir.display());
+    }
+}

@@ -43,6 +43,15 @@ impl Effect for Delay {
     fn lowpass(&self, p: &[f64]) -> f64 {
         p[1]
     }
+    /// At low frequency τ and τ_f lag alike (phase ω·(τ + τ_f)): the fit can settle on either
+    /// end of that valley; only friction steps tell them apart. Start from both ends and the middle.
+    fn joint_trials(&self, p: &[f64]) -> Vec<Vec<f64>> {
+        let lag = p[0] + p[1];
+        if lag <= 0.0 {
+            return Vec::new();
+        }
+        vec![vec![lag, 0.0], vec![0.0, lag], vec![0.5 * lag, 0.5 * lag]]
+    }
 }
 
 #[cfg(test)]

@@ -193,6 +193,12 @@ pub trait Effect: Sync + Send {
     fn lowpass(&self, _p: &[f64]) -> f64 {
         0.0
     }
+    /// Joint start points for this effect's parameters, from their current values `p`, that
+    /// the fitter's one-at-a-time scan cannot reach: parameters that trade against each other
+    /// along a valley (e.g. `delay`: the same total lag as a pure delay or as a low-pass).
+    fn joint_trials(&self, _p: &[f64]) -> Vec<Vec<f64>> {
+        Vec::new()
+    }
 }
 
 /// Every effect the lab knows, by id.
@@ -547,9 +553,28 @@ impl Model {
     /// What the force channel does to a force history: the low-pass, then the delay (the
     /// `Lag` effects; a linear operation, so it applies to basis columns as well).
     pub fn apply_lag(&self, params: &[f64], t: &[f64], f: &mut [f64]) {
+        self.apply_lag_resolved(params, t, &[], f, &mut |_, _| 0.0);
+    }
+
+    /// [`Model::apply_lag`] with the force between samples where the velocity `v` reverses:
+    /// `at(i, s)` is the force at fraction s ∈ (0, 1) of the interval (t[i−1], t[i]). A friction
+    /// step falls between samples; the first-order hold would filter it as a ramp over the whole
+    /// interval, wrong when τ_f is shorter than the sample step ([`lowpass_in_time_resolved`]).
+    /// Empty `v`: no interval is resolved.
+    pub fn apply_lag_resolved(&self, params: &[f64], t: &[f64], v: &[f64], f: &mut [f64], at: &mut dyn FnMut(usize, f64) -> f64) {
         let tf = self.lowpass(params);
         if tf > 0.0 {
-            lowpass_in_time(t, f, tf);
+            let n = f.len();
+            lowpass_in_time_resolved(t, f, tf, &mut |i, buf| {
+                if v.len() != n || v[i - 1] * v[i] > 0.0 {
+                    return false;
+                }
+                let k = buf.len() - 1;
+                for (j, b) in buf.iter_mut().enumerate().take(k).skip(1) {
+                    *b = at(i, j as f64 / k as f64);
+                }
+                true
+            });
         }
         let tau = self.delay(params);
         if tau != 0.0 {
@@ -581,13 +606,17 @@ impl Model {
                 for i in 0..n {
                     out[i] = self.device_force(params, &Kinematics { t: t[i] - t0, x: x[i], v: v[i], a: a[i], f: test.freq }, &states, i);
                 }
+                // Between samples the device law is evaluated where ẋ reverses (friction steps).
+                self.apply_lag_resolved(params, t, v, out, &mut |i, s| {
+                    self.device_force(params, &kinematics_between(t, x, v, a, i, s, t0, test.freq), &states, i)
+                });
             }
             Some((conn, o)) => {
                 let cp = &params[o..o + conn.info().params.len()];
                 simulate_connection(self, params, &states, conn, cp, test, t, x, v, a, out);
+                self.apply_lag(params, t, out);
             }
         }
-        self.apply_lag(params, t, out);
         let off = self.measurement_offset(params);
         if off != 0.0 {
             out.iter_mut().for_each(|f| *f += off);
@@ -606,19 +635,52 @@ impl Model {
 /// First-order low-pass τ·ẏ + y = f, exact for f linear between samples (first-order hold),
 /// started at y = f(t0).
 pub fn lowpass_in_time(t: &[f64], f: &mut [f64], tau: f64) {
+    lowpass_in_time_resolved(t, f, tau, &mut |_, _| false);
+}
+
+/// Sub-steps of an interval resolved by [`lowpass_in_time_resolved`].
+pub const LAG_SUBSTEPS: usize = 16;
+
+/// [`lowpass_in_time`] where `inner(i, buf)` may give the input inside the interval
+/// (t[i−1], t[i]): it fills `buf[1..K]` (K = [`LAG_SUBSTEPS`], buf[j] at fraction j/K) and
+/// returns true; the hold is then linear between those points.
+pub fn lowpass_in_time_resolved(t: &[f64], f: &mut [f64], tau: f64, inner: &mut dyn FnMut(usize, &mut [f64]) -> bool) {
     if f.len() < 2 {
         return;
     }
+    // One exact first-order-hold step of length h from input u0 to u1.
+    let step = |y: f64, u0: f64, u1: f64, h: f64| {
+        let e = (-h / tau).exp();
+        e * y + (1.0 - e) * u0 + (u1 - u0) * (1.0 - tau * (1.0 - e) / h)
+    };
+    let mut buf = [0.0; LAG_SUBSTEPS + 1];
     let mut y = f[0];
     let mut prev = f[0];
     for i in 1..f.len() {
         let h = t[i] - t[i - 1];
-        let e = (-h / tau).exp();
         let u = f[i];
-        y = e * y + (1.0 - e) * prev + (u - prev) * (1.0 - tau * (1.0 - e) / h);
+        if inner(i, &mut buf) {
+            buf[0] = prev;
+            buf[LAG_SUBSTEPS] = u;
+            let hs = h / LAG_SUBSTEPS as f64;
+            for w in buf.windows(2) {
+                y = step(y, w[0], w[1], hs);
+            }
+        } else {
+            y = step(y, prev, u, h);
+        }
         prev = u;
         f[i] = y;
     }
+}
+
+/// Kinematics at fraction s of the interval (t[i−1], t[i]): ẋ and ẍ linear, x the cubic
+/// Hermite through x and ẋ at both ends; time from `t0`.
+pub fn kinematics_between(t: &[f64], x: &[f64], v: &[f64], a: &[f64], i: usize, s: f64, t0: f64, freq: f64) -> Kinematics {
+    let h = t[i] - t[i - 1];
+    let (s2, s3) = (s * s, s * s * s);
+    let xs = (2.0 * s3 - 3.0 * s2 + 1.0) * x[i - 1] + (s3 - 2.0 * s2 + s) * h * v[i - 1] + (3.0 * s2 - 2.0 * s3) * x[i] + (s3 - s2) * h * v[i];
+    Kinematics { t: t[i - 1] + s * h - t0, x: xs, v: v[i - 1] + s * (v[i] - v[i - 1]), a: a[i - 1] + s * (a[i] - a[i - 1]), f: freq }
 }
 
 /// Replaces f(t) by f(t − τ) (linear interpolation on the record's own times; held at the ends).

@@ -366,10 +366,23 @@ fn parts(model: &Model, p: &[f64], lin: &[bool], tests: &[Prepared]) -> (Vec<Vec
                 }
             }
             if model.delay(&q) != 0.0 || model.lowpass(&q) > 0.0 {
-                model.apply_lag(&q, &g.t, &mut dr);
+                // Between samples where ẋ reverses, each column's own law (as force_series does).
+                let v = &g.v[..];
+                let kin = |i: usize, u: f64| crate::effects::kinematics_between(&g.t, &g.x, &g.v, &g.a, i, u, g.t[0], s.freq);
+                model.apply_lag_resolved(&q, &g.t, v, &mut dr, &mut |i, u| {
+                    let k = kin(i, u);
+                    (0..model.effects().len())
+                        .filter(|&ei| model.effects()[ei].law() == Law::Device && !lin_idx.iter().any(|&j| j >= offs[ei] && j < offs[ei] + model.effects()[ei].info().params.len()))
+                        .map(|ei| model.effect_force(ei, &q, &k, &states, i))
+                        .sum()
+                });
                 for (ci, col) in c.iter_mut().enumerate() {
                     if delayed_col[ci] {
-                        model.apply_lag(&q, &g.t, col);
+                        let j = lin_idx[ci];
+                        let (ei, _) = offs.iter().enumerate().rev().find(|(_, &o)| o <= j).unwrap();
+                        let mut qj = q.clone();
+                        qj[j] = 1.0;
+                        model.apply_lag_resolved(&q, &g.t, v, col, &mut |i, u| model.effect_force(ei, &qj, &kin(i, u), &states, i));
                     }
                 }
             }
@@ -576,6 +589,25 @@ pub fn solve(model: &Model, tests: &[Prepared], start: &[f64], search: &[usize],
                 cost = c2;
                 th = t2;
                 r = r2;
+            }
+        }
+    }
+    // Joint starts along valleys the scan above cannot cross (each effect names its own).
+    if !search.is_empty() {
+        for (e, &o) in model.effects().iter().zip(model.offsets()) {
+            let np = e.info().params.len();
+            for q in e.joint_trials(&th[o..o + np]) {
+                let mut trial = th.clone();
+                for (k, v) in q.into_iter().enumerate() {
+                    trial[o + k] = v.clamp(specs[o + k].1.lower, specs[o + k].1.upper);
+                }
+                let (t2, r2) = project(model, &trial, &lin, tests, &y);
+                let c2 = sq(&r2);
+                if c2 < cost {
+                    cost = c2;
+                    th = t2;
+                    r = r2;
+                }
             }
         }
     }
