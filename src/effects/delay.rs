@@ -56,7 +56,32 @@ impl Effect for Delay {
 
 #[cfg(test)]
 mod tests {
-    use crate::effects::lowpass_in_time;
+    use crate::effects::{lowpass_in_time, lowpass_in_time_resolved};
+
+    #[test]
+    fn a_step_between_samples_is_filtered_from_where_it_happens() {
+        // Unit step at t* = 10.4 ms on a 1 kHz grid, τ_f = 0.3 ms: after it y = 1 − exp(−(t − t*)/τ).
+        let (tau, ts) = (3e-4, 0.0104);
+        let t: Vec<f64> = (0..20).map(|i| i as f64 * 1e-3).collect();
+        let u = |t: f64| if t >= ts { 1.0 } else { 0.0 };
+        let exact = |t: f64| if t >= ts { 1.0 - (-(t - ts) / tau).exp() } else { 0.0 };
+        let mut hold: Vec<f64> = t.iter().map(|&t| u(t)).collect();
+        let mut resolved = hold.clone();
+        lowpass_in_time(&t, &mut hold, tau);
+        lowpass_in_time_resolved(&t, &mut resolved, tau, &mut |i, buf| {
+            let k = buf.len() - 1;
+            for (j, b) in buf.iter_mut().enumerate() {
+                *b = u(t[i - 1] + j as f64 / k as f64 * (t[i] - t[i - 1]));
+            }
+            true
+        });
+        // The sample right after the step: the hold ramps the step over the whole interval.
+        assert!((hold[11] - exact(t[11])).abs() > 0.1, "hold {} vs {}", hold[11], exact(t[11]));
+        for i in 0..20 {
+            // Sub-steps of 62.5 µs: within 1/16 of the interval the step is still a ramp.
+            assert!((resolved[i] - exact(t[i])).abs() < 0.03, "{i}: resolved {} vs exact {}", resolved[i], exact(t[i]));
+        }
+    }
 
     #[test]
     fn the_low_pass_has_the_first_order_gain_and_phase_on_a_sine() {
