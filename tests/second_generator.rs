@@ -661,3 +661,74 @@ fn write_campaigns_for_inspection() {
         println!("{}: {} files in {}", case.name, camp.files.len(), dir.display());
     }
 }
+
+/// Issue 9's property on randomised campaigns: laws drawn at random (each hidden effect present
+/// or not, with a random size; random sensor noise; a random subset of the protocol), made by
+/// the second generator, diagnosed by the CLI. Whenever the status is adequate, the NRMSE is at
+/// most 1.5 × the noise floor; and a campaign with a hidden effect of more than twice the noise
+/// in force is never called adequate with the paper's model.
+#[test]
+fn adequacy_property_on_randomised_campaigns() {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand::rngs::StdRng::seed_from_u64(2026_12_18);
+    let protocol = rig::short_protocol();
+    let mut fails = Vec::new();
+    let mut lines = Vec::new();
+    for k in 0..6 {
+        let mut l = Laws::paper();
+        l.seed = 100 + k;
+        l.force_noise = rng.random_range(2.0..10.0);
+        let mut hidden = Vec::new();
+        // Two of the six draw no hidden effect at all (random noise and protocol only).
+        let p = if k % 3 == 0 { 0.0 } else { 0.5 };
+        if rng.random_bool(p) {
+            let fs = rng.random_range(450.0..700.0);
+            l.breakaway = Some((fs, rng.random_range(0.005..0.02)));
+            hidden.push(format!("breakaway {fs:.0} N"));
+        }
+        if rng.random_bool(p) {
+            let k1 = rng.random_range(1e4..5e4);
+            l.gas = Some((k1, 0.0));
+            hidden.push(format!("gas spring {k1:.0} N/m"));
+        }
+        if rng.random_bool(p) {
+            let a = rng.random_range(3.0..30.0);
+            l.hum = Some((a, 50.0));
+            hidden.push(format!("hum {a:.1} N"));
+        }
+        if rng.random_bool(0.6 * p) {
+            let tau = rng.random_range(1e-4..5e-4);
+            l.lowpass = Some(tau);
+            hidden.push(format!("low-pass {tau:.1e} s"));
+        }
+        let tests: Vec<rig::SineTest> = protocol.iter().filter(|_| rng.random_bool(0.7)).cloned().collect();
+        let tests = if tests.len() < 3 { protocol[..4].to_vec() } else { tests };
+        let name = format!("random{k}");
+        let camp = rig::write_campaign(&name, &l, &tests);
+        match lab(&cmd("diagnose", &camp.files, &[])) {
+            Err(e) => fails.push(format!("{name}: {e}")),
+            Ok(d) => {
+                adequacy_property(&name, "diagnose --effects paper", &d, &mut fails);
+                let status = text(&d, "status").unwrap_or_default();
+                // The hidden effects' size in force, against the noise: a big one must not pass.
+                let big = l.breakaway.is_some_and(|(fs, _)| fs - 400.0 > 2.0 * l.force_noise)
+                    || l.gas.is_some_and(|(k1, _)| k1 * 0.005 > 2.0 * l.force_noise)
+                    || l.hum.is_some_and(|(a, _)| a > 2.0 * l.force_noise);
+                if big && status == "adequate" {
+                    fails.push(format!("{name}: hidden {} (noise {:.1} N) called adequate", hidden.join(", "), l.force_noise));
+                }
+                lines.push(format!(
+                    "{name}: {} tests, noise {:.1} N, hidden [{}]: {status}, nrmse {:.5}, floor {:.5}",
+                    tests.len(),
+                    l.force_noise,
+                    hidden.join(", "),
+                    num(&d, "nrmse").unwrap_or(f64::NAN),
+                    num(&d, "noise_floor").unwrap_or(f64::NAN)
+                ));
+            }
+        }
+        let _ = std::fs::remove_dir_all(std::path::Path::new(&camp.files[0]).parent().unwrap());
+    }
+    println!("{}", lines.join("\n"));
+    assert!(fails.is_empty(), "{}", fails.join("\n"));
+}
