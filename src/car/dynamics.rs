@@ -51,11 +51,13 @@ pub(crate) struct Coef {
     pub inv_b: f64,
     pub c1: f64,
     pub c2: f64,
-    /// Sliding friction f0, static friction, Stribeck excess and 1/v_s².
+    /// Sliding friction f0, static friction, Stribeck excess, 1/v_s², 1/v_s and exponent δ.
     pub fc: f64,
     pub fstat: f64,
     pub dfs: f64,
     pub inv_vs2: f64,
+    pub inv_vs: f64,
+    pub delta: f64,
 }
 
 impl Coef {
@@ -80,14 +82,18 @@ impl Coef {
             fstat: law.f_static,
             dfs: law.f_static - law.f0,
             inv_vs2: if law.v_stribeck > 0.0 { 1.0 / (law.v_stribeck * law.v_stribeck) } else { 0.0 },
+            inv_vs: if law.v_stribeck > 0.0 { 1.0 / law.v_stribeck } else { 0.0 },
+            delta: law.stribeck_exponent,
         }
     }
 
-    /// Sliding friction magnitude at stroke speed u (Coulomb, or Stribeck when STRIBECK).
+    /// Sliding friction magnitude at stroke speed u (Coulomb, or Stribeck when STRIBECK):
+    /// [`InerterLaw::sliding_friction`](super::InerterLaw::sliding_friction).
     #[inline(always)]
     fn slide<const STRIBECK: bool>(&self, u: f64) -> f64 {
         if STRIBECK {
-            self.fc + self.dfs * (-u * u * self.inv_vs2).exp()
+            let z = if self.delta == 2.0 { u * u * self.inv_vs2 } else { (u.abs() * self.inv_vs).powf(self.delta) };
+            self.fc + self.dfs * (-z).exp()
         } else {
             self.fc
         }
@@ -382,7 +388,7 @@ pub(crate) fn run(
     }
     let p = Coef::new(sc, d);
     let law = &sc.inerter;
-    let stribeck = law.f_static > law.f0;
+    let stribeck = law.f_static != law.f0;
     let n_rec = (sc.duration / sc.dt).round() as usize;
     let mut recording = decim.map(|m| Recording {
         series: TimeSeries::default(),
@@ -405,8 +411,8 @@ pub(crate) fn run(
             FrictionLaw::StickSlip if stribeck => go!(StickSlip::<true>, true, 0.0)?,
             FrictionLaw::StickSlip => go!(StickSlip::<false>, false, 0.0)?,
             FrictionLaw::Smooth { v_s } => {
-                // Linearised rate of the stroke in the ramp: (f_static/v_s + C2 + c)/b.
-                let rate = (law.f_static / v_s + law.c2 + d.c) / law.b;
+                // Linearised rate of the stroke in the ramp: (max friction/v_s + C2 + c)/b.
+                let rate = (law.f_static.max(law.f0) / v_s + law.c2 + d.c) / law.b;
                 if rate * sc.dt > 2.5 {
                     return Err(CarError::Input(crate::InputError::new(
                         "dt",

@@ -2,8 +2,9 @@
 //!
 //! F = b·(Z̈_bi − Z̈_i0) + C2·ẏ + C1·ẏ·|ẏ| + friction(ẏ), ẏ = Ż_bi − Ż_i0.
 //! Eq. 20 prints C1·ẏ² (as eq. 14); the lab uses C1·ẏ·|ẏ| so the loss opposes the motion
-//! (see `effects::quadratic`).
-use crate::effects::{coulomb::PAPER_F0, Model};
+//! (see `effects::quadratic`). Each bench effect says itself how it enters this law
+//! ([`Effect::car_term`](crate::effects::Effect::car_term)); [`InerterLaw::from_model`] folds them.
+use crate::effects::{coulomb::PAPER_F0, CarTerm, Channel, Model, REGISTRY};
 use crate::InputError;
 use serde::{Deserialize, Serialize};
 
@@ -30,9 +31,11 @@ pub struct InerterLaw {
     /// Static friction, N: the force the stuck inerter holds before it slips. Equals f0 for
     /// Coulomb friction; larger with Stribeck friction.
     pub f_static: f64,
-    /// Stribeck velocity v_s, m/s: sliding friction f0 + (f_static − f0)·exp(−(ẏ/v_s)²).
+    /// Stribeck velocity v_s, m/s: sliding friction f0 + (f_static − f0)·exp(−|ẏ/v_s|^δ).
     /// 0 = plain Coulomb.
     pub v_stribeck: f64,
+    /// Stribeck shape exponent δ (2 Gaussian, 1 Tustin's exponential; `effects::stribeck`).
+    pub stribeck_exponent: f64,
 }
 
 impl Default for InerterLaw {
@@ -44,12 +47,30 @@ impl Default for InerterLaw {
 impl InerterLaw {
     /// Ideal inerter F = b·(Z̈_bi − Z̈_i0) (the `linear` car).
     pub fn ideal(b: f64) -> Self {
-        Self { b, c1: 0.0, c2: 0.0, f0: 0.0, f_static: 0.0, v_stribeck: 0.0 }
+        Self { b, c1: 0.0, c2: 0.0, f0: 0.0, f_static: 0.0, v_stribeck: 0.0, stribeck_exponent: 2.0 }
     }
 
     /// The paper's nonlinear fluid inerter (eq. 14 with Section 2.3's values).
     pub fn paper() -> Self {
-        Self { b: PAPER_B, c1: PAPER_C1, c2: PAPER_C2, f0: PAPER_F0, f_static: PAPER_F0, v_stribeck: 0.0 }
+        Self { b: PAPER_B, c1: PAPER_C1, c2: PAPER_C2, f0: PAPER_F0, f_static: PAPER_F0, v_stribeck: 0.0, stribeck_exponent: 2.0 }
+    }
+
+    /// Sliding friction at stroke speed ẏ, N: f0 + (f_static − f0)·exp(−|ẏ/v_s|^δ) (eq. 8 when
+    /// f_static = f0); at ẏ = 0 the breakaway level f_static.
+    pub fn sliding_friction(&self, u: f64) -> f64 {
+        if self.f_static == self.f0 || self.v_stribeck <= 0.0 {
+            return self.f0;
+        }
+        self.f0 + (self.f_static - self.f0) * (-(u / self.v_stribeck).abs().powf(self.stribeck_exponent)).exp()
+    }
+
+    /// Force of the slipping inerter at relative acceleration ÿ and stroke speed ẏ ≠ 0:
+    /// b·ÿ + C2·ẏ + C1·ẏ·|ẏ| + sign(ẏ)·friction(ẏ) (eq. 20's right-hand side). At ẏ = 0 the
+    /// inerter is stuck: its friction carries whatever force up to f_static the rest of the car
+    /// puts on it, which this law alone cannot tell; it returns b·ÿ there.
+    pub fn force(&self, acc: f64, u: f64) -> f64 {
+        let friction = if u == 0.0 { 0.0 } else { u.signum() * self.sliding_friction(u) };
+        self.b * acc + self.c2 * u + self.c1 * u * u.abs() + friction
     }
 
     /// No friction and no quadratic loss: the car is a linear system.
@@ -76,23 +97,18 @@ impl InerterLaw {
         chk("f0", self.f0, 0.0, 1e6)?;
         chk("f_static", self.f_static, 0.0, 1e6)?;
         chk("v_stribeck", self.v_stribeck, 0.0, 10.0)?;
-        if self.f_static < self.f0 {
-            return Err(InputError::new(
-                "inerter.f_static",
-                format!("static friction {} is below the sliding friction f0 = {}", self.f_static, self.f0),
-            ));
-        }
-        if self.f_static > self.f0 && self.v_stribeck <= 0.0 {
-            return Err(InputError::new("inerter.v_stribeck", "static friction above f0 needs a Stribeck velocity > 0"));
+        chk("stribeck_exponent", self.stribeck_exponent, 0.1, 10.0)?;
+        // f_static below f0 is allowed: a friction that rises from the breakaway level with
+        // speed (the `stribeck` effect's bounds allow it); the stuck inerter holds f_static.
+        if self.f_static != self.f0 && self.v_stribeck <= 0.0 {
+            return Err(InputError::new("inerter.v_stribeck", "static friction other than f0 needs a Stribeck velocity > 0"));
         }
         Ok(())
     }
 
     /// The car's inerter from a device model and its flat parameter vector (e.g. a fit to bench
-    /// measurements). Supported effects: `inertance` (b), `viscous` (c2), `quadratic` (c1),
-    /// `coulomb` (f0), `stribeck` (fc, fs, vs). `offset` (load-cell zero) and `delay` are
-    /// properties of the measurement, not of the device, and are left out. Anything else is
-    /// refused with the reason.
+    /// measurements): each effect's [`Effect::car_term`](crate::effects::Effect::car_term) summed. Measurement effects (`offset`,
+    /// `delay`) are left out; an effect the car's law has no term for is refused with its reason.
     pub fn from_model(model: &Model, params: &[f64]) -> Result<InerterLaw, CarError> {
         let names = model.param_names();
         if params.len() != names.len() {
@@ -105,44 +121,38 @@ impl InerterLaw {
         }
         let mut law = InerterLaw::ideal(0.0);
         let mut has_b = false;
-        let mut at = 0;
-        for e in model.effects() {
+        let mut friction: Option<&str> = None;
+        for (e, &o) in model.effects().iter().zip(model.offsets()) {
             let info = e.info();
-            let p = &params[at..at + info.params.len()];
-            at += info.params.len();
-            let by = |cands: &[&str]| -> Option<f64> {
-                info.params.iter().position(|s| cands.iter().any(|c| c.eq_ignore_ascii_case(s.name))).map(|i| p[i])
-            };
-            match info.id {
-                "inertance" => {
-                    law.b = by(&["b"]).unwrap_or(p[0]);
+            match e.car_term(&params[o..o + info.params.len()]) {
+                CarTerm::Inertance(b) => {
+                    law.b += b;
                     has_b = true;
                 }
-                "viscous" => law.c2 = by(&["c2"]).unwrap_or(p[0]),
-                "quadratic" => law.c1 = by(&["c1"]).unwrap_or(p[0]),
-                "coulomb" => {
-                    law.f0 = by(&["f0"]).unwrap_or(p[0]);
-                    law.f_static = law.f0;
-                }
-                "stribeck" => {
-                    let (fc, fs, vs) = (by(&["fc", "f_c", "f0"]), by(&["fs", "f_s"]), by(&["vs", "v_s", "v_stribeck"]));
-                    match (fc, fs, vs) {
-                        (Some(fc), Some(fs), Some(vs)) => {
-                            law.f0 = fc;
-                            law.f_static = fs.max(fc);
-                            law.v_stribeck = vs;
-                        }
-                        _ => {
-                            let got: Vec<&str> = info.params.iter().map(|s| s.name).collect();
-                            return Err(CarError::BadInerter(format!("stribeck parameters not recognised (expected fc, fs, vs; got {})", got.join(", "))));
-                        }
+                CarTerm::Viscous(c2) => law.c2 += c2,
+                CarTerm::Quadratic(c1) => law.c1 += c1,
+                CarTerm::Friction { f0, fs, vs, exponent, smoothing: _ } => {
+                    if let Some(other) = friction {
+                        return Err(CarError::BadInerter(format!(
+                            "effects '{other}' and '{}' are both friction laws; the car takes one",
+                            info.id
+                        )));
+                    }
+                    friction = Some(info.id);
+                    (law.f0, law.f_static, law.v_stribeck, law.stribeck_exponent) = (f0.abs(), fs.abs(), vs, exponent);
+                    if law.f_static == law.f0 {
+                        law.v_stribeck = 0.0;
                     }
                 }
-                "offset" | "delay" => {} // measurement effects
-                other => {
+                CarTerm::MeasurementOnly => {}
+                CarTerm::Unsupported(why) => {
+                    let (supported, ignored) = car_effects();
                     return Err(CarError::BadInerter(format!(
-                        "effect '{other}' is not supported in the full-car model (supported: inertance, viscous, quadratic, coulomb, stribeck; offset and delay are ignored as measurement effects)"
-                    )))
+                        "effect '{}' is not supported in the full-car model: {why} (supported: {}; {} are ignored as measurement effects)",
+                        info.id,
+                        supported.join(", "),
+                        ignored.join(" and ")
+                    )));
                 }
             }
         }
@@ -151,11 +161,23 @@ impl InerterLaw {
                 "the model has no inertance b: the inerter node Z_bi has nothing to accelerate (eq. 20)".into(),
             ));
         }
-        law.f0 = law.f0.abs();
-        law.f_static = law.f_static.abs().max(law.f0);
         law.validate()?;
         Ok(law)
     }
+}
+
+/// Library effects the car takes (at their priors), and those it ignores as measurement effects.
+fn car_effects() -> (Vec<&'static str>, Vec<&'static str>) {
+    let ch = Channel::default();
+    let (mut supported, mut ignored) = (Vec::new(), Vec::new());
+    for e in REGISTRY {
+        match e.car_term(&e.prior(&ch)) {
+            CarTerm::Unsupported(_) => {}
+            CarTerm::MeasurementOnly => ignored.push(e.info().id),
+            _ => supported.push(e.info().id),
+        }
+    }
+    (supported, ignored)
 }
 
 /// How the friction's sign(ẏ) is integrated.
@@ -196,6 +218,39 @@ mod tests {
         assert_eq!(law, InerterLaw::paper());
         let ideal = InerterLaw::from_model(&Model::parse("inertance").unwrap(), &[300.0, 5.0]).unwrap();
         assert!(ideal.is_linear() && ideal.b == 300.0);
+    }
+
+    /// The integrator's node equation (dynamics.rs) solves F_s = law.force(ÿ, ẏ) for ÿ: what
+    /// the car integrates is [`InerterLaw::force`], which tests/effect_laws.rs holds against the
+    /// bench model.
+    #[test]
+    fn the_integrated_node_equation_is_the_law_s_force() {
+        use super::super::dynamics::{Coef, Friction, StickSlip};
+        use super::super::{CarScenario, SuspensionDesign};
+        let laws = [
+            InerterLaw::paper(),
+            InerterLaw { f_static: 650.0, v_stribeck: 4e-3, ..InerterLaw::paper() },
+            InerterLaw { f_static: 650.0, v_stribeck: 4e-3, stribeck_exponent: 1.0, ..InerterLaw::paper() },
+            InerterLaw { f_static: 250.0, v_stribeck: 2e-2, stribeck_exponent: 0.7, ..InerterLaw::paper() },
+        ];
+        for law in laws {
+            let sc = CarScenario { inerter: law, ..CarScenario::default() };
+            let p = Coef::new(&sc, &SuspensionDesign::INITIAL);
+            for fs in [-900.0, -120.0, 0.0, 35.0, 1400.0] {
+                for u in [-1.3, -0.02, -3e-3, -1e-4, 1e-5, 2e-3, 0.05, 0.9] {
+                    let slot = f64::signum(u);
+                    let acc = if law.f_static != law.f0 {
+                        StickSlip::<true>.stroke_acc(&p, fs, u, slot)
+                    } else {
+                        StickSlip::<false>.stroke_acc(&p, fs, u, slot)
+                    };
+                    let back = law.force(acc, u);
+                    assert!((back - fs).abs() < 1e-9 * (1.0 + fs.abs() + law.f_static), "{law:?} F_s={fs} u={u}: {back}");
+                }
+                // Stuck (slot 0): no relative acceleration.
+                assert_eq!(StickSlip::<true>.stroke_acc(&p, fs, 0.0, 0.0), 0.0);
+            }
+        }
     }
 
     #[test]

@@ -43,6 +43,25 @@ impl Effect for Backlash {
     fn connection(&self, p: &[f64], e: f64, ed: f64, mass: f64) -> (f64, f64, f64) {
         contact(p, e, ed, mass)
     }
+    fn evidence(&self, p: &[f64], ev: &super::EvidenceCtx) -> Option<String> {
+        let get = |n: &str| super::evidence::own(&INFO, p, n);
+        let amps: Vec<f64> = ev.tests.iter().map(|s| s.f.iter().fold(0.0f64, |m, v| m.max(v.abs()))).collect();
+        let (near, far) = ev.split_residual(|k, i| ev.tests[k].f[i].abs() < 0.1 * amps[k]);
+        Some(format!(
+            "Where the force passes through zero the current model misses by {near:.0} N on average, against {far:.0} N elsewhere: \
+             {}. The fit finds a free play δ = {:.3} mm with contact stiffness {:.2e} N/m.",
+            if near > far {
+                "consistent with the force dropping out while a gap is crossed"
+            } else {
+                "the misfit is not concentrated there, as a gap being crossed would make it"
+            },
+            1e3 * get("delta"),
+            get("k_bl")
+        ))
+    }
+    fn car_term(&self, _p: &[f64]) -> super::CarTerm {
+        super::CarTerm::Unsupported("free play between strut and device, which eq. 20's inerter node does not have".into())
+    }
 }
 
 /// Force through the gap at deflection e and rate ė, with ∂F/∂e and ∂F/∂ė (`mass`: b).

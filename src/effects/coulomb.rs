@@ -34,4 +34,8 @@ impl Effect for Coulomb {
     fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
         p[0] * smooth_sign(k.v)
     }
+    fn car_term(&self, p: &[f64]) -> super::CarTerm {
+        let f0 = super::evidence::own(&INFO, p, "f0");
+        super::CarTerm::Friction { f0, fs: f0, vs: 0.0, exponent: 2.0, smoothing: super::FRICTION_SMOOTHING_SPEED }
+    }
 }

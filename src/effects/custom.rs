@@ -441,6 +441,11 @@ impl Effect for CustomEffect {
     fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
         self.force_at(p, k)
     }
+    fn car_term(&self, _p: &[f64]) -> super::CarTerm {
+        super::CarTerm::Unsupported(
+            "a custom expression is fitted to bench data only; the car's inerter law (eq. 20) has no place for it".into(),
+        )
+    }
 }
 
 #[cfg(test)]

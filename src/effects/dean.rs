@@ -2,7 +2,7 @@
 //! geometry's C2·ẋ (eq. 13) times the curved-pipe factor φ(De), De = Re·sqrt(r3/r4), with
 //! White's correlation φ = 1/(1 − (1 − (11.6/De)^0.45)^(1/0.45)) for De > 11.6. The effect is
 //! the excess k_de·(φ − 1)·C2·ẋ (k_de = 1: White's correlation on the nominal geometry).
-use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec};
+use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, EvidenceCtx, Kinematics, ParamSpec};
 
 pub struct Dean;
 
@@ -50,5 +50,19 @@ impl Effect for Dean {
         let g = &cx.channel.geometry;
         let de = cx.channel.reynolds(k.v) * (g.r3 / g.r4).sqrt();
         p[0] * (white_factor(de) - 1.0) * cx.channel.derived.c2 * k.v
+    }
+    fn evidence(&self, p: &[f64], ev: &EvidenceCtx) -> Option<String> {
+        let ch = ev.model.channel();
+        let de = ch.reynolds(ev.fastest_speed()) * (ch.geometry.r3 / ch.geometry.r4).sqrt();
+        Some(format!(
+            "{}The Dean number reaches {de:.0} in the fastest test, where the curved-pipe factor φ(De) = {:.2}; consistent with secondary flow in the helix, \
+             the fit scaling White's excess loss by k_de = {:.2}.",
+            ev.damping_trend(),
+            white_factor(de),
+            p[0]
+        ))
+    }
+    fn car_term(&self, _p: &[f64]) -> CarTerm {
+        CarTerm::Unsupported("a loss set by the channel's Dean number, while eq. 20 carries only C2·ẏ + C1·ẏ·|ẏ|".into())
     }
 }

@@ -1,7 +1,7 @@
 //! `delay`: the force channel lags the displacement channel: a first-order low-pass τ_f (an
 //! anti-alias or amplifier filter) and a pure delay τ (acquisition skew), F_meas = LP(F)(t − τ).
 //! A measurement effect, not physics of the device.
-use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, Law, ParamSpec};
+use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, EvidenceCtx, Kinematics, Law, ParamSpec};
 
 pub struct Delay;
 
@@ -51,6 +51,33 @@ impl Effect for Delay {
             return Vec::new();
         }
         vec![vec![lag, 0.0], vec![0.0, lag], vec![0.5 * lag, 0.5 * lag]]
+    }
+    fn evidence(&self, p: &[f64], ev: &EvidenceCtx) -> Option<String> {
+        let tau = p[0];
+        let fmax = ev.max_freq();
+        let b = ev.param("b");
+        let b = if b.is_finite() { b } else { 0.0 };
+        let trend = match ev.trend {
+            Some((l, h)) => format!(
+                "The equivalent damping c_eq goes from {:.0} N·s/m at {:.1} Hz to {:.0} N·s/m at {:.1} Hz (model: {:.0} → {:.0}); a lag adds b·ω²·τ, which grows with the square of frequency. ",
+                l.c_measured, l.freq, h.c_measured, h.freq, l.c_model, h.c_model
+            ),
+            None => String::new(),
+        };
+        // A low-pass τ_f lags like a delay of τ_f where ω·τ_f ≪ 1.
+        let (tau_f, w) = (p[1], 2.0 * std::f64::consts::PI * fmax);
+        let lag = tau + (w * tau_f).atan() / w.max(1e-12);
+        Some(format!(
+            "{trend}The force record lags the displacement by τ = {:.2} ms (pure delay) and τ_f = {:.2} ms (first-order low-pass): {:.1}° of phase at {fmax:.1} Hz, \
+             worth an apparent damping of {:.0} N·s/m there. A lag like this is consistent with the acquisition (filters, channel skew) rather than the device.",
+            1e3 * tau,
+            1e3 * tau_f,
+            360.0 * fmax * lag,
+            b * w * w * lag
+        ))
+    }
+    fn car_term(&self, _p: &[f64]) -> CarTerm {
+        CarTerm::MeasurementOnly
     }
 }
 

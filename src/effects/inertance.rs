@@ -1,5 +1,5 @@
 //! `inertance`: the fluid flywheel in the helical channel, F = b·ẍ (eqs. 1–6).
-use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec};
+use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec};
 
 pub struct Inertance;
 
@@ -29,5 +29,8 @@ impl Effect for Inertance {
     }
     fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
         p[0] * k.a
+    }
+    fn car_term(&self, p: &[f64]) -> CarTerm {
+        CarTerm::Inertance(p[0])
     }
 }

@@ -20,6 +20,7 @@
 //! [`Model::force_series`] gives the measured force along a displacement history.
 use crate::inerter::{Derived, Geometry};
 use crate::InputError;
+pub use evidence::EvidenceCtx;
 use serde::{Deserialize, Serialize};
 
 pub mod backlash;
@@ -27,6 +28,7 @@ pub mod coulomb;
 pub mod custom;
 pub mod dean;
 pub mod delay;
+pub mod evidence;
 pub mod inertance;
 pub mod offset;
 pub mod quadratic;
@@ -199,6 +201,36 @@ pub trait Effect: Sync + Send {
     fn joint_trials(&self, _p: &[f64]) -> Vec<Vec<f64>> {
         Vec::new()
     }
+    /// The effect's own words for the diagnosis when it is tried as a candidate: what the data
+    /// show and what the fit found ("consistent with", never the mechanism as fact), `p` its
+    /// fitted parameters. None: the diagnosis's generic text (fitted values and fingerprint).
+    fn evidence(&self, _p: &[f64], _ev: &EvidenceCtx) -> Option<String> {
+        None
+    }
+    /// How the effect enters the full car's inerter law (eq. 20) at parameters `p`.
+    fn car_term(&self, _p: &[f64]) -> CarTerm {
+        CarTerm::Unsupported("the full car's inerter law (eq. 20) has no term for it".into())
+    }
+}
+
+/// What one effect contributes to the full car's inerter law (eq. 20),
+/// F = b·ÿ + C2·ẏ + C1·ẏ·|ẏ| + friction(ẏ); `car::InerterLaw::from_model` folds them.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CarTerm {
+    /// Inertance b, kg (eq. 1).
+    Inertance(f64),
+    /// Viscous damping C2, N·s/m (eq. 13).
+    Viscous(f64),
+    /// Quadratic damping C1, N·s²/m², force C1·ẏ·|ẏ| (eq. 13).
+    Quadratic(f64),
+    /// Friction (f0 + (fs − f0)·exp(−|ẏ/vs|^exponent))·sign(ẏ) (eq. 8 when fs = f0).
+    /// `smoothing`: the speed over which the bench model rounds sign(ẏ) (tanh); the car's
+    /// stick–slip law has no such speed, so the two agree for |ẏ| ≫ smoothing.
+    Friction { f0: f64, fs: f64, vs: f64, exponent: f64, smoothing: f64 },
+    /// A property of the measurement (load-cell zero, channel lag), not of the device: left out.
+    MeasurementOnly,
+    /// Not in the car's law; the reason, for the user.
+    Unsupported(String),
 }
 
 /// Every effect the lab knows, by id.

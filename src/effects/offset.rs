@@ -1,5 +1,5 @@
 //! `offset`: load-cell zero offset, a constant force (always fitted).
-use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec, Law};
+use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, Kinematics, Law, ParamSpec};
 
 pub struct Offset;
 
@@ -30,5 +30,8 @@ impl Effect for Offset {
     }
     fn force(&self, p: &[f64], _k: &Kinematics, _cx: &Ctx) -> f64 {
         p[0]
+    }
+    fn car_term(&self, _p: &[f64]) -> CarTerm {
+        CarTerm::MeasurementOnly
     }
 }

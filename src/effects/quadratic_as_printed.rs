@@ -1,7 +1,7 @@
 //! `quadratic_as_printed`: eq. 14 taken literally, F = C1·ẋ². Not a physical effect: it is
 //! here so the page can show why it is wrong (its mean over a cycle is C1·⟨ẋ²⟩ ≠ 0).
 //! It replaces `quadratic` when chosen and is never suggested by the diagnosis.
-use super::{Channel, Ctx, Effect, EffectInfo, Kinematics};
+use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, Kinematics};
 
 pub struct QuadraticAsPrinted;
 
@@ -30,5 +30,8 @@ impl Effect for QuadraticAsPrinted {
     }
     fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
         p[0] * k.v * k.v
+    }
+    fn car_term(&self, _p: &[f64]) -> CarTerm {
+        CarTerm::Unsupported("C1·ẏ² pushes the same way on both strokes; the car uses the physical C1·ẏ·|ẏ| (`quadratic`)".into())
     }
 }

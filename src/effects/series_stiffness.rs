@@ -1,6 +1,6 @@
 //! `series_stiffness`: a spring ks parallel a damper cs between the actuator and the device:
 //! F = ks·(x − y) + cs·(ẋ − ẏ), the device terminal y obeying the device law (eq. 14).
-use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec, Law, OIL_BULK_MODULUS};
+use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, EvidenceCtx, Kinematics, Law, ParamSpec, OIL_BULK_MODULUS};
 
 pub struct SeriesStiffness;
 
@@ -39,5 +39,28 @@ impl Effect for SeriesStiffness {
     }
     fn connection(&self, p: &[f64], e: f64, ed: f64, _mass: f64) -> (f64, f64, f64) {
         (p[0] * e + p[1] * ed, p[0], p[1])
+    }
+    fn evidence(&self, p: &[f64], ev: &EvidenceCtx) -> Option<String> {
+        let ks = p[0];
+        Some(match ev.trend {
+            Some((l, h)) => {
+                let b = ev.param("b");
+                format!(
+                    "Harmonic balance reads the inertance as {:.0} kg at {:.1} Hz but {:.0} kg at {:.1} Hz, while the current model gives {:.0} → {:.0} kg: \
+                     consistent with a spring ks = {ks:.3e} N/m in series with b, which makes the apparent inertance b/(1 − b·ω²/ks) rise with frequency (resonance near {:.0} Hz).",
+                    l.b_measured,
+                    l.freq,
+                    h.b_measured,
+                    h.freq,
+                    l.b_model,
+                    h.b_model,
+                    (ks / b.max(1e-9)).sqrt() / (2.0 * std::f64::consts::PI)
+                )
+            }
+            None => format!("The fit finds a series stiffness ks = {ks:.3e} N/m."),
+        })
+    }
+    fn car_term(&self, _p: &[f64]) -> CarTerm {
+        CarTerm::Unsupported("a spring in series with b between strut and device, which eq. 20's inerter node does not have".into())
     }
 }

@@ -40,4 +40,27 @@ impl Effect for Stribeck {
         let e = (-(k.v / p[2]).abs().powf(p[3])).exp();
         (p[0] * (1.0 - e) + p[1] * e) * smooth_sign(k.v)
     }
+    fn evidence(&self, p: &[f64], ev: &super::EvidenceCtx) -> Option<String> {
+        let get = |n: &str| super::evidence::own(&INFO, p, n);
+        let (vs, fs, f0) = (get("vs"), get("fs"), get("f0"));
+        let (near, far) = ev.split_residual(|k, i| ev.tests[k].v[i].abs() < 3.0 * vs);
+        Some(format!(
+            "Near each velocity reversal (|ẋ| < {:.1} mm/s) the current model misses by {near:.0} N on average, against {far:.0} N elsewhere: \
+             {}. The fit finds a breakaway friction fs = {fs:.0} N {} the sliding friction f0 = {f0:.0} N, fading within vs = {:.1} mm/s.",
+            3e3 * vs,
+            if near > far { "consistent with seals that stick" } else { "the misfit is not concentrated at the reversals, as seals that stick would make it" },
+            if fs >= f0 { "above" } else { "below" },
+            1e3 * vs
+        ))
+    }
+    fn car_term(&self, p: &[f64]) -> super::CarTerm {
+        let get = |n: &str| super::evidence::own(&INFO, p, n);
+        super::CarTerm::Friction {
+            f0: get("f0"),
+            fs: get("fs"),
+            vs: get("vs"),
+            exponent: get("d_st"),
+            smoothing: super::FRICTION_SMOOTHING_SPEED,
+        }
+    }
 }

@@ -57,4 +57,39 @@ impl Effect for Thermal {
     fn force(&self, p: &[f64], k: &Kinematics, cx: &Ctx) -> f64 {
         cx.dep[0] * k.v * ((-p[0] * cx.state).exp() - 1.0)
     }
+    fn evidence(&self, p: &[f64], ev: &super::EvidenceCtx) -> Option<String> {
+        let get = |n: &str| super::evidence::own(&INFO, p, n);
+        // Test with the largest fall of measured damping from first to last cycle.
+        let mut best: Option<(&str, f64, f64, f64)> = None;
+        for s in ev.tests {
+            if let Some((a, b)) = s.c_eq_first_last {
+                let drop = (a - b) / a.abs().max(1e-9);
+                if best.is_none_or(|x| drop > x.3) {
+                    best = Some((s.file, a, b, drop));
+                }
+            }
+        }
+        // The model's oil temperature at the end of the hottest test.
+        let warmest = ev
+            .tests
+            .iter()
+            .map(|s| ev.model.states(ev.params, s.t, s.v))
+            .map(|st| st.into_iter().flatten().flat_map(|v| v.last().copied()).fold(0.0f64, f64::max))
+            .fold(0.0f64, f64::max);
+        let drift = match best {
+            Some((f, a, b, d)) => format!(
+                "In {f} the measured damping c_eq falls from {a:.0} N·s/m in the first cycle to {b:.0} N·s/m in the last ({:.1} %), while the current model stays the same from cycle to cycle. ",
+                100.0 * d
+            ),
+            None => String::new(),
+        };
+        Some(format!(
+            "{drift}This is consistent with oil that thins as it heats: the fit finds β = {:.3}/K and a cooling time of {:.0} s, the model's oil ending the hottest test {warmest:.2} K warmer.",
+            get("beta"),
+            get("tau_th")
+        ))
+    }
+    fn car_term(&self, _p: &[f64]) -> super::CarTerm {
+        super::CarTerm::Unsupported("its state (the oil's temperature along a test) is not integrated in the car".into())
+    }
 }

@@ -4,7 +4,7 @@
 //! Re = ρu·2r3/μ. The effect is the change from the *fitted* laminar loss to that:
 //! s(Re)·(k_tu·F_Blasius(ẋ) − C2·ẋ), s a logistic switch at Re_c whose width (a fraction of
 //! Re_c) is fitted too: a real channel's transition is neither a step nor a fixed blend.
-use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec};
+use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, EvidenceCtx, Kinematics, ParamSpec};
 use crate::inerter::geometry::REYNOLDS_CRITICAL;
 
 pub struct Turbulent;
@@ -66,6 +66,20 @@ impl Effect for Turbulent {
             return 0.0;
         }
         s * (p[1] * cx.channel.darcy_force(blasius_friction_factor(re), k.v) - cx.dep[0] * k.v)
+    }
+    fn evidence(&self, p: &[f64], ev: &EvidenceCtx) -> Option<String> {
+        let ch = ev.model.channel();
+        let re = ch.reynolds(ev.fastest_speed());
+        let (rc, k_tu) = (p[0], p[1]);
+        Some(format!(
+            "{}The channel Reynolds number reaches {re:.0} in the fastest test; consistent with a laminar–turbulent transition, which the fit puts at Re_c = {rc:.0} \
+             (piston speed {:.2} m/s) with {k_tu:.2}× Blasius' excess loss.",
+            ev.damping_trend(),
+            ch.speed_at_reynolds(rc)
+        ))
+    }
+    fn car_term(&self, _p: &[f64]) -> CarTerm {
+        CarTerm::Unsupported("a loss set by the channel's Reynolds number, while eq. 20 carries only C2·ẏ + C1·ẏ·|ẏ|".into())
     }
 }
 

@@ -1,5 +1,5 @@
 //! `viscous`: laminar Hagen–Poiseuille loss in the channel, F = C2·ẋ (eqs. 9–13).
-use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec};
+use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec};
 
 pub struct Viscous;
 
@@ -28,5 +28,8 @@ impl Effect for Viscous {
     }
     fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
         p[0] * k.v
+    }
+    fn car_term(&self, p: &[f64]) -> CarTerm {
+        CarTerm::Viscous(p[0])
     }
 }

@@ -18,7 +18,7 @@ use super::fit::{self, model_force, Prepared};
 use super::plots::{equivalent, Equivalent};
 use super::verdict::{self, Check, Signature};
 use super::{merge_start, solve_from_prior, Campaign, FitReport};
-use crate::effects::{self, lookup, Model};
+use crate::effects::{self, Model};
 use crate::inerter::Geometry;
 use serde::{Deserialize, Serialize};
 
@@ -401,25 +401,9 @@ fn rms(v: impl Iterator<Item = f64>) -> f64 {
     }
 }
 
-/// Mean |residual| of the current model where `pick(test, i)` holds, and elsewhere.
-fn split_residual(tests: &[Prepared], base_f: &[Vec<f64>], pick: impl Fn(&Prepared, usize) -> bool) -> (f64, f64) {
-    let (mut a, mut na, mut b, mut nb) = (0.0, 0usize, 0.0, 0usize);
-    for (s, f) in tests.iter().zip(base_f) {
-        for i in 0..s.full.len() {
-            let r = (s.full.f[i] - f[i]).abs();
-            if pick(s, i) {
-                a += r;
-                na += 1;
-            } else {
-                b += r;
-                nb += 1;
-            }
-        }
-    }
-    (a / na.max(1) as f64, b / nb.max(1) as f64)
-}
-
-/// Words a student reads: what the data show and what the fit found, with numbers.
+/// Words a student reads: what the data show and what the fit found, with numbers. The
+/// effect's own part comes from [`effects::Effect::evidence`] (its file); the general part —
+/// the error before and after, and where it falls — is the same for every effect.
 #[allow(clippy::too_many_arguments)]
 fn evidence(
     id: &str,
@@ -432,7 +416,6 @@ fn evidence(
     cm: &Model,
     p: &[f64],
 ) -> String {
-    let get = |n: &str| cand.param(n).unwrap_or(f64::NAN);
     // Where the error falls most.
     let mut gains: Vec<(String, f64, f64)> = tests
         .iter()
@@ -450,144 +433,64 @@ fn evidence(
         base.noise_floor,
         top.join(" and ")
     );
+    let specific = evidence_ctx(tests, base_f, base_eq, cm, p, |ev| {
+        let (j, e) = cm.effects().iter().enumerate().find(|(_, e)| e.info().id == id)?;
+        let o = cm.offsets()[j];
+        e.evidence(&p[o..o + e.info().params.len()], ev)
+    })
+    .unwrap_or_else(|| {
+        // Generic: the fitted values against the geometry's, and the effect's fingerprint.
+        let parts: Vec<String> = cand
+            .params
+            .iter()
+            .filter(|q| q.effect == id)
+            .map(|q| format!("{} = {:.4} {} (geometry: {:.4})", q.name, q.value, q.unit, q.prior))
+            .collect();
+        let fingerprint = cm.effects().iter().find(|e| e.info().id == id).map(|e| e.info().fingerprint).unwrap_or("");
+        format!("The fit finds {}. {fingerprint}", parts.join(", "))
+    });
+    format!("{specific} {general}")
+}
+
+/// The plain data an effect's evidence reads ([`effects::evidence::EvidenceCtx`]), handed to `f`.
+fn evidence_ctx<T>(
+    tests: &[Prepared],
+    base_f: &[Vec<f64>],
+    base_eq: &[Equivalent],
+    cm: &Model,
+    p: &[f64],
+    f: impl FnOnce(&effects::evidence::EvidenceCtx) -> T,
+) -> T {
+    use effects::evidence::{EvidenceCtx, EvidenceTest, Reading};
+    let views: Vec<EvidenceTest> = tests
+        .iter()
+        .zip(base_f)
+        .map(|(s, bf)| {
+            let cyc = super::plots::diagnostics_cycles(s, bf);
+            EvidenceTest {
+                file: &s.file,
+                freq: s.freq,
+                t: &s.full.t,
+                v: &s.full.v,
+                f: &s.full.f,
+                base: bf,
+                c_eq_first_last: (cyc.len() >= 3).then(|| (cyc[0].c_eq_measured, cyc[cyc.len() - 1].c_eq_measured)),
+            }
+        })
+        .collect();
     // Sine tests sorted by frequency for b_eq/c_eq trends.
     let mut order: Vec<usize> = (0..tests.len()).filter(|&i| base_eq[i].b_measured.is_finite()).collect();
     order.sort_by(|&a, &b| tests[a].freq.total_cmp(&tests[b].freq));
-    let (lo, hi) = (order.first().copied(), order.last().copied());
-    let specific = match id {
-        "stribeck" => {
-            let vs = get("vs");
-            let (near, far) = split_residual(tests, base_f, |s, i| s.full.v[i].abs() < 3.0 * vs);
-            format!(
-                "Near each velocity reversal (|ẋ| < {:.1} mm/s) the current model misses by {near:.0} N on average, against {far:.0} N elsewhere: \
-                 the seal sticks. The fit finds a breakaway friction fs = {:.0} N above the sliding friction f0 = {:.0} N, fading within vs = {:.1} mm/s.",
-                3e3 * vs,
-                get("fs"),
-                get("f0"),
-                1e3 * vs
-            )
-        }
-        "series_stiffness" => match (lo, hi) {
-            (Some(l), Some(h)) if l != h => {
-                let ks = get("ks");
-                let b = cand.param("b").unwrap_or(f64::NAN);
-                format!(
-                    "Harmonic balance reads the inertance as {:.0} kg at {:.1} Hz but {:.0} kg at {:.1} Hz, while the current model gives {:.0} → {:.0} kg. \
-                     A spring ks = {:.3e} N/m in series with b makes the apparent inertance b/(1 − b·ω²/ks) rise with frequency (resonance near {:.0} Hz).",
-                    base_eq[l].b_measured,
-                    tests[l].freq,
-                    base_eq[h].b_measured,
-                    tests[h].freq,
-                    base_eq[l].b_model,
-                    base_eq[h].b_model,
-                    ks,
-                    (ks / b.max(1e-9)).sqrt() / (2.0 * std::f64::consts::PI)
-                )
-            }
-            _ => format!("The fit finds a series stiffness ks = {:.3e} N/m.", get("ks")),
-        },
-        "backlash" => {
-            let amps: Vec<(String, f64)> =
-                tests.iter().map(|s| (s.file.clone(), s.full.f.iter().fold(0.0f64, |m, v| m.max(v.abs())))).collect();
-            let (near, far) = split_residual(tests, base_f, |s, i| {
-                let amp = amps.iter().find(|(f, _)| *f == s.file).map(|a| a.1).unwrap_or(0.0);
-                (s.full.f[i]).abs() < 0.1 * amp
-            });
-            format!(
-                "Where the force passes through zero the current model misses by {near:.0} N on average, against {far:.0} N elsewhere: \
-                 the force drops out while the gap is crossed. The fit finds a free play δ = {:.3} mm with contact stiffness {:.2e} N/m.",
-                1e3 * get("delta"),
-                get("k_bl")
-            )
-        }
-        "turbulent" | "dean" => {
-            let ch = cm.channel();
-            let fastest = tests.iter().map(|s| s.full.v.iter().fold(0.0f64, |m, v| m.max(v.abs()))).fold(0.0f64, f64::max);
-            let re = ch.reynolds(fastest);
-            let trend = match (lo, hi) {
-                (Some(l), Some(h)) if l != h => format!(
-                    "The equivalent damping c_eq from harmonic balance goes from {:.0} N·s/m at {:.1} Hz to {:.0} N·s/m at {:.1} Hz; the current model gives {:.0} → {:.0}. ",
-                    base_eq[l].c_measured, tests[l].freq, base_eq[h].c_measured, tests[h].freq, base_eq[l].c_model, base_eq[h].c_model
-                ),
-                _ => String::new(),
-            };
-            if id == "turbulent" {
-                let rc = get("re_c");
-                format!(
-                    "{trend}The channel Reynolds number reaches {re:.0} in the fastest test; the fit puts the laminar–turbulent transition at Re_c = {rc:.0} \
-                     (piston speed {:.2} m/s) with {:.2}× Blasius' excess loss.",
-                    ch.speed_at_reynolds(rc),
-                    get("k_tu")
-                )
-            } else {
-                let de = re * (ch.geometry.r3 / ch.geometry.r4).sqrt();
-                format!(
-                    "{trend}The Dean number reaches {de:.0} in the fastest test, where the curved-pipe factor φ(De) = {:.2}; the fit scales White's excess loss by k_de = {:.2}.",
-                    effects::dean::white_factor(de),
-                    get("k_de")
-                )
-            }
-        }
-        "thermal" => {
-            // Test with the largest fall of measured damping from first to last cycle.
-            let mut best: Option<(String, f64, f64, f64)> = None;
-            for (s, bf) in tests.iter().zip(base_f) {
-                let cyc = super::plots::diagnostics_cycles(s, bf);
-                if cyc.len() >= 3 {
-                    let (a, b) = (cyc[0].c_eq_measured, cyc[cyc.len() - 1].c_eq_measured);
-                    let drop = (a - b) / a.abs().max(1e-9);
-                    if best.as_ref().is_none_or(|x| drop > x.3) {
-                        best = Some((s.file.clone(), a, b, drop));
-                    }
-                }
-            }
-            let states = tests
-                .iter()
-                .map(|s| cm.states(p, &s.full.t, &s.full.v))
-                .map(|st| st.into_iter().flatten().flat_map(|v| v.last().copied()).fold(0.0f64, f64::max))
-                .fold(0.0f64, f64::max);
-            let drift = match best {
-                Some((f, a, b, d)) => format!(
-                    "In {f} the measured damping c_eq falls from {a:.0} N·s/m in the first cycle to {b:.0} N·s/m in the last ({:.1} %), while the current model stays the same from cycle to cycle. ",
-                    100.0 * d
-                ),
-                None => String::new(),
-            };
-            format!(
-                "{drift}The oil thins as it heats: the fit finds β = {:.3}/K and a cooling time of {:.0} s, the oil ending the hottest test {states:.2} K warmer.",
-                get("beta"),
-                get("tau_th")
-            )
-        }
-        "delay" => {
-            let tau = get("tau");
-            let fmax = tests.iter().map(|s| s.freq).fold(0.0f64, f64::max);
-            let b = cand.param("b").unwrap_or(0.0);
-            let trend = match (lo, hi) {
-                (Some(l), Some(h)) if l != h => format!(
-                    "The equivalent damping c_eq goes from {:.0} N·s/m at {:.1} Hz to {:.0} N·s/m at {:.1} Hz (model: {:.0} → {:.0}); a lag adds b·ω²·τ, which grows with the square of frequency. ",
-                    base_eq[l].c_measured, tests[l].freq, base_eq[h].c_measured, tests[h].freq, base_eq[l].c_model, base_eq[h].c_model
-                ),
-                _ => String::new(),
-            };
-            format!(
-                "{trend}The force record lags the displacement by τ = {:.2} ms: {:.1}° of phase at {fmax:.1} Hz, worth an apparent damping of {:.0} N·s/m there. \
-                 This is the acquisition, not the device.",
-                1e3 * tau,
-                360.0 * fmax * tau,
-                b * (2.0 * std::f64::consts::PI * fmax).powi(2) * tau
-            )
-        }
-        _ => {
-            let e = lookup(id);
-            let parts: Vec<String> = cand
-                .params
-                .iter()
-                .filter(|q| q.effect == id)
-                .map(|q| format!("{} = {:.4} {} (geometry: {:.4})", q.name, q.value, q.unit, q.prior))
-                .collect();
-            format!("The fit finds {}. {}", parts.join(", "), e.map(|e| e.info().fingerprint).unwrap_or(""))
-        }
+    let reading = |i: usize| Reading {
+        freq: tests[i].freq,
+        b_measured: base_eq[i].b_measured,
+        b_model: base_eq[i].b_model,
+        c_measured: base_eq[i].c_measured,
+        c_model: base_eq[i].c_model,
     };
-    format!("{specific} {general}")
+    let trend = match (order.first().copied(), order.last().copied()) {
+        (Some(l), Some(h)) if l != h => Some((reading(l), reading(h))),
+        _ => None,
+    };
+    f(&EvidenceCtx { model: cm, params: p, tests: &views, trend })
 }
