@@ -207,6 +207,11 @@ pub trait Effect: Sync + Send {
     fn evidence(&self, _p: &[f64], _ev: &EvidenceCtx) -> Option<String> {
         None
     }
+    /// Whether every model carries it, chosen or not (`offset`: a load-cell zero is always
+    /// fitted so it is not mistaken for physics, SPEC).
+    fn always_fitted(&self) -> bool {
+        false
+    }
     /// How the effect enters the full car's inerter law (eq. 20) at parameters `p`.
     fn car_term(&self, _p: &[f64]) -> CarTerm {
         CarTerm::Unsupported("the full car's inerter law (eq. 20) has no term for it".into())
@@ -286,7 +291,8 @@ impl std::fmt::Debug for Model {
 }
 
 impl Model {
-    /// Parses `paper,turbulent`-style lists. `offset` is always included (SPEC). An effect
+    /// Parses `paper,turbulent`-style lists. Effects [`Effect::always_fitted`] (`offset`) are
+    /// always included (SPEC). An effect
     /// that replaces another removes it. Duplicates are ignored.
     pub fn parse(list: &str) -> Result<Model, InputError> {
         Model::parse_with(list, &[])
@@ -318,8 +324,10 @@ impl Model {
                 ));
             }
         }
-        if !ids.contains(&"offset") {
-            ids.push("offset");
+        for e in REGISTRY.iter().filter(|e| e.always_fitted()) {
+            if !ids.contains(&e.info().id) {
+                ids.push(e.info().id);
+            }
         }
         Ok(Model::build(&ids, known, Channel::default()))
     }
@@ -400,9 +408,9 @@ impl Model {
         Ok(Model::build(&ids, known, self.channel))
     }
 
-    /// The model without effect `id` (offset stays).
+    /// The model without effect `id` (an effect always fitted, `offset`, stays).
     pub fn without(&self, id: &str) -> Model {
-        let ids: Vec<&str> = self.ids().into_iter().filter(|i| *i != id || *i == "offset").collect();
+        let ids: Vec<&str> = self.effects.iter().filter(|e| e.info().id != id || e.always_fitted()).map(|e| e.info().id).collect();
         Model::build(&ids, self.known.clone(), self.channel)
     }
 
@@ -875,6 +883,15 @@ mod tests {
     fn unknown_effect_is_refused_and_offset_always_fitted() {
         assert!(Model::parse("paper,nonsense").unwrap_err().reason.contains("nonsense"));
         assert_eq!(Model::parse("inertance").unwrap().ids(), vec!["inertance", "offset"]);
+    }
+
+    #[test]
+    fn an_effect_always_fitted_is_in_every_model_and_survives_without() {
+        let always: Vec<&str> = REGISTRY.iter().filter(|e| e.always_fitted()).map(|e| e.info().id).collect();
+        assert_eq!(always, vec!["offset"]);
+        let m = Model::parse("inertance,viscous").unwrap();
+        assert!(m.contains("offset") && m.without("offset").contains("offset"));
+        assert_eq!(m.without("viscous").ids(), vec!["inertance", "offset"]);
     }
 
     #[test]

@@ -34,4 +34,7 @@ impl Effect for Offset {
     fn car_term(&self, _p: &[f64]) -> CarTerm {
         CarTerm::MeasurementOnly
     }
+    fn always_fitted(&self) -> bool {
+        true
+    }
 }
