@@ -20,6 +20,7 @@
 //! [`Model::force_series`] gives the measured force along a displacement history.
 use crate::inerter::{Derived, Geometry};
 use crate::InputError;
+pub use evidence::EvidenceCtx;
 use serde::{Deserialize, Serialize};
 
 pub mod backlash;
@@ -27,6 +28,7 @@ pub mod coulomb;
 pub mod custom;
 pub mod dean;
 pub mod delay;
+pub mod evidence;
 pub mod inertance;
 pub mod offset;
 pub mod quadratic;
@@ -199,6 +201,41 @@ pub trait Effect: Sync + Send {
     fn joint_trials(&self, _p: &[f64]) -> Vec<Vec<f64>> {
         Vec::new()
     }
+    /// The effect's own words for the diagnosis when it is tried as a candidate: what the data
+    /// show and what the fit found ("consistent with", never the mechanism as fact), `p` its
+    /// fitted parameters. None: the diagnosis's generic text (fitted values and fingerprint).
+    fn evidence(&self, _p: &[f64], _ev: &EvidenceCtx) -> Option<String> {
+        None
+    }
+    /// Whether every model carries it, chosen or not (`offset`: a load-cell zero is always
+    /// fitted so it is not mistaken for physics, SPEC).
+    fn always_fitted(&self) -> bool {
+        false
+    }
+    /// How the effect enters the full car's inerter law (eq. 20) at parameters `p`.
+    fn car_term(&self, _p: &[f64]) -> CarTerm {
+        CarTerm::Unsupported("the full car's inerter law (eq. 20) has no term for it".into())
+    }
+}
+
+/// What one effect contributes to the full car's inerter law (eq. 20),
+/// F = b·ÿ + C2·ẏ + C1·ẏ·|ẏ| + friction(ẏ); `car::InerterLaw::from_model` folds them.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CarTerm {
+    /// Inertance b, kg (eq. 1).
+    Inertance(f64),
+    /// Viscous damping C2, N·s/m (eq. 13).
+    Viscous(f64),
+    /// Quadratic damping C1, N·s²/m², force C1·ẏ·|ẏ| (eq. 13).
+    Quadratic(f64),
+    /// Friction (f0 + (fs − f0)·exp(−|ẏ/vs|^exponent))·sign(ẏ) (eq. 8 when fs = f0).
+    /// `smoothing`: the speed over which the bench model rounds sign(ẏ) (tanh); the car's
+    /// stick–slip law has no such speed, so the two agree for |ẏ| ≫ smoothing.
+    Friction { f0: f64, fs: f64, vs: f64, exponent: f64, smoothing: f64 },
+    /// A property of the measurement (load-cell zero, channel lag), not of the device: left out.
+    MeasurementOnly,
+    /// Not in the car's law; the reason, for the user.
+    Unsupported(String),
 }
 
 /// Every effect the lab knows, by id.
@@ -254,7 +291,8 @@ impl std::fmt::Debug for Model {
 }
 
 impl Model {
-    /// Parses `paper,turbulent`-style lists. `offset` is always included (SPEC). An effect
+    /// Parses `paper,turbulent`-style lists. Effects [`Effect::always_fitted`] (`offset`) are
+    /// always included (SPEC). An effect
     /// that replaces another removes it. Duplicates are ignored.
     pub fn parse(list: &str) -> Result<Model, InputError> {
         Model::parse_with(list, &[])
@@ -286,8 +324,10 @@ impl Model {
                 ));
             }
         }
-        if !ids.contains(&"offset") {
-            ids.push("offset");
+        for e in REGISTRY.iter().filter(|e| e.always_fitted()) {
+            if !ids.contains(&e.info().id) {
+                ids.push(e.info().id);
+            }
         }
         Ok(Model::build(&ids, known, Channel::default()))
     }
@@ -368,9 +408,9 @@ impl Model {
         Ok(Model::build(&ids, known, self.channel))
     }
 
-    /// The model without effect `id` (offset stays).
+    /// The model without effect `id` (an effect always fitted, `offset`, stays).
     pub fn without(&self, id: &str) -> Model {
-        let ids: Vec<&str> = self.ids().into_iter().filter(|i| *i != id || *i == "offset").collect();
+        let ids: Vec<&str> = self.effects.iter().filter(|e| e.info().id != id || e.always_fitted()).map(|e| e.info().id).collect();
         Model::build(&ids, self.known.clone(), self.channel)
     }
 
@@ -843,6 +883,15 @@ mod tests {
     fn unknown_effect_is_refused_and_offset_always_fitted() {
         assert!(Model::parse("paper,nonsense").unwrap_err().reason.contains("nonsense"));
         assert_eq!(Model::parse("inertance").unwrap().ids(), vec!["inertance", "offset"]);
+    }
+
+    #[test]
+    fn an_effect_always_fitted_is_in_every_model_and_survives_without() {
+        let always: Vec<&str> = REGISTRY.iter().filter(|e| e.always_fitted()).map(|e| e.info().id).collect();
+        assert_eq!(always, vec!["offset"]);
+        let m = Model::parse("inertance,viscous").unwrap();
+        assert!(m.contains("offset") && m.without("offset").contains("offset"));
+        assert_eq!(m.without("viscous").ids(), vec!["inertance", "offset"]);
     }
 
     #[test]
