@@ -716,6 +716,7 @@ pub fn lowpass_in_time_resolved(t: &[f64], f: &mut [f64], tau: f64, inner: &mut 
 
 /// Kinematics at fraction s of the interval (t[i−1], t[i]): ẋ and ẍ linear, x the cubic
 /// Hermite through x and ẋ at both ends; time from `t0`.
+#[allow(clippy::too_many_arguments)]
 pub fn kinematics_between(t: &[f64], x: &[f64], v: &[f64], a: &[f64], i: usize, s: f64, t0: f64, freq: f64) -> Kinematics {
     let h = t[i] - t[i - 1];
     let (s2, s3) = (s * s, s * s * s);
