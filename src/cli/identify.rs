@@ -124,13 +124,13 @@ pub fn run_fit(a: FitArgs) -> Result<Report, CliError> {
 pub fn run_diagnose(a: DiagnoseArgs, json: bool) -> Result<Report, CliError> {
     let model = a.fit.model()?;
     let c = load(&a.fit.files)?;
-    check_finite(&c, &model)?;
     let quiet = json;
-    let d = identify::diagnose(&c, &model, None, &mut |f, what| {
+    // The finiteness check runs on the diagnosis's own prepared tests.
+    let d = identify::diagnose_checked(&c, &model, None, &mut |f, what| {
         if !quiet {
             eprint!("\r{:3.0} % {what:<50}", 100.0 * f);
         }
-    });
+    })?;
     if !quiet {
         eprintln!();
     }

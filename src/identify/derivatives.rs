@@ -25,6 +25,29 @@ pub struct Derivatives {
     pub gain_v: f64,
 }
 
+/// How x, ẋ, ẍ are read from a sampled displacement (PySINDy's `differentiation_method`):
+/// the fit takes any ([`crate::identify::fit::prepare_with`]); [`SavitzkyGolay`] is the lab's.
+pub trait Differentiator: Send + Sync {
+    fn name(&self) -> &'static str;
+    /// x, ẋ, ẍ of a record sampled at `rate` Hz whose main frequency is `freq` Hz, with the
+    /// noise gains of ẋ and ẍ (sd per sd of x).
+    fn derivatives(&self, x: &[f64], rate: f64, freq: f64) -> Derivatives;
+}
+
+/// Savitzky–Golay with the window of [`choose_half_width`] and the sine gain divided out
+/// ([`derivatives`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SavitzkyGolay;
+
+impl Differentiator for SavitzkyGolay {
+    fn name(&self) -> &'static str {
+        "savitzky-golay"
+    }
+    fn derivatives(&self, x: &[f64], rate: f64, freq: f64) -> Derivatives {
+        derivatives(x, rate, freq)
+    }
+}
+
 /// Coefficients for derivatives 0, 1, 2 at position `q` of a window of `w` samples, order `p`
 /// (per sample step h = 1).
 fn coefficients(w: usize, p: usize, q: f64) -> [Vec<f64>; 3] {

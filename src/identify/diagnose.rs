@@ -17,7 +17,8 @@
 use super::fit::{self, model_force, Prepared};
 use super::plots::{equivalent, Equivalent};
 use super::verdict::{self, Check, Signature};
-use super::{merge_start, solve_from_prior, Campaign, FitReport};
+use super::{check_prepared, merge_start, solve_from_prior, Campaign, FitReport};
+use crate::InputError;
 use crate::effects::{self, lookup, Model};
 use crate::inerter::Geometry;
 use serde::{Deserialize, Serialize};
@@ -117,33 +118,98 @@ pub fn candidates_for(model: &Model) -> Vec<&'static str> {
     model.candidates()
 }
 
-pub fn diagnose(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>, progress: &mut dyn FnMut(f64, &str)) -> Diagnosis {
-    let model = match geometry {
-        Some(g) => model.with_geometry(g),
-        None => model.clone(),
-    };
-    progress(0.0, "deriving velocity and acceleration");
-    let tests = fit::prepare(campaign);
-    progress(0.05, "fitting the current model");
-    let base_sol = solve_from_prior(&model, &tests);
-    let mut base = fit::report(&model, &tests, &base_sol);
-    fit::add_heldout(&model, &tests, &base_sol, &mut base);
-    let base_f = model_force(&model, &base_sol.params, &tests, true);
-    let base_checks = checks_of(&tests, &base, &base_f);
-    let base_adequate = base_checks.iter().all(|c| c.pass);
-    let base_eq: Vec<Equivalent> = tests.iter().zip(&base_f).map(|(s, f)| equivalent(s, f)).collect();
-    let named: Vec<(String, f64)> = base.params.iter().map(|p| (p.name.clone(), p.value)).collect();
-    let ids = candidates_for(&model);
-    let k0 = base.params.len() as f64;
-    let try_one = |id: &str| -> Candidate {
+/// Stage 1 of a diagnosis: the campaign prepared and the current model fitted (its checks,
+/// forces and b_eq, c_eq per test). Stage 2 is [`DiagnosisBase::evaluate`], one candidate at
+/// a time, pure: it can run anywhere that holds the campaign and this fit (the page spreads the
+/// candidates over its workers, rebuilding the base there with [`DiagnosisBase::from_fit`]).
+/// Stage 3 is [`assemble`]. [`diagnose`] runs the three in one place.
+pub struct DiagnosisBase {
+    /// The model with the geometry applied.
+    pub model: Model,
+    pub tests: Vec<Prepared>,
+    /// The current model's fit (held-out errors included); serialisable.
+    pub fit: FitReport,
+    forces: Vec<Vec<f64>>,
+    checks: Vec<Check>,
+    equivalent: Vec<Equivalent>,
+}
+
+impl DiagnosisBase {
+    /// Prepares the campaign and fits the current model.
+    pub fn new(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>, progress: &mut dyn FnMut(f64, &str)) -> DiagnosisBase {
+        progress(0.0, "deriving velocity and acceleration");
+        DiagnosisBase::from_prepared(fit::prepare(campaign), model, geometry, progress)
+    }
+
+    /// [`DiagnosisBase::new`] after [`check_prepared`] on the same prepared tests (the campaign
+    /// is prepared once).
+    pub fn checked(
+        campaign: &Campaign,
+        model: &Model,
+        geometry: Option<&Geometry>,
+        progress: &mut dyn FnMut(f64, &str),
+    ) -> Result<DiagnosisBase, InputError> {
+        progress(0.0, "deriving velocity and acceleration");
+        let tests = fit::prepare(campaign);
+        check_prepared(&tests, &with_geometry(model, geometry))?;
+        Ok(DiagnosisBase::from_prepared(tests, model, geometry, progress))
+    }
+
+    fn from_prepared(tests: Vec<Prepared>, model: &Model, geometry: Option<&Geometry>, progress: &mut dyn FnMut(f64, &str)) -> DiagnosisBase {
+        let model = with_geometry(model, geometry);
+        progress(0.05, "fitting the current model");
+        let sol = solve_from_prior(&model, &tests);
+        let mut base = fit::report(&model, &tests, &sol);
+        fit::add_heldout(&model, &tests, &sol, &mut base);
+        DiagnosisBase::with_tests(model, tests, base)
+    }
+
+    /// The base of a fit made elsewhere (`fit` from [`DiagnosisBase::new`] on the same campaign
+    /// and model): the same tests, forces and checks, without fitting again.
+    pub fn from_fit(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>, fit: FitReport) -> DiagnosisBase {
+        DiagnosisBase::with_tests(with_geometry(model, geometry), fit::prepare(campaign), fit)
+    }
+
+    fn with_tests(model: Model, tests: Vec<Prepared>, fit: FitReport) -> DiagnosisBase {
+        let forces = model_force(&model, &fit.values(), &tests, true);
+        let checks = checks_of(&tests, &fit, &forces);
+        let equivalent = tests.iter().zip(&forces).map(|(s, f)| equivalent(s, f)).collect();
+        DiagnosisBase { model, tests, fit, forces, checks, equivalent }
+    }
+
+    /// What the current model's residual follows (stage 2, like a candidate): None when the
+    /// model passes every check (then the diagnosis is `adequate` and reads no signature).
+    pub fn signature(&self) -> Option<Signature> {
+        if !self.needs_signature() {
+            return None;
+        }
+        let res = verdict::residuals(&self.tests, &self.forces);
+        Some(verdict::signature(&self.tests, &res, &self.fit.noise, &self.forces, self.fit.effective_samples))
+    }
+
+    /// Whether the model fails a check (then the residual's signature is read).
+    pub fn needs_signature(&self) -> bool {
+        !self.checks.iter().all(|c| c.pass)
+    }
+
+    /// Effects tried on top of the model (library and custom), in the order [`assemble`] expects.
+    pub fn candidates(&self) -> Vec<&'static str> {
+        candidates_for(&self.model)
+    }
+
+    /// Stage 2: the model plus candidate `id` fitted and judged against the base.
+    pub fn evaluate(&self, id: &str) -> Candidate {
+        let (model, tests, base) = (&self.model, &self.tests[..], &self.fit);
+        let named: Vec<(String, f64)> = base.params.iter().map(|p| (p.name.clone(), p.value)).collect();
+        let k0 = base.params.len() as f64;
         let cm = model.with(id);
         let start = merge_start(&cm, &named);
         let lin = fit::linear_mask(&cm);
         let names = cm.param_names();
         let search: Vec<usize> = (0..names.len()).filter(|&j| !lin[j] && !named.iter().any(|(n, _)| n == names[j])).collect();
-        let sol = fit::solve(&cm, &tests, &start, &search, 30);
-        let mut rep = fit::report(&cm, &tests, &sol);
-        let forces = model_force(&cm, &sol.params, &tests, true);
+        let sol = fit::solve(&cm, tests, &start, &search, 30);
+        let mut rep = fit::report(&cm, tests, &sol);
+        let forces = model_force(&cm, &sol.params, tests, true);
         let eq: Vec<Equivalent> = tests.iter().zip(&forces).map(|(s, f)| equivalent(s, f)).collect();
         // On all samples: BIC with the candidate's effective sample count.
         let n_eff = rep.effective_samples;
@@ -157,15 +223,15 @@ pub fn diagnose(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>,
         // one test there is none (NaN), and the in-sample criteria decide alone.
         let in_sample = delta_bic < -BIC_STRONG && reduction >= MATERIAL_FRACTION && explained_excess >= EXPLAINED_EXCESS;
         if in_sample {
-            fit::add_heldout(&cm, &tests, &sol, &mut rep);
+            fit::add_heldout(&cm, tests, &sol, &mut rep);
         }
         // Lower held out in most tests: one test that alone carries an effect's evidence (the
         // fastest, for a link) can make its own fold explode without the effect being wrong.
         let better = rep.tests.iter().zip(&base.tests).filter(|(c, b)| c.heldout_nrmse < b.heldout_nrmse).count();
         let heldout_better = base.heldout_nrmse.is_nan() || 2 * better > rep.tests.len();
         let earns = in_sample && heldout_better;
-        let adequate_after = checks_of(&tests, &rep, &forces).iter().all(|c| c.pass);
-        let evidence = evidence(id, &tests, &base, &rep, &base_f, &forces, &base_eq, &cm, &sol.params);
+        let adequate_after = checks_of(tests, &rep, &forces).iter().all(|c| c.pass);
+        let evidence = evidence(id, tests, base, &rep, &self.forces, &forces, &self.equivalent, &cm, &sol.params);
         Candidate {
             effect: id.to_string(),
             title: cm.effects().iter().find(|e| e.info().id == id).map(|e| e.info().title.to_string()).unwrap_or_default(),
@@ -181,25 +247,68 @@ pub fn diagnose(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>,
             equivalent: eq,
             fit: rep,
         }
-    };
-    // Natively the candidates are fitted in parallel (progress is reported as each batch ends);
-    // in the browser's worker one after the other with progress per candidate.
+    }
+}
+
+fn with_geometry(model: &Model, geometry: Option<&Geometry>) -> Model {
+    match geometry {
+        Some(g) => model.with_geometry(g),
+        None => model.clone(),
+    }
+}
+
+/// Fits the model, then each candidate on top, and says what is missing. The callback gets
+/// progress in 0..1 and what is being fitted.
+pub fn diagnose(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>, progress: &mut dyn FnMut(f64, &str)) -> Diagnosis {
+    let base = DiagnosisBase::new(campaign, model, geometry, progress);
+    run(base, progress)
+}
+
+/// [`diagnose`], refusing first a model whose force is not finite along a test
+/// ([`super::check_model`]), on the same prepared tests.
+pub fn diagnose_checked(
+    campaign: &Campaign,
+    model: &Model,
+    geometry: Option<&Geometry>,
+    progress: &mut dyn FnMut(f64, &str),
+) -> Result<Diagnosis, InputError> {
+    let base = DiagnosisBase::checked(campaign, model, geometry, progress)?;
+    Ok(run(base, progress))
+}
+
+fn run(base: DiagnosisBase, progress: &mut dyn FnMut(f64, &str)) -> Diagnosis {
+    let ids = base.candidates();
+    // Natively the candidates (and the residual's signature, which needs only the base) are
+    // fitted in parallel; in the browser's worker one after the other with progress per
+    // candidate (the page spreads them over its pool instead: web/worker.rs).
     #[cfg(not(target_arch = "wasm32"))]
-    let mut cands: Vec<Candidate> = {
+    let (signature, cands): (Option<Signature>, Vec<Candidate>) = {
         use rayon::prelude::*;
         progress(0.1, &format!("fitting the model + each of {} effects", ids.len()));
-        let c: Vec<Candidate> = ids.par_iter().map(|id| try_one(id)).collect();
-        c
+        rayon::join(|| base.signature(), || ids.par_iter().map(|id| base.evaluate(id)).collect())
     };
     #[cfg(target_arch = "wasm32")]
-    let mut cands: Vec<Candidate> = ids
-        .iter()
-        .enumerate()
-        .map(|(i, id)| {
-            progress(0.1 + 0.85 * i as f64 / ids.len() as f64, &format!("fitting the model + {id}"));
-            try_one(id)
-        })
-        .collect();
+    let (signature, cands): (Option<Signature>, Vec<Candidate>) = {
+        let c = ids
+            .iter()
+            .enumerate()
+            .map(|(i, id)| {
+                progress(0.1 + 0.85 * i as f64 / ids.len() as f64, &format!("fitting the model + {id}"));
+                base.evaluate(id)
+            })
+            .collect();
+        progress(0.95, "reading what the residual follows");
+        (base.signature(), c)
+    };
+    assemble(base, cands, signature, progress)
+}
+
+/// Stage 3: ranks the evaluated candidates (in [`DiagnosisBase::candidates`] order), finds the
+/// pairs the data cannot separate, reads the residual's signature and states the verdict.
+/// `signature`: [`DiagnosisBase::signature`] (computed anywhere, as the candidates are).
+pub fn assemble(base: DiagnosisBase, mut cands: Vec<Candidate>, signature: Option<Signature>, progress: &mut dyn FnMut(f64, &str)) -> Diagnosis {
+    let DiagnosisBase { model, tests, fit: base, forces: base_f, checks: base_checks, equivalent: base_eq } = base;
+    let base_adequate = base_checks.iter().all(|c| c.pass);
     // Backlash with no gap is a series spring: the two then cannot be told apart.
     let gapless = cands.iter().any(|c| c.effect == "backlash" && c.fit.param("delta").is_some_and(|d| d < 1e-6));
     if gapless {
@@ -289,11 +398,10 @@ pub fn diagnose(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>,
         })
         .collect();
     let adequate = status == Status::Adequate;
-    let signature = (!adequate).then(|| {
-        progress(0.97, "reading what the residual follows");
-        let res = verdict::residuals(&tests, &base_f);
-        let mut sig = verdict::signature(&tests, &res, &base.noise, &base_f, base.effective_samples);
+    let signature = signature.filter(|_| !adequate).map(|mut sig| {
         if status == Status::Unexplained {
+            progress(0.97, "proposing a term for what the residual follows");
+            let res = verdict::residuals(&tests, &base_f);
             let taken: Vec<&str> = model.ids().into_iter().chain(model.customs().iter().map(|e| e.info().id)).collect();
             sig.proposal = verdict::propose(&tests, &res, sig.fixed_frequency, &taken).map(|mut p| {
                 if let Ok(pm) = model.with_custom(&p.definition) {

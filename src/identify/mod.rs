@@ -41,7 +41,7 @@ pub mod plots;
 pub mod samples;
 pub mod verdict;
 
-pub use diagnose::{diagnose, Candidate, Diagnosis, Status, Suggestion};
+pub use diagnose::{assemble, diagnose, diagnose_checked, Candidate, Diagnosis, DiagnosisBase, Status, Suggestion};
 pub use measurement::{parse_measurement, parse_measurement_bytes, Measurement, MAX_FILE_BYTES, MIN_SAMPLES, SAMPLING_TOLERANCE};
 pub use plots::{diagnostics, DiagnosticPlots, PLOT_MAX_POINTS};
 
@@ -179,8 +179,16 @@ pub fn check_model(campaign: &Campaign, model: &Model) -> Result<(), crate::Inpu
     if model.customs().is_empty() {
         return Ok(());
     }
+    check_prepared(&fit::prepare(campaign), model)
+}
+
+/// [`check_model`] on tests already prepared.
+pub fn check_prepared(tests: &[fit::Prepared], model: &Model) -> Result<(), crate::InputError> {
+    if model.customs().is_empty() {
+        return Ok(());
+    }
     let p = model.prior(&model.channel().derived);
-    for s in fit::prepare(campaign) {
+    for s in tests {
         let g = &s.whole;
         if let Some((t, x, v, a)) = model.first_non_finite(&p, &s.info(), &g.t, &g.x, &g.v, &g.a) {
             return Err(crate::InputError::new(

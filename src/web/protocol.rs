@@ -5,7 +5,7 @@ use crate::car::{self, audit::Audit, CarMetrics, InerterLaw, Limits, Psd, Suspen
 use crate::effects::Model;
 use crate::optimize::car_problem::{self, CarOptimization, CarProblem};
 use crate::optimize::{Evaluation, OptResult, Problem};
-use crate::identify::{self, samples::SampleInfo, Campaign, DiagnosticPlots, Diagnosis, FitReport};
+use crate::identify::{self, diagnose::DiagnosisBase, samples::SampleInfo, verdict::Signature, Campaign, Candidate, DiagnosticPlots, Diagnosis, FitReport};
 use crate::inerter::{ChannelFlow, Derived, Geometry};
 use crate::scenario::{CarSettings, Scenario};
 use crate::InputError;
@@ -86,9 +86,161 @@ impl Request {
 #[derive(Default)]
 pub struct WorkerState {
     pub campaign: Campaign,
+    /// Changes whenever `campaign` does (a pool worker is sent the campaign once per version).
+    pub campaign_version: u32,
     pub sample: Option<SampleInfo>,
     /// The optimisation problem of the current run (road and baseline computed once).
     pub problem: Option<(u32, CarProblem)>,
+    /// A pool worker's copy of the diagnosis base of job `.0` (rebuilt once per job).
+    pub pool_base: Option<(u32, DiagnosisBase)>,
+}
+
+/// What the diagnosing worker asks of its pool workers: stage 2 of a diagnosis, one task at a
+/// time (a candidate, [`DiagnosisBase::evaluate`], or the residual's signature,
+/// [`DiagnosisBase::signature`], when `candidate` is None).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum PoolRequest {
+    DiagnoseCandidate {
+        job: u32,
+        index: usize,
+        candidate: Option<String>,
+        /// The campaign, sent once per pool worker and `version`.
+        campaign: Option<Campaign>,
+        version: u32,
+        effects: String,
+        customs: Vec<String>,
+        geometry: Geometry,
+        /// The current model's fit (stage 1).
+        base: FitReport,
+    },
+}
+
+/// A pool worker's answer.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum PoolAnswer {
+    Candidate { job: u32, index: usize, candidate: Box<Candidate> },
+    Signature { job: u32, signature: Option<Box<Signature>> },
+    Failed { job: u32, index: usize, error: InputError },
+}
+
+/// Answers one [`PoolRequest`] (pure, like [`handle`]).
+pub fn handle_pool(state: &mut WorkerState, req: PoolRequest) -> PoolAnswer {
+    match req {
+        PoolRequest::DiagnoseCandidate { job, index, candidate, campaign, version, effects, customs, geometry, base } => {
+            if let Some(c) = campaign {
+                state.campaign = c;
+                state.campaign_version += 1;
+                state.campaign_version = version;
+                state.pool_base = None;
+            }
+            if state.campaign_version != version {
+                return PoolAnswer::Failed { job, index, error: InputError::new("diagnose", "the pool worker holds another campaign") };
+            }
+            if state.pool_base.as_ref().map(|(j, _)| *j) != Some(job) {
+                let model = match Model::parse_with(&effects, &customs) {
+                    Ok(m) => m.with_geometry(&geometry),
+                    Err(error) => return PoolAnswer::Failed { job, index, error },
+                };
+                state.pool_base = Some((job, DiagnosisBase::from_fit(&state.campaign, &model, Some(&geometry), base)));
+            }
+            let b = &state.pool_base.as_ref().expect("set above").1;
+            match candidate {
+                Some(id) => PoolAnswer::Candidate { job, index, candidate: Box::new(b.evaluate(&id)) },
+                None => PoolAnswer::Signature { job, signature: b.signature().map(Box::new) },
+            }
+        }
+    }
+}
+
+/// A diagnosis spread over pool workers: stage 1 (the base fit) where it starts, the candidates
+/// handed out one at a time by [`SpreadDiagnosis::next_request`], stage 3 by
+/// [`SpreadDiagnosis::finish`] once every answer is in. The result equals [`handle`]'s.
+pub struct SpreadDiagnosis {
+    /// The page's request id.
+    pub id: u32,
+    pub job: u32,
+    effects: String,
+    customs: Vec<String>,
+    geometry: Geometry,
+    base: DiagnosisBase,
+    ids: Vec<&'static str>,
+    slots: Vec<Option<Candidate>>,
+    /// The residual's signature: None while out, Some(None) when the model needs none.
+    signature: Option<Option<Signature>>,
+    handed: usize,
+}
+
+impl SpreadDiagnosis {
+    /// Stage 1 of a `Request::Diagnose`; Err is the page's answer (bad input).
+    pub fn start(state: &WorkerState, req: Request, job: u32, progress: &mut dyn FnMut(f64, &str)) -> Result<SpreadDiagnosis, Response> {
+        let Request::Diagnose { id, effects, customs, geometry } = req else {
+            return Err(Response::Error { id: req.id(), error: InputError::new("diagnose", "not a diagnosis request") });
+        };
+        let err = |error| Response::Error { id, error };
+        let model = model_inputs(state, &effects, &customs, &geometry).map_err(err)?;
+        let base = DiagnosisBase::checked(&state.campaign, &model, Some(&geometry), &mut |f, m| progress(0.95 * f, m)).map_err(err)?;
+        let ids = base.candidates();
+        let slots = vec![None; ids.len()];
+        // An adequate model reads no signature (nothing to hand out).
+        let signature = (!base.needs_signature()).then_some(None);
+        Ok(SpreadDiagnosis { id, job, effects, customs, geometry, base, ids, slots, signature, handed: 0 })
+    }
+
+    /// The next task to hand out (the signature first: it takes as long as a slow candidate),
+    /// with the campaign if that worker lacks `version`.
+    pub fn next_request(&mut self, campaign: Option<&Campaign>, version: u32) -> Option<PoolRequest> {
+        let sig = usize::from(self.signature.is_none());
+        if self.handed >= self.ids.len() + sig {
+            return None;
+        }
+        let (index, candidate) =
+            if self.handed < sig { (self.ids.len(), None) } else { (self.handed - sig, Some(self.ids[self.handed - sig].to_string())) };
+        self.handed += 1;
+        Some(PoolRequest::DiagnoseCandidate {
+            job: self.job,
+            index,
+            candidate,
+            campaign: campaign.cloned(),
+            version,
+            effects: self.effects.clone(),
+            customs: self.customs.clone(),
+            geometry: self.geometry,
+            base: self.base.fit.clone(),
+        })
+    }
+
+    /// Files an answer; returns (answers in, candidates) for progress.
+    pub fn receive(&mut self, index: usize, candidate: Candidate) -> (usize, usize) {
+        if let Some(s) = self.slots.get_mut(index) {
+            *s = Some(candidate);
+        }
+        (self.slots.iter().filter(|s| s.is_some()).count(), self.slots.len())
+    }
+
+    pub fn receive_signature(&mut self, signature: Option<Signature>) {
+        self.signature = Some(signature);
+    }
+
+    pub fn effect(&self, index: usize) -> &str {
+        self.ids.get(index).copied().unwrap_or("")
+    }
+
+    pub fn done(&self) -> bool {
+        self.signature.is_some() && self.slots.iter().all(|s| s.is_some())
+    }
+
+    /// Stage 3 and the plots: the page's `Response::Diagnosis`.
+    pub fn finish(self, campaign: &Campaign, progress: &mut dyn FnMut(f64, &str)) -> Response {
+        let cands: Vec<Candidate> = self.slots.into_iter().map(|c| c.expect("finish after done")).collect();
+        let model = self.base.model.clone();
+        let signature = self.signature.flatten();
+        let diagnosis = identify::diagnose::assemble(self.base, cands, signature, &mut |f, m| progress(0.95 * f, m));
+        progress(0.97, "computing diagnostics");
+        let plots = identify::diagnostics(campaign, &model, &diagnosis.fit);
+        Response::Diagnosis { id: self.id, diagnosis, plots }
+    }
 }
 
 /// One loaded test, as the page lists it.
@@ -187,6 +339,7 @@ pub fn handle(state: &mut WorkerState, req: Request, progress: &mut dyn FnMut(f6
                 match identify::parse_measurement(&name, &text) {
                     Ok(m) => {
                         state.campaign.add(m);
+                        state.campaign_version += 1;
                         state.sample = None; // no longer (only) the built-in sample
                     }
                     Err(e) => errors.push(e),
@@ -197,6 +350,7 @@ pub fn handle(state: &mut WorkerState, req: Request, progress: &mut dyn FnMut(f6
         Request::MeasureSample { id, name } => match identify::samples::campaign(&name) {
             Some(c) => {
                 state.campaign = c;
+                state.campaign_version += 1;
                 state.sample = identify::samples::list().into_iter().find(|s| s.name == name);
                 campaign_response(id, state, Vec::new())
             }
@@ -204,13 +358,15 @@ pub fn handle(state: &mut WorkerState, req: Request, progress: &mut dyn FnMut(f6
         },
         Request::MeasureRemove { id, file } => {
             state.campaign.remove(&file);
+            state.campaign_version += 1;
             if state.campaign.tests.is_empty() {
                 state.sample = None;
             }
             campaign_response(id, state, Vec::new())
         }
         Request::MeasureClear { id } => {
-            *state = WorkerState::default();
+            let version = state.campaign_version + 1;
+            *state = WorkerState { campaign_version: version, ..WorkerState::default() };
             campaign_response(id, state, Vec::new())
         }
         Request::Fit { id, effects, customs, geometry } => match fit_inputs(state, &effects, &customs, &geometry) {
@@ -257,26 +413,35 @@ pub fn handle(state: &mut WorkerState, req: Request, progress: &mut dyn FnMut(f6
                 Err(error) => Response::Error { id, error },
             }
         }
-        Request::Diagnose { id, effects, customs, geometry } => match fit_inputs(state, &effects, &customs, &geometry) {
-            Ok(model) => {
-                let diagnosis = identify::diagnose(&state.campaign, &model, Some(&geometry), &mut |f, m| progress(0.95 * f, m));
-                progress(0.97, "computing diagnostics");
-                let plots = identify::diagnostics(&state.campaign, &model.with_geometry(&geometry), &diagnosis.fit);
-                Response::Diagnosis { id, diagnosis, plots }
+        Request::Diagnose { id, effects, customs, geometry } => {
+            let diagnosis = model_inputs(state, &effects, &customs, &geometry).and_then(|model| {
+                identify::diagnose_checked(&state.campaign, &model, Some(&geometry), &mut |f, m| progress(0.95 * f, m)).map(|d| (model, d))
+            });
+            match diagnosis {
+                Ok((model, diagnosis)) => {
+                    progress(0.97, "computing diagnostics");
+                    let plots = identify::diagnostics(&state.campaign, &model.with_geometry(&geometry), &diagnosis.fit);
+                    Response::Diagnosis { id, diagnosis, plots }
+                }
+                Err(error) => Response::Error { id, error },
             }
-            Err(error) => Response::Error { id, error },
-        },
+        }
     }
 }
 
 fn fit_inputs(state: &WorkerState, effects: &str, customs: &[String], geometry: &Geometry) -> Result<Model, InputError> {
+    let model = model_inputs(state, effects, customs, geometry)?;
+    identify::check_model(&state.campaign, &model)?;
+    Ok(model)
+}
+
+/// The model of a request, not yet checked along the tests.
+fn model_inputs(state: &WorkerState, effects: &str, customs: &[String], geometry: &Geometry) -> Result<Model, InputError> {
     if state.campaign.tests.is_empty() {
         return Err(InputError::new("measurements", "no bench tests are loaded: load CSV files or a sample campaign first"));
     }
     geometry.validate()?;
-    let model = Model::parse_with(effects, customs)?.with_geometry(geometry);
-    identify::check_model(&state.campaign, &model)?;
-    Ok(model)
+    Ok(Model::parse_with(effects, customs)?.with_geometry(geometry))
 }
 
 fn campaign_response(id: u32, state: &WorkerState, errors: Vec<InputError>) -> Response {

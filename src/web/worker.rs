@@ -1,8 +1,14 @@
 //! The Web Worker side: receives [`Request`]s, runs them, posts [`Response`]s and progress.
-use super::protocol::{handle, to_js, Request, Response, WorkerState};
+//!
+//! A diagnosis is spread over a pool of nested workers (one per core, started when a campaign
+//! is first loaded): this worker fits the current model (stage 1), hands the candidates out one
+//! at a time ([`PoolRequest`]), and assembles the answers (stage 3) into the same
+//! `Response::Diagnosis` the single-thread path gives. Without a pool it runs [`handle`].
+use super::protocol::{handle, handle_pool, to_js, PoolAnswer, PoolRequest, Request, Response, SpreadDiagnosis, WorkerState};
+use serde::Deserialize;
 use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
-use web_sys::{DedicatedWorkerGlobalScope, MessageEvent};
+use web_sys::{DedicatedWorkerGlobalScope, MessageEvent, Worker, WorkerOptions, WorkerType};
 
 fn scope() -> DedicatedWorkerGlobalScope {
     js_sys::global().unchecked_into()
@@ -14,27 +20,249 @@ fn post(resp: &Response) {
     }
 }
 
+/// What reaches a worker: a page request, or (in a pool worker) a diagnosing worker's.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum Incoming {
+    Page(Request),
+    Pool(PoolRequest),
+}
+
+/// What a pool worker posts back: `Ready` once, then answers.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum FromPool {
+    Answer(PoolAnswer),
+    Page(Response),
+}
+
+struct Member {
+    worker: Worker,
+    ready: bool,
+    busy: bool,
+    /// The campaign version this member holds.
+    version: Option<u32>,
+}
+
+#[derive(Default)]
+struct Pool {
+    members: Vec<Member>,
+    /// Started (or tried): a failed start leaves the pool empty and diagnoses run here.
+    started: bool,
+    job: Option<SpreadDiagnosis>,
+    next_job: u32,
+}
+
 thread_local! {
     static STATE: RefCell<WorkerState> = RefCell::new(WorkerState::default());
+    static POOL: RefCell<Pool> = RefCell::new(Pool::default());
+}
+
+fn pool_size() -> usize {
+    let n = js_sys::Reflect::get(&js_sys::global(), &"navigator".into())
+        .and_then(|nav| js_sys::Reflect::get(&nav, &"hardwareConcurrency".into()))
+        .ok()
+        .and_then(|v| v.as_f64())
+        .unwrap_or(2.0);
+    (n as usize).clamp(1, 8)
+}
+
+/// Starts the pool workers (once). Nested workers load the same wasm; a browser that cannot
+/// start them leaves the pool empty.
+fn ensure_pool() {
+    if POOL.with(|p| std::mem::replace(&mut p.borrow_mut().started, true)) {
+        return;
+    }
+    for i in 0..pool_size() {
+        let opts = WorkerOptions::new();
+        opts.set_type(WorkerType::Module);
+        let Ok(worker) = Worker::new_with_options("./worker.js", &opts) else { break };
+        let onmessage = Closure::<dyn FnMut(MessageEvent)>::new(move |ev: MessageEvent| on_pool_message(i, ev));
+        worker.set_onmessage(Some(onmessage.as_ref().unchecked_ref()));
+        onmessage.forget();
+        let onerror = Closure::<dyn FnMut(web_sys::Event)>::new(move |_e: web_sys::Event| on_pool_error());
+        worker.set_onerror(Some(onerror.as_ref().unchecked_ref()));
+        onerror.forget();
+        POOL.with(|p| p.borrow_mut().members.push(Member { worker, ready: false, busy: false, version: None }));
+    }
+}
+
+/// A pool worker died: the pool is dropped, the diagnosis in progress is answered with an error
+/// and later ones run here.
+fn on_pool_error() {
+    let job = POOL.with(|p| {
+        let mut p = p.borrow_mut();
+        for m in p.members.drain(..) {
+            m.worker.terminate();
+        }
+        p.job.take()
+    });
+    if let Some(job) = job {
+        post(&Response::Error {
+            id: job.id,
+            error: crate::InputError::new("diagnose", "a diagnosis worker stopped; run the diagnosis again"),
+        });
+    }
+}
+
+fn on_pool_message(member: usize, ev: MessageEvent) {
+    let msg: FromPool = match serde_wasm_bindgen::from_value(ev.data()) {
+        Ok(m) => m,
+        Err(e) => {
+            web_sys::console::error_1(&format!("worker: bad pool answer: {e}").into());
+            return;
+        }
+    };
+    match msg {
+        FromPool::Page(Response::Ready) => {
+            POOL.with(|p| {
+                if let Some(m) = p.borrow_mut().members.get_mut(member) {
+                    m.ready = true;
+                }
+            });
+        }
+        FromPool::Page(_) => {}
+        FromPool::Answer(PoolAnswer::Candidate { job, index, candidate }) => {
+            let progress = POOL.with(|p| {
+                let mut p = p.borrow_mut();
+                if let Some(m) = p.members.get_mut(member) {
+                    m.busy = false;
+                }
+                let j = p.job.as_mut().filter(|j| j.job == job)?;
+                let (done, all) = j.receive(index, *candidate);
+                Some((j.id, done, all, j.effect(index).to_string()))
+            });
+            if let Some((id, done, all, effect)) = progress {
+                let fraction = 0.95 * (0.1 + 0.85 * done as f64 / all as f64);
+                post(&Response::Progress { id, fraction, message: format!("fitted the model + {effect} ({done} of {all})") });
+            }
+            finish_if_done();
+        }
+        FromPool::Answer(PoolAnswer::Signature { job, signature }) => {
+            POOL.with(|p| {
+                let mut p = p.borrow_mut();
+                if let Some(m) = p.members.get_mut(member) {
+                    m.busy = false;
+                }
+                if let Some(j) = p.job.as_mut().filter(|j| j.job == job) {
+                    j.receive_signature(signature.map(|s| *s));
+                }
+            });
+            finish_if_done();
+        }
+        FromPool::Answer(PoolAnswer::Failed { job, error, .. }) => {
+            let id = POOL.with(|p| {
+                let mut p = p.borrow_mut();
+                if let Some(m) = p.members.get_mut(member) {
+                    m.busy = false;
+                }
+                p.job.take_if(|j| j.job == job).map(|j| j.id)
+            });
+            if let Some(id) = id {
+                post(&Response::Error { id, error });
+            }
+        }
+    }
+    dispatch();
+}
+
+/// Hands the next candidates to the idle, ready pool workers.
+fn dispatch() {
+    let version = STATE.with(|s| s.borrow().campaign_version);
+    // The campaign is copied only when an idle member lacks this version.
+    let needs = POOL.with(|p| p.borrow().members.iter().any(|m| m.ready && !m.busy && m.version != Some(version)));
+    let campaign = if needs { STATE.with(|s| s.borrow().campaign.clone()) } else { Default::default() };
+    POOL.with(|p| {
+        let mut p = p.borrow_mut();
+        let Pool { members, job, .. } = &mut *p;
+        let Some(job) = job.as_mut() else { return };
+        for m in members.iter_mut().filter(|m| m.ready && !m.busy) {
+            let send = (m.version != Some(version)).then_some(&campaign);
+            let Some(req) = job.next_request(send, version) else { break };
+            let Ok(v) = to_js(&req) else { continue };
+            if m.worker.post_message(&v).is_ok() {
+                m.busy = true;
+                m.version = Some(version);
+            }
+        }
+    });
+}
+
+fn finish_if_done() {
+    let job = POOL.with(|p| p.borrow_mut().job.take_if(|j| j.done()));
+    if let Some(job) = job {
+        let id = job.id;
+        let resp = STATE.with(|s| {
+            job.finish(&s.borrow().campaign, &mut |fraction, message| post(&Response::Progress { id, fraction, message: message.to_string() }))
+        });
+        post(&resp);
+    }
+}
+
+/// A `Diagnose` request when the pool has members: stage 1 here, the candidates to the pool.
+/// Returns the request back when there is no pool.
+fn spread(req: Request) -> Option<Request> {
+    if POOL.with(|p| p.borrow().members.is_empty()) {
+        return Some(req);
+    }
+    let id = req.id();
+    let job = POOL.with(|p| {
+        let mut p = p.borrow_mut();
+        p.next_job += 1;
+        p.next_job
+    });
+    let started = STATE.with(|s| {
+        SpreadDiagnosis::start(&s.borrow(), req, job, &mut |fraction, message| {
+            post(&Response::Progress { id, fraction, message: message.to_string() })
+        })
+    });
+    match started {
+        Ok(j) => {
+            post(&Response::Progress { id, fraction: 0.95 * 0.1, message: "fitting the model + each candidate on the worker pool".into() });
+            // A newer diagnosis supersedes an older one (the page drops its answer anyway).
+            POOL.with(|p| p.borrow_mut().job = Some(j));
+            dispatch();
+        }
+        Err(resp) => post(&resp),
+    }
+    None
 }
 
 pub fn start() {
     let onmessage = Closure::<dyn FnMut(MessageEvent)>::new(|ev: MessageEvent| {
-        let req: Request = match serde_wasm_bindgen::from_value(ev.data()) {
-            Ok(r) => r,
+        let req = match serde_wasm_bindgen::from_value::<Incoming>(ev.data()) {
+            Ok(Incoming::Page(r)) => r,
+            Ok(Incoming::Pool(r)) => {
+                let answer = STATE.with(|s| handle_pool(&mut s.borrow_mut(), r));
+                if let Ok(v) = to_js(&answer) {
+                    let _ = scope().post_message(&v);
+                }
+                return;
+            }
             Err(e) => {
                 web_sys::console::error_1(&format!("worker: bad request: {e}").into());
                 return;
             }
+        };
+        let loads = matches!(req, Request::MeasureFiles { .. } | Request::MeasureSample { .. });
+        let req = match req {
+            Request::Diagnose { .. } => match spread(req) {
+                Some(r) => r,
+                None => return,
+            },
+            r => r,
         };
         let id = req.id();
         let resp = STATE.with(|s| {
             handle(&mut s.borrow_mut(), req, &mut |fraction, message| post(&Response::Progress { id, fraction, message: message.to_string() }))
         });
         post(&resp);
+        // The pool starts with the first campaign, so it is ready by the first diagnosis.
+        if loads {
+            ensure_pool();
+        }
     });
     scope().set_onmessage(Some(onmessage.as_ref().unchecked_ref()));
     onmessage.forget();
     post(&Response::Ready);
 }
-

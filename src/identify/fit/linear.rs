@@ -1,0 +1,279 @@
+//! The parameters the force is linear in: basis columns on the fit grid and bounded linear
+//! least squares for them (variable projection: the LM in [`super::lm`] sees only the rest).
+use super::prepare::{simulate, Prepared};
+use crate::effects::{Kinematics, Law, Model};
+use nalgebra::{DMatrix, DVector};
+
+/// Which parameters are solved linearly (see module doc).
+pub fn linear_mask(model: &Model) -> Vec<bool> {
+    let conn = model.connection().is_some();
+    let read: Vec<&str> = model.effects().iter().flat_map(|e| e.reads().iter().copied()).collect();
+    let mut mask = Vec::new();
+    for e in model.effects() {
+        let lin = e.linear();
+        for (k, spec) in e.info().params.iter().enumerate() {
+            let l = lin.get(k).copied().unwrap_or(false)
+                && !read.contains(&spec.name)
+                && match e.law() {
+                    Law::Additive => true,
+                    Law::Device => !conn,
+                    Law::Link | Law::Lag => false,
+                };
+            mask.push(l);
+        }
+    }
+    mask
+}
+
+/// The fit-grid part of one solve: the model, its tests, the linear parameters and their
+/// bounds, the weighted targets, and the basis columns that never change (effects whose every
+/// parameter is linear, with no state and reading no other parameter: b·ẍ, C2·ẋ, C1·ẋ|ẋ|, …),
+/// computed once instead of at every residual evaluation.
+pub(super) struct Projector<'a> {
+    model: &'a Model,
+    tests: &'a [&'a Prepared],
+    pub lin: Vec<bool>,
+    lin_idx: Vec<usize>,
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+    pub y: Vec<f64>,
+    /// Per test, per linear parameter: its column before the lag (unweighted) if constant.
+    fixed_cols: Vec<Vec<Option<Vec<f64>>>>,
+}
+
+impl<'a> Projector<'a> {
+    pub fn new(model: &'a Model, tests: &'a [&'a Prepared]) -> Projector<'a> {
+        let lin = linear_mask(model);
+        let specs = model.param_specs();
+        let lin_idx: Vec<usize> = (0..lin.len()).filter(|&j| lin[j]).collect();
+        let lower = lin_idx.iter().map(|&j| specs[j].1.lower).collect();
+        let upper = lin_idx.iter().map(|&j| specs[j].1.upper).collect();
+        let y = tests.iter().flat_map(|s| s.fit.f.iter().zip(&s.fit.w).map(|(f, w)| f * w)).collect();
+        let mut p = Projector { model, tests, lin, lin_idx, lower, upper, y, fixed_cols: Vec::new() };
+        p.fixed_cols = p.constant_columns();
+        p
+    }
+
+    /// Columns of effects whose force, per unit of a linear parameter, depends on the
+    /// kinematics alone.
+    fn constant_columns(&self) -> Vec<Vec<Option<Vec<f64>>>> {
+        let model = self.model;
+        let offs = model.offsets();
+        let nl = self.lin_idx.len();
+        if model.connection().is_some() || nl == 0 {
+            return vec![vec![None; nl]; self.tests.len()];
+        }
+        let constant: Vec<bool> = model
+            .effects()
+            .iter()
+            .enumerate()
+            .map(|(ei, e)| {
+                let np = e.info().params.len();
+                matches!(e.law(), Law::Device | Law::Additive)
+                    && !e.has_state()
+                    && e.reads().is_empty()
+                    && (offs[ei]..offs[ei] + np).all(|j| self.lin[j])
+            })
+            .collect();
+        let owner = |j: usize| offs.iter().rposition(|&o| o <= j).expect("offset 0 exists");
+        let none: Vec<Option<Vec<f64>>> = vec![None; model.effects().len()];
+        self.tests
+            .iter()
+            .map(|s| {
+                let g = &s.fit;
+                self.lin_idx
+                    .iter()
+                    .map(|&j| {
+                        let ei = owner(j);
+                        constant[ei].then(|| {
+                            let mut q = vec![0.0; self.lin.len()];
+                            q[j] = 1.0;
+                            (0..g.len())
+                                .map(|i| {
+                                    let k = Kinematics { t: g.t[i] - g.t[0], x: g.x[i], v: g.v[i], a: g.a[i], f: s.freq };
+                                    model.effect_force(ei, &q, &k, &none, i)
+                                })
+                                .collect()
+                        })
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// Basis columns (one per linear parameter) and the rest, on the fit grid of every test,
+    /// weighted and concatenated, as the columns of a matrix.
+    fn parts(&self, p: &[f64]) -> (DMatrix<f64>, Vec<f64>) {
+        let (model, lin_idx) = (self.model, &self.lin_idx);
+        let total = self.y.len();
+        let mut cols = DMatrix::<f64>::zeros(total, lin_idx.len());
+        let mut rest = Vec::with_capacity(total);
+        let mut q = p.to_vec();
+        for &j in lin_idx {
+            q[j] = 0.0;
+        }
+        let offs = model.offsets().to_vec();
+        let conn = model.connection().is_some();
+        let mut row0 = 0;
+        for (ti, s) in self.tests.iter().enumerate() {
+            let g = &s.fit;
+            let n = g.len();
+            let mut r = vec![0.0; n];
+            let mut c = vec![vec![0.0; n]; lin_idx.len()];
+            if conn {
+                simulate(model, &q, s, false, &mut r);
+                for (ci, &j) in lin_idx.iter().enumerate() {
+                    // Only additive measurement parameters are linear here.
+                    let mut e = q.clone();
+                    e[j] = 1.0;
+                    let k = Kinematics::default();
+                    let (ei, _) = offs.iter().enumerate().rev().find(|(_, &o)| o <= j).unwrap();
+                    let val = model.effect_force(ei, &e, &k, &vec![None; model.effects().len()], 0);
+                    c[ci].iter_mut().for_each(|v| *v = val);
+                }
+            } else {
+                let states = model.states(&q, &g.t, &g.v);
+                let mut dr = vec![0.0; n]; // device part without linear parameters (delayed)
+                let mut delayed_col = vec![false; lin_idx.len()];
+                for (ei, e) in model.effects().iter().enumerate() {
+                    let np = e.info().params.len();
+                    let mine: Vec<(usize, usize)> =
+                        lin_idx.iter().enumerate().filter(|(_, &j)| j >= offs[ei] && j < offs[ei] + np).map(|(ci, &j)| (ci, j)).collect();
+                    let device = e.law() == Law::Device;
+                    for &(ci, _) in &mine {
+                        delayed_col[ci] = device;
+                    }
+                    if !mine.is_empty() && mine.iter().all(|&(ci, _)| self.fixed_cols[ti][ci].is_some()) {
+                        for &(ci, _) in &mine {
+                            c[ci].copy_from_slice(self.fixed_cols[ti][ci].as_ref().expect("checked"));
+                        }
+                        continue;
+                    }
+                    for i in 0..n {
+                        let k = Kinematics { t: g.t[i] - g.t[0], x: g.x[i], v: g.v[i], a: g.a[i], f: s.freq };
+                        if mine.is_empty() {
+                            let f = model.effect_force(ei, &q, &k, &states, i);
+                            if device {
+                                dr[i] += f;
+                            } else {
+                                r[i] += f;
+                            }
+                        } else {
+                            for &(ci, j) in &mine {
+                                q[j] = 1.0;
+                                c[ci][i] = model.effect_force(ei, &q, &k, &states, i);
+                                q[j] = 0.0;
+                            }
+                        }
+                    }
+                }
+                if model.delay(&q) != 0.0 || model.lowpass(&q) > 0.0 {
+                    model.apply_lag(&q, &g.t, &mut dr);
+                    for (ci, col) in c.iter_mut().enumerate() {
+                        if delayed_col[ci] {
+                            model.apply_lag(&q, &g.t, col);
+                        }
+                    }
+                }
+                r.iter_mut().zip(&dr).for_each(|(a, b)| *a += b);
+            }
+            rest.extend(r.iter().zip(&g.w).map(|(a, w)| a * w));
+            for (ci, col) in c.iter().enumerate() {
+                let mut dst = cols.view_mut((row0, ci), (n, 1));
+                dst.iter_mut().zip(col.iter().zip(&g.w)).for_each(|(d, (a, w))| *d = a * w);
+            }
+            row0 += n;
+        }
+        (cols, rest)
+    }
+
+    /// Projected residual at θ (linear entries replaced by their optimum): returns (θ, residual).
+    pub fn project(&self, theta: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let (cols, rest) = self.parts(theta);
+        let target = DVector::from_iterator(self.y.len(), self.y.iter().zip(&rest).map(|(a, b)| a - b));
+        let sol = bounded_lls(&cols, &target, &self.lower, &self.upper);
+        let mut th = theta.to_vec();
+        for (ci, &j) in self.lin_idx.iter().enumerate() {
+            th[j] = sol[ci];
+        }
+        let r = if sol.is_empty() { target } else { target - &cols * DVector::from_column_slice(&sol) };
+        (th, r.data.into())
+    }
+}
+
+/// Bounded linear least squares min |y − Φθ|², lower ≤ θ ≤ upper: Householder QR of the
+/// column-scaled free columns, an active set on the bounds (the worst violation is fixed at its
+/// bound, the rest solved again).
+fn bounded_lls(cols: &DMatrix<f64>, y: &DVector<f64>, lower: &[f64], upper: &[f64]) -> Vec<f64> {
+    let k = cols.ncols();
+    if k == 0 {
+        return Vec::new();
+    }
+    let scale: Vec<f64> = cols.column_iter().map(|c| c.norm()).collect();
+    // A column without influence (all zero) is held at 0: it would make the system singular.
+    let mut fixed: Vec<Option<f64>> = scale.iter().map(|s| (!(*s > 1e-300)).then_some(0.0)).collect();
+    for _ in 0..=k {
+        let free: Vec<usize> = (0..k).filter(|&i| fixed[i].is_none()).collect();
+        let mut vals: Vec<f64> = fixed.iter().map(|f| f.unwrap_or(0.0)).collect();
+        if !free.is_empty() {
+            let mut rhs = y.clone();
+            for (i, f) in fixed.iter().enumerate() {
+                if let Some(v) = f {
+                    if *v != 0.0 {
+                        rhs.axpy(-*v, &cols.column(i), 1.0);
+                    }
+                }
+            }
+            let nf = free.len();
+            let a = DMatrix::from_fn(cols.nrows(), nf, |r, c| cols[(r, free[c])] / scale[free[c]]);
+            let qr = a.qr();
+            let mut qty = rhs.clone();
+            qr.q_tr_mul(&mut qty);
+            let sol = qr.r().solve_upper_triangular(&qty.rows(0, nf).into_owned()).filter(|s| s.iter().all(|v| v.is_finite()));
+            match sol {
+                Some(sol) => {
+                    for (ii, &i) in free.iter().enumerate() {
+                        vals[i] = sol[ii] / scale[i];
+                    }
+                }
+                None => {
+                    // Rank deficient: the minimum-norm solution.
+                    let svd = DMatrix::from_fn(cols.nrows(), free.len(), |r, c| cols[(r, free[c])] / scale[free[c]]).svd(true, true);
+                    let sol = svd.solve(&rhs, 1e-13).unwrap_or_else(|_| DVector::zeros(free.len()));
+                    for (ii, &i) in free.iter().enumerate() {
+                        vals[i] = sol[ii] / scale[i];
+                    }
+                }
+            }
+        }
+        // Fix the worst violation of a bound (relative to the bounds' span) and solve again.
+        let mut worst: Option<(usize, f64, f64)> = None;
+        for i in 0..k {
+            if fixed[i].is_some() {
+                continue;
+            }
+            let viol = if vals[i] < lower[i] {
+                Some((lower[i] - vals[i], lower[i]))
+            } else if vals[i] > upper[i] {
+                Some((vals[i] - upper[i], upper[i]))
+            } else {
+                None
+            };
+            if let Some((d, at)) = viol {
+                let d = d / (upper[i] - lower[i]).abs().max(1e-300);
+                if worst.is_none_or(|w| d > w.1) {
+                    worst = Some((i, d, at));
+                }
+            }
+        }
+        match worst {
+            None => return vals,
+            Some((i, _, at)) => fixed[i] = Some(at),
+        }
+    }
+    (0..k).map(|i| fixed[i].unwrap_or(0.0)).collect()
+}
+
+pub(super) fn sq(r: &[f64]) -> f64 {
+    r.iter().map(|v| v * v).sum()
+}

@@ -1,0 +1,208 @@
+//! Levenberg–Marquardt over the nonlinear parameters (Marquardt's diagonal scaling,
+//! forward-difference Jacobian, bounds by projection, log scale for bounds spanning decades),
+//! the linear ones re-solved at every step ([`super::linear`]).
+use super::linear::{sq, Projector};
+use super::prepare::Prepared;
+use crate::effects::Model;
+use crate::identify::derivatives::solve_spd;
+use nalgebra::{DMatrix, DVector};
+
+
+/// Internal coordinate of a nonlinear parameter: log for positive bounds spanning ≥ 10×.
+#[derive(Clone, Copy)]
+struct Coord {
+    log: bool,
+    scale: f64,
+    lo: f64,
+    hi: f64,
+}
+
+impl Coord {
+    fn new(lower: f64, upper: f64) -> Coord {
+        let log = lower > 0.0 && upper / lower >= 10.0;
+        if log {
+            Coord { log, scale: 1.0, lo: lower.ln(), hi: upper.ln() }
+        } else {
+            let scale = (upper - lower).abs().max(1e-300);
+            Coord { log, scale, lo: lower / scale, hi: upper / scale }
+        }
+    }
+    fn to_z(&self, v: f64) -> f64 {
+        if self.log {
+            v.max(self.lo.exp()).ln()
+        } else {
+            v / self.scale
+        }
+    }
+    fn from_z(&self, z: f64) -> f64 {
+        let z = z.clamp(self.lo, self.hi);
+        if self.log {
+            z.exp()
+        } else {
+            z * self.scale
+        }
+    }
+}
+
+/// Outcome of one solve.
+#[derive(Clone, Debug)]
+pub struct Solution {
+    pub params: Vec<f64>,
+    pub rss: f64,
+    pub iterations: usize,
+    pub converged: bool,
+}
+
+/// Grid of trial values for a nonlinear parameter (multi-start).
+pub fn trial_values(lower: f64, upper: f64, prior: f64) -> Vec<f64> {
+    let mut v = vec![prior.clamp(lower, upper)];
+    if lower > 0.0 && upper / lower >= 10.0 {
+        let (a, b) = (lower.ln(), upper.ln());
+        v.extend((1..8).map(|k| (a + (b - a) * k as f64 / 8.0).exp()));
+    } else if lower < 0.0 && upper > 0.0 {
+        for f in [0.02, 0.05, 0.1, 0.2, 0.4] {
+            v.push(f * upper);
+            v.push(f * lower);
+        }
+    } else {
+        v.extend([1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3, 0.6].iter().map(|f| lower + f * (upper - lower)));
+    }
+    v
+}
+
+/// Fits `model` starting from `start`; `search` lists nonlinear parameters to scan over their
+/// trial values first (one at a time, others held), to avoid local minima.
+pub fn solve(model: &Model, tests: &[Prepared], start: &[f64], search: &[usize], max_iter: usize) -> Solution {
+    let refs: Vec<&Prepared> = tests.iter().collect();
+    solve_on(model, &refs, start, search, max_iter)
+}
+
+/// [`solve`] on a selection of tests (the held-out folds use it without copying the tests).
+pub fn solve_on(model: &Model, tests: &[&Prepared], start: &[f64], search: &[usize], max_iter: usize) -> Solution {
+    let proj = Projector::new(model, tests);
+    let lin = &proj.lin;
+    let specs = model.param_specs();
+    let nl: Vec<usize> = (0..start.len()).filter(|&j| !lin[j]).collect();
+    let mut theta: Vec<f64> = start.iter().enumerate().map(|(j, v)| v.clamp(specs[j].1.lower, specs[j].1.upper)).collect();
+    let (mut th, mut r) = proj.project(&theta);
+    let mut cost = sq(&r);
+    // Multi-start scan.
+    for &j in search {
+        if lin[j] {
+            continue;
+        }
+        let prior = theta[j];
+        for v in trial_values(specs[j].1.lower, specs[j].1.upper, prior) {
+            let mut trial = th.clone();
+            trial[j] = v;
+            let (t2, r2) = proj.project(&trial);
+            let c2 = sq(&r2);
+            if c2 < cost {
+                cost = c2;
+                th = t2;
+                r = r2;
+            }
+        }
+    }
+    theta = th;
+    if nl.is_empty() {
+        return Solution { params: theta, rss: cost, iterations: 1, converged: true };
+    }
+    let coords: Vec<Coord> = nl.iter().map(|&j| Coord::new(specs[j].1.lower, specs[j].1.upper)).collect();
+    let mut z: Vec<f64> = nl.iter().zip(&coords).map(|(&j, c)| c.to_z(theta[j])).collect();
+    let set = |theta: &mut Vec<f64>, z: &[f64]| {
+        for (k, &j) in nl.iter().enumerate() {
+            theta[j] = coords[k].from_z(z[k]);
+        }
+    };
+    let mut lambda = 1e-2;
+    let mut converged = false;
+    let mut iterations = 0;
+    let m = nl.len();
+    while iterations < max_iter {
+        iterations += 1;
+        // Forward-difference Jacobian of the projected residual; normal equations JᵀJ, Jᵀr.
+        let column = |k: usize| -> Vec<f64> {
+            let c = &coords[k];
+            let mut step = 1e-5 * z[k].abs().max(if c.log { 1.0 } else { 1e-3 });
+            if z[k] + step > c.hi {
+                step = -step;
+            }
+            let mut zt = z.clone();
+            zt[k] += step;
+            let mut t2 = theta.clone();
+            set(&mut t2, &zt);
+            let (_, r2) = proj.project(&t2);
+            r2.iter().zip(&r).map(|(a, b)| (a - b) / step).collect()
+        };
+        // Natively the columns are computed in parallel (each a full evaluation of the model).
+        #[cfg(not(target_arch = "wasm32"))]
+        let cols: Vec<Vec<f64>> = {
+            use rayon::prelude::*;
+            (0..m).into_par_iter().map(column).collect()
+        };
+        #[cfg(target_arch = "wasm32")]
+        let cols: Vec<Vec<f64>> = (0..m).map(column).collect();
+        let jac = DMatrix::from_fn(r.len(), m, |i, k| cols[k][i]);
+        let rv = DVector::from_column_slice(&r);
+        let a = jac.tr_mul(&jac);
+        let g = jac.tr_mul(&rv);
+        let mut improved = false;
+        for _ in 0..12 {
+            let mut aa = a.clone();
+            let mut frozen = vec![false; m];
+            for i in 0..m {
+                aa[(i, i)] += lambda * a[(i, i)].max(1e-12 * (1.0 + a.diagonal().max()));
+                // A parameter at a bound whose descent points outward stays there this step.
+                let c = &coords[i];
+                let desc = -g[i];
+                if (z[i] <= c.lo + 1e-12 && desc < 0.0) || (z[i] >= c.hi - 1e-12 && desc > 0.0) {
+                    frozen[i] = true;
+                }
+            }
+            for i in 0..m {
+                if frozen[i] {
+                    for j in 0..m {
+                        aa[(i, j)] = 0.0;
+                        aa[(j, i)] = 0.0;
+                    }
+                    aa[(i, i)] = 1.0;
+                }
+            }
+            let rhs = DVector::from_iterator(m, (0..m).map(|i| if frozen[i] { 0.0 } else { -g[i] }));
+            let Some(dz) = solve_spd(&aa, &rhs) else {
+                lambda *= 10.0;
+                continue;
+            };
+            let zn: Vec<f64> = (0..m).map(|k| (z[k] + dz[k]).clamp(coords[k].lo, coords[k].hi)).collect();
+            let mut t2 = theta.clone();
+            set(&mut t2, &zn);
+            let (t3, r3) = proj.project(&t2);
+            let c3 = sq(&r3);
+            if c3.is_finite() && c3 < cost {
+                let rel = (cost - c3) / cost.max(1e-300);
+                let small_step = (0..m).all(|k| (zn[k] - z[k]).abs() <= 1e-8 * (1.0 + z[k].abs()));
+                z = zn;
+                theta = t3;
+                r = r3;
+                cost = c3;
+                lambda = (lambda / 3.0).max(1e-9);
+                improved = true;
+                if rel < 1e-7 || small_step {
+                    converged = true;
+                }
+                break;
+            }
+            lambda *= 4.0;
+            if lambda > 1e12 {
+                break;
+            }
+        }
+        if !improved || converged {
+            converged = true;
+            break;
+        }
+    }
+    Solution { params: theta, rss: cost, iterations, converged }
+}
+

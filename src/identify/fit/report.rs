@@ -1,0 +1,227 @@
+//! What a solved model is worth: all-sample errors per test, standard errors, warnings, the
+//! noise floor, effective sample count and the leave-one-test-out (held-out) errors.
+use super::linear::sq;
+use super::lm::{solve_on, Solution};
+use super::prepare::{model_force, Prepared};
+use super::CORRELATION_WARNING;
+use crate::effects::Model;
+use crate::identify::{verdict, Correlation, FitReport, ParamFit, TestFit};
+use nalgebra::{DMatrix, DVector};
+
+/// Effective number of independent residuals: Σ n·(1 − ρ1)/(1 + ρ1) per test (AR(1)).
+pub fn effective_samples(res: &[Vec<f64>]) -> f64 {
+    res.iter()
+        .map(|r| {
+            let n = r.len() as f64;
+            let m = r.iter().sum::<f64>() / n;
+            let c0: f64 = r.iter().map(|v| (v - m).powi(2)).sum();
+            let c1: f64 = r.windows(2).map(|w| (w[0] - m) * (w[1] - m)).sum();
+            let rho = if c0 > 0.0 { (c1 / c0).clamp(0.0, 0.999) } else { 0.0 };
+            n * (1.0 - rho) / (1.0 + rho)
+        })
+        .sum::<f64>()
+        .max(1.0)
+}
+
+/// Force amplitude (paper, Fig. 5): half the spread between the 0.5 % and 99.5 % points of the
+/// force over whole cycles (robust to sensor noise and single spikes; the same reading is
+/// applied to measured and model force).
+pub fn force_amplitude(f: &[f64], rate: f64, freq: f64) -> f64 {
+    let per = (rate / freq).round().max(2.0) as usize;
+    let n = if f.len() >= per { (f.len() / per) * per } else { f.len() };
+    let mut s: Vec<f64> = f[..n].to_vec();
+    s.sort_by(|a, b| a.total_cmp(b));
+    let q = |p: f64| s[((n - 1) as f64 * p).round() as usize];
+    0.5 * (q(0.995) - q(0.005))
+}
+
+/// LM iterations of each leave-one-test-out refit (started from the full fit; parameters the
+/// force is linear in are re-solved exactly at every step).
+pub const HELDOUT_ITERATIONS: usize = 6;
+
+/// Leave one test out: each test predicted by the model refitted to the others, started from
+/// `sol` (no multi-start). Fills `heldout_nrmse` of the report and of each test; NaN with one
+/// test. (A one-step linearisation was tried and rejected: for links and transitions it was
+/// off by 10–600×.)
+pub fn add_heldout(model: &Model, tests: &[Prepared], sol: &Solution, rep: &mut FitReport) {
+    if tests.len() < 2 {
+        return;
+    }
+    let fold = |k: usize| -> (f64, f64) {
+        let others: Vec<&Prepared> = tests.iter().enumerate().filter(|(i, _)| *i != k).map(|(_, s)| s).collect();
+        let s = solve_on(model, &others, &sol.params, &[], HELDOUT_ITERATIONS);
+        let t = &tests[k];
+        let f = &model_force(model, &s.params, std::slice::from_ref(t), true)[0];
+        let g = &t.full;
+        let r: f64 = (0..g.len()).map(|i| (g.w[i] * (g.f[i] - f[i])).powi(2)).sum();
+        let ff: f64 = (0..g.len()).map(|i| (g.w[i] * g.f[i]).powi(2)).sum();
+        (if r.is_finite() { r } else { f64::INFINITY }, ff)
+    };
+    #[cfg(not(target_arch = "wasm32"))]
+    let held: Vec<(f64, f64)> = {
+        use rayon::prelude::*;
+        (0..tests.len()).into_par_iter().map(fold).collect()
+    };
+    #[cfg(target_arch = "wasm32")]
+    let held: Vec<(f64, f64)> = (0..tests.len()).map(fold).collect();
+    for (t, (r, ff)) in rep.tests.iter_mut().zip(&held) {
+        t.heldout_nrmse = (r / ff.max(1e-300)).sqrt();
+    }
+    rep.heldout_nrmse = (held.iter().map(|h| h.0).sum::<f64>() / held.iter().map(|h| h.1).sum::<f64>().max(1e-300)).sqrt();
+}
+
+/// Full report of a solved model: all-sample errors, per test, standard errors, warnings,
+/// the noise floor by cycles and by high-pass (held-out errors: [`add_heldout`]).
+pub fn report(model: &Model, tests: &[Prepared], sol: &Solution) -> FitReport {
+    let p = &sol.params;
+    let specs = model.param_specs();
+    let full = model_force(model, p, tests, true);
+    let (mut ss_res, mut ss_f) = (0.0, 0.0);
+    let mut test_fits = Vec::new();
+    let b_eff = model.param_names().iter().position(|n| *n == "b").map(|i| p[i]).unwrap_or(0.0);
+    let c_eff = model.param_names().iter().position(|n| *n == "c2").map(|i| p[i]).unwrap_or(0.0);
+    for (s, fm) in tests.iter().zip(&full) {
+        let g = &s.full;
+        let r: f64 = (0..g.len()).map(|i| (g.w[i] * (g.f[i] - fm[i])).powi(2)).sum();
+        let ff: f64 = (0..g.len()).map(|i| (g.w[i] * g.f[i]).powi(2)).sum();
+        ss_res += r;
+        ss_f += ff;
+        let n = g.w.iter().map(|w| w * w).sum::<f64>().max(1.0);
+        let floor_var = s.noise_force.powi(2) + (b_eff * s.gain_a * s.noise_x).powi(2) + (c_eff * s.gain_v * s.noise_x).powi(2);
+        let a_meas = force_amplitude(&s.full.f, s.rate, s.freq);
+        let a_model = force_amplitude(fm, s.rate, s.freq);
+        test_fits.push(TestFit {
+            file: s.file.clone(),
+            nrmse: (r / ff.max(1e-300)).sqrt(),
+            amplitude_error: (a_model - a_meas).abs() / a_meas.max(1e-300),
+            rms_residual: (r / n).sqrt(),
+            noise_floor: floor_var.sqrt(),
+            amplitude_measured: a_meas,
+            amplitude_model: a_model,
+            heldout_nrmse: f64::NAN,
+            freq: s.freq,
+            samples: n as usize,
+            window: 2 * s.half_width + 1,
+        });
+    }
+    // Jacobian of the full model on the (weighted) fit grid, all parameters, for standard errors.
+    let full_res: Vec<Vec<f64>> =
+        full.iter().zip(tests).map(|(fm, s)| (0..fm.len()).map(|i| s.full.w[i] * (s.full.f[i] - fm[i])).collect()).collect();
+    let n_all: usize = test_fits.iter().map(|t| t.samples).sum();
+    let n_fit: usize = tests.iter().map(|s| s.fit.len()).sum();
+    let n_eff = effective_samples(&full_res);
+    let np = p.len();
+    let weighted = |fm: &[Vec<f64>]| -> Vec<f64> {
+        fm.iter()
+            .zip(tests)
+            .flat_map(|(fm, s)| s.fit.f.iter().zip(fm).zip(&s.fit.w).map(|((a, b), w)| (a - b) * w).collect::<Vec<_>>())
+            .collect()
+    };
+    let base = weighted(&model_force(model, p, tests, false));
+    let column = |j: usize| -> Vec<f64> {
+        let (lo, hi) = (specs[j].1.lower, specs[j].1.upper);
+        let mut h = 1e-6 * p[j].abs().max(1e-6 * (hi - lo).abs()).max(1e-12);
+        if p[j] + h > hi {
+            h = -h;
+        }
+        let mut q = p.clone();
+        q[j] += h;
+        let col = weighted(&model_force(model, &q, tests, false));
+        col.iter().zip(&base).map(|(a, b)| -(a - b) / h).collect()
+    };
+    #[cfg(not(target_arch = "wasm32"))]
+    let cols: Vec<Vec<f64>> = {
+        use rayon::prelude::*;
+        (0..np).into_par_iter().map(column).collect()
+    };
+    #[cfg(target_arch = "wasm32")]
+    let cols: Vec<Vec<f64>> = (0..np).map(column).collect();
+    let jac = DMatrix::from_fn(base.len(), np, |i, j| cols[j][i]);
+    let jtj = jac.tr_mul(&jac);
+    let rss_fit = sq(&base);
+    // Residual variance per sample; correlated residuals inflate the variance by n/n_eff.
+    let s2_per_sample = ss_res / (n_all as f64 - np as f64).max(1.0) * (n_all as f64 / n_eff);
+    // Scale to unit diagonal before inverting (parameters differ by 10 decades).
+    let d = DVector::from_iterator(np, (0..np).map(|i| jtj[(i, i)].sqrt().max(1e-300)));
+    let dinv = DMatrix::from_diagonal(&d.map(|v| 1.0 / v));
+    let scaled = &dinv * &jtj * &dinv + DMatrix::<f64>::identity(np, np) * 1e-12;
+    let inv = scaled.clone().cholesky().map(|c| c.inverse()).or_else(|| scaled.try_inverse());
+    let mut warnings = Vec::new();
+    let mut correlations = Vec::new();
+    let mut se = vec![f64::NAN; np];
+    let names = model.param_names();
+    if let Some(inv) = &inv {
+        for i in 0..np {
+            let v = inv[(i, i)] / (d[i] * d[i]) * s2_per_sample;
+            se[i] = v.max(0.0).sqrt();
+        }
+        for i in 0..np {
+            for k in i + 1..np {
+                let r = inv[(i, k)] / (inv[(i, i)] * inv[(k, k)]).sqrt();
+                if r.abs() > CORRELATION_WARNING && jtj[(i, i)] > 0.0 && jtj[(k, k)] > 0.0 {
+                    correlations.push(Correlation { a: names[i].to_string(), b: names[k].to_string(), r });
+                    warnings.push(format!(
+                        "{} and {} are correlated at {:+.3}: these data cannot tell them apart well (one can trade for the other)",
+                        names[i], names[k], r
+                    ));
+                }
+            }
+        }
+    }
+    let prior = model.prior(&model.channel().derived);
+    let mut params = Vec::new();
+    for j in 0..np {
+        let (eff, spec) = specs[j];
+        let at_bound =
+            (p[j] - spec.lower).abs() <= 1e-9 * (spec.upper - spec.lower) || (p[j] - spec.upper).abs() <= 1e-9 * (spec.upper - spec.lower);
+        if jtj[(j, j)] <= 1e-300 * (1.0 + rss_fit) {
+            warnings.push(format!("{} ({eff}) has no influence on these data and is not identified", spec.name));
+        } else if at_bound && spec.lower != 0.0 {
+            warnings.push(format!("{} ({eff}) sits at its bound {}", spec.name, p[j]));
+        }
+        params.push(ParamFit {
+            name: spec.name.to_string(),
+            effect: eff.to_string(),
+            unit: spec.unit.to_string(),
+            value: p[j],
+            std_error: se[j],
+            prior: prior[j],
+            lower: spec.lower,
+            upper: spec.upper,
+            at_bound,
+        });
+    }
+    if model.contains("inertance") {
+        warnings.push(
+            "b includes any moving mass of the fixture and rod end: on force–displacement data it cannot be told apart from inertance"
+                .into(),
+        );
+    }
+    let samples = n_all;
+    // Noise floor: cycle-to-cycle variation of this fit's residual, high-pass as cross-check.
+    let highpass: Vec<f64> = test_fits.iter().map(|t| t.noise_floor).collect();
+    let res = verdict::residuals(tests, &full);
+    let (noise, _) = verdict::noise_floor(tests, &res, &highpass);
+    for (t, tn) in test_fits.iter_mut().zip(&noise.tests) {
+        t.noise_floor = tn.sigma();
+    }
+    let heldout_nrmse = f64::NAN; // filled by `add_heldout` where it is wanted
+    FitReport {
+        effects: model.ids().iter().map(|s| s.to_string()).collect(),
+        params,
+        nrmse: (ss_res / ss_f.max(1e-300)).sqrt(),
+        noise_floor: noise.nrmse,
+        heldout_nrmse,
+        noise,
+        rss: ss_res,
+        samples,
+        fit_samples: n_fit,
+        effective_samples: n_eff,
+        fit_rss: rss_fit,
+        iterations: sol.iterations,
+        converged: sol.converged,
+        tests: test_fits,
+        correlations,
+        warnings,
+    }
+}
