@@ -84,3 +84,39 @@ fn scenario_round_trips_through_the_url_in_wasm() {
     assert!(notices.is_empty());
     assert_eq!(back, s);
 }
+
+/// The diagnosis spread over pool workers (stage 1 here, each task answered by `handle_pool`
+/// in its own worker state, stage 3 here) answers exactly what the single-thread `Diagnose`
+/// does, on a short SYNTHETIC campaign with a custom candidate.
+#[wasm_bindgen_test]
+fn diagnosis_spread_over_the_pool_equals_the_single_thread_one() {
+    use inerter_lab::web::protocol::{handle_pool, PoolAnswer, SpreadDiagnosis};
+    let campaign = inerter_lab::identify::samples::custom(Some("stribeck"), &[("fs", 650.0), ("vs", 0.004)], 500.0, 0.3, (5.0, 1e-6), 11);
+    let req = |id| Request::Diagnose {
+        id,
+        effects: "paper".into(),
+        customs: vec!["gas=k*x+k3*x^3, k3~1e7".into()],
+        geometry: inerter_lab::inerter::Geometry::default(),
+    };
+    let mut state = WorkerState { campaign: campaign.clone(), ..WorkerState::default() };
+    let single = inerter_lab::web::protocol::handle(&mut state, req(1), &mut |_, _| {});
+    let mut job = SpreadDiagnosis::start(&mut state, req(1), 7, &mut |_, _| {}).unwrap_or_else(|_| panic!("start"));
+    // Two pool workers, tasks handed out in turn; the first gets the campaign with its first task.
+    let mut pool = [WorkerState::default(), WorkerState::default()];
+    let mut k = 0;
+    while let Some(task) = job.next_request(if k < 2 { Some(&campaign) } else { None }, state.campaign_version) {
+        match handle_pool(&mut pool[k % 2], task) {
+            Some(PoolAnswer::Candidate { index, candidate, .. }) => {
+                job.receive(index, *candidate);
+            }
+            Some(PoolAnswer::Signature { signature, .. }) => job.receive_signature(signature.map(|s| *s)),
+            other => panic!("unexpected answer {:?}", other.map(|_| ())),
+        }
+        k += 1;
+    }
+    assert!(job.done());
+    let spread = job.finish(&campaign, &mut |_, _| {});
+    let (Response::Diagnosis { diagnosis: a, .. }, Response::Diagnosis { diagnosis: b, .. }) = (&single, &spread) else { panic!("not diagnoses") };
+    assert!(a.candidates.iter().any(|c| c.effect == "gas"));
+    assert_eq!(serde_json::to_string(a).unwrap(), serde_json::to_string(b).unwrap());
+}

@@ -155,7 +155,8 @@ impl DiagnosisBase {
         Ok(DiagnosisBase::from_prepared(tests, model, geometry, progress))
     }
 
-    fn from_prepared(tests: Vec<Prepared>, model: &Model, geometry: Option<&Geometry>, progress: &mut dyn FnMut(f64, &str)) -> DiagnosisBase {
+    /// [`DiagnosisBase::new`] on tests already prepared ([`fit::prepare`] of the campaign).
+    pub fn from_prepared(tests: Vec<Prepared>, model: &Model, geometry: Option<&Geometry>, progress: &mut dyn FnMut(f64, &str)) -> DiagnosisBase {
         let model = with_geometry(model, geometry);
         progress(0.05, "fitting the current model");
         let sol = solve_from_prior(&model, &tests);
@@ -167,7 +168,12 @@ impl DiagnosisBase {
     /// The base of a fit made elsewhere (`fit` from [`DiagnosisBase::new`] on the same campaign
     /// and model): the same tests, forces and checks, without fitting again.
     pub fn from_fit(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>, fit: FitReport) -> DiagnosisBase {
-        DiagnosisBase::with_tests(with_geometry(model, geometry), fit::prepare(campaign), fit)
+        DiagnosisBase::from_fit_prepared(fit::prepare(campaign), model, geometry, fit)
+    }
+
+    /// [`DiagnosisBase::from_fit`] on tests already prepared.
+    pub fn from_fit_prepared(tests: Vec<Prepared>, model: &Model, geometry: Option<&Geometry>, fit: FitReport) -> DiagnosisBase {
+        DiagnosisBase::with_tests(with_geometry(model, geometry), tests, fit)
     }
 
     fn with_tests(model: Model, tests: Vec<Prepared>, fit: FitReport) -> DiagnosisBase {

@@ -5,7 +5,7 @@ use crate::car::{self, audit::Audit, CarMetrics, InerterLaw, Limits, Psd, Suspen
 use crate::effects::Model;
 use crate::optimize::car_problem::{self, CarOptimization, CarProblem};
 use crate::optimize::{Evaluation, OptResult, Problem};
-use crate::identify::{self, diagnose::DiagnosisBase, samples::SampleInfo, verdict::Signature, Campaign, Candidate, DiagnosticPlots, Diagnosis, FitReport};
+use crate::identify::{self, diagnose::DiagnosisBase, fit::Prepared, samples::SampleInfo, verdict::Signature, Campaign, Candidate, DiagnosticPlots, Diagnosis, FitReport};
 use crate::inerter::{ChannelFlow, Derived, Geometry};
 use crate::scenario::{CarSettings, Scenario};
 use crate::InputError;
@@ -93,6 +93,18 @@ pub struct WorkerState {
     pub problem: Option<(u32, CarProblem)>,
     /// A pool worker's copy of the diagnosis base of job `.0` (rebuilt once per job).
     pub pool_base: Option<(u32, DiagnosisBase)>,
+    /// The campaign prepared for fitting (derivatives, thinning), for `campaign_version`.
+    pub prepared: Option<(u32, Vec<Prepared>)>,
+}
+
+impl WorkerState {
+    /// The campaign's prepared tests, computed once per campaign version.
+    pub fn prepared(&mut self) -> Vec<Prepared> {
+        if self.prepared.as_ref().map(|(v, _)| *v) != Some(self.campaign_version) {
+            self.prepared = Some((self.campaign_version, identify::fit::prepare(&self.campaign)));
+        }
+        self.prepared.as_ref().expect("set above").1.clone()
+    }
 }
 
 /// What the diagnosing worker asks of its pool workers: stage 2 of a diagnosis, one task at a
@@ -101,6 +113,9 @@ pub struct WorkerState {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum PoolRequest {
+    /// The campaign of `version`, sent to every pool worker when it is loaded: the worker
+    /// prepares it at once (no answer), so a diagnosis finds its derivatives ready.
+    Campaign { version: u32, campaign: Campaign },
     DiagnoseCandidate {
         job: u32,
         index: usize,
@@ -125,9 +140,16 @@ pub enum PoolAnswer {
     Failed { job: u32, index: usize, error: InputError },
 }
 
-/// Answers one [`PoolRequest`] (pure, like [`handle`]).
-pub fn handle_pool(state: &mut WorkerState, req: PoolRequest) -> PoolAnswer {
-    match req {
+/// Answers one [`PoolRequest`] (pure, like [`handle`]); None for `Campaign`.
+pub fn handle_pool(state: &mut WorkerState, req: PoolRequest) -> Option<PoolAnswer> {
+    Some(match req {
+        PoolRequest::Campaign { version, campaign } => {
+            state.campaign = campaign;
+            state.campaign_version = version;
+            state.pool_base = None;
+            let _ = state.prepared();
+            return None;
+        }
         PoolRequest::DiagnoseCandidate { job, index, candidate, campaign, version, effects, customs, geometry, base } => {
             if let Some(c) = campaign {
                 state.campaign = c;
@@ -136,14 +158,15 @@ pub fn handle_pool(state: &mut WorkerState, req: PoolRequest) -> PoolAnswer {
                 state.pool_base = None;
             }
             if state.campaign_version != version {
-                return PoolAnswer::Failed { job, index, error: InputError::new("diagnose", "the pool worker holds another campaign") };
+                return Some(PoolAnswer::Failed { job, index, error: InputError::new("diagnose", "the pool worker holds another campaign") });
             }
             if state.pool_base.as_ref().map(|(j, _)| *j) != Some(job) {
                 let model = match Model::parse_with(&effects, &customs) {
                     Ok(m) => m.with_geometry(&geometry),
-                    Err(error) => return PoolAnswer::Failed { job, index, error },
+                    Err(error) => return Some(PoolAnswer::Failed { job, index, error }),
                 };
-                state.pool_base = Some((job, DiagnosisBase::from_fit(&state.campaign, &model, Some(&geometry), base)));
+                let tests = state.prepared();
+                state.pool_base = Some((job, DiagnosisBase::from_fit_prepared(tests, &model, Some(&geometry), base)));
             }
             let b = &state.pool_base.as_ref().expect("set above").1;
             match candidate {
@@ -151,7 +174,7 @@ pub fn handle_pool(state: &mut WorkerState, req: PoolRequest) -> PoolAnswer {
                 None => PoolAnswer::Signature { job, signature: b.signature().map(Box::new) },
             }
         }
-    }
+    })
 }
 
 /// A diagnosis spread over pool workers: stage 1 (the base fit) where it starts, the candidates
@@ -174,13 +197,16 @@ pub struct SpreadDiagnosis {
 
 impl SpreadDiagnosis {
     /// Stage 1 of a `Request::Diagnose`; Err is the page's answer (bad input).
-    pub fn start(state: &WorkerState, req: Request, job: u32, progress: &mut dyn FnMut(f64, &str)) -> Result<SpreadDiagnosis, Response> {
+    pub fn start(state: &mut WorkerState, req: Request, job: u32, progress: &mut dyn FnMut(f64, &str)) -> Result<SpreadDiagnosis, Response> {
         let Request::Diagnose { id, effects, customs, geometry } = req else {
             return Err(Response::Error { id: req.id(), error: InputError::new("diagnose", "not a diagnosis request") });
         };
         let err = |error| Response::Error { id, error };
         let model = model_inputs(state, &effects, &customs, &geometry).map_err(err)?;
-        let base = DiagnosisBase::checked(&state.campaign, &model, Some(&geometry), &mut |f, m| progress(0.95 * f, m)).map_err(err)?;
+        progress(0.0, "deriving velocity and acceleration");
+        let tests = state.prepared();
+        identify::check_prepared(&tests, &model).map_err(err)?;
+        let base = DiagnosisBase::from_prepared(tests, &model, Some(&geometry), &mut |f, m| progress(0.95 * f, m));
         let ids = base.candidates();
         let slots = vec![None; ids.len()];
         // An adequate model reads no signature (nothing to hand out).

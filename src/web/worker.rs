@@ -120,6 +120,7 @@ fn on_pool_message(member: usize, ev: MessageEvent) {
                     m.ready = true;
                 }
             });
+            send_campaign();
         }
         FromPool::Page(_) => {}
         FromPool::Answer(PoolAnswer::Candidate { job, index, candidate }) => {
@@ -164,6 +165,26 @@ fn on_pool_message(member: usize, ev: MessageEvent) {
         }
     }
     dispatch();
+}
+
+/// Sends the loaded campaign to the pool workers that lack its version (ready or not: a
+/// worker not yet ready gets it when it is).
+fn send_campaign() {
+    let (campaign, version) = STATE.with(|s| {
+        let s = s.borrow();
+        (s.campaign.clone(), s.campaign_version)
+    });
+    if campaign.tests.is_empty() {
+        return;
+    }
+    let Ok(v) = to_js(&PoolRequest::Campaign { version, campaign }) else { return };
+    POOL.with(|p| {
+        for m in p.borrow_mut().members.iter_mut().filter(|m| m.ready && m.version != Some(version)) {
+            if m.worker.post_message(&v).is_ok() {
+                m.version = Some(version);
+            }
+        }
+    });
 }
 
 /// Hands the next candidates to the idle, ready pool workers.
@@ -212,7 +233,7 @@ fn spread(req: Request) -> Option<Request> {
         p.next_job
     });
     let started = STATE.with(|s| {
-        SpreadDiagnosis::start(&s.borrow(), req, job, &mut |fraction, message| {
+        SpreadDiagnosis::start(&mut s.borrow_mut(), req, job, &mut |fraction, message| {
             post(&Response::Progress { id, fraction, message: message.to_string() })
         })
     });
@@ -234,7 +255,7 @@ pub fn start() {
             Ok(Incoming::Page(r)) => r,
             Ok(Incoming::Pool(r)) => {
                 let answer = STATE.with(|s| handle_pool(&mut s.borrow_mut(), r));
-                if let Ok(v) = to_js(&answer) {
+                if let Some(Ok(v)) = answer.map(|a| to_js(&a)) {
                     let _ = scope().post_message(&v);
                 }
                 return;
@@ -244,7 +265,6 @@ pub fn start() {
                 return;
             }
         };
-        let loads = matches!(req, Request::MeasureFiles { .. } | Request::MeasureSample { .. });
         let req = match req {
             Request::Diagnose { .. } => match spread(req) {
                 Some(r) => r,
@@ -257,9 +277,11 @@ pub fn start() {
             handle(&mut s.borrow_mut(), req, &mut |fraction, message| post(&Response::Progress { id, fraction, message: message.to_string() }))
         });
         post(&resp);
-        // The pool starts with the first campaign, so it is ready by the first diagnosis.
-        if loads {
+        // The pool starts with the first campaign and prepares each campaign as it is loaded,
+        // so it is ready by the first diagnosis.
+        if matches!(resp, Response::Campaign { .. }) {
             ensure_pool();
+            send_campaign();
         }
     });
     scope().set_onmessage(Some(onmessage.as_ref().unchecked_ref()));
