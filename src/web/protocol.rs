@@ -192,6 +192,8 @@ pub struct SpreadDiagnosis {
     slots: Vec<Option<Candidate>>,
     /// The residual's signature: None while out, Some(None) when the model needs none.
     signature: Option<Option<Signature>>,
+    /// Whether the signature is a task (handed out first).
+    signature_task: bool,
     handed: usize,
 }
 
@@ -210,14 +212,15 @@ impl SpreadDiagnosis {
         let ids = base.candidates();
         let slots = vec![None; ids.len()];
         // An adequate model reads no signature (nothing to hand out).
-        let signature = (!base.needs_signature()).then_some(None);
-        Ok(SpreadDiagnosis { id, job, effects, customs, geometry, base, ids, slots, signature, handed: 0 })
+        let signature_task = base.needs_signature();
+        let signature = (!signature_task).then_some(None);
+        Ok(SpreadDiagnosis { id, job, effects, customs, geometry, base, ids, slots, signature, signature_task, handed: 0 })
     }
 
     /// The next task to hand out (the signature first: it takes as long as a slow candidate),
     /// with the campaign if that worker lacks `version`.
     pub fn next_request(&mut self, campaign: Option<&Campaign>, version: u32) -> Option<PoolRequest> {
-        let sig = usize::from(self.signature.is_none());
+        let sig = usize::from(self.signature_task);
         if self.handed >= self.ids.len() + sig {
             return None;
         }
