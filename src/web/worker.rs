@@ -214,7 +214,9 @@ fn finish_if_done() {
     if let Some(job) = job {
         let id = job.id;
         let resp = STATE.with(|s| {
-            job.finish(&s.borrow().campaign, &mut |fraction, message| post(&Response::Progress { id, fraction, message: message.to_string() }))
+            job.finish(&s.borrow().campaign, &mut |fraction, message| {
+                post(&Response::Progress { id, fraction, message: message.to_string() })
+            })
         });
         post(&resp);
     }
@@ -274,7 +276,9 @@ pub fn start() {
         };
         let id = req.id();
         let resp = STATE.with(|s| {
-            handle(&mut s.borrow_mut(), req, &mut |fraction, message| post(&Response::Progress { id, fraction, message: message.to_string() }))
+            handle(&mut s.borrow_mut(), req, &mut |fraction, message| {
+                post(&Response::Progress { id, fraction, message: message.to_string() })
+            })
         });
         post(&resp);
         // The pool starts with the first campaign and prepares each campaign as it is loaded,

@@ -211,7 +211,7 @@ fn bounded_lls(cols: &DMatrix<f64>, y: &DVector<f64>, lower: &[f64], upper: &[f6
     }
     let scale: Vec<f64> = cols.column_iter().map(|c| c.norm()).collect();
     // A column without influence (all zero) is held at 0: it would make the system singular.
-    let mut fixed: Vec<Option<f64>> = scale.iter().map(|s| (!(*s > 1e-300)).then_some(0.0)).collect();
+    let mut fixed: Vec<Option<f64>> = scale.iter().map(|s| (s.is_nan() || *s <= 1e-300).then_some(0.0)).collect();
     for _ in 0..=k {
         let free: Vec<usize> = (0..k).filter(|&i| fixed[i].is_none()).collect();
         let mut vals: Vec<f64> = fixed.iter().map(|f| f.unwrap_or(0.0)).collect();

@@ -7,7 +7,6 @@ use crate::effects::Model;
 use crate::identify::derivatives::solve_spd;
 use nalgebra::{DMatrix, DVector};
 
-
 /// Internal coordinate of a nonlinear parameter: log for positive bounds spanning ≥ 10×.
 #[derive(Clone, Copy)]
 struct Coord {
@@ -27,14 +26,14 @@ impl Coord {
             Coord { log, scale, lo: lower / scale, hi: upper / scale }
         }
     }
-    fn to_z(&self, v: f64) -> f64 {
+    fn to_z(self, v: f64) -> f64 {
         if self.log {
             v.max(self.lo.exp()).ln()
         } else {
             v / self.scale
         }
     }
-    fn from_z(&self, z: f64) -> f64 {
+    fn value(self, z: f64) -> f64 {
         let z = z.clamp(self.lo, self.hi);
         if self.log {
             z.exp()
@@ -112,7 +111,7 @@ pub fn solve_on(model: &Model, tests: &[&Prepared], start: &[f64], search: &[usi
     let mut z: Vec<f64> = nl.iter().zip(&coords).map(|(&j, c)| c.to_z(theta[j])).collect();
     let set = |theta: &mut Vec<f64>, z: &[f64]| {
         for (k, &j) in nl.iter().enumerate() {
-            theta[j] = coords[k].from_z(z[k]);
+            theta[j] = coords[k].value(z[k]);
         }
     };
     let mut lambda = 1e-2;
@@ -205,4 +204,3 @@ pub fn solve_on(model: &Model, tests: &[&Prepared], start: &[f64], search: &[usi
     }
     Solution { params: theta, rss: cost, iterations, converged }
 }
-

@@ -18,7 +18,9 @@ pub mod report;
 pub use super::derivatives::{Differentiator, SavitzkyGolay};
 pub use linear::linear_mask;
 pub use lm::{solve, trial_values, Solution};
-pub use prepare::{model_force, prepare, prepare_one, prepare_one_with, prepare_with, Prepared, Series, REVERSAL_BAND, RUN_IN, RUN_IN_HARMONICS};
+pub use prepare::{
+    model_force, prepare, prepare_one, prepare_one_with, prepare_with, Prepared, Series, REVERSAL_BAND, RUN_IN, RUN_IN_HARMONICS,
+};
 pub use report::{add_heldout, effective_samples, force_amplitude, report, HELDOUT_ITERATIONS};
 
 pub const FIT_MAX_SAMPLES: usize = 4000;

@@ -107,7 +107,7 @@ fn harmonic_continuation(t: &[f64], x: &[f64], freq: f64, rate: f64, times: &[f6
         if c == 0 {
             1.0
         } else {
-            let k = ((c + 1) / 2) as f64;
+            let k = c.div_ceil(2) as f64;
             if c % 2 == 1 {
                 (k * w * tt).cos()
             } else {
@@ -283,4 +283,3 @@ pub fn model_force(model: &Model, p: &[f64], tests: &[Prepared], full: bool) -> 
         })
         .collect()
 }
-
