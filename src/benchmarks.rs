@@ -12,6 +12,27 @@ pub struct BenchResult {
     pub count: f64,
     pub seconds: f64,
     pub per_second: f64,
+    /// A number the workload computed (sum of forces, RMS, objective, …): native and wasm must
+    /// agree on it within [`CHECKSUM_TOLERANCE`] (same work, same result).
+    pub checksum: f64,
+}
+
+/// What one workload returns: how much work it did and a number summarising its result.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Outcome {
+    pub count: f64,
+    pub checksum: f64,
+}
+
+/// Relative tolerance between the native and the wasm checksum of a workload. Both run the
+/// same Rust code; they differ only where a libm differs (glibc natively, Rust's libm port in
+/// wasm32: sin, cos, exp, ln within 1 ulp), and those last-bit differences stay far below 1e-9
+/// after summation over the workload.
+pub const CHECKSUM_TOLERANCE: f64 = 1e-9;
+
+/// Whether two checksums agree within [`CHECKSUM_TOLERANCE`] (relative, floor 1e-300).
+pub fn checksums_agree(a: f64, b: f64) -> bool {
+    a == b || (a - b).abs() <= CHECKSUM_TOLERANCE * a.abs().max(b.abs()).max(1e-300)
 }
 
 /// Seconds since an arbitrary start: `Instant` natively, `performance.now()`-free fallback on
@@ -31,48 +52,48 @@ impl Clock for NativeClock {
 }
 
 /// Simulates the whole paper protocol `reps` times; returns samples produced.
-pub fn bench_protocol(reps: usize) -> f64 {
+pub fn bench_protocol(reps: usize) -> Outcome {
     let model = Model::parse("paper").unwrap();
     let params = model.prior(&Geometry::default().derive().unwrap());
     let mut samples = 0usize;
+    let mut sum = 0.0;
     for r in 0..reps {
         for p in protocol::paper_protocol() {
             let rec = bench::simulate(&p.test, &model, &params, &Noise { force: 2.0, displacement: 1e-6, seed: r as u64 }).unwrap();
             samples += rec.t.len();
+            sum += rec.force.iter().map(|f| f.abs()).sum::<f64>();
         }
     }
-    samples as f64
+    Outcome { count: samples as f64, checksum: sum }
 }
 
 /// Evaluates the paper's force law `n` times; returns n (the sum is kept alive).
-pub fn bench_force_model(n: usize) -> f64 {
+pub fn bench_force_model(n: usize) -> Outcome {
     let model = Model::parse("paper").unwrap();
     let params = model.prior(&Geometry::default().derive().unwrap());
     let mut acc = 0.0;
     for i in 0..n {
         let t = i as f64 * 1e-3;
         let k = Kinematics { t, x: 0.01 * t.sin(), v: 0.05 * t.cos(), a: -0.5 * t.sin(), f: 1.0 };
-        acc += model.force(&params, &k);
+        acc += model.force(&params, &k).abs();
     }
-    std::hint::black_box(acc);
-    n as f64
+    Outcome { count: n as f64, checksum: std::hint::black_box(acc) }
 }
 
 /// One serial optimiser run on a cheap test function (solver + runner + cache cost per
 /// design, no physics): pop 100, 200·scale generations; returns designs asked for.
-pub fn bench_optimizer(algo: crate::optimize::Algo, scale: f64) -> f64 {
+pub fn bench_optimizer(algo: crate::optimize::Algo, scale: f64) -> Outcome {
     use crate::optimize::{functions::TestFunction, Control, OptimizeSettings, Problem, Progress, Serial};
     let f = TestFunction::rastrigin(3);
     let s = OptimizeSettings { algo, gens: (200.0 * scale).ceil() as usize, ..Default::default() };
     let mut runner = s.runner(&f.bounds()).unwrap();
     let r = runner.run(&f, &Serial, &mut |_: &Progress| Control::Continue, &|| 0.0);
-    std::hint::black_box(r.objective);
-    r.requested as f64
+    Outcome { count: r.requested as f64, checksum: std::hint::black_box(r.objective) }
 }
 
 /// A serial QGA run on the car problem (eqs. 23–24; pop 20, 10·scale generations, 5-s
 /// record): returns the car evaluations actually run (cache misses).
-pub fn bench_car_optimization(scale: f64) -> f64 {
+pub fn bench_car_optimization(scale: f64) -> Outcome {
     use crate::optimize::{car_problem::CarProblem, Control, OptimizeSettings, Problem, Progress, Serial};
     let mut sc = crate::car::CarScenario::default();
     sc.duration = 5.0;
@@ -80,40 +101,56 @@ pub fn bench_car_optimization(scale: f64) -> f64 {
     let s = OptimizeSettings { pop: 20, gens: (10.0 * scale).ceil() as usize, ..Default::default() };
     let mut runner = s.runner(&p.bounds()).unwrap();
     let r = runner.run(&p, &Serial, &mut |_: &Progress| Control::Continue, &|| 0.0);
-    std::hint::black_box(r.objective);
-    r.evaluations as f64
+    Outcome { count: r.evaluations as f64, checksum: std::hint::black_box(r.objective) }
 }
 
 /// Full car, nonlinear (paper inerter, stick–slip), initial design, literal road: RK4 steps of
 /// 40·scale 25-s evaluations on one road (generated once per call, ≈ 1 % of the time).
-pub fn bench_car_steps(scale: f64) -> f64 {
+pub fn bench_car_steps(scale: f64) -> Outcome {
     let sc = crate::car::CarScenario::default();
     let road = crate::car::Road::generate(&sc);
     let n = (40.0 * scale).ceil() as usize;
     let mut steps = 0u64;
+    let mut sum = 0.0;
     for _ in 0..n {
         let m = crate::car::evaluate(&sc, &road, &crate::car::SuspensionDesign::INITIAL).unwrap();
-        std::hint::black_box(m.rms.heave);
+        sum += std::hint::black_box(m.rms.heave);
         steps += m.steps;
     }
-    steps as f64
+    Outcome { count: steps as f64, checksum: sum }
 }
 
 /// One 25-s evaluation of the nonlinear car, road generation included; returns evaluations.
-pub fn bench_car_evaluation(scale: f64) -> f64 {
+pub fn bench_car_evaluation(scale: f64) -> Outcome {
     let n = (20.0 * scale).ceil() as usize;
+    let mut sum = 0.0;
     for k in 0..n {
         let mut sc = crate::car::CarScenario::default();
         sc.road.seed = k as u64;
         let road = crate::car::Road::generate(&sc);
         let m = crate::car::evaluate(&sc, &road, &crate::car::SuspensionDesign::INITIAL).unwrap();
-        std::hint::black_box(m.rms.heave);
+        sum += std::hint::black_box(m.rms.heave);
     }
-    n as f64
+    Outcome { count: n as f64, checksum: sum }
+}
+
+/// The diagnosis of a synthetic 10-test campaign (Table 1 device with Stribeck friction, the
+/// paper protocol at 1 kHz): returns samples diagnosed; checksum = the base fit's RSS.
+pub fn bench_diagnosis(scale: f64) -> Outcome {
+    use crate::identify::samples::{custom, DISPLACEMENT_NOISE, FORCE_NOISE};
+    let reps = scale.ceil().max(1.0) as usize;
+    let c = custom(Some("stribeck"), &[("fs", 650.0), ("vs", 0.004)], 1000.0, 1.85, (FORCE_NOISE, DISPLACEMENT_NOISE), 21);
+    let model = Model::parse("paper").expect("paper model");
+    let mut sum = 0.0;
+    for _ in 0..reps {
+        let d = crate::identify::diagnose(&c, &model, None, &mut |_, _| {});
+        sum += std::hint::black_box(d.fit.rss);
+    }
+    Outcome { count: (c.samples() * reps) as f64, checksum: sum }
 }
 
 /// Workload list: (name, unit, function of scale → count).
-pub fn workloads() -> Vec<(&'static str, &'static str, fn(f64) -> f64)> {
+pub fn workloads() -> Vec<(&'static str, &'static str, fn(f64) -> Outcome)> {
     vec![
         ("bench simulator, paper protocol", "samples", |s| bench_protocol((5.0 * s).ceil() as usize)),
         ("force model, eq. 14", "evaluations", |s| bench_force_model((5.0e6 * s) as usize)),
@@ -123,7 +160,7 @@ pub fn workloads() -> Vec<(&'static str, &'static str, fn(f64) -> f64)> {
         ("GA ask/tell overhead, Rastrigin 3-D, pop 100", "designs", |s| bench_optimizer(crate::optimize::Algo::Ga, s)),
         ("DE ask/tell overhead, Rastrigin 3-D, pop 100", "designs", |s| bench_optimizer(crate::optimize::Algo::De, s)),
         ("QGA car optimisation, pop 20, 5-s road, serial", "car evaluations", bench_car_optimization),
-        ("diagnosis, 10-test campaign at 1 kHz (~120k samples)", "samples", crate::identify::samples::bench_diagnosis),
+        ("diagnosis, 10-test campaign at 1 kHz (~120k samples)", "samples", bench_diagnosis),
     ]
 }
 
@@ -132,9 +169,9 @@ pub fn run_with(clock: &dyn Clock, scale: f64) -> Vec<BenchResult> {
         .into_iter()
         .map(|(name, unit, f)| {
             let t0 = clock.now();
-            let count = f(scale);
+            let Outcome { count, checksum } = f(scale);
             let seconds = clock.now() - t0;
-            BenchResult { name: name.into(), unit: unit.into(), count, seconds, per_second: count / seconds.max(1e-12) }
+            BenchResult { name: name.into(), unit: unit.into(), count, seconds, per_second: count / seconds.max(1e-12), checksum }
         })
         .collect()
 }

@@ -33,7 +33,20 @@ pub fn handle_request(request: JsValue) -> Result<JsValue, JsValue> {
 /// the caller times the call.
 #[wasm_bindgen]
 pub fn benchmark_workload(index: usize, scale: f64) -> f64 {
-    crate::benchmarks::workloads().get(index).map(|w| (w.2)(scale)).unwrap_or(f64::NAN)
+    benchmark_run(index, scale)[0]
+}
+
+/// As [`benchmark_workload`], returning `[count, checksum]` (the checksum is compared with the
+/// native run's, see [`crate::benchmarks::CHECKSUM_TOLERANCE`]).
+#[wasm_bindgen]
+pub fn benchmark_run(index: usize, scale: f64) -> Vec<f64> {
+    match crate::benchmarks::workloads().get(index) {
+        Some(w) => {
+            let o = (w.2)(scale);
+            vec![o.count, o.checksum]
+        }
+        None => vec![f64::NAN, f64::NAN],
+    }
 }
 
 #[wasm_bindgen]

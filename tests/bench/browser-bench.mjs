@@ -2,13 +2,20 @@
 // first computed inertance) in Chromium and Firefox; then, in Chromium, the library's
 // workloads in wasm on the page thread, the full diagnosis of a 10-test campaign in the
 // worker, and a paper-size optimisation on the worker pool.
-// Usage: node tests/bench/browser-bench.mjs DIST [--quick] [--first-b-only]
+// Usage: node tests/bench/browser-bench.mjs DIST [--quick] [--first-b-only] [--workloads-only] [--out FILE]
+// --out FILE: also writes the figures as one JSON object (first_b, chromium workloads with
+// their checksums, page diagnosis and optimisation wall times).
+import { writeFileSync } from 'node:fs';
 import { chromium } from '../e2e/node_modules/playwright-core/index.mjs';
 import puppeteer from '../e2e/node_modules/puppeteer-core/lib/puppeteer/puppeteer-core.js';
 import { serve } from '../e2e/serve.mjs';
 
 const dist = process.argv[2] || 'dist';
 const quick = process.argv.includes('--quick');
+const outAt = process.argv.indexOf('--out');
+const outFile = outAt > 0 ? process.argv[outAt + 1] : null;
+const out = { first_b: {}, chromium: { results: [] }, page: {} };
+const save = () => { if (outFile) writeFileSync(outFile, JSON.stringify(out, null, 1) + '\n'); };
 const server = await serve(dist, 0);
 const base = `http://127.0.0.1:${server.address().port}/`;
 const chromiumArgs = ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync'];
@@ -37,11 +44,13 @@ async function firstB(engine, newProfile, loads = 5) {
   }
   const f = (xs) => (median(xs) / 1000).toFixed(3);
   const over = median(cold) > 1000 ? '  OVER THE 1 s BUDGET' : '';
+  out.first_b[engine.toLowerCase()] = { cold_s: median(cold) / 1000, warm_s: median(warm) / 1000, loads };
   console.log(`first b in ${engine.padEnd(8)}: ${f(cold)} s cold, ${f(warm)} s warm (median of ${loads}; cold ${cold.map((x) => (x / 1000).toFixed(2)).join(' ')})${over}`);
   return median(cold);
 }
-console.log('== first b: navigation to the first computed b (budget 1 s) ==');
-{
+const workloadsOnly = process.argv.includes('--workloads-only');
+if (!workloadsOnly) {
+  console.log('== first b: navigation to the first computed b (budget 1 s) ==');
   const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: chromiumArgs });
   await firstB('Chromium', async () => {
     const ctx = await browser.newContext();
@@ -57,7 +66,7 @@ console.log('== first b: navigation to the first computed b (budget 1 s) ==');
     return { page: { goto: (u) => page.goto(u), reload: () => page.reload(), evaluate: (f) => page.evaluate(f), waitForFunction: (f, o) => page.waitForFunction(f, o) }, close: () => ff.close() };
   });
 }
-if (process.argv.includes('--first-b-only')) { server.close(); process.exit(0); }
+if (process.argv.includes('--first-b-only')) { save(); server.close(); process.exit(0); }
 
 const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: chromiumArgs });
 const page = await browser.newPage();
@@ -69,28 +78,36 @@ const rows = await page.evaluate(async () => {
   return lab.benchmark_names().map((entry, i) => {
     const [name, unit] = entry.split('|');
     const t0 = performance.now();
-    const count = lab.benchmark_workload(i, 1);
+    const [count, checksum] = lab.benchmark_run(i, 1);
     const s = (performance.now() - t0) / 1000;
-    return { name, unit, count, s };
+    return { name, unit, count, s, checksum };
   });
 });
+out.chromium.results = rows.map((r) => ({ name: r.name, unit: r.unit, count: r.count, seconds: r.s, per_second: r.count / r.s, checksum: r.checksum }));
 console.log('== wasm in Chromium (page thread), same workloads as bench-suite ==');
 for (const r of rows) console.log(`${r.name.padEnd(48)} ${(r.count / r.s).toExponential(3).padStart(10)}  ${r.unit}/s  (${r.count} in ${r.s.toFixed(3)} s)`);
+if (workloadsOnly) { await browser.close(); save(); server.close(); process.exit(0); }
 
 await open('v=1&section=measure&measure.sample=mystery-a');
 await page.waitForFunction(() => document.getElementById('fit-nrmse').textContent !== '—', null, { timeout: 120000 });
 let t0 = Date.now();
 await page.click('[data-testid="diagnose-run"]');
 await page.waitForFunction(() => document.getElementById('diagnose-verdict').textContent.length > 0 && !document.getElementById('diagnose-run').disabled, null, { timeout: 300000 });
-console.log(`diagnosis of mystery-a (10 tests, ${await page.evaluate(() => document.getElementById('measure-status').textContent || '')}) in the worker: ${((Date.now() - t0) / 1000).toFixed(2)} s`);
+const diagSeconds = (Date.now() - t0) / 1000;
+out.page.diagnosis = { sample: 'mystery-a', seconds: diagSeconds, verdict: await page.textContent('#diagnose-verdict') };
+console.log(`diagnosis of mystery-a (10 tests, ${await page.evaluate(() => document.getElementById('measure-status').textContent || '')}) in the worker: ${out.page.diagnosis.seconds.toFixed(2)} s`);
 
 const size = quick ? 'optimize.pop=20&optimize.gens=10' : 'optimize.pop=100&optimize.gens=200';
 await open(`v=1&section=optimize&${size}&optimize.recheck=0`);
 t0 = Date.now();
 await page.click('[data-testid="optimize-run"]');
 await page.waitForSelector('#optimize-result:not([hidden])', { timeout: 900000 });
+const optSeconds = (Date.now() - t0) / 1000;
 const status = await page.textContent('#optimize-status');
-console.log(`optimisation ${size.replaceAll('optimize.', '')} (25-s road, ${await page.textContent('#optimize-workers')} pool workers): ${((Date.now() - t0) / 1000).toFixed(1)} s wall; ${status}`);
+const [pop, gens] = quick ? [20, 10] : [100, 200];
+out.page.optimisation = { pop, gens, seconds: optSeconds, workers: Number(await page.textContent('#optimize-workers')), j: await page.textContent('#optimize-j') };
+console.log(`optimisation ${size.replaceAll('optimize.', '')} (25-s road, ${await page.textContent('#optimize-workers')} pool workers): ${optSeconds.toFixed(1)} s wall; ${status}`);
 console.log(`  best k1 ${await page.textContent('#optimize-k1')}, k2 ${await page.textContent('#optimize-k2')}, c ${await page.textContent('#optimize-c')}, J ${await page.textContent('#optimize-j')}`);
 await browser.close();
 server.close();
+save();

@@ -1,0 +1,62 @@
+// Merges one `./lab bench` run into one table (default) or one JSON object (--json): native,
+// Node and Chromium rates per workload side by side with native/wasm ratios and a check that
+// each workload's checksum agrees with native's; the page's diagnosis and optimisation wall
+// times against the CLI's; .wasm sizes.
+// Usage: node tests/bench/report.mjs DIR [--json]   (DIR holds native.json, node.json,
+// browser.json, native-e2e.json, sizes.json written by ./lab bench)
+import { existsSync, readFileSync } from 'node:fs';
+import path from 'node:path';
+
+const dir = process.argv[2];
+const read = (f) => (existsSync(path.join(dir, f)) ? JSON.parse(readFileSync(path.join(dir, f), 'utf8')) : null);
+const native = read('native.json');
+const node = read('node.json');
+const browser = read('browser.json');
+const e2e = read('native-e2e.json');
+const sizes = read('sizes.json');
+// Same as benchmarks::CHECKSUM_TOLERANCE (relative).
+const TOL = native?.checksum_tolerance ?? 1e-9;
+const agree = (a, b) => a === b || Math.abs(a - b) <= TOL * Math.max(Math.abs(a), Math.abs(b), 1e-300);
+
+const find = (set, name) => set?.results?.find((r) => r.name === name) ?? null;
+const workloads = (native?.results ?? []).map((n) => {
+  const w = find(node, n.name);
+  const c = find(browser?.chromium, n.name);
+  const side = (r) => (r ? { per_second: r.per_second, seconds: r.seconds, count: r.count, checksum: r.checksum,
+    ratio: n.per_second / r.per_second, checksum_agrees: agree(n.checksum, r.checksum) } : null);
+  return { name: n.name, unit: n.unit, native: { per_second: n.per_second, seconds: n.seconds, count: n.count, checksum: n.checksum },
+    node: side(w), chromium: side(c) };
+});
+const wall = (what) => {
+  const p = browser?.page?.[what];
+  const n = e2e?.[what];
+  return p || n ? { page_s: p?.seconds ?? null, native_s: n?.seconds ?? null, ratio: p && n ? p.seconds / n.seconds : null,
+    ...(what === 'optimisation' ? { pop: n?.pop ?? p?.pop, gens: n?.gens ?? p?.gens, page_workers: p?.workers ?? null } : { sample: 'mystery-a' }) } : null;
+};
+const mismatches = workloads.flatMap((w) => ['node', 'chromium'].filter((h) => w[h] && !w[h].checksum_agrees).map((h) => `${w.name} (${h})`));
+const out = {
+  checksum_tolerance: TOL,
+  workloads,
+  page: { diagnosis: wall('diagnosis'), optimisation: wall('optimisation') },
+  first_b: browser?.first_b ?? null,
+  wasm: sizes,
+  checksum_mismatches: mismatches,
+};
+if (process.argv.includes('--json')) {
+  process.stdout.write(JSON.stringify(out, null, 1) + '\n');
+} else {
+  const e = (x) => (x == null ? '—' : x.toExponential(2));
+  const r = (x) => (x == null ? '—' : `${x.toFixed(2)}x`);
+  const ok = (s) => (s == null ? '' : s.checksum_agrees ? '' : ' ≠');
+  console.log('\n== inerter-lab bench: one run, rates in units/s; ratio = native rate / wasm rate ==');
+  console.log(`${'workload'.padEnd(54)} ${'native'.padStart(9)} ${'node'.padStart(9)} ${'chromium'.padStart(9)} ${'n/node'.padStart(7)} ${'n/chr'.padStart(7)}`);
+  for (const w of workloads) {
+    console.log(`${w.name.padEnd(54)} ${e(w.native.per_second).padStart(9)} ${e(w.node?.per_second).padStart(9)} ${e(w.chromium?.per_second).padStart(9)} ${(r(w.node?.ratio) + ok(w.node)).padStart(7)} ${(r(w.chromium?.ratio) + ok(w.chromium)).padStart(7)}`);
+  }
+  for (const [k, v] of Object.entries(out.page)) {
+    if (v) console.log(`${('page ' + k + (k === 'optimisation' ? ` ${v.pop}x${v.gens}` : ' of mystery-a') + ' (wall, s)').padEnd(54)} ${(v.native_s?.toFixed(2) ?? '—').padStart(9)} ${''.padStart(9)} ${(v.page_s?.toFixed(2) ?? '—').padStart(9)} ${''.padStart(7)} ${r(v.ratio).padStart(7)}  (page/native)`);
+  }
+  if (sizes) console.log(`dist .wasm: ${sizes.raw_bytes} bytes, ${sizes.gzip_bytes} gzipped (wasm-opt -O${sizes.wasm_opt})`);
+  console.log(mismatches.length ? `CHECKSUMS DIFFER from native beyond ${TOL} (relative): ${mismatches.join('; ')}` : `checksums: every wasm result agrees with native within ${TOL} (relative)`);
+}
+process.exit(mismatches.length ? 1 : 0);
