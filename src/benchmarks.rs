@@ -74,7 +74,8 @@ pub fn bench_force_model(n: usize) -> Outcome {
     let mut acc = 0.0;
     for i in 0..n {
         let t = i as f64 * 1e-3;
-        let k = Kinematics { t, x: 0.01 * t.sin(), v: 0.05 * t.cos(), a: -0.5 * t.sin(), f: 1.0 };
+        let (s, c) = crate::numerics::sin_cos(t);
+        let k = Kinematics { t, x: 0.01 * s, v: 0.05 * c, a: -0.5 * s, f: 1.0 };
         acc += model.force(&params, &k).abs();
     }
     Outcome { count: n as f64, checksum: std::hint::black_box(acc) }
@@ -164,9 +165,11 @@ pub fn workloads() -> Vec<(&'static str, &'static str, fn(f64) -> Outcome)> {
     ]
 }
 
-pub fn run_with(clock: &dyn Clock, scale: f64) -> Vec<BenchResult> {
+/// Runs the workloads whose name contains `only` (all for ""), timed by `clock`.
+pub fn run_with(clock: &dyn Clock, scale: f64, only: &str) -> Vec<BenchResult> {
     workloads()
         .into_iter()
+        .filter(|w| w.0.contains(only))
         .map(|(name, unit, f)| {
             let t0 = clock.now();
             let Outcome { count, checksum } = f(scale);
@@ -177,6 +180,6 @@ pub fn run_with(clock: &dyn Clock, scale: f64) -> Vec<BenchResult> {
 }
 
 #[cfg(not(target_arch = "wasm32"))]
-pub fn run_all(scale: f64) -> Vec<BenchResult> {
-    run_with(&NativeClock(std::time::Instant::now()), scale)
+pub fn run_all(scale: f64, only: &str) -> Vec<BenchResult> {
+    run_with(&NativeClock(std::time::Instant::now()), scale, only)
 }

@@ -12,6 +12,7 @@ pub mod effects;
 pub mod history;
 pub mod identify;
 pub mod inerter;
+pub mod numerics;
 pub mod optimize;
 pub mod plot;
 pub mod run;

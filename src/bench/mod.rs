@@ -110,7 +110,10 @@ impl BenchTest {
     pub fn kinematics(&self, t: f64) -> (f64, f64, f64) {
         let w = 2.0 * PI * self.freq;
         match self.wave {
-            Wave::Sine => (self.amp * (w * t).sin(), self.amp * w * (w * t).cos(), -self.amp * w * w * (w * t).sin()),
+            Wave::Sine => {
+                let (s, c) = crate::numerics::sin_cos(w * t);
+                (self.amp * s, self.amp * w * c, -self.amp * w * w * s)
+            }
             Wave::Triangle => triangle(self.amp, self.freq, t),
         }
     }

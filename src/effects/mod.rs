@@ -577,9 +577,26 @@ impl Model {
         let states = self.states(params, t, v);
         match self.connection() {
             None => {
-                let t0 = t[0];
-                for i in 0..n {
-                    out[i] = self.device_force(params, &Kinematics { t: t[i] - t0, x: x[i], v: v[i], a: a[i], f: test.freq }, &states, i);
+                // Effect by effect over the whole test (the sum per sample in the order of
+                // `device_force`, so the same bits): what does not change along the test
+                // (law, parameter slice, dependencies, state series) is looked up once.
+                let (t, x, v, a, out) = (&t[..n], &x[..n], &v[..n], &a[..n], &mut out[..n]);
+                out.fill(0.0);
+                let mut buf = [0.0; 4];
+                for (j, e) in self.effects.iter().enumerate() {
+                    match e.law() {
+                        Law::Device => {}
+                        Law::Link | Law::Lag | Law::Additive => continue,
+                    }
+                    let o = self.offs[j];
+                    let p = &params[o..o + e.info().params.len()];
+                    let nd = self.dep_values(j, params, &mut buf);
+                    let state = states[j].as_deref().map(|s| &s[..n]);
+                    for i in 0..n {
+                        let k = Kinematics { t: t[i] - t[0], x: x[i], v: v[i], a: a[i], f: test.freq };
+                        let cx = self.ctx(&buf, nd, state.map_or(0.0, |s| s[i]));
+                        out[i] += e.force(p, &k, &cx);
+                    }
                 }
             }
             Some((conn, o)) => {
@@ -750,7 +767,8 @@ fn solve_monotone(r: impl Fn(f64) -> (f64, f64), w0: f64, span: f64) -> f64 {
 pub const FRICTION_SMOOTHING_SPEED: f64 = 1e-4;
 
 pub fn smooth_sign(v: f64) -> f64 {
-    (v / FRICTION_SMOOTHING_SPEED).tanh()
+    // Identical to tanh(v/v_s); the libm call is skipped where it is ±1 (|v| > 1.9 mm/s).
+    crate::numerics::tanh(v / FRICTION_SMOOTHING_SPEED)
 }
 
 #[cfg(test)]
