@@ -2,7 +2,7 @@
 // first computed inertance) in Chromium and Firefox; then, in Chromium, the library's
 // workloads in wasm on the page thread, the full diagnosis of a 10-test campaign in the
 // worker, and a paper-size optimisation on the worker pool.
-// Usage: node tests/bench/browser-bench.mjs DIST [--quick] [--first-b-only] [--workloads-only] [--out FILE]
+// Usage: node tests/bench/browser-bench.mjs DIST [--quick] [--first-b-only] [--workloads-only [--only NAME-REGEX]] [--out FILE]
 // --out FILE: also writes the figures as one JSON object (first_b, chromium workloads with
 // their checksums, page diagnosis and optimisation wall times).
 import { writeFileSync } from 'node:fs';
@@ -49,6 +49,8 @@ async function firstB(engine, newProfile, loads = 5) {
   return median(cold);
 }
 const workloadsOnly = process.argv.includes('--workloads-only');
+const onlyAt = process.argv.indexOf('--only');
+const only = onlyAt > 0 ? process.argv[onlyAt + 1] : '';
 if (!workloadsOnly) {
   console.log('== first b: navigation to the first computed b (budget 1 s) ==');
   const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: chromiumArgs });
@@ -73,16 +75,16 @@ const page = await browser.newPage();
 const open = async (hash) => { await page.goto(base + '#' + hash); await page.waitForSelector('#app[data-ready="1"]'); };
 
 await open('v=1');
-const rows = await page.evaluate(async () => {
+const rows = await page.evaluate(async (only) => {
   const lab = await import('./inerter-lab.js');
-  return lab.benchmark_names().map((entry, i) => {
+  return lab.benchmark_names().map((entry, i) => [entry, i]).filter(([e]) => new RegExp(only).test(e)).map(([entry, i]) => {
     const [name, unit] = entry.split('|');
     const t0 = performance.now();
     const [count, checksum] = lab.benchmark_run(i, 1);
     const s = (performance.now() - t0) / 1000;
     return { name, unit, count, s, checksum };
   });
-});
+}, only);
 out.chromium.results = rows.map((r) => ({ name: r.name, unit: r.unit, count: r.count, seconds: r.s, per_second: r.count / r.s, checksum: r.checksum }));
 console.log('== wasm in Chromium (page thread), same workloads as bench-suite ==');
 for (const r of rows) console.log(`${r.name.padEnd(48)} ${(r.count / r.s).toExponential(3).padStart(10)}  ${r.unit}/s  (${r.count} in ${r.s.toFixed(3)} s)`);

@@ -2,7 +2,7 @@
 // `inerter-lab bench-suite`, see src/benchmarks.rs), loading the very module the page ships
 // (DIST/inerter-lab_bg.wasm through its web glue), and writes one JSON object on stdout:
 // { target: "node", results: [{ name, unit, count, seconds, per_second, checksum }] }.
-// Usage: node tests/bench/node-bench.mjs DIST [SCALE] [NAME-SUBSTRING]  (the last: only those workloads)
+// Usage: node tests/bench/node-bench.mjs DIST [SCALE] [NAME-REGEX]  (the last: only those workloads)
 import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import { pathToFileURL } from 'node:url';
@@ -12,7 +12,7 @@ const scale = Number(process.argv[3] || 1);
 const only = process.argv[4] || '';
 const lab = await import(pathToFileURL(path.join(dist, 'inerter-lab.js')).href);
 await lab.default({ module_or_path: readFileSync(path.join(dist, 'inerter-lab_bg.wasm')) });
-const results = lab.benchmark_names().map((entry, i) => [entry, i]).filter(([e]) => e.includes(only)).map(([entry, i]) => {
+const results = lab.benchmark_names().map((entry, i) => [entry, i]).filter(([e]) => new RegExp(only).test(e)).map(([entry, i]) => {
   const [name, unit] = entry.split('|');
   const t0 = performance.now();
   const [count, checksum] = lab.benchmark_run(i, scale);
