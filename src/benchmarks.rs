@@ -96,8 +96,7 @@ pub fn bench_optimizer(algo: crate::optimize::Algo, scale: f64) -> Outcome {
 /// record): returns the car evaluations actually run (cache misses).
 pub fn bench_car_optimization(scale: f64) -> Outcome {
     use crate::optimize::{car_problem::CarProblem, Control, OptimizeSettings, Problem, Progress, Serial};
-    let mut sc = crate::car::CarScenario::default();
-    sc.duration = 5.0;
+    let sc = crate::car::CarScenario { duration: 5.0, ..Default::default() };
     let p = CarProblem::new(&sc).unwrap();
     let s = OptimizeSettings { pop: 20, gens: (10.0 * scale).ceil() as usize, ..Default::default() };
     let mut runner = s.runner(&p.bounds()).unwrap();
@@ -150,8 +149,11 @@ pub fn bench_diagnosis(scale: f64) -> Outcome {
     Outcome { count: (c.samples() * reps) as f64, checksum: sum }
 }
 
-/// Workload list: (name, unit, function of scale → count).
-pub fn workloads() -> Vec<(&'static str, &'static str, fn(f64) -> Outcome)> {
+/// One workload: (name, unit, function of scale → count and checksum).
+pub type Workload = (&'static str, &'static str, fn(f64) -> Outcome);
+
+/// Workload list.
+pub fn workloads() -> Vec<Workload> {
     vec![
         ("bench simulator, paper protocol", "samples", |s| bench_protocol((5.0 * s).ceil() as usize)),
         ("force model, eq. 14", "evaluations", |s| bench_force_model((5.0e6 * s) as usize)),

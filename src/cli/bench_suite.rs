@@ -18,7 +18,16 @@ pub fn run(a: Args) -> Result<Report, CliError> {
     let results = benchmarks::run_all(a.scale, &a.only);
     let rows: Vec<(String, String, String)> = results
         .iter()
-        .map(|r| (r.name.clone(), format!("{:.3e}", r.per_second), format!("{}/s  ({} in {:.3} s; checksum {:.12e})", r.unit, r.count, r.seconds, r.checksum)))
+        .map(|r| {
+            (
+                r.name.clone(),
+                format!("{:.3e}", r.per_second),
+                format!("{}/s  ({} in {:.3} s; checksum {:.12e})", r.unit, r.count, r.seconds, r.checksum),
+            )
+        })
         .collect();
-    Ok(Report { json: json!({ "target": "native", "checksum_tolerance": benchmarks::CHECKSUM_TOLERANCE, "results": results }), table: table(&rows) })
+    Ok(Report {
+        json: json!({ "target": "native", "checksum_tolerance": benchmarks::CHECKSUM_TOLERANCE, "results": results }),
+        table: table(&rows),
+    })
 }
