@@ -665,7 +665,7 @@ impl Model {
                 }
                 // Between samples the device law is evaluated where ẋ reverses (friction steps).
                 self.apply_lag_resolved(params, t, v, out, &mut |i, s| {
-                    self.device_force(params, &kinematics_between(t, x, v, a, i, s, t0, test.freq), &states, i)
+                    self.device_force(params, &kinematics_between(t, x, v, a, i, s, t[0], test.freq), &states, i)
                 });
             }
             Some((conn, o)) => {
