@@ -33,6 +33,7 @@ use crate::effects::Model;
 use crate::inerter::Geometry;
 use serde::{Deserialize, Serialize};
 
+pub mod contribution;
 pub mod derivatives;
 pub mod diagnose;
 pub mod fit;
