@@ -3,7 +3,7 @@
 //! devicePixelRatio by the web layer) or, in the native tests, the SVG backend. Every size is
 //! given in CSS px and multiplied by `scale` (the device pixel ratio), so a chart looks the
 //! same on every screen. The layout never lets two texts overlap: titles wrap or shorten,
-//! the legend sits in its own band above the data, tick counts follow the pixel width and a
+//! the legend sits in the plot area's emptiest corner or in its own band above the data, tick counts follow the pixel width and a
 //! tick label that would touch its neighbour or the edge is left out.
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -80,6 +80,7 @@ pub struct Chart {
     pub categories: Vec<String>,
     /// Shown x range (zoom); `None` = all data.
     pub x_view: Option<(f64, f64)>,
+    pub legend: LegendAt,
 }
 
 impl Chart {
@@ -135,6 +136,8 @@ pub struct Frame {
     pub y: (f64, f64),
     pub x_log: bool,
     pub y_log: bool,
+    /// The legend's box (x0, y0, x1, y1) when it sits in a corner of the plot area.
+    pub legend: Option<(i32, i32, i32, i32)>,
 }
 
 impl Frame {
@@ -292,47 +295,158 @@ fn begin<'a, DB: DrawingBackend>(root: &'a DrawingArea<DB, Shift>, scale: f64, t
     Ok((tx, w, h, y))
 }
 
-/// Lays out and draws `chart` on `root`; `scale` is the device pixel ratio.
-pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, scale: f64, chart: &Chart) -> Result<Frame, String> {
-    let (tx, w, h, mut y) = begin(root, scale, &chart.title)?;
-    let s = tx.scale;
-    let px = |v: f64| (v * s).round() as i32;
-    let pad = px(6.0);
+/// Where the legend goes.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum LegendAt {
+    /// In the plot area's corner that covers the fewest data points, or in its own band above
+    /// the data when every corner is crowded.
+    #[default]
+    EmptiestCorner,
+    /// Always in its own band of rows under the title.
+    Band,
+}
 
-    // Legend: its own band of rows under the title, never on the data.
-    let legend_style = tx.style(11.0, &INK, HPos::Left, VPos::Top);
-    let entries: Vec<(String, RGBColor, Mark)> = chart
+/// A corner is crowded when more than this fraction of the drawn data (points, and line
+/// samples every few pixels) falls under the legend there.
+pub const CROWDED: f64 = 0.01;
+
+/// The legend's entries: label, colour, mark.
+fn legend_entries(chart: &Chart) -> Vec<(String, RGBColor, Mark)> {
+    chart
         .series
         .iter()
         .filter(|s| !s.label.is_empty())
         .map(|s| (s.label.clone(), s.color, s.mark))
         .chain(chart.rules.iter().filter(|r| !r.label.is_empty()).map(|r| (r.label.clone(), r.color, Mark::Line)))
-        .collect();
-    if !entries.is_empty() {
-        let (sw, gap, lh) = (px(16.0), px(12.0), tx.size("Ag", &legend_style).1);
-        let mut x = pad;
-        y += px(2.0);
-        for (label, color, mark) in &entries {
-            let label = tx.fit(label, w - 2 * pad - sw - px(4.0), &legend_style);
-            let ew = sw + px(4.0) + tx.size(&label, &legend_style).0;
-            if x > pad && x + ew > w - pad {
-                x = pad;
-                y += lh + px(3.0);
-            }
-            let cy = y + lh / 2;
-            match mark {
-                Mark::Line => root.draw(&PathElement::new(vec![(x, cy), (x + sw, cy)], color.stroke_width(px(2.5).max(1) as u32))),
-                Mark::Dots => root.draw(&Circle::new((x + sw / 2, cy), px(3.0).max(1), color.filled())),
-                Mark::Bars => root.draw(&Rectangle::new([(x + px(3.0), y + 1), (x + sw - px(3.0), y + lh - 1)], color.filled())),
-            }
-            .map_err(|e| e.to_string())?;
-            tx.draw(&label, &legend_style, (x + sw + px(4.0), y))?;
-            x += ew + gap;
-        }
-        y += lh + px(4.0);
-    }
+        .collect()
+}
 
-    // Axis ranges in axis space.
+/// The legend laid out in rows no wider than `max_w`: each entry's label (shortened to fit)
+/// and its offset from the legend's top left, and the legend's size.
+fn legend_layout<DB: DrawingBackend>(
+    tx: &Texts<DB>,
+    entries: &[(String, RGBColor, Mark)],
+    max_w: i32,
+) -> (Vec<(String, i32, i32)>, i32, i32) {
+    let px = |v: f64| (v * tx.scale).round() as i32;
+    let style = tx.style(11.0, &INK, HPos::Left, VPos::Top);
+    let (sw, gap, lh) = (px(16.0), px(12.0), tx.size("Ag", &style).1);
+    let (mut x, mut y, mut width) = (0, 0, 0);
+    let mut out = Vec::new();
+    for (label, _, _) in entries {
+        let label = tx.fit(label, max_w - sw - px(4.0), &style);
+        let ew = sw + px(4.0) + tx.size(&label, &style).0;
+        if x > 0 && x + ew > max_w {
+            x = 0;
+            y += lh + px(3.0);
+        }
+        out.push((label, x, y));
+        width = width.max(x + ew);
+        x += ew + gap;
+    }
+    (out, width, y + lh)
+}
+
+fn draw_legend<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    tx: &Texts<DB>,
+    entries: &[(String, RGBColor, Mark)],
+    placed: &[(String, i32, i32)],
+    at: (i32, i32),
+) -> Result<(), String> {
+    let px = |v: f64| (v * tx.scale).round() as i32;
+    let style = tx.style(11.0, &INK, HPos::Left, VPos::Top);
+    let (sw, lh) = (px(16.0), tx.size("Ag", &style).1);
+    for ((_, color, mark), (label, dx, dy)) in entries.iter().zip(placed) {
+        let (x, y) = (at.0 + dx, at.1 + dy);
+        let cy = y + lh / 2;
+        match mark {
+            Mark::Line => root.draw(&PathElement::new(vec![(x, cy), (x + sw, cy)], color.stroke_width(px(2.5).max(1) as u32))),
+            Mark::Dots => root.draw(&Circle::new((x + sw / 2, cy), px(3.0).max(1), color.filled())),
+            Mark::Bars => root.draw(&Rectangle::new([(x + px(3.0), y + 1), (x + sw - px(3.0), y + lh - 1)], color.filled())),
+        }
+        .map_err(|e| e.to_string())?;
+        tx.draw(label, &style, (x + sw + px(4.0), y))?;
+    }
+    Ok(())
+}
+
+/// The data as drawn, in backend pixels: every point, and along lines a sample every few
+/// pixels (a line crossing a box counts even between its points); bars and rules as the
+/// pixels they cover, sampled on the same spacing.
+pub fn data_pixels(chart: &Chart, f: &Frame, step: f64) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    let step = step.max(1.0);
+    let bars = chart.is_bars();
+    let nbars = chart.series.iter().filter(|s| s.mark == Mark::Bars).count().max(1);
+    let mut bar_slot = 0;
+    for s in &chart.series {
+        match s.mark {
+            Mark::Bars => {
+                let slot_w = (f.right - f.left) as f64 / chart.categories.len().max(1) as f64;
+                let bw = slot_w * 0.7 / nbars as f64;
+                for (i, v) in s.y.iter().enumerate() {
+                    let Some((_, top)) = f.to_pixel(if bars { i as f64 } else { s.x[i] }, *v) else { continue };
+                    let x_l = f.left as f64 + slot_w * (i as f64 + 0.15) + bw * bar_slot as f64;
+                    let top = top.clamp(f.top as f64, f.bottom as f64);
+                    let mut y = top;
+                    while y <= f.bottom as f64 {
+                        let mut x = x_l;
+                        while x <= x_l + bw {
+                            out.push((x, y));
+                            x += step;
+                        }
+                        y += step;
+                    }
+                }
+                bar_slot += 1;
+            }
+            Mark::Dots | Mark::Line => {
+                let mut last: Option<(f64, f64)> = None;
+                for (x, y) in s.x.iter().zip(&s.y) {
+                    let p = f.to_pixel(*x, *y).filter(|p| f.contains(p.0, p.1));
+                    if let (Some(a), Some(b), Mark::Line) = (last, p, s.mark) {
+                        let n = ((b.0 - a.0).hypot(b.1 - a.1) / step).floor() as usize;
+                        for k in 1..n {
+                            let u = k as f64 / n as f64;
+                            out.push((a.0 + u * (b.0 - a.0), a.1 + u * (b.1 - a.1)));
+                        }
+                    }
+                    if let Some(p) = p {
+                        out.push(p);
+                    }
+                    last = p;
+                }
+            }
+        }
+    }
+    for r in &chart.rules {
+        if let Some(a) = axis_value(r.y, f.y_log).filter(|a| *a >= f.y.0 && *a <= f.y.1) {
+            let py = f.bottom as f64 - (a - f.y.0) / (f.y.1 - f.y.0) * (f.bottom - f.top) as f64;
+            let mut x = f.left as f64;
+            while x <= f.right as f64 {
+                out.push((x, py));
+                x += step;
+            }
+        }
+    }
+    out
+}
+
+/// Everything the layout decided before drawing.
+struct Layout {
+    frame: Frame,
+    yt: Vec<(f64, String)>,
+    y_label: String,
+    top_of_ylabel: i32,
+    x_desc_top: i32,
+}
+
+/// Axis ranges, ticks and the plot area for a chart whose content starts at `y`.
+fn layout<DB: DrawingBackend>(tx: &Texts<DB>, chart: &Chart, w: i32, h: i32, y: i32) -> Result<Layout, String> {
+    let s = tx.scale;
+    let px = |v: f64| (v * s).round() as i32;
+    let pad = px(6.0);
     let bars = chart.is_bars();
     let (x0, x1) = if bars {
         (-0.5, chart.categories.len() as f64 - 0.5)
@@ -355,8 +469,7 @@ pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, scale: f64, chart
     let desc_style = tx.style(12.0, &GREY, HPos::Left, VPos::Top);
     let desc_h = tx.size("Ag", &desc_style).1;
     let top_of_ylabel = y;
-    y += desc_h + px(6.0);
-    let top = y;
+    let top = y + desc_h + px(6.0);
     let x_desc_top = h - pad - desc_h;
     let bottom = x_desc_top - px(4.0) - tick_h - px(5.0);
     if bottom - top < px(40.0) {
@@ -372,9 +485,73 @@ pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, scale: f64, chart
     if right - left < px(60.0) {
         return Err(format!("a {w}×{h} px canvas is too narrow for this chart"));
     }
-    tx.draw(&tx.fit(&y_label, w - 2 * pad, &desc_style), &desc_style, (pad, top_of_ylabel))?;
+    let frame =
+        Frame { left, top, right, bottom, x: (x0, x1), y: (y0, y1), x_log: chart.x_log, y_log: chart.y_log, legend: None };
+    Ok(Layout { frame, yt, y_label, top_of_ylabel, x_desc_top })
+}
 
-    let frame = Frame { left, top, right, bottom, x: (x0, x1), y: (y0, y1), x_log: chart.x_log, y_log: chart.y_log };
+/// The corner of the plot area where a `lw`×`lh` legend covers the fewest data pixels, with
+/// that count and the total; `None` when the legend does not fit in the area.
+fn emptiest_corner(chart: &Chart, f: &Frame, lw: i32, lh: i32, inset: i32, step: f64) -> Option<((i32, i32), usize, usize)> {
+    let (aw, ah) = (f.right - f.left, f.bottom - f.top);
+    if lw + 2 * inset > aw * 3 / 5 || lh + 2 * inset > ah * 2 / 5 {
+        return None;
+    }
+    let pts = data_pixels(chart, f, step);
+    let (xl, xr) = (f.left + inset, f.right - inset - lw);
+    let (yt, yb) = (f.top + inset, f.bottom - inset - lh);
+    // Top right first: on a tie the legend sits where people look for it.
+    let corners = [(xr, yt), (xl, yt), (xr, yb), (xl, yb)];
+    let pad = inset as f64;
+    let under = |(cx, cy): (i32, i32)| {
+        let (x0, y0, x1, y1) = (cx as f64 - pad, cy as f64 - pad, (cx + lw) as f64 + pad, (cy + lh) as f64 + pad);
+        pts.iter().filter(|p| p.0 >= x0 && p.0 <= x1 && p.1 >= y0 && p.1 <= y1).count()
+    };
+    corners.into_iter().map(|c| (c, under(c))).min_by_key(|(_, n)| *n).map(|(c, n)| (c, n, pts.len()))
+}
+
+/// Lays out and draws `chart` on `root`; `scale` is the device pixel ratio.
+pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, scale: f64, chart: &Chart) -> Result<Frame, String> {
+    let (tx, w, h, y) = begin(root, scale, &chart.title)?;
+    let s = tx.scale;
+    let px = |v: f64| (v * s).round() as i32;
+    let pad = px(6.0);
+    let entries = legend_entries(chart);
+
+    // The legend in the emptiest corner of the plot area if one is empty enough, else in its
+    // own band of rows under the title; never on the data.
+    let mut corner = None;
+    let mut lay = layout(&tx, chart, w, h, y)?;
+    if !entries.is_empty() && chart.legend == LegendAt::EmptiestCorner {
+        let f = &lay.frame;
+        let (placed, lw, lh) = legend_layout(&tx, &entries, (f.right - f.left) / 2);
+        let (bw, bh) = (lw + 2 * px(4.0), lh + 2 * px(3.0));
+        if let Some((at, n, total)) = emptiest_corner(chart, f, bw, bh, px(4.0), px(3.0) as f64) {
+            if (n as f64) <= CROWDED * total as f64 {
+                corner = Some((placed, at, bw, bh));
+            }
+        }
+    }
+    let mut band = None;
+    if corner.is_none() && !entries.is_empty() {
+        let (placed, _, lh) = legend_layout(&tx, &entries, w - 2 * pad);
+        band = Some((placed, y + px(2.0)));
+        lay = layout(&tx, chart, w, h, y + px(2.0) + lh + px(4.0))?;
+    }
+    if let Some((placed, at)) = &band {
+        draw_legend(root, &tx, &entries, placed, (pad, *at))?;
+    }
+    let Layout { mut frame, yt, y_label, top_of_ylabel, x_desc_top } = lay;
+    let (left, top, right, bottom) = (frame.left, frame.top, frame.right, frame.bottom);
+    let (x0, x1, y0, y1) = (frame.x.0, frame.x.1, frame.y.0, frame.y.1);
+    let desc_style = tx.style(12.0, &GREY, HPos::Left, VPos::Top);
+    let tick_style = tx.style(11.0, &INK, HPos::Right, VPos::Center);
+    let tick_h = tx.size("0", &tick_style).1;
+    tx.draw(&tx.fit(&y_label, w - 2 * pad, &desc_style), &desc_style, (pad, top_of_ylabel))?;
+    if let Some((_, at, bw, bh)) = &corner {
+        frame.legend = Some((at.0, at.1, at.0 + bw, at.1 + bh));
+    }
+
     let map_x = |a: f64| left + ((a - x0) / (x1 - x0) * (right - left) as f64).round() as i32;
     let map_y = |a: f64| bottom - ((a - y0) / (y1 - y0) * (bottom - top) as f64).round() as i32;
 
@@ -392,23 +569,28 @@ pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, scale: f64, chart
 
     // X ticks: as many as the width holds at the widest label, each drawn only if it clears
     // its left neighbour and the canvas edges.
+    let bars = chart.is_bars();
     let xs_style = tx.style(11.0, &INK, HPos::Center, VPos::Top);
-    let xt: Vec<(f64, String)> = if bars {
+    let (xt, x_label) = if bars {
         let slot = (right - left) / chart.categories.len().max(1) as i32 - px(4.0);
-        chart.categories.iter().enumerate().map(|(i, c)| (i as f64, tx.fit(c, slot, &xs_style))).collect()
+        (chart.categories.iter().enumerate().map(|(i, c)| (i as f64, tx.fit(c, slot, &xs_style))).collect(), chart.x_label.clone())
     } else {
         let probe = axis_ticks(x0, x1, chart.x_log, 6).0;
         let widest = probe.iter().map(|(_, l)| tx.size(l, &xs_style).0).max().unwrap_or(px(30.0));
         let count = (((right - left) as f64 / (widest as f64 + px(18.0) as f64).max(px(70.0) as f64)) as usize).clamp(2, 10);
         let (t, e) = axis_ticks(x0, x1, chart.x_log, count);
-        if e != 0 {
-            // The factor goes into the x label below.
-            let note = format::exponent_note(e);
-            return draw_rest(root, &tx, chart, &frame, t, &format!("{} {note}", chart.x_label), x_desc_top, map_x, map_y, bars);
-        }
-        t
+        // A ×10^k factor goes into the x label below.
+        (t, if e != 0 { format!("{} {}", chart.x_label, format::exponent_note(e)) } else { chart.x_label.clone() })
     };
-    draw_rest(root, &tx, chart, &frame, xt, &chart.x_label, x_desc_top, map_x, map_y, bars)
+    let f = draw_rest(root, &tx, chart, &frame, xt, &x_label, x_desc_top, map_x, map_y, bars)?;
+    if let Some((placed, at, bw, bh)) = &corner {
+        // Over the data, on a white card (the corner chosen holds little of it).
+        root.draw(&Rectangle::new([*at, (at.0 + bw, at.1 + bh)], WHITE.mix(0.9).filled())).map_err(|e| e.to_string())?;
+        root.draw(&Rectangle::new([*at, (at.0 + bw, at.1 + bh)], GRID.stroke_width(px(1.0).max(1) as u32))).map_err(|e| e.to_string())?;
+        draw_legend(root, &tx, &entries, placed, (at.0 + px(4.0), at.1 + px(3.0)))?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(f)
 }
 
 #[allow(clippy::too_many_arguments)]
