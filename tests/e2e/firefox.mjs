@@ -1,6 +1,7 @@
 // The end-to-end checks in a second engine: Debian's firefox-esr, driven by puppeteer-core
 // over WebDriver BiDi (no browser download). A subset of tests.mjs that touches every section
-// (run unchanged through pw-compat.mjs), and the hosting checks of offline.mjs.
+// (run unchanged through pw-compat.mjs), the hosting checks of offline.mjs, and the layout
+// walk of layout.mjs (every section by its tab at 390/820/1400 px, DPR 1–3).
 // Usage: node tests/e2e/firefox.mjs DIST_DIR [filter]. Same output as run.mjs: one line per
 // test and a closing "e2e: N passed, N failed" line; exit status 1 if any failed.
 import puppeteer from 'puppeteer-core';
@@ -9,6 +10,7 @@ import { tests } from './tests.mjs';
 import { offlineTests } from './offline.mjs';
 import { wrapBrowser } from './pw-compat.mjs';
 import { runSuite } from './harness.mjs';
+import { layoutWalk } from './layout.mjs';
 
 // By name; a missing one fails (a renamed test must not silently drop out of Firefox).
 const WANTED = [
@@ -17,6 +19,7 @@ const WANTED = [
   'hostile fragment opens defaults with a notice and runs no script',
   'bench test draws the three plots',
   'measurements: load a campaign file by file, diagnose, add the top suggestion, NRMSE falls',
+  'measurements: effect cards plot the effect\'s share on your test, in the model list and on each suggestion',
   'suspension: the car run fills the table with the CLI numbers',
   'optimise: progress advances and the optimum equals the native one for the seed',
   'presets and keyboard: a preset link opens its section, arrow keys move between tabs',
@@ -29,16 +32,24 @@ const server = await serve(dist, 0);
 const base = `http://127.0.0.1:${server.address().port}/`;
 const viewport = { width: 1280, height: 900, deviceScaleFactor: 2 };
 
+const launchFirefox = () => puppeteer.launch({
+  browser: 'firefox', executablePath: process.env.FIREFOX || '/usr/bin/firefox-esr', headless: true,
+});
+
 async function freshContext() {
-  const browser = await puppeteer.launch({
-    browser: 'firefox', executablePath: process.env.FIREFOX || '/usr/bin/firefox-esr', headless: true,
-  });
-  return { ctx: wrapBrowser(browser, viewport) };
+  return { ctx: wrapBrowser(await launchFirefox(), viewport) };
+}
+
+// The layout walk's launcher: a fresh profile at `width` px and device pixel ratio `dpr`.
+async function launchAt(width, dpr) {
+  const ctx = wrapBrowser(await launchFirefox(), { width, height: 900, deviceScaleFactor: dpr });
+  return { ctx, close: () => ctx.close() };
 }
 
 const chosen = [
   ...WANTED.map((name) => tests.find((t) => t.name === name) || { name, run: () => { throw new Error('not in tests.mjs any more'); } }),
   ...offlineTests,
+  layoutWalk(launchAt),
 ].filter((t) => t.name.includes(filter));
 
 const failed = await runSuite({ tests: chosen, freshContext, base, dist, label: 'firefox: ' });

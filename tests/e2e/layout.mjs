@@ -98,9 +98,11 @@ async function problems(page, name) {
   }, name);
 }
 
-export const layoutTests = [
-  {
-    name: 'layout: every section by its tab at 390/820/1400 px, DPR 1–3: canvases box × DPR, no sideways scroll, no overlap',
+/// The walk, in any engine: `launch(width, dpr)` gives a fresh Playwright-like context at that
+/// viewport (Chromium: launch above; Firefox: firefox.mjs through pw-compat.mjs).
+export function layoutWalk(launch, label = '') {
+  return {
+    name: `layout${label}: every section by its tab at 390/820/1400 px, DPR 1–3: canvases box × DPR, no sideways scroll, no overlap`,
     async run({ base }) {
       const found = [];
       for (const dpr of [1, 2, 3]) {
@@ -125,7 +127,11 @@ export const layoutTests = [
       }
       if (found.length) throw new Error(found.length + ' layout problems:\n  ' + found.slice(0, 40).join('\n  '));
     },
-  },
+  };
+}
+
+export const layoutTests = [
+  layoutWalk(launch),
   {
     name: 'plots: hover and arrow keys read values off a plot, drag zooms, double-click resets',
     async run({ base }) {

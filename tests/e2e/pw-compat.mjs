@@ -78,6 +78,8 @@ export function wrapPage(raw) {
     screenshot: (o) => raw.screenshot(o),
     focus: (sel) => raw.focus(sel),
     waitForTimeout: sleep,
+    // Keeps the device pixel ratio of the current viewport.
+    setViewportSize: (size) => raw.setViewport({ ...raw.viewport(), ...size }),
     locator: L,
     getByTestId: (id) => L(byTestId(id)),
     click: (sel) => L(sel).click(),

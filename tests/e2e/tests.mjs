@@ -141,6 +141,42 @@ export const tests = [
     },
   },
   {
+    name: 'measurements: effect cards plot the effect\'s share on your test, in the model list and on each suggestion',
+    async run({ open }) {
+      const page = await open('v=1&section=measure&measure.sample=mystery-a');
+      await waitNum(page, 'fit-nrmse', (v) => v > 0, 'a first fit', 60000);
+      // Ink of the share's colour (vermillion) on a card's canvas, and its backing store.
+      const drawn = (id) => page.evaluate((id) => {
+        const c = document.getElementById(id);
+        if (!c || c.dataset.drawn !== '1') return null;
+        const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+        let share = 0;
+        for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i] - 213) < 30 && Math.abs(d[i + 1] - 94) < 30 && d[i + 2] < 40) share++;
+        const dpr = window.devicePixelRatio;
+        return { share, ok: c.width === Math.round(c.clientWidth * dpr) && c.height === Math.round(c.clientHeight * dpr),
+          caption: document.getElementById(id + '-caption').textContent };
+      }, id);
+      // A model effect's card, opened by a tap: drawn once shown, at its box × DPR.
+      await page.click('#card-inertance summary');
+      await page.waitForSelector('#card-plot-model-inertance[data-drawn="1"]', { timeout: 30000 });
+      await page.waitForTimeout(100);
+      const inert = await drawn('card-plot-model-inertance');
+      assert(inert && inert.ok && inert.share > 200, 'inertance card plot: ' + JSON.stringify(inert));
+      assert(/own|alone/.test(inert.caption), 'caption says how: ' + inert.caption);
+      // An effect outside the model: no plot, the card says why.
+      const thermal = await page.textContent('#card-plot-model-thermal-caption');
+      assert(/Not in the fitted model/.test(thermal), 'thermal card: ' + thermal);
+      // Each suggestion's card (open) plots the suggested effect's share beside the residual.
+      await page.getByTestId('diagnose-run').click();
+      await page.waitForSelector('[data-testid="diagnose-suggestion"]', { timeout: 120000 });
+      const top = await page.getAttribute('[data-testid="diagnose-suggestion"]', 'data-effect');
+      await page.waitForSelector(`#card-plot-suggestion-${top}[data-drawn="1"]`, { timeout: 30000 });
+      const sugg = await drawn(`card-plot-suggestion-${top}`);
+      assert(sugg && sugg.ok && sugg.share > 200, `${top} suggestion plot: ` + JSON.stringify(sugg));
+      assert(sugg.caption.includes(top), 'caption names the effect: ' + sugg.caption);
+    },
+  },
+  {
     name: 'measurements: a bad CSV shows file, line and reason and leaves loaded data alone',
     async run({ open }) {
       const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'inerter-bad-'));

@@ -15,6 +15,7 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 use web_sys::{File, FileList, FileReader, HtmlElement};
 
+mod cards;
 mod files;
 mod fit;
 mod plots;
@@ -85,7 +86,9 @@ pub fn bind() {
             let _ = label.append_child(&cb);
             let _ = label.append_child(&dom::element("span", &format!(" {} ({id})", info.title)));
             let _ = list.append_child(&label);
-            let _ = list.append_child(&effect_card(&info, false));
+            let card = effect_card(info, false);
+            card.set_id(&format!("card-{id}"));
+            let _ = list.append_child(&card);
             dom::on_element(&cb, "change", |_| on_effects_changed());
         }
     }

@@ -149,6 +149,7 @@ pub(super) fn draw_plots() {
         );
     }
     dom::set_hidden("measure-empty", true);
+    super::cards::draw_cards();
 }
 
 /// No data loaded: no plot frames, the empty state says what to do.
