@@ -218,7 +218,14 @@ fn axis_ticks(lo: f64, hi: f64, log: bool, count: usize) -> (Vec<(f64, String)>,
         return (t, 0);
     }
     let e = format::axis_exponent(lo, hi);
-    let (t, step) = format::ticks(lo, hi, count);
+    // At least two ticks: one alone gives no scale (a short plot asks for few).
+    let (mut t, mut step) = format::ticks(lo, hi, count);
+    for more in count + 1..count + 6 {
+        if t.len() >= 2 {
+            break;
+        }
+        (t, step) = format::ticks(lo, hi, more);
+    }
     (t.into_iter().map(|v| (v, format::tick_label(v, step, e))).collect(), e)
 }
 

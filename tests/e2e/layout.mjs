@@ -73,8 +73,22 @@ async function problems(page, name) {
     }
     const sw = document.scrollingElement.scrollWidth;
     if (sw > window.innerWidth) out.push(`page scrolls sideways: ${sw} > ${window.innerWidth}`);
+    // What is seen of an element: its box cut by every ancestor that clips (a table scrolling
+    // in its own box shows only its box's part).
+    const seen = (e) => {
+      const b = e.getBoundingClientRect();
+      let r = { left: b.left, top: b.top, right: b.right, bottom: b.bottom };
+      for (let p = e.parentElement; p && p !== document.body; p = p.parentElement) {
+        const s = getComputedStyle(p);
+        if (s.overflowX === 'visible' && s.overflowY === 'visible') continue;
+        const c = p.getBoundingClientRect();
+        if (s.overflowX !== 'visible') r = { ...r, left: Math.max(r.left, c.left), right: Math.min(r.right, c.right) };
+        if (s.overflowY !== 'visible') r = { ...r, top: Math.max(r.top, c.top), bottom: Math.min(r.bottom, c.bottom) };
+      }
+      return r;
+    };
     const boxes = [...sec.querySelectorAll('input, select, button, table, fieldset, canvas[role="img"], .empty, progress')]
-      .filter(shown).map((e) => ({ e, r: e.getBoundingClientRect() }));
+      .filter(shown).map((e) => ({ e, r: seen(e) })).filter((b) => b.r.right > b.r.left && b.r.bottom > b.r.top);
     for (let i = 0; i < boxes.length; i++) {
       for (let j = i + 1; j < boxes.length; j++) {
         const a = boxes[i], b = boxes[j];
@@ -110,6 +124,9 @@ export function layoutWalk(launch, label = '') {
           const { ctx, close } = await launch(width, dpr);
           try {
             const { page, errors } = await openPage(ctx, base);
+            // The engine did emulate the ratio (else box × DPR would be checked at 1 only).
+            const seenDpr = await page.evaluate(() => window.devicePixelRatio);
+            if (seenDpr !== dpr) found.push(`@ ${width} px: devicePixelRatio ${seenDpr}, asked for ${dpr}`);
             for (const name of SECTIONS) {
               await openSection(page, name);
               for (const p of await problems(page, name)) found.push(`${name} @ ${width} px, DPR ${dpr}: ${p}`);

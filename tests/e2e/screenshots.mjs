@@ -1,6 +1,7 @@
 // `./lab screenshots`: a PNG of every section at a phone's, a tablet's and a desktop's width
 // (DPR 1, whole page) in target/screenshots/<section>-<width>.png, each section opened by its
-// tab as a user would, with the sample campaign loaded for Measurements.
+// tab as a user would, with the sample campaign loaded for Measurements; then the effect
+// cards' plots (measure-card-model-*, measure-card-suggestion-*), after a diagnosis.
 import fs from 'node:fs';
 import path from 'node:path';
 import { serve } from './serve.mjs';
@@ -20,6 +21,16 @@ for (const width of WIDTHS) {
       await openSection(page, name);
       const file = path.join(out, `${name}-${width}.png`);
       await page.screenshot({ path: file, fullPage: true });
+      n++;
+    }
+    // The explanation cards with their plots: a model effect's card opened, a diagnosis run.
+    await openSection(page, 'measure');
+    await page.click('#card-inertance summary');
+    await page.click('#diagnose-run');
+    await page.waitForSelector('#diagnose-suggestions canvas[data-drawn="1"]', { timeout: 120000 });
+    await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+    for (const [sel, what] of [['#card-inertance', 'card-model'], ['#diagnose-suggestions > li', 'card-suggestion']]) {
+      await page.locator(sel).first().screenshot({ path: path.join(out, `measure-${what}-${width}.png`) });
       n++;
     }
     if (errors.length) console.log(`page errors at ${width} px: ${errors.join(' | ')}`);

@@ -145,8 +145,13 @@ fn draw_card(card: &web_sys::Element, canvas_id: &str, effect: &str, shares: Opt
     let _ = canvas.set_attribute("aria-label", &format!("{effect}'s share of the force on {}", c.file));
     plot::show(canvas_id, chart, false);
     let fitted = if residual_of.is_some() { " in the fit with it added" } else { "" };
+    let span = if idx.first() == Some(&0) { "the whole test".to_string() } else { format!("its last {PERIODS:.0} periods") };
+    let replaces = crate::effects::lookup(effect)
+        .and_then(|e| e.info().replaces)
+        .map(|r| format!(" It replaces {r} in the model, so its share includes what {r} gave."))
+        .unwrap_or_default();
     caption.set_text_content(Some(&format!(
-        "Its share on {} (last {PERIODS:.0} periods){fitted}: {}.{}",
+        "Its share on {} ({span}){fitted}: {}.{}{replaces}",
         c.file,
         how(share.share, effect),
         if share.share == Share::Alone && !c.shares_add_up { " With a link in the model this is at the actuator's motion." } else { "" }

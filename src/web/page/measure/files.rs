@@ -149,9 +149,12 @@ pub fn show_campaign(tests: Vec<TestSummary>, mut errors: Vec<InputError>, sampl
                 let _ = tr.append_child(&dom::element("td", &cell));
             }
             let td = dom::element("td", "");
-            let b = dom::element("button", "remove");
+            // A narrow button: the table fits its column on a desktop instead of scrolling.
+            let b = dom::element("button", "✕");
             let _ = b.set_attribute("type", "button");
+            let _ = b.set_attribute("class", "remove");
             let _ = b.set_attribute("aria-label", &format!("remove {}", t.file));
+            let _ = b.set_attribute("title", &format!("remove {}", t.file));
             let file = t.file.clone();
             dom::on_element(&b, "click", move |_| {
                 let file = file.clone();
