@@ -184,7 +184,7 @@ fn the_device_drawing_keeps_its_labels_apart() {
 }
 
 /// The legend sits in a corner of the plot area only where it covers few of the data: at most
-/// 1 % of each chart's points (and lines sampled every 3 px) fall under it; charts with empty
+/// 0.2 % of each chart's points (and lines sampled every 3 px) fall under it; charts with empty
 /// corners (a loop's, a spectrum's, the waterfall's) do put it there, freeing the band.
 #[test]
 fn a_legend_in_a_corner_covers_few_data_points() {
@@ -198,7 +198,11 @@ fn a_legend_in_a_corner_covers_few_data_points() {
                 let f = plot::draw(&root, dpr, &chart).unwrap();
                 drop(root);
                 let Some((x0, y0, x1, y1)) = f.legend else { continue };
-                assert!(x0 >= f.left && x1 <= f.right && y0 >= f.top && y1 <= f.bottom, "{name} at {css_w} px: legend {:?} outside {f:?}", f.legend);
+                assert!(
+                    x0 >= f.left && x1 <= f.right && y0 >= f.top && y1 <= f.bottom,
+                    "{name} at {css_w} px: legend {:?} outside {f:?}",
+                    f.legend
+                );
                 // The series' own points, counted independently of the layout's sampling.
                 let bars = !chart.categories.is_empty();
                 let pts: Vec<(f64, f64)> = chart
@@ -209,10 +213,18 @@ fn a_legend_in_a_corner_covers_few_data_points() {
                     .filter(|p| f.contains(p.0, p.1))
                     .collect();
                 let under = pts.iter().filter(|p| p.0 >= x0 as f64 && p.0 <= x1 as f64 && p.1 >= y0 as f64 && p.1 <= y1 as f64).count();
-                assert!(under as f64 <= 0.01 * pts.len() as f64, "{name} at {css_w} px, DPR {dpr}: {under} of {} points under the legend", pts.len());
+                assert!(
+                    under as f64 <= 0.002 * pts.len() as f64,
+                    "{name} at {css_w} px, DPR {dpr}: {under} of {} points under the legend",
+                    pts.len()
+                );
                 let sampled = plot::data_pixels(&chart, &f, 3.0 * dpr);
                 let under = sampled.iter().filter(|p| p.0 >= x0 as f64 && p.0 <= x1 as f64 && p.1 >= y0 as f64 && p.1 <= y1 as f64).count();
-                assert!(under as f64 <= 0.01 * sampled.len() as f64, "{name} at {css_w} px: {under} of {} drawn pixels under the legend", sampled.len());
+                assert!(
+                    under as f64 <= 0.002 * sampled.len() as f64,
+                    "{name} at {css_w} px: {under} of {} drawn pixels under the legend",
+                    sampled.len()
+                );
                 if css_w == 800 && dpr == 1.0 {
                     in_corner.push(name);
                 }

@@ -88,11 +88,8 @@ pub fn contributions(model: &Model, params: &[f64], test: &Prepared) -> Contribu
             Law::Link | Law::Lag => {
                 let without = model.without(id);
                 let names = model.param_names();
-                let p: Vec<f64> = without
-                    .param_names()
-                    .iter()
-                    .map(|w| names.iter().position(|n| n == w).map(|i| params[i]).unwrap_or(0.0))
-                    .collect();
+                let p: Vec<f64> =
+                    without.param_names().iter().map(|w| names.iter().position(|n| n == w).map(|i| params[i]).unwrap_or(0.0)).collect();
                 let other = model_force(&without, &p, std::slice::from_ref(test), true).swap_remove(0);
                 let force = total.iter().zip(&other).map(|(a, b)| a - b).collect();
                 Contribution { effect: id.to_string(), share: Share::WithMinusWithout, force }

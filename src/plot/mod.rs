@@ -314,8 +314,8 @@ pub enum LegendAt {
 }
 
 /// A corner is crowded when more than this fraction of the drawn data (points, and line
-/// samples every few pixels) falls under the legend there.
-pub const CROWDED: f64 = 0.01;
+/// samples every few pixels) falls under the legend there or within a few pixels of it.
+pub const CROWDED: f64 = 0.002;
 
 /// The legend's entries: label, colour, mark.
 fn legend_entries(chart: &Chart) -> Vec<(String, RGBColor, Mark)> {
@@ -509,7 +509,7 @@ fn emptiest_corner(chart: &Chart, f: &Frame, lw: i32, lh: i32, inset: i32, step:
     let (yt, yb) = (f.top + inset, f.bottom - inset - lh);
     // Top right first: on a tie the legend sits where people look for it.
     let corners = [(xr, yt), (xl, yt), (xr, yb), (xl, yb)];
-    let pad = inset as f64;
+    let pad = 2.0 * inset as f64;
     let under = |(cx, cy): (i32, i32)| {
         let (x0, y0, x1, y1) = (cx as f64 - pad, cy as f64 - pad, (cx + lw) as f64 + pad, (cy + lh) as f64 + pad);
         pts.iter().filter(|p| p.0 >= x0 && p.0 <= x1 && p.1 >= y0 && p.1 <= y1).count()

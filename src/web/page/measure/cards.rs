@@ -42,9 +42,8 @@ fn shown_file(report: &FitReport) -> Option<String> {
 
 /// The test `file` as loaded, prepared for the force laws (cached).
 fn prepared(file: &str) -> Option<Rc<Prepared>> {
-    let (own, sample) = with_app(|app| {
-        (app.measure.files.iter().find(|(f, _)| f == file).cloned(), app.measure.sample.as_ref().map(|s| s.name.clone()))
-    });
+    let (own, sample) =
+        with_app(|app| (app.measure.files.iter().find(|(f, _)| f == file).cloned(), app.measure.sample.as_ref().map(|s| s.name.clone())));
     let key = match (&own, &sample) {
         (Some((f, text)), _) => format!("file:{f}:{}", text.len()),
         (None, Some(s)) => format!("sample:{s}:{file}"),
@@ -82,9 +81,9 @@ fn window(len: usize, rate: f64, freq: f64) -> Vec<usize> {
 fn how(share: Share, effect: &str) -> String {
     match share {
         Share::Alone => format!("the force law of {effect} alone along your test, at the fitted values"),
-        Share::WithMinusWithout => format!(
-            "the model's force with {effect} minus the same model without it (a link or lag has no force of its own)"
-        ),
+        Share::WithMinusWithout => {
+            format!("the model's force with {effect} minus the same model without it (a link or lag has no force of its own)")
+        }
     }
 }
 
@@ -113,7 +112,8 @@ fn draw_card(card: &web_sys::Element, canvas_id: &str, effect: &str, shares: Opt
     let Some((canvas, caption)) = figure(card, canvas_id) else { return };
     let Some(c) = shares else {
         plot::clear(canvas_id);
-        caption.set_text_content(Some("Not in the fitted model: add it (or run the diagnosis) to see its share of the force on your test."));
+        caption
+            .set_text_content(Some("Not in the fitted model: add it (or run the diagnosis) to see its share of the force on your test."));
         return;
     };
     let Some(share) = c.of(effect) else {
@@ -122,8 +122,8 @@ fn draw_card(card: &web_sys::Element, canvas_id: &str, effect: &str, shares: Opt
         return;
     };
     let rate = if c.t.len() > 1 { (c.t.len() - 1) as f64 / (c.t[c.t.len() - 1] - c.t[0]).max(1e-12) } else { 1.0 };
-    let freq = with_app(|app| app.measure.report.as_ref().and_then(|r| r.tests.iter().find(|t| t.file == c.file).map(|t| t.freq)))
-        .unwrap_or(1.0);
+    let freq =
+        with_app(|app| app.measure.report.as_ref().and_then(|r| r.tests.iter().find(|t| t.file == c.file).map(|t| t.freq))).unwrap_or(1.0);
     let idx = window(c.t.len(), rate, freq);
     let pick = |v: &[f64]| idx.iter().map(|&i| v[i]).collect::<Vec<f64>>();
     let t = pick(&c.t);
@@ -136,9 +136,12 @@ fn draw_card(card: &web_sys::Element, canvas_id: &str, effect: &str, shares: Opt
             chart = chart.with(Series::line("residual of your model now", &t, &pick(&r), plot::INK));
         }
         None => {
-            chart = chart
-                .with(Series::line("measured", &t, &pick(&c.measured), plot::GREY))
-                .with(Series::line("model (total)", &t, &pick(&c.model), plot::BLUE));
+            chart = chart.with(Series::line("measured", &t, &pick(&c.measured), plot::GREY)).with(Series::line(
+                "model (total)",
+                &t,
+                &pick(&c.model),
+                plot::BLUE,
+            ));
         }
     }
     chart = chart.with(Series::line(&format!("{effect}'s share"), &t, &pick(&share.force), plot::VERMILLION));
