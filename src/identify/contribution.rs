@@ -81,7 +81,11 @@ pub fn contributions(model: &Model, params: &[f64], test: &Prepared) -> Contribu
                     })
                     .collect();
                 if e.law() == Law::Device && !linked {
-                    model.apply_lag(params, &g.t, &mut f);
+                    // Through the lag as force_series does: resolved where ẋ reverses.
+                    model.apply_lag_resolved(params, &g.t, &g.v, &mut f, &mut |i, s| {
+                        let k = crate::effects::kinematics_between(&g.t, &g.x, &g.v, &g.a, i, s, t0, test.freq);
+                        model.effect_force(j, params, &k, &states, i)
+                    });
                 }
                 Contribution { effect: id.to_string(), share: Share::Alone, force: interior(f) }
             }
