@@ -58,6 +58,9 @@ thread_local! {
     static POOL: RefCell<Pool> = RefCell::new(Pool::default());
 }
 
+/// Whether diagnoses are spread over the nested worker pool (see `start`).
+const POOL_ENABLED: bool = false;
+
 fn pool_size() -> usize {
     let n = js_sys::Reflect::get(&js_sys::global(), &"navigator".into())
         .and_then(|nav| js_sys::Reflect::get(&nav, &"hardwareConcurrency".into()))
@@ -282,8 +285,9 @@ pub fn start() {
         });
         post(&resp);
         // The pool starts with the first campaign and prepares each campaign as it is loaded,
-        // so it is ready by the first diagnosis.
-        if matches!(resp, Response::Campaign { .. }) {
+        // so it is ready by the first diagnosis. Off ([`POOL_ENABLED`]): in Firefox ESR the
+        // worker stopped answering (bench, fit, designer) in 3 of 4 layout walks with it on.
+        if POOL_ENABLED && matches!(resp, Response::Campaign { .. }) {
             ensure_pool();
             send_campaign();
         }

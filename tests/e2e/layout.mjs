@@ -128,7 +128,12 @@ export function layoutWalk(launch, label = '') {
             const seenDpr = await page.evaluate(() => window.devicePixelRatio);
             if (seenDpr !== dpr) found.push(`@ ${width} px: devicePixelRatio ${seenDpr}, asked for ${dpr}`);
             for (const name of SECTIONS) {
-              await openSection(page, name);
+              try {
+                await openSection(page, name);
+              } catch (e) {
+                const status = await page.evaluate(() => [...document.querySelectorAll('[role="status"], .status, #notice')].map((n) => n.textContent.trim()).filter(Boolean).join(' | ')).catch(() => '?');
+                throw new Error(`${name} @ ${width} px, DPR ${dpr}: ${e.message}; page errors: [${errors.join(' ; ')}]; status: ${status}`);
+              }
               for (const p of await problems(page, name)) found.push(`${name} @ ${width} px, DPR ${dpr}: ${p}`);
             }
             // A resize after drawing: the plots follow the new box.
