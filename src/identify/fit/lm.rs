@@ -83,45 +83,43 @@ pub fn solve_on(model: &Model, tests: &[&Prepared], start: &[f64], search: &[usi
     let specs = model.param_specs();
     let nl: Vec<usize> = (0..start.len()).filter(|&j| !lin[j]).collect();
     let mut theta: Vec<f64> = start.iter().enumerate().map(|(j, v)| v.clamp(specs[j].1.lower, specs[j].1.upper)).collect();
-    let (mut th, mut r) = proj.project(&theta);
-    let mut cost = sq(&r);
-    // Multi-start scan.
+    let (th, r) = proj.project(&theta);
+    let cost = sq(&r);
+    // Multi-start: a start is kept when its projected cost is lower.
+    let mut best = (th, r, cost);
+    let try_start = |trial: &[f64], best: &mut (Vec<f64>, Vec<f64>, f64)| {
+        let (t2, r2) = proj.project(trial);
+        let c2 = sq(&r2);
+        if c2 < best.2 {
+            *best = (t2, r2, c2);
+        }
+    };
+    // Scan each nonlinear parameter over its trial values, the others held.
     for &j in search {
         if lin[j] {
             continue;
         }
         let prior = theta[j];
         for v in trial_values(specs[j].1.lower, specs[j].1.upper, prior) {
-            let mut trial = th.clone();
+            let mut trial = best.0.clone();
             trial[j] = v;
-            let (t2, r2) = proj.project(&trial);
-            let c2 = sq(&r2);
-            if c2 < cost {
-                cost = c2;
-                th = t2;
-                r = r2;
-            }
+            try_start(&trial, &mut best);
         }
     }
     // Joint starts along valleys the scan above cannot cross (each effect names its own).
     if !search.is_empty() {
         for (e, &o) in model.effects().iter().zip(model.offsets()) {
             let np = e.info().params.len();
-            for q in e.joint_trials(&th[o..o + np]) {
-                let mut trial = th.clone();
+            for q in e.joint_trials(&best.0[o..o + np]) {
+                let mut trial = best.0.clone();
                 for (k, v) in q.into_iter().enumerate() {
                     trial[o + k] = v.clamp(specs[o + k].1.lower, specs[o + k].1.upper);
                 }
-                let (t2, r2) = proj.project(&trial);
-                let c2 = sq(&r2);
-                if c2 < cost {
-                    cost = c2;
-                    th = t2;
-                    r = r2;
-                }
+                try_start(&trial, &mut best);
             }
         }
     }
+    let (th, mut r, mut cost) = best;
     theta = th;
     if nl.is_empty() {
         return Solution { params: theta, rss: cost, iterations: 1, converged: true };
