@@ -1,5 +1,6 @@
 //! The wasm API in headless Node (wasm-bindgen-test): the worker protocol's handler, the
-//! geometry, the bench simulator and the scenario URL round trip, compiled to wasm32.
+//! geometry, the bench simulator and the scenario URL round trip, compiled to wasm32; and
+//! `numerics`' fast forms, which give the same bits as std's libm there (Rust's port of musl).
 #![cfg(target_arch = "wasm32")]
 use inerter_lab::scenario::{Scenario, Section};
 use inerter_lab::web::protocol::{Request, Response, WorkerState};
@@ -7,6 +8,7 @@ use inerter_lab::web::protocol::{Request, Response, WorkerState};
 fn handle(req: Request, progress: &mut dyn FnMut(f64, &str)) -> Response {
     inerter_lab::web::protocol::handle(&mut WorkerState::default(), req, progress)
 }
+use inerter_lab::numerics::{sin_cos, tanh, TANH_SATURATION};
 use wasm_bindgen_test::*;
 
 #[wasm_bindgen_test]
@@ -119,4 +121,30 @@ fn diagnosis_spread_over_the_pool_equals_the_single_thread_one() {
     let (Response::Diagnosis { diagnosis: a, .. }, Response::Diagnosis { diagnosis: b, .. }) = (&single, &spread) else { panic!("not diagnoses") };
     assert!(a.candidates.iter().any(|c| c.effect == "gas"));
     assert_eq!(serde_json::to_string(a).unwrap(), serde_json::to_string(b).unwrap());
+}
+
+#[wasm_bindgen_test]
+fn sin_cos_is_std_sin_and_cos_bit_for_bit_in_wasm() {
+    let mut x = -1e3;
+    while x < 1e3 {
+        let (s, c) = sin_cos(x);
+        assert_eq!((s.to_bits(), c.to_bits()), (x.sin().to_bits(), x.cos().to_bits()), "x = {x}");
+        x += 0.0137;
+    }
+    for x in [0.0, -0.0, 1e-300, 1e9, 1e22, -3.5e300] {
+        assert_eq!(sin_cos(x), (x.sin(), x.cos()));
+    }
+}
+
+#[wasm_bindgen_test]
+fn saturated_tanh_is_std_tanh_bit_for_bit_in_wasm() {
+    let mut x = TANH_SATURATION;
+    while x < 60.0 {
+        assert_eq!(x.tanh().to_bits(), 1.0f64.to_bits(), "tanh({x}) is not 1");
+        assert_eq!(tanh(-x).to_bits(), (-x).tanh().to_bits());
+        x = f64::from_bits(x.to_bits() + (1 << 40));
+    }
+    for x in [0.0, 0.3, 1.0, 19.0, 1e300, f64::INFINITY] {
+        assert_eq!(tanh(x).to_bits(), x.tanh().to_bits());
+    }
 }
