@@ -149,21 +149,27 @@ pub fn bench_diagnosis(scale: f64) -> Outcome {
     Outcome { count: (c.samples() * reps) as f64, checksum: sum }
 }
 
-/// One workload: (name, unit, function of scale → count and checksum).
-pub type Workload = (&'static str, &'static str, fn(f64) -> Outcome);
+/// One workload: (name, unit, warm-up scale, function of scale → count and checksum).
+///
+/// The warm-up is run untimed first on every host. In wasm, V8 and SpiderMonkey start each
+/// function in a baseline compiler and swap in optimised code only for later calls, so a
+/// short workload timed cold measures the baseline code (bench simulator, Node, one run:
+/// 1.4 M samples/s cold against 3.8 M with `--no-liftoff`). 0 = none: the diagnosis runs long
+/// and calls its hot functions thousands of times, so it tiers up within the timed run.
+pub type Workload = (&'static str, &'static str, f64, fn(f64) -> Outcome);
 
 /// Workload list.
 pub fn workloads() -> Vec<Workload> {
     vec![
-        ("bench simulator, paper protocol", "samples", |s| bench_protocol((5.0 * s).ceil() as usize)),
-        ("force model, eq. 14", "evaluations", |s| bench_force_model((5.0e6 * s) as usize)),
-        ("full car, nonlinear, RK4 steps", "steps", bench_car_steps),
-        ("full car, one 25-s evaluation (road included)", "evaluations", bench_car_evaluation),
-        ("QGA ask/tell overhead, Rastrigin 3-D, pop 100", "designs", |s| bench_optimizer(crate::optimize::Algo::Qga, s)),
-        ("GA ask/tell overhead, Rastrigin 3-D, pop 100", "designs", |s| bench_optimizer(crate::optimize::Algo::Ga, s)),
-        ("DE ask/tell overhead, Rastrigin 3-D, pop 100", "designs", |s| bench_optimizer(crate::optimize::Algo::De, s)),
-        ("QGA car optimisation, pop 20, 5-s road, serial", "car evaluations", bench_car_optimization),
-        ("diagnosis, 10-test campaign at 1 kHz (~120k samples)", "samples", bench_diagnosis),
+        ("bench simulator, paper protocol", "samples", 0.2, |s| bench_protocol((5.0 * s).ceil() as usize)),
+        ("force model, eq. 14", "evaluations", 0.05, |s| bench_force_model((5.0e6 * s) as usize)),
+        ("full car, nonlinear, RK4 steps", "steps", 0.05, bench_car_steps),
+        ("full car, one 25-s evaluation (road included)", "evaluations", 0.05, bench_car_evaluation),
+        ("QGA ask/tell overhead, Rastrigin 3-D, pop 100", "designs", 0.05, |s| bench_optimizer(crate::optimize::Algo::Qga, s)),
+        ("GA ask/tell overhead, Rastrigin 3-D, pop 100", "designs", 0.05, |s| bench_optimizer(crate::optimize::Algo::Ga, s)),
+        ("DE ask/tell overhead, Rastrigin 3-D, pop 100", "designs", 0.05, |s| bench_optimizer(crate::optimize::Algo::De, s)),
+        ("QGA car optimisation, pop 20, 5-s road, serial", "car evaluations", 0.1, bench_car_optimization),
+        ("diagnosis, 10-test campaign at 1 kHz (~120k samples)", "samples", 0.0, bench_diagnosis),
     ]
 }
 
@@ -172,7 +178,10 @@ pub fn run_with(clock: &dyn Clock, scale: f64, only: &str) -> Vec<BenchResult> {
     workloads()
         .into_iter()
         .filter(|w| w.0.contains(only))
-        .map(|(name, unit, f)| {
+        .map(|(name, unit, warm, f)| {
+            if warm > 0.0 {
+                std::hint::black_box(f(warm * scale));
+            }
             let t0 = clock.now();
             let Outcome { count, checksum } = f(scale);
             let seconds = clock.now() - t0;

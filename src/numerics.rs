@@ -36,6 +36,54 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     }
 }
 
+/// Whether samples `t` lie on one uniform grid (each within 1e-9 of a step of where the grid
+/// puts it): then [`phasors`] may rotate instead of calling sin/cos per sample.
+pub fn is_uniform(t: &[f64]) -> bool {
+    let n = t.len();
+    if n < 3 {
+        return true;
+    }
+    let h = (t[n - 1] - t[0]) / (n - 1) as f64;
+    h > 0.0 && t.iter().enumerate().all(|(i, &ti)| (ti - (t[0] + i as f64 * h)).abs() <= 1e-9 * h)
+}
+
+/// Samples between exact re-anchorings of the rotating phasor in [`phasors`].
+pub const PHASOR_ANCHOR: usize = 256;
+
+/// Calls `f(i, cos φ, sin φ)` for i in `(0..t.len()).step_by(stride)`, φ = ω·(t_i − t_0).
+/// On a uniform grid (`uniform`, see [`is_uniform`]) the phasor is rotated by one complex
+/// multiply per sample and re-anchored with an exact [`sin_cos`] every [`PHASOR_ANCHOR`]
+/// samples: it differs from `sin_cos` per sample by less than 16·ε·(1 + ω·(t_last − t_0))
+/// (tested), the size of the rounding in t_i itself; else one
+/// `sin_cos` per sample. Harmonic sums over long records (line scans, the main frequency)
+/// spent most of their time in sin/cos.
+#[inline]
+pub fn phasors(t: &[f64], stride: usize, w: f64, uniform: bool, mut f: impl FnMut(usize, f64, f64)) {
+    let n = t.len();
+    if n == 0 {
+        return;
+    }
+    let stride = stride.max(1);
+    let t0 = t[0];
+    if !uniform || n < 3 {
+        for i in (0..n).step_by(stride) {
+            let (s, c) = sin_cos(w * (t[i] - t0));
+            f(i, c, s);
+        }
+        return;
+    }
+    let h = (t[n - 1] - t0) / (n - 1) as f64;
+    let (sr, cr) = sin_cos(w * h * stride as f64);
+    let (mut c, mut s) = (1.0, 0.0);
+    for (k, i) in (0..n).step_by(stride).enumerate() {
+        if k % PHASOR_ANCHOR == 0 {
+            (s, c) = sin_cos(w * (t[i] - t0));
+        }
+        f(i, c, s);
+        (c, s) = (c * cr - s * sr, s * cr + c * sr);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -73,5 +121,30 @@ mod tests {
             assert_eq!(sin_cos(x), (x.sin(), x.cos()));
         }
         assert!(sin_cos(f64::NAN).0.is_nan() && sin_cos(f64::INFINITY).1.is_nan());
+    }
+
+    #[test]
+    fn rotated_phasors_stay_within_rounding_of_sin_cos_and_fall_back_off_grid() {
+        let t: Vec<f64> = (0..20_000).map(|i| 0.25 + i as f64 * 1e-3).collect();
+        assert!(is_uniform(&t));
+        for (w, stride) in [(2.0 * std::f64::consts::PI * 49.97, 1), (2.0 * std::f64::consts::PI * 0.31, 3), (2.0 * std::f64::consts::PI * 399.0, 1)] {
+            let mut worst = 0.0f64;
+            let mut seen = 0;
+            phasors(&t, stride, w, true, |i, c, s| {
+                let (se, ce) = (w * (t[i] - t[0])).sin_cos();
+                worst = worst.max((c - ce).abs()).max((s - se).abs());
+                seen += 1;
+            });
+            assert_eq!(seen, t.len().div_ceil(stride));
+            let bound = 16.0 * f64::EPSILON * (1.0 + w * (t[t.len() - 1] - t[0]));
+            assert!(worst < bound, "ω = {w}: {worst} > {bound}");
+        }
+        let mut jittered = t.clone();
+        jittered[7] += 1e-6;
+        assert!(!is_uniform(&jittered));
+        let w = 2.0 * std::f64::consts::PI * 10.0;
+        phasors(&jittered, 1, w, false, |i, c, s| {
+            assert_eq!((s, c), sin_cos(w * (jittered[i] - jittered[0])));
+        });
     }
 }

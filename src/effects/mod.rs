@@ -277,11 +277,33 @@ pub struct Model {
     /// Custom effects this model knows by name (in use or not): `with`, `parse_with` and the
     /// diagnosis's candidates find them here.
     known: Vec<&'static dyn Effect>,
-    /// Per effect, flat index of each parameter it reads (None when absent).
-    deps: Vec<Vec<Option<usize>>>,
     /// Per effect, offset of its parameters in the flat vector.
     offs: Vec<usize>,
+    /// Per effect, what the hot loops need without a virtual call (law, parameter range, the
+    /// flat indexes of the parameters it reads): filled with `offs`.
+    slots: Vec<Slot>,
     channel: Channel,
+}
+
+/// Most parameters of other effects a law may read ([`Effect::reads`]).
+pub const MAX_READS: usize = 4;
+
+/// One effect's place in a [`Model`], looked up once when the model is built.
+#[derive(Clone, Copy, Debug)]
+struct Slot {
+    law: Law,
+    off: usize,
+    len: usize,
+    /// Flat index of each parameter read, `usize::MAX` when the model lacks it (reads 0).
+    deps: [usize; MAX_READS],
+    nd: usize,
+}
+
+impl Slot {
+    #[inline]
+    fn params<'a>(&self, params: &'a [f64]) -> &'a [f64] {
+        &params[self.off..self.off + self.len]
+    }
 }
 
 impl std::fmt::Debug for Model {
@@ -343,7 +365,7 @@ impl Model {
     }
 
     fn build(ids: &[&str], known: Vec<&'static dyn Effect>, channel: Channel) -> Model {
-        let probe = Model { effects: Vec::new(), known, deps: Vec::new(), offs: Vec::new(), channel };
+        let probe = Model { effects: Vec::new(), known, offs: Vec::new(), slots: Vec::new(), channel };
         let mut effects: Vec<&'static dyn Effect> = Vec::new();
         for id in ids {
             let Some(e) = probe.find(id) else { continue };
@@ -378,7 +400,20 @@ impl Model {
                 o
             })
             .collect();
-        self.deps = self.effects.iter().map(|e| e.reads().iter().map(|r| names.iter().position(|n| n == r)).collect()).collect();
+        self.slots = self
+            .effects
+            .iter()
+            .zip(&self.offs)
+            .map(|(e, &off)| {
+                let reads = e.reads();
+                assert!(reads.len() <= MAX_READS, "{} reads more than {MAX_READS} parameters", e.info().id);
+                let mut deps = [usize::MAX; MAX_READS];
+                for (d, r) in deps.iter_mut().zip(reads) {
+                    *d = names.iter().position(|n| n == r).unwrap_or(usize::MAX);
+                }
+                Slot { law: e.law(), off, len: e.info().params.len(), deps, nd: reads.len() }
+            })
+            .collect();
     }
 
     /// The same effects seeing geometry `g` (Re, De, heat capacity, priors).
@@ -480,8 +515,7 @@ impl Model {
 
     /// The link effect, if any, with its parameter offset.
     pub fn connection(&self) -> Option<(&'static dyn Effect, usize)> {
-        let offs = self.offsets().iter().copied();
-        self.effects.iter().zip(offs).find(|(e, _)| e.law() == Law::Link).map(|(e, o)| (*e, o))
+        self.effects.iter().zip(&self.slots).find(|(_, sl)| sl.law == Law::Link).map(|(e, sl)| (*e, sl.off))
     }
 
     /// Whether the force depends on the history (state, link or lag), not only on the
@@ -496,15 +530,16 @@ impl Model {
         })
     }
 
-    fn dep_values(&self, i: usize, params: &[f64], buf: &mut [f64; 4]) -> usize {
-        let d = &self.deps[i];
-        for (j, ix) in d.iter().enumerate() {
-            buf[j] = ix.map(|k| params[k]).unwrap_or(0.0);
+    #[inline]
+    fn dep_values(&self, i: usize, params: &[f64], buf: &mut [f64; MAX_READS]) -> usize {
+        let sl = &self.slots[i];
+        for (b, &k) in buf.iter_mut().zip(&sl.deps[..sl.nd]) {
+            *b = if k == usize::MAX { 0.0 } else { params[k] };
         }
-        d.len()
+        sl.nd
     }
 
-    fn ctx<'a>(&'a self, buf: &'a [f64; 4], nd: usize, state: f64) -> Ctx<'a> {
+    fn ctx<'a>(&'a self, buf: &'a [f64; MAX_READS], nd: usize, state: f64) -> Ctx<'a> {
         Ctx { channel: &self.channel, dep: &buf[..nd], state }
     }
 
@@ -512,13 +547,12 @@ impl Model {
     /// value, plus the `Additive` ones (no link, no lag).
     pub fn force(&self, params: &[f64], k: &Kinematics) -> f64 {
         let mut f = 0.0;
-        let mut buf = [0.0; 4];
-        for (i, e) in self.effects.iter().enumerate() {
-            match e.law() {
+        let mut buf = [0.0; MAX_READS];
+        for (i, (e, sl)) in self.effects.iter().zip(&self.slots).enumerate() {
+            match sl.law {
                 Law::Device | Law::Additive => {
                     let nd = self.dep_values(i, params, &mut buf);
-                    let o = self.offs[i];
-                    f += e.force(&params[o..o + e.info().params.len()], k, &self.ctx(&buf, nd, 0.0));
+                    f += e.force(sl.params(params), k, &self.ctx(&buf, nd, 0.0));
                 }
                 Law::Link | Law::Lag => {}
             }
@@ -528,19 +562,18 @@ impl Model {
 
     /// State series of every stateful effect for one test (None for the others).
     pub fn states(&self, params: &[f64], t: &[f64], v: &[f64]) -> Vec<Option<Vec<f64>>> {
-        let offs = self.offsets();
-        let mut buf = [0.0; 4];
+        let mut buf = [0.0; MAX_READS];
         self.effects
             .iter()
+            .zip(&self.slots)
             .enumerate()
-            .map(|(i, e)| {
+            .map(|(i, (e, sl))| {
                 if !e.has_state() {
                     return None;
                 }
-                let n = e.info().params.len();
                 let nd = self.dep_values(i, params, &mut buf);
                 let mut out = vec![0.0; t.len()];
-                e.state_series(&params[offs[i]..offs[i] + n], &self.ctx(&buf, nd, 0.0), t, v, &mut out);
+                e.state_series(sl.params(params), &self.ctx(&buf, nd, 0.0), t, v, &mut out);
                 Some(out)
             })
             .collect()
@@ -549,18 +582,17 @@ impl Model {
     /// Force of effect number `j` alone at sample `i` of a test whose states are `states`.
     pub fn effect_force(&self, j: usize, params: &[f64], k: &Kinematics, states: &[Option<Vec<f64>>], i: usize) -> f64 {
         let e = self.effects[j];
-        let o = self.offs[j];
-        let mut buf = [0.0; 4];
+        let mut buf = [0.0; MAX_READS];
         let nd = self.dep_values(j, params, &mut buf);
         let state = states[j].as_ref().map(|s| s[i]).unwrap_or(0.0);
-        e.force(&params[o..o + e.info().params.len()], k, &self.ctx(&buf, nd, state))
+        e.force(self.slots[j].params(params), k, &self.ctx(&buf, nd, state))
     }
 
     /// Force of the `Device` effects at sample `i` of a test whose states are `states`.
     pub fn device_force(&self, params: &[f64], k: &Kinematics, states: &[Option<Vec<f64>>], i: usize) -> f64 {
         let mut f = 0.0;
-        for (j, e) in self.effects.iter().enumerate() {
-            match e.law() {
+        for (j, sl) in self.slots.iter().enumerate() {
+            match sl.law {
                 Law::Device => f += self.effect_force(j, params, k, states, i),
                 Law::Link | Law::Lag | Law::Additive => {}
             }
@@ -570,24 +602,12 @@ impl Model {
 
     /// Total lag of the force channel, s.
     pub fn delay(&self, params: &[f64]) -> f64 {
-        let offs = self.offsets().iter().copied();
-        self.effects
-            .iter()
-            .zip(offs)
-            .filter(|(e, _)| e.law() == Law::Lag)
-            .map(|(e, o)| e.delay(&params[o..o + e.info().params.len()]))
-            .sum()
+        self.effects.iter().zip(&self.slots).filter(|(_, sl)| sl.law == Law::Lag).map(|(e, sl)| e.delay(sl.params(params))).sum()
     }
 
     /// Total first-order low-pass time constant of the force channel, s.
     pub fn lowpass(&self, params: &[f64]) -> f64 {
-        let offs = self.offsets().iter().copied();
-        self.effects
-            .iter()
-            .zip(offs)
-            .filter(|(e, _)| e.law() == Law::Lag)
-            .map(|(e, o)| e.lowpass(&params[o..o + e.info().params.len()]))
-            .sum()
+        self.effects.iter().zip(&self.slots).filter(|(_, sl)| sl.law == Law::Lag).map(|(e, sl)| e.lowpass(sl.params(params))).sum()
     }
 
     /// What the force channel does to a force history: the low-pass, then the delay (the
@@ -626,7 +646,7 @@ impl Model {
     pub fn measurement_offset(&self, params: &[f64]) -> f64 {
         let k = Kinematics::default();
         let none: Vec<Option<Vec<f64>>> = vec![None; self.effects.len()];
-        (0..self.effects.len()).filter(|&j| self.effects[j].law() == Law::Additive).map(|j| self.effect_force(j, params, &k, &none, 0)).sum()
+        (0..self.effects.len()).filter(|&j| self.slots[j].law == Law::Additive).map(|j| self.effect_force(j, params, &k, &none, 0)).sum()
     }
 
     /// Measured force along one test's displacement history (x, ẋ, ẍ given; uniform or not),
@@ -647,14 +667,13 @@ impl Model {
                 // (law, parameter slice, dependencies, state series) is looked up once.
                 let (t, x, v, a, out) = (&t[..n], &x[..n], &v[..n], &a[..n], &mut out[..n]);
                 out.fill(0.0);
-                let mut buf = [0.0; 4];
-                for (j, e) in self.effects.iter().enumerate() {
-                    match e.law() {
+                let mut buf = [0.0; MAX_READS];
+                for (j, (e, sl)) in self.effects.iter().zip(&self.slots).enumerate() {
+                    match sl.law {
                         Law::Device => {}
                         Law::Link | Law::Lag | Law::Additive => continue,
                     }
-                    let o = self.offs[j];
-                    let p = &params[o..o + e.info().params.len()];
+                    let p = sl.params(params);
                     let nd = self.dep_values(j, params, &mut buf);
                     let state = states[j].as_deref().map(|s| &s[..n]);
                     for i in 0..n {

@@ -209,23 +209,30 @@ pub fn main_frequency(t: &[f64], x: &[f64]) -> f64 {
     let duration = (t[n - 1] - t[0]).max(1e-12);
     let rate = (n - 1) as f64 / duration;
     let stride = (n / 3000).max(1);
-    let idx: Vec<usize> = (0..n).step_by(stride).collect();
-    let t0 = t[0];
-    // Residual sum of squares of x ≈ c + a·cos ωt + b·sin ωt.
+    let uniform = crate::numerics::is_uniform(t);
+    let (mut sx, mut sxx, mut count) = (0.0, 0.0, 0.0);
+    for i in (0..n).step_by(stride) {
+        sx += x[i];
+        sxx += x[i] * x[i];
+        count += 1.0;
+    }
+    // Residual sum of squares of x ≈ c + a·cos ωt + b·sin ωt (normal equations).
     let rss = |f: f64| -> f64 {
         let w = 2.0 * std::f64::consts::PI * f;
-        let mut m = nalgebra::Matrix3::<f64>::zeros();
-        let mut r = nalgebra::Vector3::<f64>::zeros();
-        let mut yy = 0.0;
-        for &i in &idx {
-            let ph = w * (t[i] - t0);
-            let basis = nalgebra::Vector3::new(1.0, ph.cos(), ph.sin());
-            m += basis * basis.transpose();
-            r += basis * x[i];
-            yy += x[i] * x[i];
-        }
+        let (mut sc, mut ss, mut scc, mut scs, mut sss, mut sxc, mut sxs) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        crate::numerics::phasors(t, stride, w, uniform, |i, c, s| {
+            sc += c;
+            ss += s;
+            scc += c * c;
+            scs += c * s;
+            sss += s * s;
+            sxc += x[i] * c;
+            sxs += x[i] * s;
+        });
+        let m = nalgebra::Matrix3::new(count, sc, ss, sc, scc, scs, ss, scs, sss);
+        let r = nalgebra::Vector3::new(sx, sxc, sxs);
         match m.try_inverse() {
-            Some(inv) => yy - (r.transpose() * inv * r)[0],
+            Some(inv) => sxx - (r.transpose() * inv * r)[0],
             None => f64::INFINITY,
         }
     };

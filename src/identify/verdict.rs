@@ -352,20 +352,20 @@ fn pearson(a: &[f64], b: &[f64]) -> f64 {
     }
 }
 
-/// Amplitude of `r` at frequency `f` over the test (least squares on sin/cos).
-fn line_power(s: &Prepared, r: &[f64], f: f64) -> f64 {
+/// Amplitude of `r` at frequency `f` over the test (least squares on sin/cos). `uniform`:
+/// `s.full.t` is on one grid ([`crate::numerics::is_uniform`]), so the phasor is rotated.
+fn line_power(s: &Prepared, r: &[f64], f: f64, uniform: bool) -> f64 {
     let w = 2.0 * std::f64::consts::PI * f;
     let (mut sc, mut ss) = (0.0, 0.0);
     let mut n = 0.0;
-    for i in 0..r.len() {
-        if s.full.w[i] == 0.0 {
-            continue;
+    let m = r.len().min(s.full.t.len());
+    crate::numerics::phasors(&s.full.t[..m], 1, w, uniform, |i, c, si| {
+        if s.full.w[i] != 0.0 {
+            sc += r[i] * c;
+            ss += r[i] * si;
+            n += 1.0;
         }
-        let ph = w * (s.full.t[i] - s.full.t[0]);
-        sc += r[i] * ph.cos();
-        ss += r[i] * ph.sin();
-        n += 1.0;
-    }
+    });
     if n == 0.0 {
         0.0
     } else {
@@ -380,6 +380,16 @@ fn fixed_line(tests: &[Prepared], res: &[Vec<f64>]) -> Option<(f64, f64)> {
     let durations: Vec<f64> = tests.iter().map(|s| s.full.t.last().copied().unwrap_or(0.0) - s.full.t.first().copied().unwrap_or(0.0)).collect();
     let resolution = 1.0 / durations.iter().cloned().fold(f64::INFINITY, f64::min).max(0.1);
     let step = (resolution / 2.0).max(0.05);
+    let uniform: Vec<bool> = tests.iter().map(|s| crate::numerics::is_uniform(&s.full.t)).collect();
+    // Per test: samples used and residual variance (the same at every frequency).
+    let used_var: Vec<(f64, f64)> = tests
+        .iter()
+        .zip(res)
+        .map(|(s, r)| {
+            let n = s.full.w.iter().filter(|w| **w > 0.0).count().max(1) as f64;
+            (n, r.iter().map(|v| v * v).sum::<f64>() / n)
+        })
+        .collect();
     let mut best: Option<(f64, f64)> = None;
     let mut f = 2.0;
     while f < max_f {
@@ -388,11 +398,12 @@ fn fixed_line(tests: &[Prepared], res: &[Vec<f64>]) -> Option<(f64, f64)> {
         if !harmonic {
             let (mut p, mut tot) = (0.0, 0.0);
             let mut everywhere = true;
-            for (s, r) in tests.iter().zip(res) {
-                let n = s.full.w.iter().filter(|w| **w > 0.0).count().max(1) as f64;
-                let var = r.iter().map(|v| v * v).sum::<f64>() / n;
-                let pw = line_power(s, r, f) / 2.0; // variance of a sinusoid = amplitude²/2
+            for (((s, r), &u), &(n, var)) in tests.iter().zip(res).zip(&uniform).zip(&used_var) {
+                let pw = line_power(s, r, f, u) / 2.0; // variance of a sinusoid = amplitude²/2
                 everywhere &= pw > 0.05 * var;
+                if !everywhere {
+                    break; // a line must be in every test: the rest cannot make it count
+                }
                 p += pw * n;
                 tot += var * n;
             }
@@ -409,10 +420,9 @@ fn fixed_line(tests: &[Prepared], res: &[Vec<f64>]) -> Option<(f64, f64)> {
     let mut g = f0 - step;
     while g <= f0 + step {
         let (mut p, mut tot) = (0.0, 0.0);
-        for (s, r) in tests.iter().zip(res) {
-            let n = s.full.w.iter().filter(|w| **w > 0.0).count().max(1) as f64;
-            p += line_power(s, r, g) / 2.0 * n;
-            tot += r.iter().map(|v| v * v).sum::<f64>();
+        for (((s, r), &u), &(n, var)) in tests.iter().zip(res).zip(&uniform).zip(&used_var) {
+            p += line_power(s, r, g, u) / 2.0 * n;
+            tot += var * n;
         }
         let share = p / tot.max(1e-300);
         if share > refined.1 {
@@ -540,8 +550,9 @@ pub fn signature(tests: &[Prepared], res: &[Vec<f64>], floor: &NoiseFloor, model
     // Harmonics of the test frequency, pooled (relative to the first).
     let mut harmonics = vec![0.0; 7];
     for (s, r) in tests.iter().zip(res) {
+        let u = crate::numerics::is_uniform(&s.full.t);
         for (h, slot) in harmonics.iter_mut().enumerate() {
-            *slot += line_power(s, r, (h + 1) as f64 * s.freq).sqrt();
+            *slot += line_power(s, r, (h + 1) as f64 * s.freq, u).sqrt();
         }
     }
     let h1 = harmonics[0].max(1e-300);

@@ -42,7 +42,7 @@ pub fn benchmark_workload(index: usize, scale: f64) -> f64 {
 pub fn benchmark_run(index: usize, scale: f64) -> Vec<f64> {
     match crate::benchmarks::workloads().get(index) {
         Some(w) => {
-            let o = (w.2)(scale);
+            let o = (w.3)(scale);
             vec![o.count, o.checksum]
         }
         None => vec![f64::NAN, f64::NAN],
@@ -51,5 +51,5 @@ pub fn benchmark_run(index: usize, scale: f64) -> Vec<f64> {
 
 #[wasm_bindgen]
 pub fn benchmark_names() -> Vec<String> {
-    crate::benchmarks::workloads().iter().map(|w| format!("{}|{}", w.0, w.1)).collect()
+    crate::benchmarks::workloads().iter().map(|w| format!("{}|{}|{}", w.0, w.1, w.2)).collect()
 }

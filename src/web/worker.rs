@@ -59,7 +59,7 @@ thread_local! {
 }
 
 /// Whether diagnoses are spread over the nested worker pool (see `start`).
-const POOL_ENABLED: bool = false;
+const POOL_ENABLED: bool = true;
 
 fn pool_size() -> usize {
     let n = js_sys::Reflect::get(&js_sys::global(), &"navigator".into())

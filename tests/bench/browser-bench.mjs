@@ -78,7 +78,8 @@ await open('v=1');
 const rows = await page.evaluate(async (only) => {
   const lab = await import('./inerter-lab.js');
   return lab.benchmark_names().map((entry, i) => [entry, i]).filter(([e]) => new RegExp(only).test(e)).map(([entry, i]) => {
-    const [name, unit] = entry.split('|');
+    const [name, unit, warm] = entry.split('|');
+    if (Number(warm) > 0) lab.benchmark_run(i, Number(warm)); // untimed warm-up (src/benchmarks.rs)
     const t0 = performance.now();
     const [count, checksum] = lab.benchmark_run(i, 1);
     const s = (performance.now() - t0) / 1000;

@@ -13,7 +13,8 @@ const only = process.argv[4] || '';
 const lab = await import(pathToFileURL(path.join(dist, 'inerter-lab.js')).href);
 await lab.default({ module_or_path: readFileSync(path.join(dist, 'inerter-lab_bg.wasm')) });
 const results = lab.benchmark_names().map((entry, i) => [entry, i]).filter(([e]) => new RegExp(only).test(e)).map(([entry, i]) => {
-  const [name, unit] = entry.split('|');
+  const [name, unit, warm] = entry.split('|');
+  if (Number(warm) > 0) lab.benchmark_run(i, Number(warm) * scale); // untimed warm-up (src/benchmarks.rs)
   const t0 = performance.now();
   const [count, checksum] = lab.benchmark_run(i, scale);
   const seconds = (performance.now() - t0) / 1000;
