@@ -285,8 +285,8 @@ pub fn start() {
         });
         post(&resp);
         // The pool starts with the first campaign and prepares each campaign as it is loaded,
-        // so it is ready by the first diagnosis. Off ([`POOL_ENABLED`]): in Firefox ESR the
-        // worker stopped answering (bench, fit, designer) in 3 of 4 layout walks with it on.
+        // so it is ready by the first diagnosis. [`POOL_ENABLED`] was off for a while: in Firefox
+        // ESR the worker once stopped answering in 3 of 4 layout walks with it on (not seen since).
         if POOL_ENABLED && matches!(resp, Response::Campaign { .. }) {
             ensure_pool();
             send_campaign();
