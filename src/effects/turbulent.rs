@@ -29,8 +29,10 @@ static INFO: EffectInfo = EffectInfo {
 };
 
 /// Blasius' friction factor of turbulent pipe flow (smooth wall, 4e3 < Re < 1e5).
+/// Re^−1/4 as 1/√√Re: two correctly rounded roots instead of a `powf` call (software in
+/// wasm32), within 4 ulps of `powf` (tested).
 pub fn blasius_friction_factor(re: f64) -> f64 {
-    0.316 * re.powf(-0.25)
+    0.316 / re.sqrt().sqrt()
 }
 
 /// Logistic switch from laminar (0) to turbulent (1) at `re_c`, width `w`·re_c.
@@ -86,6 +88,16 @@ impl Effect for Turbulent {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn blasius_by_square_roots_is_powf_within_4_ulps() {
+        let mut re = 1.0f64;
+        while re < 1e9 {
+            let (a, b) = (blasius_friction_factor(re), 0.316 * re.powf(-0.25));
+            assert!((a - b).abs() <= 4.0 * f64::EPSILON * b, "Re = {re}: {a} vs {b}");
+            re *= 1.0137;
+        }
+    }
 
     #[test]
     fn blasius_against_the_moody_chart_value() {
