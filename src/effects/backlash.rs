@@ -62,6 +62,13 @@ impl Effect for Backlash {
     fn car_term(&self, _p: &[f64]) -> super::CarTerm {
         super::CarTerm::Unsupported("free play between strut and device, which eq. 20's inerter node does not have".into())
     }
+    /// No gap (δ < 1 µm): the contact is a spring in series with the device.
+    fn same_law_as(&self, p: &[f64]) -> Option<(&'static str, &'static str)> {
+        (p[0] < 1e-6).then_some((
+            "series_stiffness",
+            "backlash fitted with no gap is a spring in series with the device: series stiffness and a gap-free contact are the same law",
+        ))
+    }
 }
 
 /// Force through the gap at deflection e and rate ė, with ∂F/∂e and ∂F/∂ė (`mass`: b).

@@ -30,6 +30,9 @@ impl Effect for Inertance {
     fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
         p[0] * k.a
     }
+    fn confounded_with(&self) -> Option<(&'static str, &'static str)> {
+        Some(("fixture mass", "both give a force proportional to ẍ: a moving fixture mass is counted in b"))
+    }
     fn car_term(&self, p: &[f64]) -> CarTerm {
         CarTerm::Inertance(p[0])
     }

@@ -212,6 +212,21 @@ pub trait Effect: Sync + Send {
     fn always_fitted(&self) -> bool {
         false
     }
+    /// Something outside the model that force–displacement data cannot tell apart from this
+    /// effect, and why (SPEC: such pairs are reported, not silently traded).
+    fn confounded_with(&self) -> Option<(&'static str, &'static str)> {
+        None
+    }
+    /// At parameters `p`, the library effect whose law this one then is, and why (backlash
+    /// with no gap is a series spring): the diagnosis reports the two as indistinguishable.
+    fn same_law_as(&self, _p: &[f64]) -> Option<(&'static str, &'static str)> {
+        None
+    }
+    /// Whether the page lists it among the effects a user may add (false: a variant kept for a
+    /// demonstration, as eq. 14 printed).
+    fn listed(&self) -> bool {
+        true
+    }
     /// How the effect enters the full car's inerter law (eq. 20) at parameters `p`.
     fn car_term(&self, _p: &[f64]) -> CarTerm {
         CarTerm::Unsupported("the full car's inerter law (eq. 20) has no term for it".into())
@@ -362,6 +377,11 @@ impl Model {
 
     fn find(&self, id: &str) -> Option<&'static dyn Effect> {
         lookup(id).or_else(|| self.known.iter().copied().find(|k| k.info().id == id))
+    }
+
+    /// A library effect, or a custom one this model knows, by id.
+    pub fn known_effect(&self, id: &str) -> Option<&'static dyn Effect> {
+        self.find(id)
     }
 
     fn build(ids: &[&str], known: Vec<&'static dyn Effect>, channel: Channel) -> Model {

@@ -19,6 +19,9 @@ static INFO: EffectInfo = EffectInfo {
 };
 
 impl Effect for QuadraticAsPrinted {
+    fn listed(&self) -> bool {
+        false
+    }
     fn info(&self) -> &EffectInfo {
         &INFO
     }

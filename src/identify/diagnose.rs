@@ -315,12 +315,20 @@ fn run(base: DiagnosisBase, progress: &mut dyn FnMut(f64, &str)) -> Diagnosis {
 pub fn assemble(base: DiagnosisBase, mut cands: Vec<Candidate>, signature: Option<Signature>, progress: &mut dyn FnMut(f64, &str)) -> Diagnosis {
     let DiagnosisBase { model, tests, fit: base, forces: base_f, checks: base_checks, equivalent: base_eq } = base;
     let base_adequate = base_checks.iter().all(|c| c.pass);
-    // Backlash with no gap is a series spring: the two then cannot be told apart.
-    let gapless = cands.iter().any(|c| c.effect == "backlash" && c.fit.param("delta").is_some_and(|d| d < 1e-6));
-    if gapless {
-        for c in cands.iter_mut() {
-            if c.effect == "backlash" && c.earns {
-                c.equally_good_with.push("series_stiffness".into());
+    // An effect whose fitted law is another's (backlash with no gap is a series spring): the
+    // two cannot be told apart. (candidate, the other, why)
+    let same_law: Vec<(String, String, &'static str)> = cands
+        .iter()
+        .filter_map(|c| {
+            let e = model.known_effect(&c.effect)?;
+            let own: Vec<f64> = c.fit.params.iter().filter(|p| p.effect == c.effect).map(|p| p.value).collect();
+            e.same_law_as(&own).map(|(o, why)| (c.effect.clone(), o.to_string(), why))
+        })
+        .collect();
+    for c in cands.iter_mut() {
+        for (a, o, _) in &same_law {
+            if *a == c.effect && c.earns {
+                c.equally_good_with.push(o.clone());
             }
         }
     }
@@ -336,21 +344,17 @@ pub fn assemble(base: DiagnosisBase, mut cands: Vec<Candidate>, signature: Optio
                 c.equally_good_with.push(id.clone());
             }
         }
-        if gapless
-            && c.effect == "series_stiffness"
-            && snapshot.iter().any(|(id, _, e)| id == "backlash" && *e)
-            && !c.equally_good_with.contains(&"backlash".to_string())
-        {
-            c.equally_good_with.push("backlash".into());
+        for (a, o, _) in &same_law {
+            if *o == c.effect && snapshot.iter().any(|(id, _, e)| id == a && *e) && !c.equally_good_with.contains(a) {
+                c.equally_good_with.push(a.clone());
+            }
         }
     }
     let mut indist = Vec::new();
-    if model.contains("inertance") {
-        indist.push(Indistinguishable {
-            a: "inertance".into(),
-            b: "fixture mass".into(),
-            why: "both give a force proportional to ẍ: a moving fixture mass is counted in b".into(),
-        });
+    for e in model.effects() {
+        if let Some((other, why)) = e.confounded_with() {
+            indist.push(Indistinguishable { a: e.info().id.into(), b: other.into(), why: why.into() });
+        }
     }
     for c in &cands {
         let new: Vec<String> = c.fit.params.iter().filter(|p| p.effect == c.effect).map(|p| p.name.clone()).collect();
@@ -371,8 +375,9 @@ pub fn assemble(base: DiagnosisBase, mut cands: Vec<Candidate>, signature: Optio
         }
         for o in &c.equally_good_with {
             if c.effect < *o {
-                let why = if gapless && (c.effect == "backlash" || o == "backlash") {
-                    "backlash fitted with no gap is a spring in series with the device: series stiffness and a gap-free contact are the same law".to_string()
+                let law = same_law.iter().find(|(a, b, _)| (a == &c.effect && b == o) || (a == o && b == &c.effect));
+                let why = if let Some((_, _, why)) = law {
+                    why.to_string()
                 } else {
                     format!(
                         "both bring the NRMSE to within {:.0} % of each other; a test that separates them is needed",

@@ -191,11 +191,10 @@ pub fn report(model: &Model, tests: &[Prepared], sol: &Solution) -> FitReport {
             at_bound,
         });
     }
-    if model.contains("inertance") {
-        warnings.push(
-            "b includes any moving mass of the fixture and rod end: on force–displacement data it cannot be told apart from inertance"
-                .into(),
-        );
+    for e in model.effects() {
+        if let Some((other, why)) = e.confounded_with() {
+            warnings.push(format!("{} cannot be told apart from a {other} on force–displacement data: {why}", e.info().id));
+        }
     }
     let samples = n_all;
     // Noise floor: cycle-to-cycle variation of this fit's residual, high-pass as cross-check.

@@ -53,9 +53,14 @@ pub struct MeasureUi {
     pub restoring: bool,
 }
 
-/// Effects a user may add (the printed-eq.-14 variant is only for the bench's demonstration).
+/// Effects a user may add ([`crate::effects::Effect::listed`]).
 fn addable() -> Vec<&'static str> {
-    REGISTRY.iter().map(|e| e.info().id).filter(|id| *id != "quadratic_as_printed").collect()
+    REGISTRY.iter().filter(|e| e.listed()).map(|e| e.info().id).collect()
+}
+
+/// Whether every model carries the effect, so its box stays ticked and out of the model text.
+fn always(id: &str) -> bool {
+    crate::effects::lookup(id).is_some_and(|e| e.always_fitted())
 }
 
 fn current_effects() -> String {
@@ -80,7 +85,7 @@ pub fn bind() {
             let _ = cb.set_attribute("type", "checkbox");
             let _ = cb.set_attribute("id", &format!("measure-eff-{id}"));
             let _ = cb.set_attribute("data-effect", id);
-            if id == "offset" {
+            if always(id) {
                 let _ = cb.set_attribute("disabled", "");
             }
             let _ = label.append_child(&cb);
@@ -201,27 +206,23 @@ fn load_sample(name: &str) {
 
 fn on_effects_changed() {
     let customs: Vec<&'static str> = current_customs().iter().filter_map(|c| crate::effects::custom::define(c).ok()).map(|e| e.info().id).collect();
-    let mut ids: Vec<&str> =
-        addable().into_iter().chain(customs).filter(|id| dom::checked(&format!("measure-eff-{id}"))).collect();
-    if !ids.contains(&"offset") {
-        ids.push("offset");
-    }
+    let ids: Vec<&str> = addable().into_iter().chain(customs).filter(|id| dom::checked(&format!("measure-eff-{id}"))).collect();
     let effects = normalise(&ids);
     set_model(effects, None);
 }
 
 /// `paper,...` when the model contains the paper's four effects, else the plain list.
 fn normalise(ids: &[&str]) -> String {
-    let paper: Vec<&str> = crate::effects::PAPER.into_iter().filter(|e| *e != "offset").collect();
+    let paper: Vec<&str> = crate::effects::PAPER.into_iter().filter(|e| !always(e)).collect();
     if paper.iter().all(|p| ids.contains(p)) {
-        let extra: Vec<&str> = ids.iter().copied().filter(|i| !paper.contains(i) && *i != "offset").collect();
+        let extra: Vec<&str> = ids.iter().copied().filter(|i| !paper.contains(i) && !always(i)).collect();
         if extra.is_empty() {
             "paper".into()
         } else {
             format!("paper,{}", extra.join(","))
         }
     } else {
-        ids.iter().copied().filter(|i| *i != "offset").collect::<Vec<_>>().join(",")
+        ids.iter().copied().filter(|i| !always(i)).collect::<Vec<_>>().join(",")
     }
 }
 
