@@ -1,14 +1,17 @@
 //! The Web Worker side: receives [`Request`]s, runs them, posts [`Response`]s and progress.
 //!
-//! A diagnosis is spread over a pool of nested workers (one per core, started when a campaign
-//! is first loaded): this worker fits the current model (stage 1), hands the candidates out one
-//! at a time ([`PoolRequest`]), and assembles the answers (stage 3) into the same
+//! A diagnosis is spread over a pool of workers (one per core, started when a campaign is first
+//! loaded): this worker fits the current model (stage 1), hands the candidates out one at a
+//! time ([`PoolRequest`]), and assembles the answers (stage 3) into the same
 //! `Response::Diagnosis` the single-thread path gives. Without a pool it runs [`handle`].
+//! The page starts the pool workers and relays the messages both ways
+//! ([`crate::web::page::workers::DiagnosisPool`]): this worker starts no worker itself.
 use super::protocol::{handle, handle_pool, to_js, PoolAnswer, PoolRequest, Request, Response, SpreadDiagnosis, WorkerState};
 use serde::Deserialize;
 use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
-use web_sys::{DedicatedWorkerGlobalScope, MessageEvent, Worker, WorkerOptions, WorkerType};
+use super::page::workers::{field, relay, wrap};
+use web_sys::{DedicatedWorkerGlobalScope, MessageEvent};
 
 fn scope() -> DedicatedWorkerGlobalScope {
     js_sys::global().unchecked_into()
@@ -36,8 +39,8 @@ enum FromPool {
     Page(Response),
 }
 
+/// A pool worker, known by its index at the page.
 struct Member {
-    worker: Worker,
     ready: bool,
     busy: bool,
     /// The campaign version this member holds.
@@ -58,7 +61,7 @@ thread_local! {
     static POOL: RefCell<Pool> = RefCell::new(Pool::default());
 }
 
-/// Whether diagnoses are spread over the nested worker pool (see `start`).
+/// Whether diagnoses are spread over the worker pool (see `start`).
 const POOL_ENABLED: bool = true;
 
 fn pool_size() -> usize {
@@ -70,34 +73,31 @@ fn pool_size() -> usize {
     (n as usize).clamp(1, 8)
 }
 
-/// Starts the pool workers (once). Nested workers load the same wasm; a browser that cannot
-/// start them leaves the pool empty.
+/// Asks the page for the pool workers (once); a page that cannot start them answers nothing
+/// and diagnoses keep running here.
 fn ensure_pool() {
     if POOL.with(|p| std::mem::replace(&mut p.borrow_mut().started, true)) {
         return;
     }
-    for i in 0..pool_size() {
-        let opts = WorkerOptions::new();
-        opts.set_type(WorkerType::Module);
-        let Ok(worker) = Worker::new_with_options("./worker.js", &opts) else { break };
-        let onmessage = Closure::<dyn FnMut(MessageEvent)>::new(move |ev: MessageEvent| on_pool_message(i, ev));
-        worker.set_onmessage(Some(onmessage.as_ref().unchecked_ref()));
-        onmessage.forget();
-        let onerror = Closure::<dyn FnMut(web_sys::Event)>::new(move |_e: web_sys::Event| on_pool_error());
-        worker.set_onerror(Some(onerror.as_ref().unchecked_ref()));
-        onerror.forget();
-        POOL.with(|p| p.borrow_mut().members.push(Member { worker, ready: false, busy: false, version: None }));
-    }
+    let n = pool_size();
+    POOL.with(|p| p.borrow_mut().members = (0..n).map(|_| Member { ready: false, busy: false, version: None }).collect());
+    let o = js_sys::Object::new();
+    let _ = js_sys::Reflect::set(&o, &relay::START.into(), &(n as f64).into());
+    let _ = scope().post_message(&o);
+}
+
+/// Posts `v` to pool worker `i` through the page.
+fn post_member(i: usize, v: &JsValue) -> bool {
+    scope().post_message(&wrap(relay::TO, i, v)).is_ok()
 }
 
 /// A pool worker died: the pool is dropped, the diagnosis in progress is answered with an error
 /// and later ones run here.
 fn on_pool_error() {
+    // The page has stopped the pool workers.
     let job = POOL.with(|p| {
         let mut p = p.borrow_mut();
-        for m in p.members.drain(..) {
-            m.worker.terminate();
-        }
+        p.members.clear();
         p.job.take()
     });
     if let Some(job) = job {
@@ -108,8 +108,8 @@ fn on_pool_error() {
     }
 }
 
-fn on_pool_message(member: usize, ev: MessageEvent) {
-    let msg: FromPool = match serde_wasm_bindgen::from_value(ev.data()) {
+fn on_pool_message(member: usize, data: JsValue) {
+    let msg: FromPool = match serde_wasm_bindgen::from_value(data) {
         Ok(m) => m,
         Err(e) => {
             web_sys::console::error_1(&format!("worker: bad pool answer: {e}").into());
@@ -182,8 +182,8 @@ fn send_campaign() {
     }
     let Ok(v) = to_js(&PoolRequest::Campaign { version, campaign }) else { return };
     POOL.with(|p| {
-        for m in p.borrow_mut().members.iter_mut().filter(|m| m.ready && m.version != Some(version)) {
-            if m.worker.post_message(&v).is_ok() {
+        for (i, m) in p.borrow_mut().members.iter_mut().enumerate().filter(|(_, m)| m.ready && m.version != Some(version)) {
+            if post_member(i, &v) {
                 m.version = Some(version);
             }
         }
@@ -200,11 +200,11 @@ fn dispatch() {
         let mut p = p.borrow_mut();
         let Pool { members, job, .. } = &mut *p;
         let Some(job) = job.as_mut() else { return };
-        for m in members.iter_mut().filter(|m| m.ready && !m.busy) {
+        for (i, m) in members.iter_mut().enumerate().filter(|(_, m)| m.ready && !m.busy) {
             let send = (m.version != Some(version)).then_some(&campaign);
             let Some(req) = job.next_request(send, version) else { break };
             let Ok(v) = to_js(&req) else { continue };
-            if m.worker.post_message(&v).is_ok() {
+            if post_member(i, &v) {
                 m.busy = true;
                 m.version = Some(version);
             }
@@ -225,10 +225,10 @@ fn finish_if_done() {
     }
 }
 
-/// A `Diagnose` request when the pool has members: stage 1 here, the candidates to the pool.
-/// Returns the request back when there is no pool.
+/// A `Diagnose` request when the pool has ready members: stage 1 here, the candidates to the
+/// pool. Returns the request back when there is none.
 fn spread(req: Request) -> Option<Request> {
-    if POOL.with(|p| p.borrow().members.is_empty()) {
+    if !POOL.with(|p| p.borrow().members.iter().any(|m| m.ready)) {
         return Some(req);
     }
     let id = req.id();
@@ -256,7 +256,17 @@ fn spread(req: Request) -> Option<Request> {
 
 pub fn start() {
     let onmessage = Closure::<dyn FnMut(MessageEvent)>::new(|ev: MessageEvent| {
-        let req = match serde_wasm_bindgen::from_value::<Incoming>(ev.data()) {
+        let data = ev.data();
+        // Relayed by the page from a pool worker.
+        if let Some(i) = field(&data, relay::FROM).and_then(|i| i.as_f64()) {
+            on_pool_message(i as usize, field(&data, relay::DATA).unwrap_or(JsValue::NULL));
+            return;
+        }
+        if field(&data, relay::ERROR).is_some() {
+            on_pool_error();
+            return;
+        }
+        let req = match serde_wasm_bindgen::from_value::<Incoming>(data) {
             Ok(Incoming::Page(r)) => r,
             Ok(Incoming::Pool(r)) => {
                 let answer = STATE.with(|s| handle_pool(&mut s.borrow_mut(), r));

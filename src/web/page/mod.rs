@@ -200,6 +200,34 @@ fn bind_share() {
     });
 }
 
+thread_local! {
+    static DIAGNOSIS_POOL: RefCell<workers::DiagnosisPool> = RefCell::new(workers::DiagnosisPool::default());
+}
+
+/// Relay messages of the main worker's diagnosis pool (see [`workers::DiagnosisPool`]).
+fn relay(v: &JsValue) -> bool {
+    use workers::{field, relay};
+    let to_main = |m: JsValue| with_app(|app| app.worker.as_ref().map(|w| w.post_raw(m)));
+    if let Some(n) = field(v, relay::START).and_then(|n| n.as_f64()) {
+        DIAGNOSIS_POOL.with(|p| {
+            p.borrow_mut().start(n as usize, move |m: JsValue| {
+                // A pool worker died: stop them all, tell the main worker.
+                if field(&m, relay::ERROR).is_some() {
+                    DIAGNOSIS_POOL.with(|p| p.borrow_mut().stop());
+                }
+                to_main(m);
+            })
+        });
+        return true;
+    }
+    if let Some(i) = field(v, relay::TO).and_then(|i| i.as_f64()) {
+        let data = field(v, relay::DATA).unwrap_or(JsValue::NULL);
+        DIAGNOSIS_POOL.with(|p| p.borrow().post(i as usize, &data));
+        return true;
+    }
+    false
+}
+
 fn spawn_worker() {
     let on_error = || {
         show_notices(&[
@@ -207,7 +235,7 @@ fn spawn_worker() {
         ]);
         restart_worker();
     };
-    match workers::WorkerHandle::spawn(on_response, on_error) {
+    match workers::WorkerHandle::spawn_with_relay(on_response, on_error, relay) {
         Ok(w) => with_app(|app| app.worker = Some(w)),
         Err(e) => show_notices(&[format!("The computation worker could not start: {e}")]),
     }
@@ -216,6 +244,7 @@ fn spawn_worker() {
 /// Stops the worker (whatever it is computing) and starts a fresh one with the loaded tests:
 /// how long jobs are cancelled, and how a crashed worker comes back.
 pub fn restart_worker() {
+    DIAGNOSIS_POOL.with(|p| p.borrow_mut().stop());
     with_app(|app| {
         if let Some(w) = app.worker.take() {
             w.terminate();
