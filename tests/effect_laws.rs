@@ -176,7 +176,7 @@ fn every_effect_s_evidence_reads_its_own_parameters() {
             let (t, x, v, a) = sine(f);
             let pb = base.prior(&base.channel().derived);
             let mut fb = vec![0.0; t.len()];
-            base.force_series(&pb, &TestInfo { freq: f }, &t, &x, &v, &a, &mut fb);
+            base.force_series(&pb, &TestInfo { freq: f, before: &[] }, &t, &x, &v, &a, &mut fb);
             let fm: Vec<f64> = fb.iter().enumerate().map(|(i, f)| f * 1.05 + (i as f64 * 0.37).sin()).collect();
             (f, t, v, fm, fb)
         })

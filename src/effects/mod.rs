@@ -150,7 +150,8 @@ pub struct Ctx<'a> {
     pub channel: &'a Channel,
     /// Values of the parameters named by [`Effect::reads`] (0 when the model lacks them).
     pub dep: &'a [f64],
-    /// This effect's internal state at this sample (see [`Effect::state_series`]).
+    /// This effect's internal state at this sample; in [`Effect::state_series`], its state at
+    /// the test's first sample (0, or what [`Effect::carry`] brings from the test before).
     pub state: f64,
 }
 
@@ -177,10 +178,15 @@ pub trait Effect: Sync + Send {
     fn has_state(&self) -> bool {
         false
     }
-    /// Internal state along a test (reset at its start), from the actuator motion; `out[i]` is
-    /// passed back as `Ctx::state` at sample i.
+    /// Internal state along a test from `cx.state` at its first sample, from the actuator
+    /// motion; `out[i]` is passed back as `Ctx::state` at sample i.
     fn state_series(&self, _p: &[f64], _cx: &Ctx, _t: &[f64], _v: &[f64], out: &mut [f64]) {
         out.fill(0.0);
+    }
+    /// Fraction of the state at the end of one test still there at the start of the next (the
+    /// tests in the order loaded, [`TestInfo::before`]); 0: every test starts fresh.
+    fn carry(&self, _p: &[f64]) -> f64 {
+        0.0
     }
     /// `Link` effects: force through the link at deflection e = x − y and rate ė, with
     /// ∂F/∂e and ∂F/∂ė; `mass` is the device's inertance (for contact damping).
@@ -264,9 +270,20 @@ pub fn lookup(id: &str) -> Option<&'static dyn Effect> {
 
 /// What one test gives the force laws besides the kinematics.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct TestInfo {
+pub struct TestInfo<'a> {
     /// Main frequency of the test, Hz (`f` of custom effects).
     pub freq: f64,
+    /// The motion of the tests run before this one on the rig, in the order they were loaded
+    /// (empty: a test on its own). Stateful laws that carry their state from test to test
+    /// ([`Effect::carry`]) integrate through these first.
+    pub before: &'a [Motion],
+}
+
+/// A test's actuator motion as stateful laws see it: time (s) and velocity ẋ (m/s).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Motion {
+    pub t: Vec<f64>,
+    pub v: Vec<f64>,
 }
 
 /// A device model: an ordered list of effects, the flat layout of their parameters and the
@@ -526,8 +543,9 @@ impl Model {
         f
     }
 
-    /// State series of every stateful effect for one test (None for the others).
-    pub fn states(&self, params: &[f64], t: &[f64], v: &[f64]) -> Vec<Option<Vec<f64>>> {
+    /// State series of every stateful effect for one test (None for the others), started from
+    /// what [`Effect::carry`] brings through the tests before it (`test.before`), else 0.
+    pub fn states(&self, params: &[f64], test: &TestInfo, t: &[f64], v: &[f64]) -> Vec<Option<Vec<f64>>> {
         let offs = self.offsets();
         let mut buf = [0.0; 4];
         self.effects
@@ -537,10 +555,19 @@ impl Model {
                 if !e.has_state() {
                     return None;
                 }
-                let n = e.info().params.len();
+                let p = &params[offs[i]..offs[i] + e.info().params.len()];
                 let nd = self.dep_values(i, params, &mut buf);
+                let kappa = e.carry(p);
+                let mut start = 0.0;
+                if kappa != 0.0 {
+                    for m in test.before {
+                        let mut s = vec![0.0; m.t.len()];
+                        e.state_series(p, &self.ctx(&buf, nd, start), &m.t, &m.v, &mut s);
+                        start = kappa * s.last().copied().unwrap_or(start);
+                    }
+                }
                 let mut out = vec![0.0; t.len()];
-                e.state_series(&params[offs[i]..offs[i] + n], &self.ctx(&buf, nd, 0.0), t, v, &mut out);
+                e.state_series(p, &self.ctx(&buf, nd, start), t, v, &mut out);
                 Some(out)
             })
             .collect()
@@ -631,15 +658,16 @@ impl Model {
 
     /// Measured force along one test's displacement history (x, ẋ, ẍ given; uniform or not),
     /// written to `out`: device laws with their states, simulated through the link if there is
-    /// one, lagged, plus the additive terms. The history starts at rest state (ΔT = 0, the link
-    /// relaxed at the first sample's force); the laws see time from the first sample.
+    /// one, lagged, plus the additive terms. The history starts at rest state (ΔT = 0 unless carried
+    /// in from `test.before`, the link relaxed at the first sample's force); the laws see time
+    /// from the first sample.
     #[allow(clippy::too_many_arguments)]
     pub fn force_series(&self, params: &[f64], test: &TestInfo, t: &[f64], x: &[f64], v: &[f64], a: &[f64], out: &mut [f64]) {
         let n = t.len();
         if n == 0 {
             return;
         }
-        let states = self.states(params, t, v);
+        let states = self.states(params, test, t, v);
         match self.connection() {
             None => {
                 // Effect by effect over the whole test (the sum per sample in the order of
@@ -981,7 +1009,7 @@ mod tests {
         let m = Model::parse("paper,thermal").unwrap();
         let mut p = m.prior(&Geometry::default().derive().unwrap());
         m.set_param(&mut p, "beta", 0.5).unwrap();
-        let st = m.states(&p, &t, &v);
+        let st = m.states(&p, &TestInfo::default(), &t, &v);
         let dt = st.iter().flatten().next().unwrap();
         assert!(dt[0] == 0.0 && dt[2000] > dt[1000] && dt[1000] > 0.0);
     }

@@ -1,8 +1,18 @@
 //! `thermal`: the oil thins as it heats. μ = μ0·exp(−β·ΔT), dΔT/dt = P/C_th − ΔT/τ_th with
 //! P = C2·(μ/μ0)·ẋ² + C1·|ẋ|³ the power of the fluid damping (eqs. 13–14), C_th the heat capacity
-//! of the channel oil (geometry), τ_th = C_th/h the cooling time; ΔT = 0 at each test's start.
+//! of the channel oil (geometry), τ_th = C_th/h the cooling time.
 //! The effect is the change of the laminar force, C2·ẋ·(exp(−β·ΔT) − 1).
-use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec};
+//!
+//! Heat carried between tests: a rig runs its tests one after another and the oil does not
+//! cool to ambient in the pause between them; it keeps exp(−pause/τ_th) of its rise. The pause
+//! is not in the files, so the kept fraction κ (`carry_th`, 0…1) is fitted: the test in the
+//! order loaded starts at ΔT = κ·ΔT_end of the test before, the first at 0. κ = 0 (the prior)
+//! is SPEC's law, every test starting cold. κ is identifiable apart from β and τ_th: the carried
+//! heat sets a level of C2 per test that falls along the campaign, β·P/C_th the drift within a
+//! test, τ_th the curvature of that drift. (A fitted start temperature per test was rejected:
+//! one parameter per test, trading with C2 test by test, and nothing to predict a test it was
+//! not fitted to.)
+use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, Motion, ParamSpec, TestInfo};
 
 pub struct Thermal;
 
@@ -12,13 +22,29 @@ static INFO: EffectInfo = EffectInfo {
     params: &[
         ParamSpec { name: "beta", unit: "1/K", description: "viscosity–temperature coefficient β", lower: 0.0, upper: 2.0 },
         ParamSpec { name: "tau_th", unit: "s", description: "cooling time constant C_th/h", lower: 0.1, upper: 1.0e5 },
+        ParamSpec {
+            name: "carry_th",
+            unit: "1",
+            description: "fraction κ of the temperature rise at a test's end still in the oil at the next test's start (order loaded)",
+            lower: 0.0,
+            upper: 1.0,
+        },
+        ParamSpec {
+            name: "run_in_th",
+            unit: "s",
+            description: "time each test ran before its recording started (run-in), heating the oil",
+            lower: 0.0,
+            upper: 60.0,
+        },
     ],
     explanation: "All the damping work turns into heat in the oil. Mineral oil loses about half its viscosity per \
         25–30 K (β ≈ 0.025/K), so as a test goes on the laminar loss C2 falls. The heat capacity is that of the oil in the \
-        channel (fluid mass × 1900 J/(kg·K)); heat leaves through the walls with time constant τ_th. The paper suspects this \
-        heating for its worse fit at high frequency.",
+        channel (fluid mass × 1900 J/(kg·K)); heat leaves through the walls with time constant τ_th. Tests run one after \
+        another, so a fraction κ of the heat at the end of one test may still be there when the next starts (fitted; 0 = \
+        each test starts cold). The paper suspects this heating for its worse fit at high frequency.",
     fingerprint: "The loop shrinks from cycle to cycle within one test: the force–velocity slope and the equivalent \
-        damping fall over the test, most in the long and fast tests; a fresh test starts cold again.",
+        damping fall over the test, most in the long and fast tests; a test starts cold again, or, when heat is carried \
+        from test to test, with a damping the lower the later it comes in the campaign.",
     reference: "Shen et al. 2016, Section 2.3; Reynolds viscosity law (exponential), e.g. Seeton, Tribol. Lett. 22 (2006) 67.",
     replaces: None,
     candidate: true,
@@ -29,30 +55,50 @@ impl Effect for Thermal {
         &INFO
     }
     fn reads(&self) -> &'static [&'static str] {
-        &["c2", "c1"]
+        &["c2", "c1", "f0"]
     }
     fn has_state(&self) -> bool {
         true
     }
     fn prior(&self, _ch: &Channel) -> Vec<f64> {
-        vec![0.025, 300.0]
+        vec![0.025, 300.0, 0.0, 0.0]
     }
-    /// ΔT along the test (K), explicit in time (τ_th ≥ 0.1 s ≫ a sample).
+    /// ΔT along the test (K) from `cx.state` at its start, explicit in time (τ_th ≥ 0.1 s ≫ a
+    /// sample).
     fn state_series(&self, p: &[f64], cx: &Ctx, t: &[f64], v: &[f64], out: &mut [f64]) {
         let (beta, tau) = (p[0], p[1]);
-        let (c2, c1) = (cx.dep[0], cx.dep[1]);
+        let (c2, c1, f0) = (cx.dep[0], cx.dep[1], cx.dep[2]);
         let cth = cx.channel.heat_capacity.max(1e-9);
-        let mut dt = 0.0;
+        // One step of length h at sample i: exact decay with the power held.
+        let step = |dt: f64, i: usize, h: f64| {
+            let power = c2 * (-beta * dt).exp() * v[i] * v[i] + c1 * v[i].abs().powi(3) + f0 * v[i].abs();
+            let decay = (-h / tau).exp();
+            dt * decay + power / cth * tau * (1.0 - decay)
+        };
+        let mut dt = cx.state;
+        // Run-in: the same motion for p[3] s before the record (the record from its start,
+        // repeated if shorter: the heat of whole periods does not depend on their phase).
+        let span = if t.len() > 1 { t[t.len() - 1] - t[0] } else { 0.0 };
+        let mut left = if span > 0.0 { p[3] } else { 0.0 };
+        while left > 0.0 {
+            for i in 0..t.len() - 1 {
+                let h = (t[i + 1] - t[i]).min(left);
+                dt = step(dt, i, h);
+                left -= h;
+                if left <= 0.0 {
+                    break;
+                }
+            }
+        }
         for i in 0..t.len() {
             out[i] = dt;
             if i + 1 < t.len() {
-                let h = t[i + 1] - t[i];
-                let power = c2 * (-beta * dt).exp() * v[i] * v[i] + c1 * v[i].abs().powi(3);
-                // Exact decay over the step with the power held.
-                let decay = (-h / tau).exp();
-                dt = dt * decay + power / cth * tau * (1.0 - decay);
+                dt = step(dt, i, t[i + 1] - t[i]);
             }
         }
+    }
+    fn carry(&self, p: &[f64]) -> f64 {
+        p[2]
     }
     fn force(&self, p: &[f64], k: &Kinematics, cx: &Ctx) -> f64 {
         cx.dep[0] * k.v * ((-p[0] * cx.state).exp() - 1.0)
@@ -69,13 +115,17 @@ impl Effect for Thermal {
                 }
             }
         }
-        // The model's oil temperature at the end of the hottest test.
-        let warmest = ev
-            .tests
-            .iter()
-            .map(|s| ev.model.states(ev.params, s.t, s.v))
-            .map(|st| st.into_iter().flatten().flat_map(|v| v.last().copied()).fold(0.0f64, f64::max))
-            .fold(0.0f64, f64::max);
+        // The model's oil temperature along the campaign, tests in the order loaded: at the
+        // start of the last test and at the end of the hottest one.
+        let motion: Vec<Motion> = ev.tests.iter().map(|s| Motion { t: s.t.to_vec(), v: s.v.to_vec() }).collect();
+        let (mut warmest, mut last_start) = (0.0f64, 0.0);
+        for (k, s) in ev.tests.iter().enumerate() {
+            let st = ev.model.states(ev.params, &TestInfo { freq: s.freq, before: &motion[..k] }, s.t, s.v);
+            if let Some(dt) = st.into_iter().flatten().next() {
+                warmest = warmest.max(dt.last().copied().unwrap_or(0.0));
+                last_start = dt.first().copied().unwrap_or(0.0);
+            }
+        }
         let drift = match best {
             Some((f, a, b, d)) => format!(
                 "In {f} the measured damping c_eq falls from {a:.0} N·s/m in the first cycle to {b:.0} N·s/m in the last ({:.1} %), while the current model stays the same from cycle to cycle. ",
@@ -83,8 +133,17 @@ impl Effect for Thermal {
             ),
             None => String::new(),
         };
+        let kappa = get("carry_th");
+        let carried = if kappa > 0.0 && ev.tests.len() > 1 {
+            format!(
+                "; it keeps {:.0} % of the heat from the end of one test to the start of the next (tests in the order loaded), so the model's oil starts the last test {last_start:.2} K warm",
+                100.0 * kappa
+            )
+        } else {
+            "; each test starts cold (no heat carried from the test before)".to_string()
+        };
         Some(format!(
-            "{drift}This is consistent with oil that thins as it heats: the fit finds β = {:.3}/K and a cooling time of {:.0} s, the model's oil ending the hottest test {warmest:.2} K warmer.",
+            "{drift}This is consistent with oil that thins as it heats: the fit finds β = {:.3}/K and a cooling time of {:.0} s{carried}, the model's oil ending the hottest test {warmest:.2} K warmer than at the campaign's start.",
             get("beta"),
             get("tau_th")
         ))

@@ -66,7 +66,7 @@ pub fn contributions(model: &Model, params: &[f64], test: &Prepared) -> Contribu
     let g = &test.whole;
     let (lo, n) = (test.lo, test.full.len());
     let interior = |f: Vec<f64>| f[lo..lo + n].to_vec();
-    let states = model.states(params, &g.t, &g.v);
+    let states = model.states(params, &test.info(), &g.t, &g.v);
     let linked = model.connection().is_some();
     let t0 = g.t.first().copied().unwrap_or(0.0);
     let mut effects = Vec::new();

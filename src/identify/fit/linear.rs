@@ -132,7 +132,7 @@ impl<'a> Projector<'a> {
                     c[ci].iter_mut().for_each(|v| *v = val);
                 }
             } else {
-                let states = model.states(&q, &g.t, &g.v);
+                let states = model.states(&q, &s.info(), &g.t, &g.v);
                 let mut dr = vec![0.0; n]; // device part without linear parameters (delayed)
                 let mut delayed_col = vec![false; lin_idx.len()];
                 for (ei, e) in model.effects().iter().enumerate() {

@@ -1,7 +1,8 @@
 //! A test ready to fit: x, ẋ, ẍ by a swappable [`Differentiator`] (Savitzky–Golay by
 //! default), noise measured, a thinned copy for the fit, and the run-in for models with a link.
 use super::{FIT_MAX_SAMPLES, FIT_MIN_PER_PERIOD};
-use crate::effects::{Model, TestInfo};
+use crate::effects::{Model, Motion, TestInfo};
+use std::sync::Arc;
 use crate::identify::derivatives::{self, Differentiator, SavitzkyGolay};
 use crate::identify::measurement::Measurement;
 use crate::identify::Campaign;
@@ -86,6 +87,10 @@ pub struct Prepared {
     /// the link starts in its periodic state, as on a rig already running when recording.
     pub pre_whole: Series,
     pub pre_fit: Series,
+    /// The motion (fit grid) of every test of the campaign in the order loaded, shared by its
+    /// tests, and this test's place in it: the tests before it are [`TestInfo::before`].
+    pub campaign: Arc<[Motion]>,
+    pub index: usize,
 }
 
 /// Least duration of the run-in before a record for models with a link, s.
@@ -193,8 +198,8 @@ pub(super) fn simulate(model: &Model, p: &[f64], s: &Prepared, full: bool, out: 
 
 impl Prepared {
     /// What the force laws see of this test.
-    pub fn info(&self) -> TestInfo {
-        TestInfo { freq: self.freq }
+    pub fn info(&self) -> TestInfo<'_> {
+        TestInfo { freq: self.freq, before: &self.campaign[..self.index.min(self.campaign.len())] }
     }
 }
 
@@ -203,9 +208,15 @@ pub fn prepare(c: &Campaign) -> Vec<Prepared> {
     prepare_with(c, &SavitzkyGolay)
 }
 
-/// Every test of the campaign, derivatives by `diff`.
+/// Every test of the campaign, derivatives by `diff`; each knows the tests before it.
 pub fn prepare_with(c: &Campaign, diff: &dyn Differentiator) -> Vec<Prepared> {
-    c.tests.iter().map(|m| prepare_one_with(m, diff)).collect()
+    let mut tests: Vec<Prepared> = c.tests.iter().map(|m| prepare_one_with(m, diff)).collect();
+    let campaign: Arc<[Motion]> = tests.iter().map(|s| Motion { t: s.fit.t.clone(), v: s.fit.v.clone() }).collect();
+    for (k, s) in tests.iter_mut().enumerate() {
+        s.campaign = campaign.clone();
+        s.index = k;
+    }
+    tests
 }
 
 pub fn prepare_one(m: &Measurement) -> Prepared {
@@ -265,6 +276,8 @@ pub fn prepare_one_with(m: &Measurement, diff: &dyn Differentiator) -> Prepared 
         gain_v: d.gain_v,
         pre_whole,
         pre_fit,
+        campaign: Arc::from([]),
+        index: 0,
     }
 }
 
