@@ -1,17 +1,24 @@
 //! `thermal`: the oil thins as it heats. μ = μ0·exp(−β·ΔT), dΔT/dt = P/C_th − ΔT/τ_th with
-//! P = C2·(μ/μ0)·ẋ² + C1·|ẋ|³ the power of the fluid damping (eqs. 13–14), C_th the heat capacity
-//! of the channel oil (geometry), τ_th = C_th/h the cooling time.
-//! The effect is the change of the laminar force, C2·ẋ·(exp(−β·ΔT) − 1).
+//! P = C2·(μ/μ0)·ẋ² + C1·|ẋ|³ + f0·|ẋ| the power the device dissipates (fluid damping and seal
+//! friction, eqs. 13–14: all of it ends as heat in the oil), C_th the heat capacity of the
+//! channel oil (geometry), τ_th = C_th/h the cooling time. The effect is the change of the
+//! laminar force, C2·ẋ·(exp(−β·ΔT) − 1).
 //!
-//! Heat carried between tests: a rig runs its tests one after another and the oil does not
-//! cool to ambient in the pause between them; it keeps exp(−pause/τ_th) of its rise. The pause
-//! is not in the files, so the kept fraction κ (`carry_th`, 0…1) is fitted: the test in the
-//! order loaded starts at ΔT = κ·ΔT_end of the test before, the first at 0. κ = 0 (the prior)
-//! is SPEC's law, every test starting cold. κ is identifiable apart from β and τ_th: the carried
-//! heat sets a level of C2 per test that falls along the campaign, β·P/C_th the drift within a
-//! test, τ_th the curvature of that drift. (A fitted start temperature per test was rejected:
-//! one parameter per test, trading with C2 test by test, and nothing to predict a test it was
-//! not fitted to.)
+//! Where the heat at a record's start comes from (both priors 0: SPEC's law, ΔT = 0 at the
+//! start of each test):
+//! - Carried from the test before: a rig runs its tests one after another and the oil keeps
+//!   exp(−pause/τ_th) of its rise over the pause. The pause is not in the files, so the kept
+//!   fraction κ (`carry_th`, 0…1) is fitted: in the order loaded a test starts at
+//!   κ·ΔT_end of the test before ([`Effect::carry`]), the first at 0.
+//! - The run-in: a rig records a test already running (as the lab assumes for links), and
+//!   the oil heats over that time t_ri (`run_in_th`, fitted, one value for the campaign).
+//!
+//! Identifiable apart from β: κ sets a level of C2 per test that falls along the campaign
+//! whatever the test, t_ri one that follows the test's own power, β·P/C_th the drift within a
+//! test; τ_th only where the tests and pauses last a fair part of it (else it runs to its
+//! bound, and κ says what cooling there was). A fitted start temperature per test was
+//! rejected: one parameter per test, trading with C2 test by test, and nothing to predict a
+//! test it was not fitted to.
 use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, Motion, ParamSpec, TestInfo};
 
 pub struct Thermal;
@@ -37,11 +44,12 @@ static INFO: EffectInfo = EffectInfo {
             upper: 60.0,
         },
     ],
-    explanation: "All the damping work turns into heat in the oil. Mineral oil loses about half its viscosity per \
+    explanation: "All the damping and friction work turns into heat in the oil. Mineral oil loses about half its viscosity per \
         25–30 K (β ≈ 0.025/K), so as a test goes on the laminar loss C2 falls. The heat capacity is that of the oil in the \
         channel (fluid mass × 1900 J/(kg·K)); heat leaves through the walls with time constant τ_th. Tests run one after \
         another, so a fraction κ of the heat at the end of one test may still be there when the next starts (fitted; 0 = \
-        each test starts cold). The paper suspects this heating for its worse fit at high frequency.",
+        each test starts cold), and a test recorded while already running has heated the oil over its run-in (fitted; \
+        0 = recorded from the first stroke). The paper suspects this heating for its worse fit at high frequency.",
     fingerprint: "The loop shrinks from cycle to cycle within one test: the force–velocity slope and the equivalent \
         damping fall over the test, most in the long and fast tests; a test starts cold again, or, when heat is carried \
         from test to test, with a damping the lower the later it comes in the campaign.",
@@ -133,22 +141,102 @@ impl Effect for Thermal {
             ),
             None => String::new(),
         };
-        let kappa = get("carry_th");
-        let carried = if kappa > 0.0 && ev.tests.len() > 1 {
-            format!(
-                "; it keeps {:.0} % of the heat from the end of one test to the start of the next (tests in the order loaded), so the model's oil starts the last test {last_start:.2} K warm",
-                100.0 * kappa
-            )
+        let span: f64 = ev.tests.iter().map(|s| s.t.last().copied().unwrap_or(0.0) - s.t.first().copied().unwrap_or(0.0)).sum();
+        let tau = get("tau_th");
+        let cooling = if tau > 10.0 * span {
+            format!("a cooling time of {tau:.0} s (longer than the tests resolve)")
         } else {
-            "; each test starts cold (no heat carried from the test before)".to_string()
+            format!("a cooling time of {tau:.0} s")
         };
+        let (kappa, run_in) = (get("carry_th"), get("run_in_th"));
+        let carried = if kappa >= 0.005 && ev.tests.len() > 1 {
+            format!("{:.0} % of the heat at the end of one test still in the oil at the start of the next (tests in the order loaded)", 100.0 * kappa)
+        } else {
+            "no heat carried from one test to the next".to_string()
+        };
+        let run_in = if run_in >= 0.005 { format!(", and a run-in of {run_in:.2} s heating the oil before each record") } else { String::new() };
         Some(format!(
-            "{drift}This is consistent with oil that thins as it heats: the fit finds β = {:.3}/K and a cooling time of {:.0} s{carried}, the model's oil ending the hottest test {warmest:.2} K warmer than at the campaign's start.",
+            "{drift}This is consistent with oil that thins as it heats: the fit finds β = {:.3}/K, {cooling}, {carried}{run_in}. The model's oil starts the last test {last_start:.2} K and ends the hottest {warmest:.2} K above the campaign's start.",
             get("beta"),
-            get("tau_th")
         ))
     }
     fn car_term(&self, _p: &[f64]) -> super::CarTerm {
         super::CarTerm::Unsupported("its state (the oil's temperature along a test) is not integrated in the car".into())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::effects::{Model, Motion, TestInfo};
+
+    /// 1 s of a 5 Hz, 10 mm sine at 1 kHz: (t, ẋ).
+    fn motion() -> Motion {
+        let w = 2.0 * std::f64::consts::PI * 5.0;
+        let t: Vec<f64> = (0..1001).map(|i| i as f64 / 1000.0).collect();
+        let v = t.iter().map(|t| 0.01 * w * (w * t).cos()).collect();
+        Motion { t, v }
+    }
+
+    fn model(set: &[(&str, f64)]) -> (Model, Vec<f64>) {
+        let m = Model::parse("paper,thermal").unwrap();
+        let mut p = m.prior(&m.channel().derived);
+        m.set_param(&mut p, "beta", 0.05).unwrap();
+        for (n, v) in set {
+            m.set_param(&mut p, n, *v).unwrap();
+        }
+        (m, p)
+    }
+
+    fn dt(m: &Model, p: &[f64], before: &[Motion], s: &Motion) -> Vec<f64> {
+        m.states(p, &TestInfo { freq: 5.0, before }, &s.t, &s.v).into_iter().flatten().next().unwrap()
+    }
+
+    #[test]
+    fn the_priors_are_spec_s_law_every_test_starting_cold() {
+        let (m, p) = model(&[]);
+        let s = motion();
+        let alone = dt(&m, &p, &[], &s);
+        let after = dt(&m, &p, &[s.clone(), s.clone()], &s);
+        assert_eq!(alone, after);
+        assert!(alone[0] == 0.0 && alone[1000] > 0.0);
+    }
+
+    #[test]
+    fn a_test_starts_with_the_carried_fraction_of_the_heat_before_it() {
+        let (m, p) = model(&[("carry_th", 0.8)]);
+        let s = motion();
+        let first = dt(&m, &p, &[], &s);
+        let second = dt(&m, &p, std::slice::from_ref(&s), &s);
+        let third = dt(&m, &p, &[s.clone(), s.clone()], &s);
+        assert!((second[0] - 0.8 * first[1000]).abs() < 1e-12 * first[1000]);
+        assert!((third[0] - 0.8 * second[1000]).abs() < 1e-12 * second[1000]);
+        assert!(third[0] > second[0] && second[1000] > first[1000]);
+    }
+
+    #[test]
+    fn a_run_in_heats_as_the_same_motion_before_the_record_would() {
+        let (m, p) = model(&[("run_in_th", 0.4)]);
+        let (m0, p0) = model(&[]);
+        let s = motion();
+        let fresh = dt(&m0, &p0, &[], &s);
+        let run_in = dt(&m, &p, &[], &s);
+        // The record's first 0.4 s (two whole periods) played before it.
+        assert!((run_in[0] - fresh[400]).abs() < 1e-9 * fresh[400], "{} {}", run_in[0], fresh[400]);
+        // A run-in longer than the record repeats it.
+        let (m2, p2) = model(&[("run_in_th", 2.0)]);
+        let long = dt(&m2, &p2, &[], &s);
+        assert!(long[0] > 1.9 * fresh[1000] && long[0] < 2.0 * fresh[1000], "{} {}", long[0], fresh[1000]);
+    }
+
+    #[test]
+    fn friction_work_heats_the_oil_too() {
+        let (m, mut p) = model(&[("c2", 0.0), ("c1", 0.0), ("tau_th", 1e5)]);
+        let s = motion();
+        let f0 = 400.0;
+        m.set_param(&mut p, "f0", f0).unwrap();
+        let d = dt(&m, &p, &[], &s);
+        // Five whole periods: ∫ f0·|ẋ| dt = f0 · 4·amplitude · 5.
+        let expect = f0 * 4.0 * 0.01 * 5.0 / m.channel().heat_capacity;
+        assert!((d[1000] / expect - 1.0).abs() < 0.01, "{} {}", d[1000], expect);
     }
 }

@@ -296,3 +296,28 @@ pub fn model_force(model: &Model, p: &[f64], tests: &[Prepared], full: bool) -> 
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_test_sees_the_motion_of_the_tests_loaded_before_it() {
+        let sine = |f: f64, file: &str| {
+            let t: Vec<f64> = (0..1500).map(|i| i as f64 / 1000.0).collect();
+            let x: Vec<f64> = t.iter().map(|t| 0.01 * (2.0 * std::f64::consts::PI * f * t).sin()).collect();
+            Measurement::from_arrays(file, t, x.clone(), x.iter().map(|x| 1e5 * x).collect()).unwrap()
+        };
+        let c = Campaign::new(vec![sine(2.0, "a.csv"), sine(5.0, "b.csv"), sine(3.0, "c.csv")]);
+        let tests = prepare(&c);
+        for (k, s) in tests.iter().enumerate() {
+            let before = s.info().before;
+            assert_eq!(before.len(), k);
+            for (m, earlier) in before.iter().zip(&tests) {
+                assert_eq!((&m.t, &m.v), (&earlier.fit.t, &earlier.fit.v));
+            }
+        }
+        // A test prepared on its own has no tests before it.
+        assert!(prepare_one(&c.tests[2]).info().before.is_empty());
+    }
+}
