@@ -6,7 +6,7 @@
 //! user's files as read, or the sample's files regenerated once), kept until the data change.
 use super::*;
 use crate::identify::contribution::{self, Contributions, Share};
-use crate::identify::fit::{prepare_one, Prepared};
+use crate::identify::fit::{prepare, Prepared};
 
 /// Points drawn per card plot (over at most [`PERIODS`] periods of the test).
 const CARD_POINTS: usize = 600;
@@ -40,24 +40,35 @@ fn shown_file(report: &FitReport) -> Option<String> {
     report.tests.iter().max_by(|a, b| a.rms_residual.total_cmp(&b.rms_residual)).map(|t| t.file.clone())
 }
 
-/// The test `file` as loaded, prepared for the force laws (cached).
+/// The test `file` as loaded, prepared for the force laws with the tests loaded before it
+/// (stateful laws carry their state from test to test, [`crate::effects::TestInfo::before`]),
+/// cached.
 fn prepared(file: &str) -> Option<Rc<Prepared>> {
-    let (own, sample) =
-        with_app(|app| (app.measure.files.iter().find(|(f, _)| f == file).cloned(), app.measure.sample.as_ref().map(|s| s.name.clone())));
-    let key = match (&own, &sample) {
-        (Some((f, text)), _) => format!("file:{f}:{}", text.len()),
+    // The user's files (in the order loaded) or the sample's, up to and with `file`.
+    let own = with_app(|app| {
+        let k = app.measure.files.iter().position(|(f, _)| f == file)?;
+        Some((k, app.measure.files[..=k].iter().map(|(_, t)| t.len()).sum::<usize>()))
+    });
+    let sample = with_app(|app| app.measure.sample.as_ref().map(|s| s.name.clone()));
+    let key = match (own, &sample) {
+        (Some((k, size)), _) => format!("file:{file}:{k}:{size}"),
         (None, Some(s)) => format!("sample:{s}:{file}"),
         (None, None) => return None,
     };
     if let Some(p) = PREPARED.with(|c| c.borrow().as_ref().filter(|(k, _)| *k == key).map(|(_, p)| p.clone())) {
         return Some(p);
     }
-    let text = match own {
-        Some((_, text)) => text,
-        None => sample_files(sample.as_deref()?)?.iter().find(|(f, _)| f == file)?.1.clone(),
+    let read = |files: &[(String, String)]| -> Vec<crate::identify::Measurement> {
+        files.iter().filter_map(|(f, text)| crate::identify::parse_measurement(f, text).ok()).collect()
     };
-    let m = crate::identify::parse_measurement(file, &text).ok()?;
-    let p = Rc::new(prepare_one(&m));
+    let tests = match own {
+        Some((k, _)) => with_app(|app| read(&app.measure.files[..=k])),
+        None => {
+            let all = sample_files(sample.as_deref()?)?;
+            read(&all[..=all.iter().position(|(f, _)| f == file)?])
+        }
+    };
+    let p = Rc::new(prepare(&crate::identify::Campaign::new(tests)).pop().filter(|p| p.file == file)?);
     PREPARED.with(|c| *c.borrow_mut() = Some((key, p.clone())));
     Some(p)
 }
