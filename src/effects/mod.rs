@@ -658,9 +658,9 @@ impl Model {
 
     /// Measured force along one test's displacement history (x, ẋ, ẍ given; uniform or not),
     /// written to `out`: device laws with their states, simulated through the link if there is
-    /// one, lagged, plus the additive terms. The history starts at rest state (ΔT = 0 unless carried
-    /// in from `test.before`, the link relaxed at the first sample's force); the laws see time
-    /// from the first sample.
+    /// one, lagged, plus the additive terms. The history starts at rest state (ΔT = 0 or as
+    /// carried in from `test.before`, the link relaxed at the first sample's force); the laws
+    /// see time from the first sample.
     #[allow(clippy::too_many_arguments)]
     pub fn force_series(&self, params: &[f64], test: &TestInfo, t: &[f64], x: &[f64], v: &[f64], a: &[f64], out: &mut [f64]) {
         let n = t.len();

@@ -150,13 +150,24 @@ impl Effect for Thermal {
         };
         let (kappa, run_in) = (get("carry_th"), get("run_in_th"));
         let carried = if kappa >= 0.005 && ev.tests.len() > 1 {
-            format!("{:.0} % of the heat at the end of one test still in the oil at the start of the next (tests in the order loaded)", 100.0 * kappa)
+            format!(
+                "{:.0} % of the heat at the end of one test still in the oil at the start of the next (tests in the order loaded)",
+                100.0 * kappa
+            )
         } else {
             "no heat carried from one test to the next".to_string()
         };
-        let run_in = if run_in >= 0.005 { format!(", and a run-in of {run_in:.2} s heating the oil before each record") } else { String::new() };
+        let run_in =
+            if run_in >= 0.005 { format!(", and a run-in of {run_in:.2} s heating the oil before each record") } else { String::new() };
+        let temperature = if last_start >= 0.005 {
+            format!(
+                "The model's oil starts the last test {last_start:.2} K and ends the hottest {warmest:.2} K above the campaign's start."
+            )
+        } else {
+            format!("The model's oil ends the hottest test {warmest:.2} K warmer than it started.")
+        };
         Some(format!(
-            "{drift}This is consistent with oil that thins as it heats: the fit finds β = {:.3}/K, {cooling}, {carried}{run_in}. The model's oil starts the last test {last_start:.2} K and ends the hottest {warmest:.2} K above the campaign's start.",
+            "{drift}This is consistent with oil that thins as it heats: the fit finds β = {:.3}/K, {cooling}, {carried}{run_in}. {temperature}",
             get("beta"),
         ))
     }

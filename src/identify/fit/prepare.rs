@@ -2,11 +2,11 @@
 //! default), noise measured, a thinned copy for the fit, and the run-in for models with a link.
 use super::{FIT_MAX_SAMPLES, FIT_MIN_PER_PERIOD};
 use crate::effects::{Model, Motion, TestInfo};
-use std::sync::Arc;
 use crate::identify::derivatives::{self, Differentiator, SavitzkyGolay};
 use crate::identify::measurement::Measurement;
 use crate::identify::Campaign;
 use nalgebra::{DMatrix, DVector};
+use std::sync::Arc;
 
 /// A record's kinematics and force on a uniform grid.
 #[derive(Clone, Debug, Default)]
