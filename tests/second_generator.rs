@@ -405,7 +405,6 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
 const KNOWN_GAPS: &[(&str, &str)] = &[
     ("backlash_hertz", "the backlash refit stays far from the floor (0.28 NRMSE): a Hertz contact with Hunt–Crossley damping is not fitted by the lab's linear contact, and a Hunt–Crossley law did not converge"),
     ("series_zener", "a Zener link (spring parallel to a Maxwell arm) has internal state the lab's series_stiffness (Kelvin) lacks"),
-    ("thermal_carried", "heat carried from test to test: the lab's thermal law starts each test cold (SPEC)"),
 ];
 
 fn hard(f: &str) -> bool {
