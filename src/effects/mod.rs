@@ -188,6 +188,13 @@ pub trait Effect: Sync + Send {
     fn carry(&self, _p: &[f64]) -> f64 {
         0.0
     }
+    /// The state at the end of test `m` from `cx.state` at its start, for the test after it (a
+    /// law may answer cheaper than [`Effect::state_series`], e.g. from the speed moments).
+    fn state_after(&self, p: &[f64], cx: &Ctx, m: &Motion) -> f64 {
+        let mut s = vec![0.0; m.t.len()];
+        self.state_series(p, cx, &m.t, &m.v, &mut s);
+        s.last().copied().unwrap_or(cx.state)
+    }
     /// `Link` effects: force through the link at deflection e = x − y and rate ė, with
     /// ∂F/∂e and ∂F/∂ė; `mass` is the device's inertance (for contact damping).
     fn connection(&self, _p: &[f64], _e: f64, _ed: f64, _mass: f64) -> (f64, f64, f64) {
@@ -279,11 +286,34 @@ pub struct TestInfo<'a> {
     pub before: &'a [Motion],
 }
 
-/// A test's actuator motion as stateful laws see it: time (s) and velocity ẋ (m/s).
+/// A test's actuator motion as stateful laws see it: time (s) and velocity ẋ (m/s), with its
+/// speed moments for laws that follow cycle-averaged power.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Motion {
     pub t: Vec<f64>,
     pub v: Vec<f64>,
+    /// [duration, ∫|ẋ| dt, ∫ẋ² dt, ∫|ẋ|³ dt] over the record, each sample held to the next.
+    pub moments: [f64; 4],
+}
+
+impl Motion {
+    pub fn new(t: Vec<f64>, v: Vec<f64>) -> Motion {
+        let moments = speed_moments(&t, &v);
+        Motion { t, v, moments }
+    }
+}
+
+/// [duration, ∫|ẋ| dt, ∫ẋ² dt, ∫|ẋ|³ dt] of a record, each sample held to the next.
+pub fn speed_moments(t: &[f64], v: &[f64]) -> [f64; 4] {
+    let mut m = [0.0; 4];
+    for i in 0..t.len().saturating_sub(1) {
+        let (h, a) = (t[i + 1] - t[i], v[i].abs());
+        m[0] += h;
+        m[1] += h * a;
+        m[2] += h * a * a;
+        m[3] += h * a * a * a;
+    }
+    m
 }
 
 /// A device model: an ordered list of effects, the flat layout of their parameters and the
@@ -561,9 +591,7 @@ impl Model {
                 let mut start = 0.0;
                 if kappa != 0.0 {
                     for m in test.before {
-                        let mut s = vec![0.0; m.t.len()];
-                        e.state_series(p, &self.ctx(&buf, nd, start), &m.t, &m.v, &mut s);
-                        start = kappa * s.last().copied().unwrap_or(start);
+                        start = kappa * e.state_after(p, &self.ctx(&buf, nd, start), m);
                     }
                 }
                 let mut out = vec![0.0; t.len()];

@@ -23,6 +23,34 @@ use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, Motion, ParamSpec, Tes
 
 pub struct Thermal;
 
+/// Steps of the cycle-averaged heat balance ([`averaged`]).
+const AVERAGED_STEPS: usize = 16;
+
+/// ΔT after `dur` s of a motion with speed moments `m` ([`super::speed_moments`]; repeated
+/// if longer than the record) from `dt0`: the heat balance with the power averaged over the
+/// record (the heat of whole periods does not depend on their phase), its C2 part thinned by
+/// exp(−β·ΔT) along the way (Heun steps).
+fn averaged(p: &[f64], cx: &Ctx, m: &[f64; 4], dt0: f64, dur: f64) -> f64 {
+    if !(dur > 0.0 && m[0] > 0.0) {
+        return dt0;
+    }
+    let (beta, tau) = (p[0], p[1]);
+    let (c2, c1, f0) = (cx.dep[0], cx.dep[1], cx.dep[2]);
+    let cth = cx.channel.heat_capacity.max(1e-9);
+    let (laminar, rest) = (c2 * m[2] / m[0], (c1 * m[3] + f0 * m[1]) / m[0]);
+    let h = dur / AVERAGED_STEPS as f64;
+    let decay = (-h / tau).exp();
+    let gain = tau / cth * (1.0 - decay);
+    let mut dt = dt0;
+    for _ in 0..AVERAGED_STEPS {
+        let p0 = laminar * (-beta * dt).exp() + rest;
+        let guess = dt * decay + p0 * gain;
+        let p1 = laminar * (-beta * guess).exp() + rest;
+        dt = dt * decay + 0.5 * (p0 + p1) * gain;
+    }
+    dt
+}
+
 static INFO: EffectInfo = EffectInfo {
     id: "thermal",
     title: "Thermal thinning of the oil",
@@ -71,39 +99,30 @@ impl Effect for Thermal {
     fn prior(&self, _ch: &Channel) -> Vec<f64> {
         vec![0.025, 300.0, 0.0, 0.0]
     }
-    /// ΔT along the test (K) from `cx.state` at its start, explicit in time (τ_th ≥ 0.1 s ≫ a
-    /// sample).
+    /// ΔT along the test (K) from `cx.state` at its start (after the run-in), explicit in time
+    /// (τ_th ≥ 0.1 s ≫ a sample).
     fn state_series(&self, p: &[f64], cx: &Ctx, t: &[f64], v: &[f64], out: &mut [f64]) {
         let (beta, tau) = (p[0], p[1]);
         let (c2, c1, f0) = (cx.dep[0], cx.dep[1], cx.dep[2]);
         let cth = cx.channel.heat_capacity.max(1e-9);
-        // One step of length h at sample i: exact decay with the power held.
-        let step = |dt: f64, i: usize, h: f64| {
-            let power = c2 * (-beta * dt).exp() * v[i] * v[i] + c1 * v[i].abs().powi(3) + f0 * v[i].abs();
-            let decay = (-h / tau).exp();
-            dt * decay + power / cth * tau * (1.0 - decay)
-        };
-        let mut dt = cx.state;
-        // Run-in: the same motion for p[3] s before the record (the record from its start,
-        // repeated if shorter: the heat of whole periods does not depend on their phase).
-        let span = if t.len() > 1 { t[t.len() - 1] - t[0] } else { 0.0 };
-        let mut left = if span > 0.0 { p[3] } else { 0.0 };
-        while left > 0.0 {
-            for i in 0..t.len() - 1 {
-                let h = (t[i + 1] - t[i]).min(left);
-                dt = step(dt, i, h);
-                left -= h;
-                if left <= 0.0 {
-                    break;
-                }
-            }
-        }
+        let mut dt = if p[3] > 0.0 { averaged(p, cx, &super::speed_moments(t, v), cx.state, p[3]) } else { cx.state };
+        let (mut h_last, mut decay) = (f64::NAN, 1.0);
         for i in 0..t.len() {
             out[i] = dt;
             if i + 1 < t.len() {
-                dt = step(dt, i, t[i + 1] - t[i]);
+                // Exact decay over the step with the power held.
+                let h = t[i + 1] - t[i];
+                if h != h_last {
+                    (h_last, decay) = (h, (-h / tau).exp());
+                }
+                let power = c2 * (-beta * dt).exp() * v[i] * v[i] + c1 * v[i].abs().powi(3) + f0 * v[i].abs();
+                dt = dt * decay + power / cth * tau * (1.0 - decay);
             }
         }
+    }
+    /// ΔT at the test's end for the next test: run-in and record by the cycle-averaged balance.
+    fn state_after(&self, p: &[f64], cx: &Ctx, m: &Motion) -> f64 {
+        averaged(p, cx, &m.moments, cx.state, p[3] + m.moments[0])
     }
     fn carry(&self, p: &[f64]) -> f64 {
         p[2]
@@ -125,7 +144,7 @@ impl Effect for Thermal {
         }
         // The model's oil temperature along the campaign, tests in the order loaded: at the
         // start of the last test and at the end of the hottest one.
-        let motion: Vec<Motion> = ev.tests.iter().map(|s| Motion { t: s.t.to_vec(), v: s.v.to_vec() }).collect();
+        let motion: Vec<Motion> = ev.tests.iter().map(|s| Motion::new(s.t.to_vec(), s.v.to_vec())).collect();
         let (mut warmest, mut last_start) = (0.0f64, 0.0);
         for (k, s) in ev.tests.iter().enumerate() {
             let st = ev.model.states(ev.params, &TestInfo { freq: s.freq, before: &motion[..k] }, s.t, s.v);
@@ -185,7 +204,7 @@ mod tests {
         let w = 2.0 * std::f64::consts::PI * 5.0;
         let t: Vec<f64> = (0..1001).map(|i| i as f64 / 1000.0).collect();
         let v = t.iter().map(|t| 0.01 * w * (w * t).cos()).collect();
-        Motion { t, v }
+        Motion::new(t, v)
     }
 
     fn model(set: &[(&str, f64)]) -> (Model, Vec<f64>) {
@@ -219,8 +238,9 @@ mod tests {
         let first = dt(&m, &p, &[], &s);
         let second = dt(&m, &p, std::slice::from_ref(&s), &s);
         let third = dt(&m, &p, &[s.clone(), s.clone()], &s);
-        assert!((second[0] - 0.8 * first[1000]).abs() < 1e-12 * first[1000]);
-        assert!((third[0] - 0.8 * second[1000]).abs() < 1e-12 * second[1000]);
+        // The end seen from the next test is the cycle-averaged balance: within 1 %.
+        assert!((second[0] / (0.8 * first[1000]) - 1.0).abs() < 0.01, "{} {}", second[0], first[1000]);
+        assert!((third[0] / (0.8 * second[1000]) - 1.0).abs() < 0.01, "{} {}", third[0], second[1000]);
         assert!(third[0] > second[0] && second[1000] > first[1000]);
     }
 
@@ -232,7 +252,7 @@ mod tests {
         let fresh = dt(&m0, &p0, &[], &s);
         let run_in = dt(&m, &p, &[], &s);
         // The record's first 0.4 s (two whole periods) played before it.
-        assert!((run_in[0] - fresh[400]).abs() < 1e-9 * fresh[400], "{} {}", run_in[0], fresh[400]);
+        assert!((run_in[0] / fresh[400] - 1.0).abs() < 0.01, "{} {}", run_in[0], fresh[400]);
         // A run-in longer than the record repeats it.
         let (m2, p2) = model(&[("run_in_th", 2.0)]);
         let long = dt(&m2, &p2, &[], &s);

@@ -211,7 +211,7 @@ pub fn prepare(c: &Campaign) -> Vec<Prepared> {
 /// Every test of the campaign, derivatives by `diff`; each knows the tests before it.
 pub fn prepare_with(c: &Campaign, diff: &dyn Differentiator) -> Vec<Prepared> {
     let mut tests: Vec<Prepared> = c.tests.iter().map(|m| prepare_one_with(m, diff)).collect();
-    let campaign: Arc<[Motion]> = tests.iter().map(|s| Motion { t: s.fit.t.clone(), v: s.fit.v.clone() }).collect();
+    let campaign: Arc<[Motion]> = tests.iter().map(|s| Motion::new(s.fit.t.clone(), s.fit.v.clone())).collect();
     for (k, s) in tests.iter_mut().enumerate() {
         s.campaign = campaign.clone();
         s.index = k;
