@@ -403,7 +403,7 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
 /// noise floor within ±30 %. If a known gap starts meeting every criterion, the test fails so
 /// that it is taken off this list.
 const KNOWN_GAPS: &[(&str, &str)] = &[
-    ("backlash_hertz", "the backlash refit stays far from the floor (0.28 NRMSE): a Hertz contact with Hunt–Crossley damping is not fitted by the lab's linear contact, and a Hunt–Crossley law did not converge"),
+    ("backlash_hertz", "backlash is named and its Hertz/Hunt–Crossley law (n_bl, alpha_bl) refits 0.464 → 0.211, not to the floor: the link integrator takes one backward-Euler step per 1 ms sample, which damps the 4 ms impacts and their bounces (the exact law at the rig's parameters gives 0.303 so; with 8 BDF2 sub-steps per sample the fit recovers delta, k, n, alpha to 1 % and reaches 0.0069); then the lab's friction smoothing (0.1 mm/s against the rig's 0.5 mm/s while the piston coasts in the gap) and the rig's 3 Hz test recorded before its bounce has settled (60 N rms in its first period) are left"),
     ("series_zener", "a Zener link (spring parallel to a Maxwell arm) has internal state the lab's series_stiffness (Kelvin) lacks"),
     ("thermal_carried", "heat carried from test to test: the lab's thermal law starts each test cold (SPEC)"),
 ];
