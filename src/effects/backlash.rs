@@ -18,7 +18,13 @@ static INFO: EffectInfo = EffectInfo {
         ParamSpec { name: "delta", unit: "m", description: "total free play δ", lower: 0.0, upper: 5.0e-3 },
         ParamSpec { name: "k_bl", unit: "N/m", description: "contact stiffness", lower: 1.0e5, upper: 1.0e10 },
         ParamSpec { name: "zeta_bl", unit: "", description: "damping ratio of the contact (against b)", lower: 0.0, upper: 2.0 },
-        ParamSpec { name: "n_bl", unit: "", description: "exponent of the contact's stiffness law (1 linear, 1.5 Hertz)", lower: 1.0, upper: 2.0 },
+        ParamSpec {
+            name: "n_bl",
+            unit: "",
+            description: "exponent of the contact's stiffness law (1 linear, 1.5 Hertz)",
+            lower: 1.0,
+            upper: 2.0,
+        },
         ParamSpec { name: "alpha_bl", unit: "s/m", description: "Hunt–Crossley damping of the contact", lower: 0.0, upper: 100.0 },
     ],
     explanation: "A worn rod-end bearing or a loose mount lets the actuator travel a gap δ before it pushes the device. \
@@ -67,7 +73,11 @@ impl Effect for Backlash {
             1e6 * P_REF,
             get("n_bl"),
             if get("alpha_bl") > 0.0 {
-                format!(" and Hunt–Crossley damping α = {:.2} s/m (restitution ≈ {:.2} at 0.1 m/s)", get("alpha_bl"), restitution_hc(get("alpha_bl"), 0.1))
+                format!(
+                    " and Hunt–Crossley damping α = {:.2} s/m (restitution ≈ {:.2} at 0.1 m/s)",
+                    get("alpha_bl"),
+                    restitution_hc(get("alpha_bl"), 0.1)
+                )
             } else {
                 String::new()
             }
@@ -221,9 +231,21 @@ mod tests {
             for i in 0..400 {
                 let e = -2e-3 + 1e-5 * i as f64;
                 for ed in [-0.3, -0.01, 0.0, 0.02, 0.5] {
-                    let (pen, s) = if e > 0.5 * delta { (e - 0.5 * delta, 1.0) } else if e < -0.5 * delta { (-0.5 * delta - e, -1.0) } else { (0.0, 0.0) };
+                    let (pen, s) = if e > 0.5 * delta {
+                        (e - 0.5 * delta, 1.0)
+                    } else if e < -0.5 * delta {
+                        (-0.5 * delta - e, -1.0)
+                    } else {
+                        (0.0, 0.0)
+                    };
                     let (fs, fd) = (k * pen, c * s * ed);
-                    let want = if s == 0.0 || fd < -fs { (0.0, 0.0, 0.0) } else if fd > fs { (s * 2.0 * fs, 2.0 * k, 0.0) } else { (s * (fs + fd), k, c) };
+                    let want = if s == 0.0 || fd < -fs {
+                        (0.0, 0.0, 0.0)
+                    } else if fd > fs {
+                        (s * 2.0 * fs, 2.0 * k, 0.0)
+                    } else {
+                        (s * (fs + fd), k, c)
+                    };
                     let got = contact(&[delta, k, zeta, 1.0, 0.0], e, ed, m);
                     assert_eq!(got, want, "e {e} ė {ed}");
                 }
