@@ -86,9 +86,12 @@ impl Effect for Backlash {
     fn car_term(&self, _p: &[f64]) -> super::CarTerm {
         super::CarTerm::Unsupported("free play between strut and device, which eq. 20's inerter node does not have".into())
     }
-    /// No gap (δ < 1 µm): the contact is a spring in series with the device.
+    /// No gap (δ < 1 µm) and a linear spring (n_bl within 1 % of 1: the force at 10× P_REF
+    /// off by < 2.3 %; α_bl < 0.1 s/m: restitution at 0.1 m/s changed by < 1 %): the contact is
+    /// a spring in series with the device. A gap-free Hertz contact stiffens with load, which
+    /// series_stiffness does not.
     fn same_law_as(&self, p: &[f64]) -> Option<(&'static str, &'static str)> {
-        (p[0] < 1e-6).then_some((
+        (p[0] < 1e-6 && p[3] < 1.01 && p[4] < 0.1).then_some((
             "series_stiffness",
             "backlash fitted with no gap is a spring in series with the device: series stiffness and a gap-free contact are the same law",
         ))
