@@ -75,17 +75,17 @@ const page = await browser.newPage();
 const open = async (hash) => { await page.goto(base + '#' + hash); await page.waitForSelector('#app[data-ready="1"]'); };
 
 await open('v=1');
-const rows = await page.evaluate(async (only) => {
+const rows = await page.evaluate(async ([only, noWarm]) => {
   const lab = await import('./inerter-lab.js');
   return lab.benchmark_names().map((entry, i) => [entry, i]).filter(([e]) => new RegExp(only).test(e)).map(([entry, i]) => {
     const [name, unit, warm] = entry.split('|');
-    if (Number(warm) > 0) lab.benchmark_run(i, Number(warm)); // untimed warm-up (src/benchmarks.rs)
+    if (Number(warm) > 0 && !noWarm) lab.benchmark_run(i, Number(warm)); // untimed warm-up (src/benchmarks.rs)
     const t0 = performance.now();
     const [count, checksum] = lab.benchmark_run(i, 1);
     const s = (performance.now() - t0) / 1000;
     return { name, unit, count, s, checksum };
   });
-}, only);
+}, [only, process.env.BENCH_COLD === '1']);
 out.chromium.results = rows.map((r) => ({ name: r.name, unit: r.unit, count: r.count, seconds: r.s, per_second: r.count / r.s, checksum: r.checksum }));
 console.log('== wasm in Chromium (page thread), same workloads as bench-suite ==');
 for (const r of rows) console.log(`${r.name.padEnd(48)} ${(r.count / r.s).toExponential(3).padStart(10)}  ${r.unit}/s  (${r.count} in ${r.s.toFixed(3)} s)`);

@@ -10,11 +10,13 @@ import { pathToFileURL } from 'node:url';
 const dist = path.resolve(process.argv[2] || 'dist');
 const scale = Number(process.argv[3] || 1);
 const only = process.argv[4] || '';
+// BENCH_COLD=1: no warm-up (to measure what the baseline compilers cost).
+const noWarm = process.env.BENCH_COLD === '1';
 const lab = await import(pathToFileURL(path.join(dist, 'inerter-lab.js')).href);
 await lab.default({ module_or_path: readFileSync(path.join(dist, 'inerter-lab_bg.wasm')) });
 const results = lab.benchmark_names().map((entry, i) => [entry, i]).filter(([e]) => new RegExp(only).test(e)).map(([entry, i]) => {
   const [name, unit, warm] = entry.split('|');
-  if (Number(warm) > 0) lab.benchmark_run(i, Number(warm) * scale); // untimed warm-up (src/benchmarks.rs)
+  if (Number(warm) > 0 && !noWarm) lab.benchmark_run(i, Number(warm) * scale); // untimed warm-up (src/benchmarks.rs)
   const t0 = performance.now();
   const [count, checksum] = lab.benchmark_run(i, scale);
   const seconds = (performance.now() - t0) / 1000;
