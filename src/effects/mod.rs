@@ -422,20 +422,16 @@ impl Model {
         Model::build(ids, Vec::new(), Channel::default())
     }
 
-    fn find(&self, id: &str) -> Option<&'static dyn Effect> {
-        lookup(id).or_else(|| self.known.iter().copied().find(|k| k.info().id == id))
-    }
-
     /// A library effect, or a custom one this model knows, by id.
     pub fn known_effect(&self, id: &str) -> Option<&'static dyn Effect> {
-        self.find(id)
+        lookup(id).or_else(|| self.known.iter().copied().find(|k| k.info().id == id))
     }
 
     fn build(ids: &[&str], known: Vec<&'static dyn Effect>, channel: Channel) -> Model {
         let probe = Model { effects: Vec::new(), known, offs: Vec::new(), slots: Vec::new(), channel };
         let mut effects: Vec<&'static dyn Effect> = Vec::new();
         for id in ids {
-            let Some(e) = probe.find(id) else { continue };
+            let Some(e) = probe.known_effect(id) else { continue };
             if effects.iter().any(|f| f.info().id == e.info().id) {
                 continue;
             }

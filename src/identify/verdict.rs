@@ -375,12 +375,12 @@ fn line_power(s: &Prepared, r: &[f64], f: f64, uniform: bool) -> f64 {
 
 /// A line common to the tests at a frequency that is no harmonic of theirs (mains hum,
 /// a pump, a fan): (Hz, share of residual variance at it, pooled).
-fn fixed_line(tests: &[Prepared], res: &[Vec<f64>]) -> Option<(f64, f64)> {
+/// `uniform`: per test, whether `full.t` is on one grid ([`crate::numerics::is_uniform`]).
+fn fixed_line(tests: &[Prepared], res: &[Vec<f64>], uniform: &[bool]) -> Option<(f64, f64)> {
     let max_f = tests.iter().map(|s| s.rate / 2.5).fold(f64::INFINITY, f64::min).min(400.0);
     let durations: Vec<f64> = tests.iter().map(|s| s.full.t.last().copied().unwrap_or(0.0) - s.full.t.first().copied().unwrap_or(0.0)).collect();
     let resolution = 1.0 / durations.iter().cloned().fold(f64::INFINITY, f64::min).max(0.1);
     let step = (resolution / 2.0).max(0.05);
-    let uniform: Vec<bool> = tests.iter().map(|s| crate::numerics::is_uniform(&s.full.t)).collect();
     // Per test: samples used and residual variance (the same at every frequency).
     let used_var: Vec<(f64, f64)> = tests
         .iter()
@@ -398,7 +398,7 @@ fn fixed_line(tests: &[Prepared], res: &[Vec<f64>]) -> Option<(f64, f64)> {
         if !harmonic {
             let (mut p, mut tot) = (0.0, 0.0);
             let mut everywhere = true;
-            for (((s, r), &u), &(n, var)) in tests.iter().zip(res).zip(&uniform).zip(&used_var) {
+            for (((s, r), &u), &(n, var)) in tests.iter().zip(res).zip(uniform).zip(&used_var) {
                 let pw = line_power(s, r, f, u) / 2.0; // variance of a sinusoid = amplitude²/2
                 everywhere &= pw > 0.05 * var;
                 if !everywhere {
@@ -420,7 +420,7 @@ fn fixed_line(tests: &[Prepared], res: &[Vec<f64>]) -> Option<(f64, f64)> {
     let mut g = f0 - step;
     while g <= f0 + step {
         let (mut p, mut tot) = (0.0, 0.0);
-        for (((s, r), &u), &(n, var)) in tests.iter().zip(res).zip(&uniform).zip(&used_var) {
+        for (((s, r), &u), &(n, var)) in tests.iter().zip(res).zip(uniform).zip(&used_var) {
             p += line_power(s, r, g, u) / 2.0 * n;
             tot += var * n;
         }
@@ -542,15 +542,15 @@ pub fn signature(tests: &[Prepared], res: &[Vec<f64>], floor: &NoiseFloor, model
     follows.push(Follows { variable: "test".into(), share: c_share, parity: None });
     let f_share = per_test_share(res, |k, i| model_force[k][i], tests);
     follows.push(Follows { variable: "force".into(), share: f_share, parity: None });
-    let line = fixed_line(tests, res);
+    let uniform: Vec<bool> = tests.iter().map(|s| crate::numerics::is_uniform(&s.full.t)).collect();
+    let line = fixed_line(tests, res, &uniform);
     if let Some((_, share)) = line {
         follows.push(Follows { variable: "fixed_frequency".into(), share, parity: None });
     }
     follows.sort_by(|a, b| b.share.total_cmp(&a.share));
     // Harmonics of the test frequency, pooled (relative to the first).
     let mut harmonics = vec![0.0; 7];
-    for (s, r) in tests.iter().zip(res) {
-        let u = crate::numerics::is_uniform(&s.full.t);
+    for ((s, r), &u) in tests.iter().zip(res).zip(&uniform) {
         for (h, slot) in harmonics.iter_mut().enumerate() {
             *slot += line_power(s, r, (h + 1) as f64 * s.freq, u).sqrt();
         }

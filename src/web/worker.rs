@@ -61,9 +61,6 @@ thread_local! {
     static POOL: RefCell<Pool> = RefCell::new(Pool::default());
 }
 
-/// Whether diagnoses are spread over the worker pool (see `start`).
-const POOL_ENABLED: bool = true;
-
 fn pool_size() -> usize {
     let n = js_sys::Reflect::get(&js_sys::global(), &"navigator".into())
         .and_then(|nav| js_sys::Reflect::get(&nav, &"hardwareConcurrency".into()))
@@ -295,9 +292,8 @@ pub fn start() {
         });
         post(&resp);
         // The pool starts with the first campaign and prepares each campaign as it is loaded,
-        // so it is ready by the first diagnosis. [`POOL_ENABLED`] was off for a while: in Firefox
-        // ESR the worker once stopped answering in 3 of 4 layout walks with it on (not seen since).
-        if POOL_ENABLED && matches!(resp, Response::Campaign { .. }) {
+        // so it is ready by the first diagnosis.
+        if matches!(resp, Response::Campaign { .. }) {
             ensure_pool();
             send_campaign();
         }

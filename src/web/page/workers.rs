@@ -36,9 +36,7 @@ impl WorkerHandle {
         mut on_error: impl FnMut() + 'static,
         mut relay: impl FnMut(&JsValue) -> bool + 'static,
     ) -> Result<Self, String> {
-        let opts = WorkerOptions::new();
-        opts.set_type(WorkerType::Module);
-        let worker = Worker::new_with_options("./worker.js", &opts).map_err(|e| format!("{e:?}"))?;
+        let worker = new_worker().map_err(|e| format!("{e:?}"))?;
         let inner = Rc::new(RefCell::new(Inner { worker: worker.clone(), ready: false, queue: Vec::new() }));
         let weak = Rc::downgrade(&inner);
         let onmessage = Closure::<dyn FnMut(MessageEvent)>::new(move |ev: MessageEvent| {
@@ -70,12 +68,8 @@ impl WorkerHandle {
 
     /// Posts `req` now if the worker is ready, else when it is.
     pub fn post(&self, req: &Request) {
-        let Ok(v) = to_js(req) else { return };
-        let mut i = self.0.borrow_mut();
-        if i.ready {
-            let _ = i.worker.post_message(&v);
-        } else {
-            i.queue.push(v);
+        if let Ok(v) = to_js(req) {
+            self.post_raw(v);
         }
     }
 
@@ -95,6 +89,13 @@ impl WorkerHandle {
         i.queue.clear();
         i.worker.terminate();
     }
+}
+
+/// A module worker running `worker.js` (the lab's wasm in a worker scope).
+fn new_worker() -> Result<Worker, JsValue> {
+    let opts = WorkerOptions::new();
+    opts.set_type(WorkerType::Module);
+    Worker::new_with_options("./worker.js", &opts)
 }
 
 /// Field names of the relay messages between the main worker and the page (see the module doc).
@@ -138,9 +139,7 @@ impl DiagnosisPool {
     pub fn start(&mut self, n: usize, to_main: impl Fn(JsValue) + Clone + 'static) {
         self.stop();
         for i in 0..n {
-            let opts = WorkerOptions::new();
-            opts.set_type(WorkerType::Module);
-            let Ok(worker) = Worker::new_with_options("./worker.js", &opts) else { break };
+            let Ok(worker) = new_worker() else { break };
             let send = to_main.clone();
             let onmessage = Closure::<dyn FnMut(MessageEvent)>::new(move |ev: MessageEvent| send(wrap(relay::FROM, i, &ev.data())));
             worker.set_onmessage(Some(onmessage.as_ref().unchecked_ref()));
