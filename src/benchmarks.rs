@@ -71,12 +71,18 @@ pub fn bench_protocol(reps: usize) -> Outcome {
 pub fn bench_force_model(n: usize) -> Outcome {
     let model = Model::parse("paper").unwrap();
     let params = model.prior(&Geometry::default().derive().unwrap());
+    // One period of a 1-Hz motion at 1 kHz, tabulated once: sin/cos per evaluation were 44 %
+    // of this workload natively (more in wasm32), so it timed libm rather than eq. 14.
+    let table: Vec<Kinematics> = (0..1000)
+        .map(|i| {
+            let t = i as f64 * 1e-3;
+            let (s, c) = crate::numerics::sin_cos(2.0 * std::f64::consts::PI * t);
+            Kinematics { t, x: 0.01 * s, v: 0.05 * c, a: -0.5 * s, f: 1.0 }
+        })
+        .collect();
     let mut acc = 0.0;
-    for i in 0..n {
-        let t = i as f64 * 1e-3;
-        let (s, c) = crate::numerics::sin_cos(t);
-        let k = Kinematics { t, x: 0.01 * s, v: 0.05 * c, a: -0.5 * s, f: 1.0 };
-        acc += model.force(&params, &k).abs();
+    for k in table.iter().cycle().take(n) {
+        acc += model.force(&params, k).abs();
     }
     Outcome { count: n as f64, checksum: std::hint::black_box(acc) }
 }

@@ -202,13 +202,26 @@ pub fn simulate(test: &BenchTest, model: &Model, params: &[f64], noise: &Noise) 
         a: Vec::with_capacity(n),
         force: vec![0.0; n],
     };
-    for i in 0..n {
-        let t = i as f64 / test.rate;
-        let (x, v, a) = test.kinematics(t);
-        rec.t.push(t);
-        rec.x.push(x);
-        rec.v.push(v);
-        rec.a.push(a);
+    rec.t.extend((0..n).map(|i| i as f64 / test.rate));
+    match test.wave {
+        // x = A·sin ωt from a rotating phasor ([`crate::numerics::phasors`], within 16·ε·(1 + ωt)
+        // of sin/cos): sin/cos per sample were 13 % of a native simulation, more in wasm32.
+        Wave::Sine => {
+            let (amp, w) = (test.amp, 2.0 * PI * test.freq);
+            crate::numerics::phasors(&rec.t, 1, w, true, |_, c, s| {
+                rec.x.push(amp * s);
+                rec.v.push(amp * w * c);
+                rec.a.push(-amp * w * w * s);
+            });
+        }
+        Wave::Triangle => {
+            for &t in &rec.t {
+                let (x, v, a) = triangle(test.amp, test.freq, t);
+                rec.x.push(x);
+                rec.v.push(v);
+                rec.a.push(a);
+            }
+        }
     }
     let info = crate::effects::TestInfo { freq: test.freq, before: &[] };
     if model.connection().is_some() {

@@ -146,6 +146,7 @@ impl Default for Channel {
 }
 
 /// What a force law may look at besides its own parameters.
+#[derive(Clone, Copy)]
 pub struct Ctx<'a> {
     pub channel: &'a Channel,
     /// Values of the parameters named by [`Effect::reads`] (0 when the model lacks them).
@@ -162,6 +163,20 @@ pub trait Effect: Sync + Send {
     fn prior(&self, channel: &Channel) -> Vec<f64>;
     /// Force contribution at one sample, N (`Device` and `Additive` effects).
     fn force(&self, p: &[f64], k: &Kinematics, cx: &Ctx) -> f64;
+    /// `out[i] += force(p, k_i, cx with state[i])` along one test, k_i from the samples (t
+    /// from t[0]). One dynamic call per test: each effect's copy of this default loop calls
+    /// its own `force` directly, so the law is inlined (per-sample trait calls were ~30 % of
+    /// a wasm diagnosis). The same bits as calling `force` per sample.
+    #[allow(clippy::too_many_arguments)]
+    fn add_force_series(&self, p: &[f64], cx: &Ctx, state: Option<&[f64]>, t: &[f64], x: &[f64], v: &[f64], a: &[f64], freq: f64, out: &mut [f64]) {
+        let n = out.len().min(t.len()).min(x.len()).min(v.len()).min(a.len());
+        let t0 = t.first().copied().unwrap_or(0.0);
+        for i in 0..n {
+            let k = Kinematics { t: t[i] - t0, x: x[i], v: v[i], a: a[i], f: freq };
+            let c = Ctx { state: state.map_or(0.0, |s| s[i]), ..*cx };
+            out[i] += self.force(p, &k, &c);
+        }
+    }
     fn law(&self) -> Law {
         Law::Device
     }
@@ -749,11 +764,7 @@ impl Model {
                     let p = sl.params(params);
                     let nd = self.dep_values(j, params, &mut buf);
                     let state = states[j].as_deref().map(|s| &s[..n]);
-                    for i in 0..n {
-                        let k = Kinematics { t: t[i] - t[0], x: x[i], v: v[i], a: a[i], f: test.freq };
-                        let cx = self.ctx(&buf, nd, state.map_or(0.0, |s| s[i]));
-                        out[i] += e.force(p, &k, &cx);
-                    }
+                    e.add_force_series(p, &self.ctx(&buf, nd, 0.0), state, t, x, v, a, test.freq, out);
                 }
                 // Between samples the device law is evaluated where ẋ reverses (friction steps).
                 self.apply_lag_resolved(params, t, v, out, &mut |i, s| {

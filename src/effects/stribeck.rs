@@ -5,6 +5,31 @@ use super::{smooth_sign, Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec
 
 pub struct Stribeck;
 
+/// Where exp(−r^δ) < e^−42 = 5.7e−19: below that the Stribeck excess (fs − f0)·e is under
+/// 1e−18 of fs, and 1 − e rounds to 1, so e = 0 is taken without the `powf` and `exp` calls
+/// (software in wasm32; 11 % of a wasm diagnosis). Equal to the full law within
+/// 5.7e−19·|fs − f0| (tested); most samples of a fast test are there.
+const STRIBECK_NEGLIGIBLE: f64 = 42.0;
+
+thread_local! {
+    /// The last δ and its speed ratio 42^(1/δ): one `powf` per fitted δ, not per sample.
+    static CUT: std::cell::Cell<(f64, f64)> = const { std::cell::Cell::new((f64::NAN, f64::INFINITY)) };
+}
+
+/// r above which exp(−r^δ) < e^−42.
+fn negligible_above(delta: f64) -> f64 {
+    CUT.with(|c| {
+        let (d, r) = c.get();
+        if d == delta {
+            r
+        } else {
+            let r = STRIBECK_NEGLIGIBLE.powf(1.0 / delta);
+            c.set((delta, r));
+            r
+        }
+    })
+}
+
 static INFO: EffectInfo = EffectInfo {
     id: "stribeck",
     title: "Stribeck friction (static above sliding)",
@@ -37,7 +62,8 @@ impl Effect for Stribeck {
         vec![super::coulomb::PAPER_F0, super::coulomb::PAPER_F0, 5e-3, 2.0]
     }
     fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
-        let e = (-(k.v / p[2]).abs().powf(p[3])).exp();
+        let r = (k.v / p[2]).abs();
+        let e = if r >= negligible_above(p[3]) { 0.0 } else { (-r.powf(p[3])).exp() };
         (p[0] * (1.0 - e) + p[1] * e) * smooth_sign(k.v)
     }
     fn evidence(&self, p: &[f64], ev: &super::EvidenceCtx) -> Option<String> {
@@ -61,6 +87,34 @@ impl Effect for Stribeck {
             vs: get("vs"),
             exponent: get("d_st"),
             smoothing: super::FRICTION_SMOOTHING_SPEED,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::effects::Channel;
+
+    #[test]
+    fn the_skipped_excess_is_below_its_stated_bound() {
+        let (f0, fs, vs) = (400.0, 650.0, 4e-3);
+        let ch = Channel::default();
+        let cx = Ctx { channel: &ch, dep: &[], state: 0.0 };
+        for delta in [0.5, 0.77, 1.0, 1.5, 2.0, 3.0] {
+            let cut = negligible_above(delta);
+            assert!((cut.powf(delta) - STRIBECK_NEGLIGIBLE).abs() < 1e-9, "δ = {delta}");
+            for i in 0..4000 {
+                let v = 1e-5 * 1.004f64.powi(i);
+                let k = Kinematics { t: 0.0, x: 0.0, v, a: 0.0, f: 1.0 };
+                let got = Stribeck.force(&[f0, fs, vs, delta], &k, &cx);
+                let e = (-(v / vs).powf(delta)).exp();
+                let full = (f0 * (1.0 - e) + fs * e) * smooth_sign(v);
+                assert!((got - full).abs() <= 5.7e-19 * (fs - f0) + 1e-12 * full.abs(), "δ = {delta}, v = {v}: {got} vs {full}");
+                if v / vs < cut {
+                    assert_eq!(got, full, "δ = {delta}, v = {v}: below the cut the law is unchanged");
+                }
+            }
         }
     }
 }
