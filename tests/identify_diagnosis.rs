@@ -183,3 +183,49 @@ fn diagnostics_are_decimated_plain_data() {
     let json = serde_json::to_string(&p).unwrap();
     assert!(json.contains("residual_harmonics"));
 }
+
+/// The held-out folds by secant updates ([`fit::Folds::Secant`], what the diagnosis runs) give
+/// the held-out NRMSE of the folds with a Jacobian by differences at each of 6 iterations
+/// (the reference) to within `HELDOUT_SECANT_TOLERANCE` overall and 5 % per test, and the same
+/// count of tests held out better than the current model (what `earns` reads), for a friction,
+/// a transition, a lag and both links hidden in short campaigns.
+#[test]
+fn secant_folds_match_the_differences_folds() {
+    use identify::fit::{self, Folds, Solution};
+    use identify::DiagnosisBase;
+    let cases: [(&str, &[(&str, f64)], u64); 5] = [
+        ("stribeck", &[("fs", 650.0), ("vs", 0.004)], 1),
+        ("turbulent", &[("re_c", 2000.0), ("k_tu", 0.6)], 2),
+        ("delay", &[("tau", 8e-4)], 4),
+        ("series_stiffness", &[("ks", 3e7), ("cs", 2e4)], 6),
+        ("backlash", &[("delta", 3e-4), ("k_bl", 1e8)], 7),
+    ];
+    for (id, set, seed) in cases {
+        let c = short(Some(id), set, seed);
+        let base = DiagnosisBase::new(&c, &Model::parse("paper").unwrap(), None, &mut |_, _| {});
+        let k = base.evaluate(id);
+        let cm = base.model.with(id);
+        let sol = Solution { params: k.fit.values(), rss: k.fit.fit_rss, iterations: k.fit.iterations, converged: k.fit.converged };
+        let held = |folds: Folds| {
+            let mut rep = k.fit.clone();
+            fit::add_heldout_with(&cm, &base.tests, &sol, &mut rep, folds);
+            rep
+        };
+        let (d, s) = (held(Folds::Differences), held(Folds::Secant));
+        let rel = |a: f64, b: f64| (b / a - 1.0).abs();
+        let worst = d.tests.iter().zip(&s.tests).map(|(a, b)| rel(a.heldout_nrmse, b.heldout_nrmse)).fold(0.0, f64::max);
+        let better =
+            |r: &identify::FitReport| r.tests.iter().zip(&base.fit.tests).filter(|(c, b)| c.heldout_nrmse < b.heldout_nrmse).count();
+        println!(
+            "{id}: held out {:.6} (differences) vs {:.6} (secant), {:.2e} apart, worst test {worst:.2e}; better in {} vs {} tests",
+            d.heldout_nrmse,
+            s.heldout_nrmse,
+            rel(d.heldout_nrmse, s.heldout_nrmse),
+            better(&d),
+            better(&s)
+        );
+        assert!(rel(d.heldout_nrmse, s.heldout_nrmse) <= fit::HELDOUT_SECANT_TOLERANCE, "{id}: {} vs {}", d.heldout_nrmse, s.heldout_nrmse);
+        assert!(worst <= 0.05, "{id}: a test's held-out NRMSE differs by {worst:.3}");
+        assert_eq!(better(&d), better(&s), "{id}");
+    }
+}

@@ -214,8 +214,7 @@ impl DiagnosisBase {
         let names = cm.param_names();
         let search: Vec<usize> = (0..names.len()).filter(|&j| !lin[j] && !named.iter().any(|(n, _)| n == names[j])).collect();
         let sol = fit::solve(&cm, tests, &start, &search, 30);
-        let mut rep = fit::report(&cm, tests, &sol);
-        let forces = model_force(&cm, &sol.params, tests, true);
+        let (mut rep, forces) = fit::report_forces(&cm, tests, &sol);
         let eq: Vec<Equivalent> = tests.iter().zip(&forces).map(|(s, f)| equivalent(s, f)).collect();
         // On all samples: BIC with the candidate's effective sample count.
         let n_eff = rep.effective_samples;

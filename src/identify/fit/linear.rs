@@ -3,6 +3,7 @@
 use super::prepare::{simulate, Prepared};
 use crate::effects::{Kinematics, Law, Model};
 use nalgebra::{DMatrix, DVector};
+use std::collections::HashMap;
 
 /// Which parameters are solved linearly (see module doc).
 pub fn linear_mask(model: &Model) -> Vec<bool> {
@@ -39,18 +40,66 @@ pub(super) struct Projector<'a> {
     pub y: Vec<f64>,
     /// Per test, per linear parameter: its column before the lag (unweighted) if constant.
     fixed_cols: Vec<Vec<Option<Vec<f64>>>>,
+    seeds: Option<&'a Seeds>,
+}
+
+/// Parts of [`Projector::block`] computed once for several solves on subsets of the same
+/// tests at the same points (the held-out folds all start at the full fit): per test (its
+/// place in the campaign) and point (the parameters' bits, linear entries zero), and each
+/// test's constant columns. A part not found is computed, so seeds change no result.
+#[derive(Default)]
+pub(super) struct Seeds {
+    blocks: HashMap<(usize, Vec<u64>), (Vec<f64>, Vec<Vec<f64>>)>,
+    fixed: HashMap<usize, Vec<Option<Vec<f64>>>>,
+}
+
+fn key(q: &[f64]) -> Vec<u64> {
+    q.iter().map(|v| v.to_bits()).collect()
+}
+
+impl Seeds {
+    /// The parts of every test of `tests` at each of `points`.
+    pub fn new(model: &Model, tests: &[&Prepared], points: &[Vec<f64>]) -> Seeds {
+        let proj = Projector::new(model, tests);
+        let work: Vec<(usize, Vec<f64>)> = points
+            .iter()
+            .flat_map(|p| {
+                let mut q = p.clone();
+                for &j in &proj.lin_idx {
+                    q[j] = 0.0;
+                }
+                (0..tests.len()).map(move |ti| (ti, q.clone()))
+            })
+            .collect();
+        let part = |(ti, q): &(usize, Vec<f64>)| ((tests[*ti].index, key(q)), proj.block(*ti, q));
+        #[cfg(not(target_arch = "wasm32"))]
+        let blocks = {
+            use rayon::prelude::*;
+            work.par_iter().map(part).collect()
+        };
+        #[cfg(target_arch = "wasm32")]
+        let blocks = work.iter().map(part).collect();
+        let fixed = tests.iter().zip(&proj.fixed_cols).map(|(s, f)| (s.index, f.clone())).collect();
+        Seeds { blocks, fixed }
+    }
 }
 
 impl<'a> Projector<'a> {
     pub fn new(model: &'a Model, tests: &'a [&'a Prepared]) -> Projector<'a> {
+        Projector::seeded(model, tests, None)
+    }
+
+    /// [`Projector::new`] reading parts from `seeds` where they are.
+    pub fn seeded(model: &'a Model, tests: &'a [&'a Prepared], seeds: Option<&'a Seeds>) -> Projector<'a> {
         let lin = linear_mask(model);
         let specs = model.param_specs();
         let lin_idx: Vec<usize> = (0..lin.len()).filter(|&j| lin[j]).collect();
         let lower = lin_idx.iter().map(|&j| specs[j].1.lower).collect();
         let upper = lin_idx.iter().map(|&j| specs[j].1.upper).collect();
         let y = tests.iter().flat_map(|s| s.fit.f.iter().zip(&s.fit.w).map(|(f, w)| f * w)).collect();
-        let mut p = Projector { model, tests, lin, lin_idx, lower, upper, y, fixed_cols: Vec::new() };
-        p.fixed_cols = p.constant_columns();
+        let mut p = Projector { model, tests, lin, lin_idx, lower, upper, y, fixed_cols: Vec::new(), seeds };
+        let known: Option<Vec<_>> = seeds.and_then(|sd| tests.iter().map(|s| sd.fixed.get(&s.index).cloned()).collect());
+        p.fixed_cols = known.unwrap_or_else(|| p.constant_columns());
         p
     }
 
@@ -104,7 +153,7 @@ impl<'a> Projector<'a> {
     /// Basis columns (one per linear parameter) and the rest, on the fit grid of every test,
     /// weighted and concatenated, as the columns of a matrix.
     fn parts(&self, p: &[f64]) -> (DMatrix<f64>, Vec<f64>) {
-        let (model, lin_idx) = (self.model, &self.lin_idx);
+        let lin_idx = &self.lin_idx;
         let total = self.y.len();
         let mut cols = DMatrix::<f64>::zeros(total, lin_idx.len());
         let mut rest = Vec::with_capacity(total);
@@ -112,10 +161,40 @@ impl<'a> Projector<'a> {
         for &j in lin_idx {
             q[j] = 0.0;
         }
+        // Each test's part depends on that test alone: natively the tests run in parallel.
+        #[cfg(not(target_arch = "wasm32"))]
+        let blocks: Vec<(Vec<f64>, Vec<Vec<f64>>)> = {
+            use rayon::prelude::*;
+            (0..self.tests.len()).into_par_iter().map(|ti| self.block(ti, &q)).collect()
+        };
+        #[cfg(target_arch = "wasm32")]
+        let blocks: Vec<(Vec<f64>, Vec<Vec<f64>>)> = (0..self.tests.len()).map(|ti| self.block(ti, &q)).collect();
+        let mut row0 = 0;
+        for (ti, (r, c)) in blocks.iter().enumerate() {
+            let g = &self.tests[ti].fit;
+            let n = g.len();
+            rest.extend(r.iter().zip(&g.w).map(|(a, w)| a * w));
+            for (ci, col) in c.iter().enumerate() {
+                let mut dst = cols.view_mut((row0, ci), (n, 1));
+                dst.iter_mut().zip(col.iter().zip(&g.w)).for_each(|(d, (a, w))| *d = a * w);
+            }
+            row0 += n;
+        }
+        (cols, rest)
+    }
+
+    /// Test `ti`'s part of [`Projector::parts`] at `q` (linear entries zero), unweighted: the
+    /// rest of the force and one column per linear parameter.
+    fn block(&self, ti: usize, q: &[f64]) -> (Vec<f64>, Vec<Vec<f64>>) {
+        if let Some(b) = self.seeds.and_then(|sd| sd.blocks.get(&(self.tests[ti].index, key(q)))) {
+            return b.clone();
+        }
+        let (model, lin_idx) = (self.model, &self.lin_idx);
+        let mut q = q.to_vec();
         let offs = model.offsets().to_vec();
         let conn = model.connection().is_some();
-        let mut row0 = 0;
-        for (ti, s) in self.tests.iter().enumerate() {
+        {
+            let s = self.tests[ti];
             let g = &s.fit;
             let n = g.len();
             let mut r = vec![0.0; n];
@@ -190,14 +269,8 @@ impl<'a> Projector<'a> {
                 }
                 r.iter_mut().zip(&dr).for_each(|(a, b)| *a += b);
             }
-            rest.extend(r.iter().zip(&g.w).map(|(a, w)| a * w));
-            for (ci, col) in c.iter().enumerate() {
-                let mut dst = cols.view_mut((row0, ci), (n, 1));
-                dst.iter_mut().zip(col.iter().zip(&g.w)).for_each(|(d, (a, w))| *d = a * w);
-            }
-            row0 += n;
+            (r, c)
         }
-        (cols, rest)
     }
 
     /// Projected residual at θ (linear entries replaced by their optimum): returns (θ, residual).

@@ -1,7 +1,7 @@
 //! Levenberg–Marquardt over the nonlinear parameters (Marquardt's diagonal scaling,
 //! forward-difference Jacobian, bounds by projection, log scale for bounds spanning decades),
 //! the linear ones re-solved at every step ([`super::linear`]).
-use super::linear::{sq, Projector};
+use super::linear::{sq, Projector, Seeds};
 use super::prepare::Prepared;
 use crate::effects::Model;
 use crate::identify::derivatives::solve_spd;
@@ -78,7 +78,70 @@ pub fn solve(model: &Model, tests: &[Prepared], start: &[f64], search: &[usize],
 
 /// [`solve`] on a selection of tests (the held-out folds use it without copying the tests).
 pub fn solve_on(model: &Model, tests: &[&Prepared], start: &[f64], search: &[usize], max_iter: usize) -> Solution {
-    let proj = Projector::new(model, tests);
+    solve_with(model, tests, start, search, max_iter, Jacobian::Differences)
+}
+
+/// How the LM gets its Jacobian at each iteration.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Jacobian {
+    /// Forward differences at every iteration (one model evaluation per nonlinear parameter).
+    Differences,
+    /// Forward differences at the first iteration, then Broyden's rank-one secant update from
+    /// each accepted step's residual change (one evaluation per step); differences again when
+    /// no step along the updated Jacobian lowers the cost. For refits started next to their
+    /// optimum (the held-out folds).
+    Secant,
+}
+
+/// [`solve_on`] with the Jacobian obtained as `jacobian` says.
+pub fn solve_with(model: &Model, tests: &[&Prepared], start: &[f64], search: &[usize], max_iter: usize, jacobian: Jacobian) -> Solution {
+    solve_seeded(model, tests, start, search, max_iter, jacobian, None)
+}
+
+/// The points a solve from `start` without multi-start evaluates first: the start, then the
+/// first Jacobian's difference points (as [`solve_seeded`] computes them; linear entries as
+/// in `start`, they are re-solved).
+pub(super) fn first_points(model: &Model, start: &[f64]) -> Vec<Vec<f64>> {
+    let lin = super::linear::linear_mask(model);
+    let specs = model.param_specs();
+    let theta: Vec<f64> = start.iter().enumerate().map(|(j, v)| v.clamp(specs[j].1.lower, specs[j].1.upper)).collect();
+    let nl: Vec<usize> = (0..start.len()).filter(|&j| !lin[j]).collect();
+    let coords: Vec<Coord> = nl.iter().map(|&j| Coord::new(specs[j].1.lower, specs[j].1.upper)).collect();
+    let z: Vec<f64> = nl.iter().zip(&coords).map(|(&j, c)| c.to_z(theta[j])).collect();
+    let mut points = vec![theta.clone()];
+    for k in 0..nl.len() {
+        let mut zt = z.clone();
+        zt[k] += difference_step(coords[k], z[k]);
+        let mut t2 = theta.clone();
+        for (i, &j) in nl.iter().enumerate() {
+            t2[j] = coords[i].value(zt[i]);
+        }
+        points.push(t2);
+    }
+    points
+}
+
+/// Forward-difference step in internal coordinate `z` (backwards at the upper bound).
+fn difference_step(c: Coord, z: f64) -> f64 {
+    let step = 1e-5 * z.abs().max(if c.log { 1.0 } else { 1e-3 });
+    if z + step > c.hi {
+        -step
+    } else {
+        step
+    }
+}
+
+/// [`solve_with`] reading model parts from `seeds` where they are ([`Seeds`]; no result changes).
+pub(super) fn solve_seeded(
+    model: &Model,
+    tests: &[&Prepared],
+    start: &[f64],
+    search: &[usize],
+    max_iter: usize,
+    jacobian: Jacobian,
+    seeds: Option<&Seeds>,
+) -> Solution {
+    let proj = Projector::seeded(model, tests, seeds);
     let lin = &proj.lin;
     let specs = model.param_specs();
     let nl: Vec<usize> = (0..start.len()).filter(|&j| !lin[j]).collect();
@@ -135,15 +198,13 @@ pub fn solve_on(model: &Model, tests: &[&Prepared], start: &[f64], search: &[usi
     let mut converged = false;
     let mut iterations = 0;
     let m = nl.len();
+    // The secant-updated Jacobian for the next iteration ([`Jacobian::Secant`]).
+    let mut held: Option<DMatrix<f64>> = None;
     while iterations < max_iter {
         iterations += 1;
         // Forward-difference Jacobian of the projected residual; normal equations JᵀJ, Jᵀr.
         let column = |k: usize| -> Vec<f64> {
-            let c = &coords[k];
-            let mut step = 1e-5 * z[k].abs().max(if c.log { 1.0 } else { 1e-3 });
-            if z[k] + step > c.hi {
-                step = -step;
-            }
+            let step = difference_step(coords[k], z[k]);
             let mut zt = z.clone();
             zt[k] += step;
             let mut t2 = theta.clone();
@@ -152,14 +213,24 @@ pub fn solve_on(model: &Model, tests: &[&Prepared], start: &[f64], search: &[usi
             r2.iter().zip(&r).map(|(a, b)| (a - b) / step).collect()
         };
         // Natively the columns are computed in parallel (each a full evaluation of the model).
-        #[cfg(not(target_arch = "wasm32"))]
-        let cols: Vec<Vec<f64>> = {
-            use rayon::prelude::*;
-            (0..m).into_par_iter().map(column).collect()
+        let differences = || -> Vec<Vec<f64>> {
+            #[cfg(not(target_arch = "wasm32"))]
+            {
+                use rayon::prelude::*;
+                (0..m).into_par_iter().map(column).collect()
+            }
+            #[cfg(target_arch = "wasm32")]
+            {
+                (0..m).map(column).collect()
+            }
         };
-        #[cfg(target_arch = "wasm32")]
-        let cols: Vec<Vec<f64>> = (0..m).map(column).collect();
-        let jac = DMatrix::from_fn(r.len(), m, |i, k| cols[k][i]);
+        let (jac, secant) = match held.take() {
+            Some(j) => (j, true),
+            None => {
+                let cols: Vec<Vec<f64>> = differences();
+                (DMatrix::from_fn(r.len(), m, |i, k| cols[k][i]), false)
+            }
+        };
         let rv = DVector::from_column_slice(&r);
         let a = jac.tr_mul(&jac);
         let g = jac.tr_mul(&rv);
@@ -198,6 +269,18 @@ pub fn solve_on(model: &Model, tests: &[&Prepared], start: &[f64], search: &[usi
             if c3.is_finite() && c3 < cost {
                 let rel = (cost - c3) / cost.max(1e-300);
                 let small_step = (0..m).all(|k| (zn[k] - z[k]).abs() <= 1e-8 * (1.0 + z[k].abs()));
+                if jacobian == Jacobian::Secant {
+                    // Broyden: J += (Δr − J Δz) Δzᵀ / |Δz|².
+                    let dz = DVector::from_iterator(m, (0..m).map(|k| zn[k] - z[k]));
+                    let nz = dz.norm_squared();
+                    if nz > 0.0 {
+                        let dr = DVector::from_iterator(r.len(), r3.iter().zip(&r).map(|(a, b)| a - b));
+                        let u = (dr - &jac * &dz) / nz;
+                        let mut j2 = jac.clone();
+                        j2.ger(1.0, &u, &dz, 1.0);
+                        held = Some(j2);
+                    }
+                }
                 z = zn;
                 theta = t3;
                 r = r3;
@@ -213,6 +296,11 @@ pub fn solve_on(model: &Model, tests: &[&Prepared], start: &[f64], search: &[usi
             if lambda > 1e12 {
                 break;
             }
+        }
+        if !improved && secant {
+            // The updated Jacobian found no descent: differences at the next iteration.
+            held = None;
+            continue;
         }
         if !improved || converged {
             converged = true;

@@ -17,11 +17,14 @@ pub mod report;
 
 pub use super::derivatives::{Differentiator, SavitzkyGolay};
 pub use linear::linear_mask;
-pub use lm::{solve, trial_values, Solution};
+pub use lm::{solve, solve_with, trial_values, Jacobian, Solution};
 pub use prepare::{
     model_force, prepare, prepare_one, prepare_one_with, prepare_with, Prepared, Series, REVERSAL_BAND, RUN_IN, RUN_IN_HARMONICS,
 };
-pub use report::{add_heldout, effective_samples, force_amplitude, report, HELDOUT_ITERATIONS};
+pub use report::{
+    add_heldout, add_heldout_with, effective_samples, force_amplitude, report, report_forces, Folds, HELDOUT_ITERATIONS,
+    HELDOUT_SECANT_ITERATIONS, HELDOUT_SECANT_TOLERANCE,
+};
 
 pub const FIT_MAX_SAMPLES: usize = 4000;
 pub const FIT_MIN_PER_PERIOD: f64 = 400.0;

@@ -283,18 +283,25 @@ pub fn prepare_one_with(m: &Measurement, diff: &dyn Differentiator) -> Prepared 
 
 /// Model force on each test's grid (`full` or the thinned fit grid).
 pub fn model_force(model: &Model, p: &[f64], tests: &[Prepared], full: bool) -> Vec<Vec<f64>> {
-    tests
-        .iter()
-        .map(|s| {
-            let mut out = Vec::new();
-            simulate(model, p, s, full, &mut out);
-            if full {
-                out.drain(..s.lo);
-                out.truncate(s.full.len());
-            }
-            out
-        })
-        .collect()
+    let one = |s: &Prepared| {
+        let mut out = Vec::new();
+        simulate(model, p, s, full, &mut out);
+        if full {
+            out.drain(..s.lo);
+            out.truncate(s.full.len());
+        }
+        out
+    };
+    // Natively the tests run in parallel (each depends on itself alone).
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        use rayon::prelude::*;
+        tests.par_iter().map(one).collect()
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        tests.iter().map(one).collect()
+    }
 }
 
 #[cfg(test)]

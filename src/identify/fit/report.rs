@@ -1,7 +1,8 @@
 //! What a solved model is worth: all-sample errors per test, standard errors, warnings, the
 //! noise floor, effective sample count and the leave-one-test-out (held-out) errors.
 use super::linear::sq;
-use super::lm::{solve_on, Solution};
+use super::linear::Seeds;
+use super::lm::{first_points, solve_seeded, Jacobian, Solution};
 use super::prepare::{model_force, Prepared};
 use super::CORRELATION_WARNING;
 use crate::effects::Model;
@@ -35,21 +36,52 @@ pub fn force_amplitude(f: &[f64], rate: f64, freq: f64) -> f64 {
     0.5 * (q(0.995) - q(0.005))
 }
 
-/// LM iterations of each leave-one-test-out refit (started from the full fit; parameters the
-/// force is linear in are re-solved exactly at every step).
+/// LM iterations of each leave-one-test-out refit with a Jacobian by differences at every
+/// iteration ([`Folds::Differences`]; started from the full fit; parameters the force is linear
+/// in are re-solved exactly at every step).
 pub const HELDOUT_ITERATIONS: usize = 6;
+/// LM iterations of each refit with secant updates ([`Folds::Secant`], the default): one
+/// Jacobian by differences, then one model evaluation per iteration.
+pub const HELDOUT_SECANT_ITERATIONS: usize = 12;
+
+/// How each leave-one-test-out refit is solved.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Folds {
+    /// [`HELDOUT_ITERATIONS`] LM iterations, each with a Jacobian by differences.
+    Differences,
+    /// [`HELDOUT_SECANT_ITERATIONS`] LM iterations, Broyden updates of the first Jacobian
+    /// ([`Jacobian::Secant`]): the refit starts next to its optimum, so the Jacobian barely
+    /// changes. Within [`HELDOUT_SECANT_TOLERANCE`] of [`Folds::Differences`] (tests/identify_diagnosis.rs).
+    Secant,
+}
+
+/// Largest relative difference of a held-out NRMSE by [`Folds::Secant`] from [`Folds::Differences`]
+/// the tests accept.
+pub const HELDOUT_SECANT_TOLERANCE: f64 = 0.02;
 
 /// Leave one test out: each test predicted by the model refitted to the others, started from
 /// `sol` (no multi-start). Fills `heldout_nrmse` of the report and of each test; NaN with one
 /// test. (A one-step linearisation was tried and rejected: for links and transitions it was
-/// off by 10–600×.)
+/// off by 10–600×; the secant refits simulate every step.)
 pub fn add_heldout(model: &Model, tests: &[Prepared], sol: &Solution, rep: &mut FitReport) {
+    add_heldout_with(model, tests, sol, rep, Folds::Secant)
+}
+
+/// [`add_heldout`] with the refits solved as `folds` says.
+pub fn add_heldout_with(model: &Model, tests: &[Prepared], sol: &Solution, rep: &mut FitReport, folds: Folds) {
     if tests.len() < 2 {
         return;
     }
+    // Every fold starts at the full fit: each test's part of the model at the start and at the
+    // first Jacobian's points is computed once for all folds.
+    let all: Vec<&Prepared> = tests.iter().collect();
+    let seeds = Seeds::new(model, &all, &first_points(model, &sol.params));
     let fold = |k: usize| -> (f64, f64) {
         let others: Vec<&Prepared> = tests.iter().enumerate().filter(|(i, _)| *i != k).map(|(_, s)| s).collect();
-        let s = solve_on(model, &others, &sol.params, &[], HELDOUT_ITERATIONS);
+        let s = match folds {
+            Folds::Differences => solve_seeded(model, &others, &sol.params, &[], HELDOUT_ITERATIONS, Jacobian::Differences, Some(&seeds)),
+            Folds::Secant => solve_seeded(model, &others, &sol.params, &[], HELDOUT_SECANT_ITERATIONS, Jacobian::Secant, Some(&seeds)),
+        };
         let t = &tests[k];
         let f = &model_force(model, &s.params, std::slice::from_ref(t), true)[0];
         let g = &t.full;
@@ -73,6 +105,11 @@ pub fn add_heldout(model: &Model, tests: &[Prepared], sol: &Solution, rep: &mut 
 /// Full report of a solved model: all-sample errors, per test, standard errors, warnings,
 /// the noise floor by cycles and by high-pass (held-out errors: [`add_heldout`]).
 pub fn report(model: &Model, tests: &[Prepared], sol: &Solution) -> FitReport {
+    report_forces(model, tests, sol).0
+}
+
+/// [`report`] and the model force over all samples of each test it was computed from.
+pub fn report_forces(model: &Model, tests: &[Prepared], sol: &Solution) -> (FitReport, Vec<Vec<f64>>) {
     let p = &sol.params;
     let specs = model.param_specs();
     let full = model_force(model, p, tests, true);
@@ -205,7 +242,7 @@ pub fn report(model: &Model, tests: &[Prepared], sol: &Solution) -> FitReport {
         t.noise_floor = tn.sigma();
     }
     let heldout_nrmse = f64::NAN; // filled by `add_heldout` where it is wanted
-    FitReport {
+    let rep = FitReport {
         effects: model.ids().iter().map(|s| s.to_string()).collect(),
         params,
         nrmse: (ss_res / ss_f.max(1e-300)).sqrt(),
@@ -222,5 +259,6 @@ pub fn report(model: &Model, tests: &[Prepared], sol: &Solution) -> FitReport {
         tests: test_fits,
         correlations,
         warnings,
-    }
+    };
+    (rep, full)
 }
