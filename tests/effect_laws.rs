@@ -212,3 +212,86 @@ fn every_effect_s_evidence_reads_its_own_parameters() {
     // stribeck, series_stiffness, backlash, turbulent, thermal, dean, delay, with and without a trend.
     assert_eq!(spoke, 14);
 }
+
+type Cx = (f64, f64);
+fn cmul(a: Cx, b: Cx) -> Cx {
+    (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0)
+}
+fn cdiv(a: Cx, b: Cx) -> Cx {
+    let d = b.0 * b.0 + b.1 * b.1;
+    ((a.0 * b.0 + a.1 * b.1) / d, (a.1 * b.0 - a.0 * b.1) / d)
+}
+
+/// `series_stiffness` with its Maxwell arm is a standard linear solid: in steady state on a
+/// sine its complex stiffness is E*(ω) = ks + iω·cs + km·iωτ_m/(1 + iωτ_m), in series with the
+/// device's Z(ω) = −b·ω² + iω·C2 (no friction, no C1), so F = E*·Z/(E* + Z)·X. The lab's
+/// simulated force (integrator and all) against that, to 1 % of |F|, at 2.5, 8 and 12.5 Hz; and,
+/// at 8 and 12.5 Hz (nearer the link's resonance), against the same with km = 0 (Kelvin–Voigt)
+/// to show the arm is felt.
+#[test]
+fn series_stiffness_with_a_maxwell_arm_has_the_standard_linear_solids_modulus() {
+    use inerter_lab::effects::TestInfo;
+    let m = Model::from_ids(&["inertance", "viscous", "series_stiffness"]);
+    let mut p = m.prior(&m.channel().derived);
+    // A soft mount (resonance with b near 16 Hz) so that the arm is felt.
+    let (ks, cs, km, tau) = (3e6, 3e3, 2e6, 5e-3);
+    for (n, v) in [("ks", ks), ("cs", cs), ("km", km), ("tau_m", tau)] {
+        m.set_param(&mut p, n, v).unwrap();
+    }
+    let (b, c2) = (p[0], p[1]);
+    for (freq, amp) in [(2.5, 0.01), (8.0, 0.01), (12.5, 0.005)] {
+        let om = 2.0 * std::f64::consts::PI * freq;
+        let t: Vec<f64> = (0..=2000).map(|i| i as f64 / 1000.0).collect();
+        let x: Vec<f64> = t.iter().map(|t| amp * (om * t).sin()).collect();
+        let v: Vec<f64> = t.iter().map(|t| amp * om * (om * t).cos()).collect();
+        let a: Vec<f64> = t.iter().map(|t| -amp * om * om * (om * t).sin()).collect();
+        let steady = |q: &[f64]| {
+            let mut f = vec![0.0; t.len()];
+            m.force_series(q, &TestInfo { freq, before: &[] }, &t, &x, &v, &a, &mut f);
+            // Sin/cos components over the whole periods of the second second.
+            let n = ((1.0 * freq).floor() / freq * 1000.0).round() as usize;
+            let (mut s, mut c) = (0.0, 0.0);
+            for i in t.len() - n..t.len() {
+                s += 2.0 / n as f64 * f[i] * (om * t[i]).sin();
+                c += 2.0 / n as f64 * f[i] * (om * t[i]).cos();
+            }
+            (s, c)
+        };
+        let want = |km: f64| {
+            let arm = cdiv((0.0, km * om * tau), (1.0, om * tau));
+            let k = (ks + arm.0, om * cs + arm.1);
+            let z = (-b * om * om, om * c2);
+            cmul(cdiv(cmul(k, z), (k.0 + z.0, k.1 + z.1)), (amp, 0.0))
+        };
+        let (got, zener, kelvin) = (steady(&p), want(km), want(0.0));
+        let mag = zener.0.hypot(zener.1);
+        let err = (got.0 - zener.0).hypot(got.1 - zener.1);
+        assert!(err < 0.01 * mag, "{freq} Hz: simulated ({:.1}, {:.1}), E*(ω) gives ({:.1}, {:.1})", got.0, got.1, zener.0, zener.1);
+        let arm = (kelvin.0 - zener.0).hypot(kelvin.1 - zener.1);
+        println!("{freq} Hz: |F| {mag:.1} N, simulated − E*(ω) {err:.3} N, the arm's share {arm:.1} N");
+        if freq >= 8.0 {
+            assert!(arm > 5.0 * err && arm > 0.05 * mag, "{freq} Hz: the arm is not felt ({arm:.1} N)");
+        }
+    }
+}
+
+/// At its prior (km = 0) `series_stiffness` is SPEC's Kelvin–Voigt link bit for bit:
+/// F = ks·e + cs·ė with ∂F/∂e = ks, ∂F/∂ė = cs, and no internal state.
+#[test]
+fn series_stiffness_prior_is_the_kelvin_link() {
+    let e = inerter_lab::effects::lookup("series_stiffness").unwrap();
+    let m = Model::parse("paper,series_stiffness").unwrap();
+    let j = m.ids().iter().position(|id| *id == "series_stiffness").unwrap();
+    let o = m.offsets()[j];
+    let prior = m.prior(&m.channel().derived);
+    let p = &prior[o..o + 4];
+    assert_eq!(p[2], 0.0);
+    assert!(e.maxwell_arm(p).is_none() && e.maxwell_arm(&p[..2]).is_none());
+    for (ks, cs) in [(p[0], p[1]), (3e7, 2e4)] {
+        for (de, ded) in [(1e-4, 0.3), (-2e-5, -0.01), (0.0, 0.0), (3e-3, 1e-3)] {
+            assert_eq!(e.connection(&[ks, cs, 0.0, p[3]], de, ded, 370.0), (ks * de + cs * ded, ks, cs));
+            assert_eq!(e.connection(&[ks, cs], de, ded, 370.0), (ks * de + cs * ded, ks, cs));
+        }
+    }
+    assert_eq!(e.maxwell_arm(&[2e7, 0.0, 6e6, 3e-3]), Some((6e6, 3e-3)));
+}

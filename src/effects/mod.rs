@@ -200,6 +200,13 @@ pub trait Effect: Sync + Send {
     fn connection(&self, _p: &[f64], _e: f64, _ed: f64, _mass: f64) -> (f64, f64, f64) {
         (0.0, 0.0, 0.0)
     }
+    /// `Link` effects with internal state: a Maxwell arm (spring km, N/m, in series with a
+    /// damper km·τ) parallel to the link, as (km, τ in s); its deflection q obeys q̇ = ė − q/τ
+    /// (q = 0 at the start) and adds km·q to the force through the link. The integrator
+    /// advances q implicitly with its step ([`simulate_connection`]). None: no internal state.
+    fn maxwell_arm(&self, _p: &[f64]) -> Option<(f64, f64)> {
+        None
+    }
     /// `Lag` effects: lag of the force channel behind the displacement channel, s.
     fn delay(&self, _p: &[f64]) -> f64 {
         0.0
@@ -860,12 +867,57 @@ pub fn shift_in_time(t: &[f64], f: &mut [f64], tau: f64) {
     }
 }
 
-/// The device terminal y = x − e behind a connection: M·ÿ + G(ẏ) = F_c(e, ė), where M is the
-/// inertance (the law's coefficient of ÿ) and G the rest of the device law. Written for the
-/// deflection e with the actuator's ẋ, ẍ as input (M·ë = M·ẍ + G(ẋ − ė) − F_c), so measured
-/// displacement noise enters only through the smoothed derivatives, as in the memoryless model.
-/// BDF2 or backward Euler (both L-stable, so stiff friction and stiff contacts do not ring),
-/// Newton on ė with a bisection guard.
+/// Most sub-steps of one sample interval in the link integrator ([`simulate_connection`]).
+pub const LINK_SUBSTEPS: usize = 8;
+/// ω·h the link integrator's sub-steps aim at, ω the resonance of the link with the inertance
+/// at the test's force level (BDF2 then loses < 0.1 % of a ringing's amplitude per period).
+pub const LINK_OMEGA_STEP: f64 = 0.05;
+/// Ringing periods 2π/ω after a contact change or a friction reversal over which the sample
+/// intervals are sub-stepped (elsewhere one step per interval): a Hunt–Crossley contact rings
+/// with ζ ≈ 0.04 at its load (α = 10 s/m, 2 kN), down to 1/150 after 20 periods; a shorter window
+/// hands a live ringing to the single steps, which damp it (measured on the second generator's
+/// `backlash_hertz`: the exact law at 5 periods misses its 3 Hz test by 570 N rms, at 20 by 40 N).
+pub const LINK_RING_PERIODS: f64 = 20.0;
+/// ω·h below which one BDF2 step resolves the link's resonance; backward Euler above.
+const LINK_RESOLVED: f64 = 0.3;
+/// Largest ratio of a step to the one before it for variable-step BDF2 (zero-stable below
+/// 1 + √2); larger ratios take a backward-Euler step.
+const BDF2_MAX_RATIO: f64 = 2.0;
+
+/// State of the link integrator: deflection e, its rate ė, the Maxwell arm's deflection q.
+#[derive(Clone, Copy, Debug, Default)]
+struct LinkState {
+    e: f64,
+    u: f64,
+    q: f64,
+}
+
+/// The deflection at which a link carries force `f` (Newton from `e`, steps ≤ 1 mm), ė = 0.
+fn link_deflection(conn: &dyn Effect, cp: &[f64], f: f64, mass: f64, mut e: f64) -> f64 {
+    for _ in 0..80 {
+        let (fc, fe, _) = conn.connection(cp, e, 0.0, mass);
+        let de = (f - fc) / fe.max(1e-3);
+        e += de.clamp(-1e-3, 1e-3);
+        if de.abs() < 1e-15 {
+            break;
+        }
+    }
+    e
+}
+
+/// The device terminal y = x − e behind a connection: M·ÿ + G(ẏ) = F_c(e, ė) + km·q, where M
+/// is the inertance (the law's coefficient of ÿ), G the rest of the device law and q the
+/// deflection of the link's Maxwell arm, if any ([`Effect::maxwell_arm`]: q̇ = ė − q/τ).
+/// Written for the deflection e with the actuator's ẋ, ẍ as input (M·ë = M·ẍ + G(ẋ − ė) − F),
+/// so measured displacement noise enters only through the smoothed derivatives, as in the
+/// memoryless model. Variable-step BDF2 or backward Euler (both L-stable, so stiff friction
+/// and stiff contacts do not ring), Newton on ė with a bisection guard; q, linear, is advanced
+/// implicitly with the same step. One step per sample interval, except within
+/// [`LINK_RING_PERIODS`] ringing periods of a contact change or a friction reversal, where the
+/// interval is cut into up to [`LINK_SUBSTEPS`] BDF2 steps of ω·h ≈ [`LINK_OMEGA_STEP`] (ω from
+/// the link's stiffness at the test's force level, the kinematics between samples as
+/// [`kinematics_between`]): the ringing an impact or a reversal starts is then integrated, not
+/// damped by the step.
 #[allow(clippy::too_many_arguments)]
 fn simulate_connection(
     m: &Model,
@@ -881,54 +933,131 @@ fn simulate_connection(
     out: &mut [f64],
 ) {
     let n = t.len();
-    let kin = |i: usize, e: f64, u: f64, acc: f64| Kinematics { t: t[i] - t[0], x: x[i] - e, v: v[i] - u, a: acc, f: test.freq };
-    let g = |i: usize, e: f64, u: f64| m.device_force(params, &kin(i, e, u, 0.0), states, i);
-    let mass = (m.device_force(params, &kin(0, 0.0, 0.0, 1.0), states, 0) - g(0, 0.0, 0.0)).max(0.0);
+    // Device force G (inertia left out) at actuator kinematics (t from the start, x, ẋ) with
+    // link deflection e and rate u; `i`: the sample whose internal states are used.
+    let g = |i: usize, tr: f64, xa: f64, va: f64, e: f64, u: f64| {
+        m.device_force(params, &Kinematics { t: tr, x: xa - e, v: va - u, a: 0.0, f: test.freq }, states, i)
+    };
+    let gs = |i: usize, e: f64, u: f64| g(i, t[i] - t[0], x[i], v[i], e, u);
+    let mass = (m.device_force(params, &Kinematics { t: 0.0, x: x[0], v: v[0], a: 1.0, f: test.freq }, states, 0) - gs(0, 0.0, 0.0)).max(0.0);
+    let (km, tau) = conn.maxwell_arm(cp).unwrap_or((0.0, f64::INFINITY));
+    let force = |s: &LinkState| {
+        let (fc, fe, _) = conn.connection(cp, s.e, s.u, mass);
+        (fc + km * s.q, fe)
+    };
     // Start: device moves with the actuator; the link carries the device force (quasi-static).
-    let f0 = mass * a[0] + g(0, 0.0, 0.0);
-    let mut e0 = 0.0;
-    for _ in 0..80 {
-        let (f, fe, _) = conn.connection(cp, e0, 0.0, mass);
-        let de = (f0 - f) / fe.max(1e-3);
-        e0 += de.clamp(-1e-3, 1e-3);
-        if de.abs() < 1e-15 {
-            break;
+    let e0 = link_deflection(conn, cp, mass * a[0] + gs(0, 0.0, 0.0), mass, 0.0);
+    // The link's stiffness at the test's force level (the largest rigid-drive force, sampled
+    // along the test), Maxwell arm included: the integrator is chosen from it once per test,
+    // not from the current state, so the force is continuous in the parameters.
+    let stride = (n / 256).max(1);
+    let f_level = (0..n).step_by(stride).fold(0.0f64, |f, i| f.max((mass * a[i] + gs(i, 0.0, 0.0)).abs()));
+    let k_link = [f_level, -f_level]
+        .iter()
+        .map(|&f| conn.connection(cp, link_deflection(conn, cp, f, mass, e0), 0.0, mass).1)
+        .fold(0.0f64, f64::max)
+        + km;
+    let omega = if mass > 0.0 { (k_link / mass).sqrt() } else { f64::INFINITY };
+    let ring = LINK_RING_PERIODS * 2.0 * std::f64::consts::PI / omega;
+    // Sub-steps of an interval of length h: 1 where one step resolves the link or where even
+    // LINK_SUBSTEPS would not (a link that stiff is damped by the step either way).
+    let substeps = |h: f64| {
+        let k = (omega * h / LINK_OMEGA_STEP).ceil();
+        if !(k > 1.0) || omega * h / LINK_SUBSTEPS as f64 >= LINK_RESOLVED {
+            1
+        } else {
+            (k as usize).min(LINK_SUBSTEPS)
         }
-    }
-    let (mut e_prev, mut u_prev) = (e0, 0.0);
-    let (mut e, mut u) = (e0, 0.0);
-    out[0] = conn.connection(cp, e0, 0.0, mass).0;
-    // The link's stiffness in contact (deflection beyond any gap): the integrator is chosen from
-    // it once per test, not from the current state, so the force is continuous in the parameters.
-    let k_link = conn.connection(cp, 1.0, 0.0, mass).1.max(conn.connection(cp, -1.0, 0.0, mass).1);
-    for i in 1..n {
-        let h = t[i] - t[i - 1];
-        // BDF2 where the step resolves the link's resonance (ω·h < 0.3), backward Euler elsewhere
-        // (first step, step changes, stiff links: it damps what a step cannot resolve instead of
-        // ringing): e⁺ = E0 + β·u⁺, u⁺ = U0 + β·u̇⁺.
-        let resolved = mass > 0.0 && (k_link / mass).sqrt() * h < 0.3;
-        let uniform = resolved && i >= 2 && ((t[i - 1] - t[i - 2]) - h).abs() <= 1e-9 * h;
-        let (e0, u0, beta) = if !uniform { (e, u, h) } else { ((4.0 * e - e_prev) / 3.0, (4.0 * u - u_prev) / 3.0, 2.0 * h / 3.0) };
+    };
+    // One step of length h from `cur` (the step before it from `prev`, of length hp; hp = 0:
+    // none) to the actuator kinematics (tr, xa, va, aa); states of sample i.
+    #[allow(clippy::too_many_arguments)]
+    let step = |cur: &LinkState, prev: &LinkState, hp: f64, h: f64, i: usize, tr: f64, xa: f64, va: f64, aa: f64| -> LinkState {
+        // BDF2 (variable step, ratio w = h/hp) where the step resolves the link's resonance,
+        // backward Euler elsewhere (first step, large step changes, stiff links: it damps what
+        // a step cannot resolve instead of ringing): y⁺ = Y0 + β·ẏ⁺ for e, ė and q.
+        let bdf2 = omega * h < LINK_RESOLVED && hp > 0.0 && h <= BDF2_MAX_RATIO * hp;
+        let (c0, c1, beta) = if bdf2 {
+            let w = h / hp;
+            let d = 1.0 + 2.0 * w;
+            ((1.0 + w) * (1.0 + w) / d, w * w / d, h * (1.0 + w) / d)
+        } else {
+            (1.0, 0.0, h)
+        };
+        let e0 = c0 * cur.e - c1 * prev.e;
+        let u0 = c0 * cur.u - c1 * prev.u;
+        let q0 = c0 * cur.q - c1 * prev.q;
+        // q⁺ = q0 + β·(u⁺ − q⁺/τ), linear in u⁺.
+        let relax = 1.0 / (1.0 + beta / tau);
+        // dG/dẏ (ẏ = ẋ − ė) by a difference, taken again only where ė has moved by more than a
+        // tenth of the friction smoothing speed since (the slope Newton needs, at half the cost).
+        let slope = std::cell::Cell::new((f64::NAN, 0.0));
         let resid = |un: f64| -> (f64, f64) {
             let en = e0 + beta * un;
             let (fc, fe, fed) = conn.connection(cp, en, un, mass);
-            let gw = g(i, en, un);
-            let du = 1e-7 * (1.0 + v[i].abs() + un.abs());
-            let gd = (gw - g(i, en, un + du)) / du; // dG/dẏ, ẏ = ẋ − ė
-            (mass * (un - u0) - beta * (mass * a[i] + gw - fc), mass + beta * (gd + beta * fe + fed))
+            let qn = (q0 + beta * un) * relax;
+            let gw = g(i, tr, xa, va, en, un);
+            let (at, mut gd) = slope.get();
+            if !((un - at).abs() <= 0.1 * FRICTION_SMOOTHING_SPEED) {
+                let du = 1e-7 * (1.0 + va.abs() + un.abs());
+                gd = (gw - g(i, tr, xa, va, en, un + du)) / du;
+                slope.set((un, gd));
+            }
+            let fu = beta * fe + fed + km * beta * relax;
+            (mass * (un - u0) - beta * (mass * aa + gw - fc - km * qn), mass + beta * (gd + fu))
         };
-        let un = solve_monotone(resid, u, (v[i].abs() + u.abs()) * 2.0 + 1e-3);
-        e_prev = e;
-        u_prev = u;
-        e = e0 + beta * un;
-        u = un;
-        out[i] = conn.connection(cp, e, u, mass).0;
+        // Newton from the linear extrapolation of ė (within a step's change of it).
+        let guess = if hp > 0.0 { cur.u + (cur.u - prev.u) * (h / hp).min(1.0) } else { cur.u };
+        let un = solve_monotone(resid, guess, (va.abs() + cur.u.abs()) * 2.0 + 1e-3);
+        LinkState { e: e0 + beta * un, u: un, q: (q0 + beta * un) * relax }
+    };
+    // What an event changes: the contact open (no stiffness) or closed, the sign of the
+    // device's velocity (friction reverses).
+    let mode = |s: &LinkState, fe: f64, va: f64| (fe == 0.0, va - s.u > 0.0);
+    let mut cur = LinkState { e: e0, ..Default::default() };
+    let (mut prev, mut hp) = (cur, 0.0);
+    let (f, fe) = force(&cur);
+    out[0] = f;
+    let mut now = mode(&cur, fe, v[0]);
+    let mut ring_until = f64::NEG_INFINITY;
+    for i in 1..n {
+        let h = t[i] - t[i - 1];
+        let k = substeps(h);
+        if k == 1 || t[i - 1] >= ring_until {
+            let next = step(&cur, &prev, hp, h, i, t[i] - t[0], x[i], v[i], a[i]);
+            let (f, fe) = force(&next);
+            let after = mode(&next, fe, v[i]);
+            // An event within the interval starts the ringing: the interval is taken again in
+            // sub-steps (below).
+            if k == 1 || after == now {
+                (prev, cur, hp, now) = (cur, next, h, after);
+                out[i] = f;
+                continue;
+            }
+        }
+        let hs = h / k as f64;
+        for j in 1..=k {
+            let next = if j == k {
+                step(&cur, &prev, hp, hs, i, t[i] - t[0], x[i], v[i], a[i])
+            } else {
+                let kn = kinematics_between(t, x, v, a, i, j as f64 / k as f64, t[0], test.freq);
+                step(&cur, &prev, hp, hs, i, kn.t, kn.x, kn.v, kn.a)
+            };
+            let vj = if j == k { v[i] } else { v[i - 1] + (j as f64 / k as f64) * (v[i] - v[i - 1]) };
+            let (f, fe) = force(&next);
+            let after = mode(&next, fe, vj);
+            if after != now {
+                ring_until = ring_until.max(t[i - 1] + j as f64 * hs + ring);
+            }
+            (prev, cur, hp, now) = (cur, next, hs, after);
+            out[i] = f;
+        }
     }
 }
 
 /// Root of an increasing function r(w) (value, slope): Newton from `w0`, kept inside the
 /// bracket its own iterates build (steps limited to ±`span` until both sides are known),
-/// bisection when Newton leaves it.
+/// bisection when Newton leaves it; to a step of 1e-10·(1 + |w|).
 fn solve_monotone(r: impl Fn(f64) -> (f64, f64), w0: f64, span: f64) -> f64 {
     let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
     let mut w = w0;
@@ -949,7 +1078,7 @@ fn solve_monotone(r: impl Fn(f64) -> (f64, f64), w0: f64, span: f64) -> f64 {
         if !(next > lo && next < hi) {
             next = if lo.is_finite() && hi.is_finite() { 0.5 * (lo + hi) } else { w - span.copysign(f) };
         }
-        if (next - w).abs() <= 1e-13 * (1.0 + w.abs()) || (hi - lo) <= 1e-14 * (1.0 + w.abs()) {
+        if (next - w).abs() <= 1e-10 * (1.0 + w.abs()) || (hi - lo) <= 1e-14 * (1.0 + w.abs()) {
             return next;
         }
         w = next;
