@@ -872,12 +872,15 @@ pub const LINK_SUBSTEPS: usize = 8;
 /// ω·h the link integrator's sub-steps aim at, ω the resonance of the link with the inertance
 /// at the test's force level (BDF2 then loses < 0.1 % of a ringing's amplitude per period).
 pub const LINK_OMEGA_STEP: f64 = 0.05;
-/// Ringing periods 2π/ω after a contact change or a friction reversal over which the sample
-/// intervals are sub-stepped (elsewhere one step per interval): a Hunt–Crossley contact rings
+/// Most ringing periods 2π/ω after a contact change or a friction reversal over which the sample
+/// intervals are sub-stepped (elsewhere one step per interval; fewer where the link's own
+/// damping takes the ringing to 1 % sooner): a Hunt–Crossley contact rings
 /// with ζ ≈ 0.04 at its load (α = 10 s/m, 2 kN), down to 1/150 after 20 periods; a shorter window
 /// hands a live ringing to the single steps, which damp it (measured on the second generator's
 /// `backlash_hertz`: the exact law at 5 periods misses its 3 Hz test by 570 N rms, at 20 by 40 N).
 pub const LINK_RING_PERIODS: f64 = 20.0;
+/// ln(100): the ringing is followed until it has decayed to 1 %.
+const RING_DECAY: f64 = 4.605_170_185_988_091;
 /// ω·h below which one BDF2 step resolves the link's resonance; backward Euler above.
 const LINK_RESOLVED: f64 = 0.3;
 /// Largest ratio of a step to the one before it for variable-step BDF2 (zero-stable below
@@ -912,9 +915,9 @@ fn link_deflection(conn: &dyn Effect, cp: &[f64], f: f64, mass: f64, mut e: f64)
 /// so measured displacement noise enters only through the smoothed derivatives, as in the
 /// memoryless model. Variable-step BDF2 or backward Euler (both L-stable, so stiff friction
 /// and stiff contacts do not ring), Newton on ė with a bisection guard; q, linear, is advanced
-/// implicitly with the same step. One step per sample interval, except within
-/// [`LINK_RING_PERIODS`] ringing periods of a contact change or a friction reversal, where the
-/// interval is cut into up to [`LINK_SUBSTEPS`] BDF2 steps of ω·h ≈ [`LINK_OMEGA_STEP`] (ω from
+/// implicitly with the same step. One step per sample interval, except while the ringing a
+/// contact change or a friction reversal starts lasts (until the link's own damping has taken
+/// it to 1 %, 2 to [`LINK_RING_PERIODS`] periods), where the interval is cut into up to [`LINK_SUBSTEPS`] BDF2 steps of ω·h ≈ [`LINK_OMEGA_STEP`] (ω from
 /// the link's stiffness at the test's force level, the kinematics between samples as
 /// [`kinematics_between`]): the ringing an impact or a reversal starts is then integrated, not
 /// damped by the step.
@@ -952,13 +955,20 @@ fn simulate_connection(
     // not from the current state, so the force is continuous in the parameters.
     let stride = (n / 256).max(1);
     let f_level = (0..n).step_by(stride).fold(0.0f64, |f, i| f.max((mass * a[i] + gs(i, 0.0, 0.0)).abs()));
-    let k_link = [f_level, -f_level]
-        .iter()
-        .map(|&f| conn.connection(cp, link_deflection(conn, cp, f, mass, e0), 0.0, mass).1)
-        .fold(0.0f64, f64::max)
-        + km;
+    let (mut k_link, mut c_link) = (0.0f64, f64::INFINITY);
+    for f in [f_level, -f_level] {
+        let (_, fe, fed) = conn.connection(cp, link_deflection(conn, cp, f, mass, e0), 0.0, mass);
+        k_link = k_link.max(fe);
+        c_link = c_link.min(fed);
+    }
+    let k_link = k_link + km;
     let omega = if mass > 0.0 { (k_link / mass).sqrt() } else { f64::INFINITY };
-    let ring = LINK_RING_PERIODS * 2.0 * std::f64::consts::PI / omega;
+    // The arm's damping at ω: km·τ/(1 + (ωτ)²).
+    let c_link = c_link + km * tau / (1.0 + (omega * tau).powi(2));
+    // Ringing is followed until the link's own damping has taken it to 1 % (decay rate
+    // c/(2M)), at least 2 and at most LINK_RING_PERIODS periods.
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let ring = (RING_DECAY * 2.0 * mass / c_link).clamp(2.0 * period, LINK_RING_PERIODS * period);
     // Sub-steps of an interval of length h: 1 where one step resolves the link or where even
     // LINK_SUBSTEPS would not (a link that stiff is damped by the step either way).
     let substeps = |h: f64| {
