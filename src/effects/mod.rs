@@ -868,7 +868,12 @@ pub fn shift_in_time(t: &[f64], f: &mut [f64], tau: f64) {
 }
 
 /// Most sub-steps of one sample interval in the link integrator ([`simulate_connection`]).
-pub const LINK_SUBSTEPS: usize = 8;
+/// 1: sub-stepping is off. At 8 the windows (opened by contact and friction-reversal events)
+/// integrate the ringing (second generator: series_zener refits to 0.00255, backlash_hertz to
+/// 0.0065), but where a window opens and ends moves with the parameters, so the force jumps
+/// with them and the fit stalls on the lab's own mystery-g (0.0101 against a floor of 0.0020,
+/// measured 2026-12-18; branch `link-substeps`).
+pub const LINK_SUBSTEPS: usize = 1;
 /// ω·h the link integrator's sub-steps aim at, ω the resonance of the link with the inertance
 /// at the test's force level (BDF2 then loses < 0.1 % of a ringing's amplitude per period).
 pub const LINK_OMEGA_STEP: f64 = 0.05;
