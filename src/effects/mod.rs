@@ -947,7 +947,8 @@ fn simulate_connection(
         m.device_force(params, &Kinematics { t: tr, x: xa - e, v: va - u, a: 0.0, f: test.freq }, states, i)
     };
     let gs = |i: usize, e: f64, u: f64| g(i, t[i] - t[0], x[i], v[i], e, u);
-    let mass = (m.device_force(params, &Kinematics { t: 0.0, x: x[0], v: v[0], a: 1.0, f: test.freq }, states, 0) - gs(0, 0.0, 0.0)).max(0.0);
+    let unit = Kinematics { t: 0.0, x: x[0], v: v[0], a: 1.0, f: test.freq };
+    let mass = (m.device_force(params, &unit, states, 0) - gs(0, 0.0, 0.0)).max(0.0);
     let (km, tau) = conn.maxwell_arm(cp).unwrap_or((0.0, f64::INFINITY));
     let force = |s: &LinkState| {
         let (fc, fe, _) = conn.connection(cp, s.e, s.u, mass);

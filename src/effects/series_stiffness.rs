@@ -15,8 +15,20 @@ static INFO: EffectInfo = EffectInfo {
     params: &[
         ParamSpec { name: "ks", unit: "N/m", description: "series stiffness", lower: 1.0e4, upper: 1.0e10 },
         ParamSpec { name: "cs", unit: "N·s/m", description: "damping parallel to the series spring", lower: 0.0, upper: 1.0e6 },
-        ParamSpec { name: "km", unit: "N/m", description: "spring of the Maxwell arm parallel to the series spring", lower: 0.0, upper: 1.0e10 },
-        ParamSpec { name: "tau_m", unit: "s", description: "relaxation time of the Maxwell arm (its damper km·τ_m)", lower: 1.0e-3, upper: 0.5 },
+        ParamSpec {
+            name: "km",
+            unit: "N/m",
+            description: "spring of the Maxwell arm parallel to the series spring",
+            lower: 0.0,
+            upper: 1.0e10,
+        },
+        ParamSpec {
+            name: "tau_m",
+            unit: "s",
+            description: "relaxation time of the Maxwell arm (its damper km·τ_m)",
+            lower: 1.0e-3,
+            upper: 0.5,
+        },
     ],
     explanation: "Oil is not incompressible (bulk modulus ≈ 1.5 GPa, less with entrained air), and the mounts, rod \
         ends and load cell give a little. This compliance sits in series with the inertance: the device and the spring \
@@ -59,10 +71,11 @@ impl Effect for SeriesStiffness {
     }
     fn evidence(&self, p: &[f64], ev: &EvidenceCtx) -> Option<String> {
         let ks = p[0];
-        Some(match ev.trend {
-            Some((l, h)) => {
-                let b = ev.param("b");
-                format!(
+        Some(
+            match ev.trend {
+                Some((l, h)) => {
+                    let b = ev.param("b");
+                    format!(
                     "Harmonic balance reads the inertance as {:.0} kg at {:.1} Hz but {:.0} kg at {:.1} Hz, while the current model gives {:.0} → {:.0} kg: \
                      consistent with a spring ks = {ks:.3e} N/m in series with b, which makes the apparent inertance b/(1 − b·ω²/ks) rise with frequency (resonance near {:.0} Hz).",
                     l.b_measured,
@@ -73,9 +86,10 @@ impl Effect for SeriesStiffness {
                     h.b_model,
                     (ks / b.max(1e-9)).sqrt() / (2.0 * std::f64::consts::PI)
                 )
-            }
-            None => format!("The fit finds a series stiffness ks = {ks:.3e} N/m."),
-        } + &arm(p))
+                }
+                None => format!("The fit finds a series stiffness ks = {ks:.3e} N/m."),
+            } + &arm(p),
+        )
     }
     fn car_term(&self, _p: &[f64]) -> CarTerm {
         CarTerm::Unsupported("a spring in series with b between strut and device, which eq. 20's inerter node does not have".into())
