@@ -1,7 +1,7 @@
 //! Benchmark workloads shared by the native `bench-suite` and the wasm build (run in Node by
 //! `./lab bench`), so the two are measured on identical work in one run.
 use crate::bench::{self, protocol, Noise};
-use crate::effects::{Kinematics, Model};
+use crate::effects::Model;
 use crate::inerter::Geometry;
 use serde::Serialize;
 
@@ -67,22 +67,29 @@ pub fn bench_protocol(reps: usize) -> Outcome {
     Outcome { count: samples as f64, checksum: sum }
 }
 
-/// Evaluates the paper's force law `n` times; returns n (the sum is kept alive).
+/// Evaluates the paper's force law `n` times along tests, as the bench simulator and the fits
+/// do (`Model::force_series`, one dynamic call per effect per test); returns n (the sum is
+/// kept alive). Per-sample `Model::force` calls (a dynamic call per effect per sample, used
+/// only by tests) measured 2.75× slower in Chromium than natively on 2026-12-18.
 pub fn bench_force_model(n: usize) -> Outcome {
     let model = Model::parse("paper").unwrap();
     let params = model.prior(&Geometry::default().derive().unwrap());
     // One period of a 1-Hz motion at 1 kHz, tabulated once: sin/cos per evaluation were 44 %
     // of this workload natively (more in wasm32), so it timed libm rather than eq. 14.
-    let table: Vec<Kinematics> = (0..1000)
-        .map(|i| {
-            let t = i as f64 * 1e-3;
-            let (s, c) = crate::numerics::sin_cos(2.0 * std::f64::consts::PI * t);
-            Kinematics { t, x: 0.01 * s, v: 0.05 * c, a: -0.5 * s, f: 1.0 }
-        })
-        .collect();
-    let mut acc = 0.0;
-    for k in table.iter().cycle().take(n) {
-        acc += model.force(&params, k).abs();
+    const PERIOD: usize = 1000;
+    let t: Vec<f64> = (0..PERIOD).map(|i| i as f64 * 1e-3).collect();
+    let sc: Vec<(f64, f64)> = t.iter().map(|&t| crate::numerics::sin_cos(2.0 * std::f64::consts::PI * t)).collect();
+    let x: Vec<f64> = sc.iter().map(|p| 0.01 * p.0).collect();
+    let v: Vec<f64> = sc.iter().map(|p| 0.05 * p.1).collect();
+    let a: Vec<f64> = sc.iter().map(|p| -0.5 * p.0).collect();
+    let info = crate::effects::TestInfo { freq: 1.0, before: &[] };
+    let mut f = vec![0.0; PERIOD];
+    let (mut acc, mut done) = (0.0, 0);
+    while done < n {
+        let m = (n - done).min(PERIOD);
+        model.force_series(&params, &info, &t[..m], &x[..m], &v[..m], &a[..m], &mut f[..m]);
+        acc += f[..m].iter().map(|f| f.abs()).sum::<f64>();
+        done += m;
     }
     Outcome { count: n as f64, checksum: std::hint::black_box(acc) }
 }
@@ -179,7 +186,14 @@ pub fn workloads() -> Vec<Workload> {
     ]
 }
 
-/// Runs the workloads whose name contains `only` (all for ""), timed by `clock`.
+/// Timed runs of each workload after its warm-up; the fastest is reported, by every host alike.
+/// V8 runs wasm first in its baseline compiler (Liftoff) and swaps in optimised code only when
+/// a function is entered again (no on-stack replacement for wasm): in Chromium the simulator's
+/// first three runs after the warm-up went 4.8e6, 7.8e6, 7.1e6, then 1.6e7–1.8e7 samples/s.
+pub const TIMED_RUNS: usize = 3;
+
+/// Runs the workloads whose name contains `only` (all for ""), timed by `clock`: the fastest
+/// of [`TIMED_RUNS`] runs after the warm-up.
 pub fn run_with(clock: &dyn Clock, scale: f64, only: &str) -> Vec<BenchResult> {
     workloads()
         .into_iter()
@@ -188,9 +202,13 @@ pub fn run_with(clock: &dyn Clock, scale: f64, only: &str) -> Vec<BenchResult> {
             if warm > 0.0 {
                 std::hint::black_box(f(warm * scale));
             }
-            let t0 = clock.now();
-            let Outcome { count, checksum } = f(scale);
-            let seconds = clock.now() - t0;
+            let (mut seconds, mut out) = (f64::INFINITY, Outcome { count: 0.0, checksum: 0.0 });
+            for _ in 0..TIMED_RUNS {
+                let t0 = clock.now();
+                out = f(scale);
+                seconds = seconds.min(clock.now() - t0);
+            }
+            let Outcome { count, checksum } = out;
             BenchResult { name: name.into(), unit: unit.into(), count, seconds, per_second: count / seconds.max(1e-12), checksum }
         })
         .collect()

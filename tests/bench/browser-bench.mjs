@@ -80,9 +80,13 @@ const rows = await page.evaluate(async ([only, noWarm]) => {
   return lab.benchmark_names().map((entry, i) => [entry, i]).filter(([e]) => new RegExp(only).test(e)).map(([entry, i]) => {
     const [name, unit, warm] = entry.split('|');
     if (Number(warm) > 0 && !noWarm) lab.benchmark_run(i, Number(warm)); // untimed warm-up (src/benchmarks.rs)
-    const t0 = performance.now();
-    const [count, checksum] = lab.benchmark_run(i, 1);
-    const s = (performance.now() - t0) / 1000;
+    // The fastest of 3 timed runs, as natively (benchmarks::TIMED_RUNS).
+    let s = Infinity, count = 0, checksum = 0;
+    for (let r = 0; r < 3; r++) {
+      const t0 = performance.now();
+      [count, checksum] = lab.benchmark_run(i, 1);
+      s = Math.min(s, (performance.now() - t0) / 1000);
+    }
     return { name, unit, count, s, checksum };
   });
 }, [only, process.env.BENCH_COLD === '1']);
