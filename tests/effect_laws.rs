@@ -213,14 +213,9 @@ fn every_effect_s_evidence_reads_its_own_parameters() {
     assert_eq!(spoke, 14);
 }
 
-type Cx = (f64, f64);
-fn cmul(a: Cx, b: Cx) -> Cx {
-    (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0)
-}
-fn cdiv(a: Cx, b: Cx) -> Cx {
-    let d = b.0 * b.0 + b.1 * b.1;
-    ((a.0 * b.0 + a.1 * b.1) / d, (a.1 * b.0 - a.0 * b.1) / d)
-}
+#[path = "common/complex.rs"]
+mod complex;
+use complex::{cdiv, cmul};
 
 /// `series_stiffness` with its Maxwell arm is a standard linear solid: in steady state on a
 /// sine its complex stiffness is E*(ω) = ks + iω·cs + km·iωτ_m/(1 + iωτ_m), in series with the

@@ -403,8 +403,8 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
 /// noise floor within ±30 %. If a known gap starts meeting every criterion, the test fails so
 /// that it is taken off this list.
 const KNOWN_GAPS: &[(&str, &str)] = &[
-    ("backlash_hertz", "backlash is named and its Hertz/Hunt–Crossley law (n_bl, alpha_bl) refits 0.464 → 0.211, not to the floor: the link integrator takes one step per 1 ms sample (backward Euler for a contact this stiff), which damps the 4 ms impacts and their bounces. Sub-stepped near contact and reversal events (branch link-substeps, not merged: the windows make the force jump with the parameters and the fit stalls on mystery-g) it refits to 0.0065 (held out 0.018); then the lab's friction smoothing (0.1 mm/s against the rig's 0.5 mm/s while the piston coasts in the gap: 53 and 76 N rms at the exact law on the 0.3 and 0.5 Hz tests), the rig's 3 Hz test recorded before its bounce has settled, and 8 sub-steps short of converged at 8–15 Hz are left (measured 2026-12-18)"),
-    ("series_zener", "series_stiffness with its Maxwell arm (km, tau_m) refits 0.0766 → 0.00448 (held out 0.0055; the Kelvin link gave 0.00856), not to the floor: one BDF2 step per sample (ω·h = 0.27) damps the link's ringing after each friction reversal (40–60 N rms at the exact law on the 3–8 Hz tests); sub-stepped (branch link-substeps) it refits to 0.00255, and the lab's friction smoothing (0.1 mm/s against the rig's 0.5 mm/s: 16 and 10 N rms on the 0.3 and 0.5 Hz tests) and the rig's 15 Hz test recorded before its link ringing has died out (21 N rms) are left (measured 2026-12-18)"),
+    ("backlash_hertz", "backlash is named and its Hertz/Hunt–Crossley law (n_bl, alpha_bl) refits 0.464 → 0.211, not to the floor: the link integrator takes one step per 1 ms sample (backward Euler for a contact this stiff), which damps the 4 ms impacts and their bounces. Sub-stepped near contact and reversal events (commit 49e919d, switched off: the windows make the force jump with the parameters and the fit stalls on mystery-g) it refits to 0.0065 (held out 0.018); then the lab's friction smoothing (0.1 mm/s against the rig's 0.5 mm/s while the piston coasts in the gap: 53 and 76 N rms at the exact law on the 0.3 and 0.5 Hz tests), the rig's 3 Hz test recorded before its bounce has settled, and 8 sub-steps short of converged at 8–15 Hz are left (measured 2026-12-18)"),
+    ("series_zener", "series_stiffness with its Maxwell arm (km, tau_m) refits 0.0766 → 0.00448 (held out 0.0055; the Kelvin link gave 0.00856), not to the floor: one BDF2 step per sample (ω·h = 0.27) damps the link's ringing after each friction reversal (40–60 N rms at the exact law on the 3–8 Hz tests); sub-stepped (commit 49e919d, switched off) it refits to 0.00255, and the lab's friction smoothing (0.1 mm/s against the rig's 0.5 mm/s: 16 and 10 N rms on the 0.3 and 0.5 Hz tests) and the rig's 15 Hz test recorded before its link ringing has died out (21 N rms) are left (measured 2026-12-18)"),
 ];
 
 fn hard(f: &str) -> bool {
@@ -572,14 +572,9 @@ fn effects_are_visible_above_the_noise() {
     }
 }
 
-type Cx = (f64, f64);
-fn cmul(a: Cx, b: Cx) -> Cx {
-    (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0)
-}
-fn cdiv(a: Cx, b: Cx) -> Cx {
-    let d = b.0 * b.0 + b.1 * b.1;
-    ((a.0 * b.0 + a.1 * b.1) / d, (a.1 * b.0 - a.0 * b.1) / d)
-}
+#[path = "common/complex.rs"]
+mod complex;
+use complex::{cdiv, cmul, Cx};
 
 /// `laws` made linear (friction, C1, noise and offset off), simulated by the generator's RK4
 /// after its run-in, must reach the steady state F = H(ω)·X of the transfer function `h`, to

@@ -883,7 +883,7 @@ pub fn shift_in_time(t: &[f64], f: &mut [f64], tau: f64) {
 /// integrate the ringing (second generator: series_zener refits to 0.00255, backlash_hertz to
 /// 0.0065), but where a window opens and ends moves with the parameters, so the force jumps
 /// with them and the fit stalls on the lab's own mystery-g (0.0101 against a floor of 0.0020,
-/// measured 2026-12-18; branch `link-substeps`).
+/// measured 2026-12-18; commit 49e919d in the history).
 pub const LINK_SUBSTEPS: usize = 1;
 /// ω·h the link integrator's sub-steps aim at, ω the resonance of the link with the inertance
 /// at the test's force level (BDF2 then loses < 0.1 % of a ringing's amplitude per period).
