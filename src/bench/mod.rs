@@ -216,7 +216,7 @@ pub fn simulate(test: &BenchTest, model: &Model, params: &[f64], noise: &Noise) 
         }
         Wave::Triangle => {
             for &t in &rec.t {
-                let (x, v, a) = triangle(test.amp, test.freq, t);
+                let (x, v, a) = test.kinematics(t);
                 rec.x.push(x);
                 rec.v.push(v);
                 rec.a.push(a);

@@ -878,25 +878,6 @@ pub fn shift_in_time(t: &[f64], f: &mut [f64], tau: f64) {
     }
 }
 
-/// Most sub-steps of one sample interval in the link integrator ([`simulate_connection`]).
-/// 1: sub-stepping is off. At 8 the windows (opened by contact and friction-reversal events)
-/// integrate the ringing (second generator: series_zener refits to 0.00255, backlash_hertz to
-/// 0.0065), but where a window opens and ends moves with the parameters, so the force jumps
-/// with them and the fit stalls on the lab's own mystery-g (0.0101 against a floor of 0.0020,
-/// measured 2026-12-18; commit 49e919d in the history).
-pub const LINK_SUBSTEPS: usize = 1;
-/// ω·h the link integrator's sub-steps aim at, ω the resonance of the link with the inertance
-/// at the test's force level (BDF2 then loses < 0.1 % of a ringing's amplitude per period).
-pub const LINK_OMEGA_STEP: f64 = 0.05;
-/// Most ringing periods 2π/ω after a contact change or a friction reversal over which the sample
-/// intervals are sub-stepped (elsewhere one step per interval; fewer where the link's own
-/// damping takes the ringing to 1 % sooner): a Hunt–Crossley contact rings
-/// with ζ ≈ 0.04 at its load (α = 10 s/m, 2 kN), down to 1/150 after 20 periods; a shorter window
-/// hands a live ringing to the single steps, which damp it (measured on the second generator's
-/// `backlash_hertz`: the exact law at 5 periods misses its 3 Hz test by 570 N rms, at 20 by 40 N).
-pub const LINK_RING_PERIODS: f64 = 20.0;
-/// ln(100): the ringing is followed until it has decayed to 1 %.
-const RING_DECAY: f64 = 4.605_170_185_988_091;
 /// ω·h below which one BDF2 step resolves the link's resonance; backward Euler above.
 const LINK_RESOLVED: f64 = 0.3;
 /// Largest ratio of a step to the one before it for variable-step BDF2 (zero-stable below
@@ -931,12 +912,11 @@ fn link_deflection(conn: &dyn Effect, cp: &[f64], f: f64, mass: f64, mut e: f64)
 /// so measured displacement noise enters only through the smoothed derivatives, as in the
 /// memoryless model. Variable-step BDF2 or backward Euler (both L-stable, so stiff friction
 /// and stiff contacts do not ring), Newton on ė with a bisection guard; q, linear, is advanced
-/// implicitly with the same step. One step per sample interval, except while the ringing a
-/// contact change or a friction reversal starts lasts (until the link's own damping has taken
-/// it to 1 %, 2 to [`LINK_RING_PERIODS`] periods), where the interval is cut into up to [`LINK_SUBSTEPS`] BDF2 steps of ω·h ≈ [`LINK_OMEGA_STEP`] (ω from
-/// the link's stiffness at the test's force level, the kinematics between samples as
-/// [`kinematics_between`]): the ringing an impact or a reversal starts is then integrated, not
-/// damped by the step.
+/// implicitly with the same step. One step per sample interval: sub-steps near contact and
+/// friction-reversal events (commit 49e919d in the history: series_zener 0.00255, backlash_hertz
+/// 0.0065 on the second generator) were dropped, because where their windows open moves with
+/// the parameters, so the force jumps with them and the fit of the lab's own mystery-g stalled
+/// at 0.0101 against a floor of 0.0020 (measured 2026-12-18).
 #[allow(clippy::too_many_arguments)]
 fn simulate_connection(
     m: &Model,
@@ -952,54 +932,30 @@ fn simulate_connection(
     out: &mut [f64],
 ) {
     let n = t.len();
-    // Device force G (inertia left out) at actuator kinematics (t from the start, x, ẋ) with
-    // link deflection e and rate u; `i`: the sample whose internal states are used.
-    let g = |i: usize, tr: f64, xa: f64, va: f64, e: f64, u: f64| {
-        m.device_force(params, &Kinematics { t: tr, x: xa - e, v: va - u, a: 0.0, f: test.freq }, states, i)
+    // Device force G (inertia left out) at sample i with link deflection e and rate u.
+    let g = |i: usize, e: f64, u: f64| {
+        m.device_force(params, &Kinematics { t: t[i] - t[0], x: x[i] - e, v: v[i] - u, a: 0.0, f: test.freq }, states, i)
     };
-    let gs = |i: usize, e: f64, u: f64| g(i, t[i] - t[0], x[i], v[i], e, u);
     let unit = Kinematics { t: 0.0, x: x[0], v: v[0], a: 1.0, f: test.freq };
-    let mass = (m.device_force(params, &unit, states, 0) - gs(0, 0.0, 0.0)).max(0.0);
+    let mass = (m.device_force(params, &unit, states, 0) - g(0, 0.0, 0.0)).max(0.0);
     let (km, tau) = conn.maxwell_arm(cp).unwrap_or((0.0, f64::INFINITY));
-    let force = |s: &LinkState| {
-        let (fc, fe, _) = conn.connection(cp, s.e, s.u, mass);
-        (fc + km * s.q, fe)
-    };
+    let force = |s: &LinkState| conn.connection(cp, s.e, s.u, mass).0 + km * s.q;
     // Start: device moves with the actuator; the link carries the device force (quasi-static).
-    let e0 = link_deflection(conn, cp, mass * a[0] + gs(0, 0.0, 0.0), mass, 0.0);
+    let e0 = link_deflection(conn, cp, mass * a[0] + g(0, 0.0, 0.0), mass, 0.0);
     // The link's stiffness at the test's force level (the largest rigid-drive force, sampled
     // along the test), Maxwell arm included: the integrator is chosen from it once per test,
     // not from the current state, so the force is continuous in the parameters.
     let stride = (n / 256).max(1);
-    let f_level = (0..n).step_by(stride).fold(0.0f64, |f, i| f.max((mass * a[i] + gs(i, 0.0, 0.0)).abs()));
-    let (mut k_link, mut c_link) = (0.0f64, f64::INFINITY);
-    for f in [f_level, -f_level] {
-        let (_, fe, fed) = conn.connection(cp, link_deflection(conn, cp, f, mass, e0), 0.0, mass);
-        k_link = k_link.max(fe);
-        c_link = c_link.min(fed);
-    }
-    let k_link = k_link + km;
+    let f_level = (0..n).step_by(stride).fold(0.0f64, |f, i| f.max((mass * a[i] + g(i, 0.0, 0.0)).abs()));
+    let k_link = [f_level, -f_level]
+        .into_iter()
+        .map(|f| conn.connection(cp, link_deflection(conn, cp, f, mass, e0), 0.0, mass).1)
+        .fold(0.0f64, f64::max)
+        + km;
     let omega = if mass > 0.0 { (k_link / mass).sqrt() } else { f64::INFINITY };
-    // The arm's damping at ω: km·τ/(1 + (ωτ)²).
-    let c_link = c_link + km * tau / (1.0 + (omega * tau).powi(2));
-    // Ringing is followed until the link's own damping has taken it to 1 % (decay rate
-    // c/(2M)), at least 2 and at most LINK_RING_PERIODS periods.
-    let period = 2.0 * std::f64::consts::PI / omega;
-    let ring = (RING_DECAY * 2.0 * mass / c_link).clamp(2.0 * period, LINK_RING_PERIODS * period);
-    // Sub-steps of an interval of length h: 1 where one step resolves the link or where even
-    // LINK_SUBSTEPS would not (a link that stiff is damped by the step either way).
-    let substeps = |h: f64| {
-        let k = (omega * h / LINK_OMEGA_STEP).ceil();
-        if !(k > 1.0) || omega * h / LINK_SUBSTEPS as f64 >= LINK_RESOLVED {
-            1
-        } else {
-            (k as usize).min(LINK_SUBSTEPS)
-        }
-    };
     // One step of length h from `cur` (the step before it from `prev`, of length hp; hp = 0:
-    // none) to the actuator kinematics (tr, xa, va, aa); states of sample i.
-    #[allow(clippy::too_many_arguments)]
-    let step = |cur: &LinkState, prev: &LinkState, hp: f64, h: f64, i: usize, tr: f64, xa: f64, va: f64, aa: f64| -> LinkState {
+    // none) to sample i.
+    let step = |cur: &LinkState, prev: &LinkState, hp: f64, h: f64, i: usize| -> LinkState {
         // BDF2 (variable step, ratio w = h/hp) where the step resolves the link's resonance,
         // backward Euler elsewhere (first step, large step changes, stiff links: it damps what
         // a step cannot resolve instead of ringing): y⁺ = Y0 + β·ẏ⁺ for e, ė and q.
@@ -1023,62 +979,29 @@ fn simulate_connection(
             let en = e0 + beta * un;
             let (fc, fe, fed) = conn.connection(cp, en, un, mass);
             let qn = (q0 + beta * un) * relax;
-            let gw = g(i, tr, xa, va, en, un);
+            let gw = g(i, en, un);
             let (at, mut gd) = slope.get();
             if !((un - at).abs() <= 0.1 * FRICTION_SMOOTHING_SPEED) {
-                let du = 1e-7 * (1.0 + va.abs() + un.abs());
-                gd = (gw - g(i, tr, xa, va, en, un + du)) / du;
+                let du = 1e-7 * (1.0 + v[i].abs() + un.abs());
+                gd = (gw - g(i, en, un + du)) / du;
                 slope.set((un, gd));
             }
             let fu = beta * fe + fed + km * beta * relax;
-            (mass * (un - u0) - beta * (mass * aa + gw - fc - km * qn), mass + beta * (gd + fu))
+            (mass * (un - u0) - beta * (mass * a[i] + gw - fc - km * qn), mass + beta * (gd + fu))
         };
         // Newton from the linear extrapolation of ė (within a step's change of it).
         let guess = if hp > 0.0 { cur.u + (cur.u - prev.u) * (h / hp).min(1.0) } else { cur.u };
-        let un = solve_monotone(resid, guess, (va.abs() + cur.u.abs()) * 2.0 + 1e-3);
+        let un = solve_monotone(resid, guess, (v[i].abs() + cur.u.abs()) * 2.0 + 1e-3);
         LinkState { e: e0 + beta * un, u: un, q: (q0 + beta * un) * relax }
     };
-    // What an event changes: the contact open (no stiffness) or closed, the sign of the
-    // device's velocity (friction reverses).
-    let mode = |s: &LinkState, fe: f64, va: f64| (fe == 0.0, va - s.u > 0.0);
     let mut cur = LinkState { e: e0, ..Default::default() };
     let (mut prev, mut hp) = (cur, 0.0);
-    let (f, fe) = force(&cur);
-    out[0] = f;
-    let mut now = mode(&cur, fe, v[0]);
-    let mut ring_until = f64::NEG_INFINITY;
+    out[0] = force(&cur);
     for i in 1..n {
         let h = t[i] - t[i - 1];
-        let k = substeps(h);
-        if k == 1 || t[i - 1] >= ring_until {
-            let next = step(&cur, &prev, hp, h, i, t[i] - t[0], x[i], v[i], a[i]);
-            let (f, fe) = force(&next);
-            let after = mode(&next, fe, v[i]);
-            // An event within the interval starts the ringing: the interval is taken again in
-            // sub-steps (below).
-            if k == 1 || after == now {
-                (prev, cur, hp, now) = (cur, next, h, after);
-                out[i] = f;
-                continue;
-            }
-        }
-        let hs = h / k as f64;
-        for j in 1..=k {
-            let next = if j == k {
-                step(&cur, &prev, hp, hs, i, t[i] - t[0], x[i], v[i], a[i])
-            } else {
-                let kn = kinematics_between(t, x, v, a, i, j as f64 / k as f64, t[0], test.freq);
-                step(&cur, &prev, hp, hs, i, kn.t, kn.x, kn.v, kn.a)
-            };
-            let vj = if j == k { v[i] } else { v[i - 1] + (j as f64 / k as f64) * (v[i] - v[i - 1]) };
-            let (f, fe) = force(&next);
-            let after = mode(&next, fe, vj);
-            if after != now {
-                ring_until = ring_until.max(t[i - 1] + j as f64 * hs + ring);
-            }
-            (prev, cur, hp, now) = (cur, next, hs, after);
-            out[i] = f;
-        }
+        let next = step(&cur, &prev, hp, h, i);
+        out[i] = force(&next);
+        (prev, cur, hp) = (cur, next, h);
     }
 }
 
