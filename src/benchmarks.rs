@@ -82,7 +82,7 @@ pub fn bench_force_model(n: usize) -> Outcome {
     let x: Vec<f64> = sc.iter().map(|p| 0.01 * p.0).collect();
     let v: Vec<f64> = sc.iter().map(|p| 0.05 * p.1).collect();
     let a: Vec<f64> = sc.iter().map(|p| -0.5 * p.0).collect();
-    let info = crate::effects::TestInfo { freq: 1.0, before: &[] };
+    let info = crate::effects::TestInfo { freq: 1.0, before: &[], measured: &[] };
     let mut f = vec![0.0; PERIOD];
     let (mut acc, mut done) = (0.0, 0);
     while done < n {

@@ -176,7 +176,7 @@ fn every_effect_s_evidence_reads_its_own_parameters() {
             let (t, x, v, a) = sine(f);
             let pb = base.prior(&base.channel().derived);
             let mut fb = vec![0.0; t.len()];
-            base.force_series(&pb, &TestInfo { freq: f, before: &[] }, &t, &x, &v, &a, &mut fb);
+            base.force_series(&pb, &TestInfo { freq: f, before: &[], measured: &[] }, &t, &x, &v, &a, &mut fb);
             let fm: Vec<f64> = fb.iter().enumerate().map(|(i, f)| f * 1.05 + (i as f64 * 0.37).sin()).collect();
             (f, t, v, fm, fb)
         })
@@ -242,7 +242,7 @@ fn series_stiffness_with_a_maxwell_arm_has_the_standard_linear_solids_modulus() 
         let a: Vec<f64> = t.iter().map(|t| -amp * om * om * (om * t).sin()).collect();
         let steady = |q: &[f64]| {
             let mut f = vec![0.0; t.len()];
-            m.force_series(q, &TestInfo { freq, before: &[] }, &t, &x, &v, &a, &mut f);
+            m.force_series(q, &TestInfo { freq, before: &[], measured: &[] }, &t, &x, &v, &a, &mut f);
             // Sin/cos components over the whole periods of the second second.
             let n = ((1.0 * freq).floor() / freq * 1000.0).round() as usize;
             let (mut s, mut c) = (0.0, 0.0);

@@ -403,8 +403,8 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
 /// noise floor within ±30 %. If a known gap starts meeting every criterion, the test fails so
 /// that it is taken off this list.
 const KNOWN_GAPS: &[(&str, &str)] = &[
-    ("backlash_hertz", "backlash is named and its Hertz/Hunt–Crossley law (n_bl, alpha_bl) refits 0.464 → 0.211, not to the floor: the link integrator takes one step per 1 ms sample (backward Euler for a contact this stiff), which damps the 4 ms impacts and their bounces. Sub-stepped near contact and reversal events (commit 49e919d, dropped: the windows make the force jump with the parameters and the fit stalls on mystery-g) it refits to 0.0065 (held out 0.018); then the lab's friction smoothing (0.1 mm/s against the rig's 0.5 mm/s while the piston coasts in the gap: 53 and 76 N rms at the exact law on the 0.3 and 0.5 Hz tests), the rig's 3 Hz test recorded before its bounce has settled, and 8 sub-steps short of converged at 8–15 Hz are left (measured 2026-12-18)"),
-    ("series_zener", "series_stiffness with its Maxwell arm (km, tau_m) refits 0.0766 → 0.00448 (held out 0.0055; the Kelvin link gave 0.00856), not to the floor: one BDF2 step per sample (ω·h = 0.27) damps the link's ringing after each friction reversal (40–60 N rms at the exact law on the 3–8 Hz tests); sub-stepped (commit 49e919d, dropped) it refits to 0.00255, and the lab's friction smoothing (0.1 mm/s against the rig's 0.5 mm/s: 16 and 10 N rms on the 0.3 and 0.5 Hz tests) and the rig's 15 Hz test recorded before its link ringing has died out (21 N rms) are left (measured 2026-12-18)"),
+    ("backlash_hertz", "backlash is named and its Hertz/Hunt–Crossley law refits 0.464 → 0.0086 (held out 0.024) with the rig's own law found (δ 0.198 mm for 0.2, n_bl 1.52 for 1.5, α_bl 10.2 for 10 s/m), not to the floor: the link integrator now sub-steps (4 per 1 ms sample) where the measured force marks it (near zero, reversals, 0.2 s after), 8 would give 0.0070; left are the lab's friction smoothing (0.1 mm/s against the rig's 0.5 mm/s while the piston coasts in the gap: 53 and 76 N rms at the exact law on the 0.3 and 0.5 Hz tests, measured 2026-12-18) and the held-out folds, which stop 2.8× above the in-sample error (measured 2026-12-19)"),
+    ("series_zener", "series_stiffness with its Maxwell arm (km, tau_m) refits 0.0766 → 0.00265 (held out 0.00293; one step per sample gave 0.00448), not to the floor 0.00115: left are the lab's friction smoothing (0.1 mm/s against the rig's 0.5 mm/s: 16 and 10 N rms on the 0.3 and 0.5 Hz tests) and the rig's 15 Hz test recorded before its link ringing has died out (21 N rms) (measured 2026-12-18 and 2026-12-19)"),
 ];
 
 fn hard(f: &str) -> bool {
@@ -418,7 +418,12 @@ fn issue9_on_second_generator_campaigns() {
     let t0 = Instant::now();
     let mut rows = Vec::new();
     let mut fails = Vec::new();
+    // INERTER_RIG2_ONLY=a,b runs only those campaigns (to look at one; the known-gap check is then skipped).
+    let only = std::env::var("INERTER_RIG2_ONLY").ok();
     for case in cases() {
+        if only.as_ref().is_some_and(|o| !o.split(',').any(|c| c == case.name)) {
+            continue;
+        }
         let (r, f) = run_case(&case);
         eprintln!("{}", r.line());
         rows.push(r);
@@ -432,7 +437,7 @@ fn issue9_on_second_generator_campaigns() {
     }
     println!("total {:.1} s", t0.elapsed().as_secs_f64());
     let gap = |f: &String| KNOWN_GAPS.iter().find(|(c, _)| f.starts_with(&format!("{c}:")));
-    for (c, why) in KNOWN_GAPS {
+    for (c, why) in KNOWN_GAPS.iter().filter(|(c, _)| only.as_ref().is_none_or(|o| o.split(',').any(|x| x == *c))) {
         let unmet: Vec<&String> = fails.iter().filter(|f| f.starts_with(&format!("{c}:"))).collect();
         println!("known gap {c}: {why}; unmet: {}", unmet.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(" | "));
         assert!(!unmet.is_empty(), "{c} now meets every criterion: take it off KNOWN_GAPS");

@@ -223,7 +223,7 @@ pub fn simulate(test: &BenchTest, model: &Model, params: &[f64], noise: &Noise) 
             }
         }
     }
-    let info = crate::effects::TestInfo { freq: test.freq, before: &[] };
+    let info = crate::effects::TestInfo { freq: test.freq, before: &[], measured: &[] };
     if model.connection().is_some() {
         // A rig records a test already running: the link is run in over whole periods (at
         // least RUN_IN s) of the same motion first, so it starts in its periodic state.

@@ -321,6 +321,10 @@ pub struct TestInfo<'a> {
     /// (empty: a test on its own). Stateful laws that carry their state from test to test
     /// ([`Effect::carry`]) integrate through these first.
     pub before: &'a [Motion],
+    /// The measured force on the same samples as the kinematics, if there is one (empty when
+    /// simulating): the link integrator places its sub-steps from it, so that where they go
+    /// does not move with the parameters being fitted.
+    pub measured: &'a [f64],
 }
 
 /// A test's actuator motion as stateful laws see it: time (s) and velocity ẋ (m/s), with its
@@ -912,11 +916,11 @@ fn link_deflection(conn: &dyn Effect, cp: &[f64], f: f64, mass: f64, mut e: f64)
 /// so measured displacement noise enters only through the smoothed derivatives, as in the
 /// memoryless model. Variable-step BDF2 or backward Euler (both L-stable, so stiff friction
 /// and stiff contacts do not ring), Newton on ė with a bisection guard; q, linear, is advanced
-/// implicitly with the same step. One step per sample interval: sub-steps near contact and
-/// friction-reversal events (commit 49e919d in the history: series_zener 0.00255, backlash_hertz
-/// 0.0065 on the second generator) were dropped, because where their windows open moves with
-/// the parameters, so the force jumps with them and the fit of the lab's own mystery-g stalled
-/// at 0.0101 against a floor of 0.0020 (measured 2026-12-18).
+/// implicitly with the same step. Sample intervals are cut into sub-steps (the kinematics
+/// between samples as [`kinematics_between`]): all of them when simulating, those
+/// [`fine_intervals`] marks from the measured force when fitting. Windows placed at the
+/// model's own contact events instead (commit 49e919d) moved with the parameters, so the force
+/// jumped with them and the fit of mystery-g stalled at 0.0101 against a floor of 0.0020.
 #[allow(clippy::too_many_arguments)]
 fn simulate_connection(
     m: &Model,
@@ -933,20 +937,21 @@ fn simulate_connection(
 ) {
     let n = t.len();
     // Device force G (inertia left out) at sample i with link deflection e and rate u.
-    let g = |i: usize, e: f64, u: f64| {
-        m.device_force(params, &Kinematics { t: t[i] - t[0], x: x[i] - e, v: v[i] - u, a: 0.0, f: test.freq }, states, i)
+    let g = |i: usize, tr: f64, xa: f64, va: f64, e: f64, u: f64| {
+        m.device_force(params, &Kinematics { t: tr, x: xa - e, v: va - u, a: 0.0, f: test.freq }, states, i)
     };
+    let gs = |i: usize, e: f64, u: f64| g(i, t[i] - t[0], x[i], v[i], e, u);
     let unit = Kinematics { t: 0.0, x: x[0], v: v[0], a: 1.0, f: test.freq };
-    let mass = (m.device_force(params, &unit, states, 0) - g(0, 0.0, 0.0)).max(0.0);
+    let mass = (m.device_force(params, &unit, states, 0) - gs(0, 0.0, 0.0)).max(0.0);
     let (km, tau) = conn.maxwell_arm(cp).unwrap_or((0.0, f64::INFINITY));
     let force = |s: &LinkState| conn.connection(cp, s.e, s.u, mass).0 + km * s.q;
     // Start: device moves with the actuator; the link carries the device force (quasi-static).
-    let e0 = link_deflection(conn, cp, mass * a[0] + g(0, 0.0, 0.0), mass, 0.0);
+    let e0 = link_deflection(conn, cp, mass * a[0] + gs(0, 0.0, 0.0), mass, 0.0);
     // The link's stiffness at the test's force level (the largest rigid-drive force, sampled
     // along the test), Maxwell arm included: the integrator is chosen from it once per test,
     // not from the current state, so the force is continuous in the parameters.
     let stride = (n / 256).max(1);
-    let f_level = (0..n).step_by(stride).fold(0.0f64, |f, i| f.max((mass * a[i] + g(i, 0.0, 0.0)).abs()));
+    let f_level = (0..n).step_by(stride).fold(0.0f64, |f, i| f.max((mass * a[i] + gs(i, 0.0, 0.0)).abs()));
     let k_link = [f_level, -f_level]
         .into_iter()
         .map(|f| conn.connection(cp, link_deflection(conn, cp, f, mass, e0), 0.0, mass).1)
@@ -955,7 +960,8 @@ fn simulate_connection(
     let omega = if mass > 0.0 { (k_link / mass).sqrt() } else { f64::INFINITY };
     // One step of length h from `cur` (the step before it from `prev`, of length hp; hp = 0:
     // none) to sample i.
-    let step = |cur: &LinkState, prev: &LinkState, hp: f64, h: f64, i: usize| -> LinkState {
+    #[allow(clippy::too_many_arguments)]
+    let step = |cur: &LinkState, prev: &LinkState, hp: f64, h: f64, i: usize, tr: f64, xa: f64, va: f64, aa: f64| -> LinkState {
         // BDF2 (variable step, ratio w = h/hp) where the step resolves the link's resonance,
         // backward Euler elsewhere (first step, large step changes, stiff links: it damps what
         // a step cannot resolve instead of ringing): y⁺ = Y0 + β·ẏ⁺ for e, ė and q.
@@ -979,30 +985,96 @@ fn simulate_connection(
             let en = e0 + beta * un;
             let (fc, fe, fed) = conn.connection(cp, en, un, mass);
             let qn = (q0 + beta * un) * relax;
-            let gw = g(i, en, un);
+            let gw = g(i, tr, xa, va, en, un);
             let (at, mut gd) = slope.get();
             if !((un - at).abs() <= 0.1 * FRICTION_SMOOTHING_SPEED) {
-                let du = 1e-7 * (1.0 + v[i].abs() + un.abs());
-                gd = (gw - g(i, en, un + du)) / du;
+                let du = 1e-7 * (1.0 + va.abs() + un.abs());
+                gd = (gw - g(i, tr, xa, va, en, un + du)) / du;
                 slope.set((un, gd));
             }
             let fu = beta * fe + fed + km * beta * relax;
-            (mass * (un - u0) - beta * (mass * a[i] + gw - fc - km * qn), mass + beta * (gd + fu))
+            (mass * (un - u0) - beta * (mass * aa + gw - fc - km * qn), mass + beta * (gd + fu))
         };
         // Newton from the linear extrapolation of ė (within a step's change of it).
         let guess = if hp > 0.0 { cur.u + (cur.u - prev.u) * (h / hp).min(1.0) } else { cur.u };
-        let un = solve_monotone(resid, guess, (v[i].abs() + cur.u.abs()) * 2.0 + 1e-3);
+        let un = solve_monotone(resid, guess, (va.abs() + cur.u.abs()) * 2.0 + 1e-3);
         LinkState { e: e0 + beta * un, u: un, q: (q0 + beta * un) * relax }
     };
     let mut cur = LinkState { e: e0, ..Default::default() };
     let (mut prev, mut hp) = (cur, 0.0);
     out[0] = force(&cur);
+    // Sub-steps: in every interval when simulating (nothing measured: the truth, resolved);
+    // when fitting, in the intervals the measured force marks ([`fine_intervals`]), the same
+    // for every parameter vector. None where one step already resolves the link.
+    let h_mean = (t[n - 1] - t[0]) / (n - 1).max(1) as f64;
+    let substeps = |length: f64| ((h_mean / length).ceil() as usize).clamp(1, 64);
+    let (fine, k_sub) = if omega * h_mean <= LINK_OMEGA_STEP {
+        (vec![false; n], 1)
+    } else if test.measured.len() == n {
+        (fine_intervals(test.measured, t, v), substeps(LINK_SUBSTEP))
+    } else {
+        (vec![true; n], substeps(LINK_SUBSTEP_SIMULATED))
+    };
     for i in 1..n {
         let h = t[i] - t[i - 1];
-        let next = step(&cur, &prev, hp, h, i);
-        out[i] = force(&next);
-        (prev, cur, hp) = (cur, next, h);
+        let k = if fine[i] { k_sub } else { 1 };
+        let hs = h / k as f64;
+        for j in 1..=k {
+            let next = if j == k {
+                step(&cur, &prev, hp, hs, i, t[i] - t[0], x[i], v[i], a[i])
+            } else {
+                let kn = kinematics_between(t, x, v, a, i, j as f64 / k as f64, t[0], test.freq);
+                step(&cur, &prev, hp, hs, i, kn.t, kn.x, kn.v, kn.a)
+            };
+            (prev, cur, hp) = (cur, next, hs);
+        }
+        out[i] = force(&cur);
     }
+}
+
+/// Longest sub-step in the intervals the measured force marks, when fitting a link, s
+/// ([`fine_intervals`]): 4 sub-steps at 1 kHz, 8 at 500 Hz (from the sample rate, not from the
+/// parameters). Measured on the second generator at 1 kHz (2026-12-19): 4 sub-steps against 8
+/// gave backlash_hertz 0.0084 against 0.0070, series_zener 0.0027 against 0.0026, at half the
+/// cost.
+pub const LINK_SUBSTEP: f64 = 2.5e-4;
+/// Longest sub-step when a link is simulated (no measured force), s: every interval is cut,
+/// so the data the lab makes are the law resolved, not the fit's discretisation of it.
+pub const LINK_SUBSTEP_SIMULATED: f64 = 1.25e-4;
+/// ω·h at or below which the link integrator takes one step per interval (ω the link's
+/// resonance with the inertance at the test's force level, h the mean sample interval).
+pub const LINK_OMEGA_STEP: f64 = 0.05;
+/// |F| below this fraction of the test's largest measured force marks an interval where a gap
+/// may be crossed or a contact made ([`fine_intervals`]).
+pub const FINE_FORCE_BAND: f64 = 0.15;
+/// How long after a marked sample the intervals stay sub-stepped, s: the impact and the
+/// ringing that follows, which single steps would damp. A series link of 3e7 N/m at ζ ≈ 0.1
+/// rings at 45 Hz for 0.17 s before it has decayed to 1 %. The lab's own 500 Hz campaigns
+/// (tests/identify_diagnosis.rs) refitted to 1.48× (series stiffness) and 2.49× (backlash) their
+/// noise with 50 ms and 4 sub-steps, to 1.04× and 1.18× with 0.2 s and 8 (measured 2026-12-19).
+pub const FINE_RING: f64 = 0.2;
+
+/// Which sample intervals (i−1, i) the link integrator cuts into sub-steps while fitting, from
+/// the measured force alone, so that the discretisation does not move with the parameters
+/// being fitted (windows placed at the model's own contact events did, and the fit stalled:
+/// commit 49e919d). Marked: the start (the link starts relaxed, not in its periodic state);
+/// where the force is near zero (|F| < [`FINE_FORCE_BAND`] of its largest: a gap being crossed,
+/// a contact made, a bounce); where the actuator's velocity reverses (friction steps); each with
+/// the [`FINE_RING`] s after it. Non-finite samples (a run-in with no record behind it) count as
+/// near zero.
+pub fn fine_intervals(measured: &[f64], t: &[f64], v: &[f64]) -> Vec<bool> {
+    let n = t.len().min(measured.len()).min(v.len());
+    let amp = measured[..n].iter().filter(|f| f.is_finite()).fold(0.0f64, |m, f| m.max(f.abs()));
+    let near = |f: f64| !(f.abs() >= FINE_FORCE_BAND * amp);
+    let mut fine = vec![false; n];
+    let mut until = t.first().map_or(f64::NEG_INFINITY, |t0| t0 + FINE_RING);
+    for i in 1..n {
+        if near(measured[i]) || near(measured[i - 1]) || (v[i] > 0.0) != (v[i - 1] > 0.0) {
+            until = t[i] + FINE_RING;
+        }
+        fine[i] = t[i] <= until;
+    }
+    fine
 }
 
 /// Root of an increasing function r(w) (value, slope): Newton from `w0`, kept inside the
@@ -1108,6 +1180,54 @@ mod tests {
         let v = t.iter().map(|t| amp * w * (w * t).cos()).collect();
         let a = t.iter().map(|t| -amp * w * w * (w * t).sin()).collect();
         [t, x, v, a]
+    }
+
+    /// Fitting, the link is sub-stepped only where the measured force marks it: that must give
+    /// what sub-stepping every interval gives (a test that fails if the windows miss the
+    /// impacts: marking only the reversals is far further off), and the force must move
+    /// smoothly with the gap (windows placed at the model's own events made it jump). A 1 Hz
+    /// backlash test, 0.2 mm gap, 1e8 N/m, ζ = 0.2 (the prior; the contact rings at 83 Hz).
+    #[test]
+    fn link_sub_steps_come_from_the_data_resolve_the_impacts_and_keep_the_force_smooth_in_the_parameters() {
+        let [t, x, v, a] = sine(2001, 1.0, 0.02, 1000.0);
+        let m = Model::parse("paper,backlash").unwrap();
+        let mut p = m.prior(&Geometry::default().derive().unwrap());
+        m.set_param(&mut p, "delta", 2e-4).unwrap();
+        let mut sim = vec![0.0; t.len()];
+        m.force_series(&p, &TestInfo::default(), &t, &x, &v, &a, &mut sim);
+        let rms = |f: &[f64]| (f.iter().map(|v| v * v).sum::<f64>() / f.len() as f64).sqrt();
+        let dist = |f: &[f64], g: &[f64]| rms(&f.iter().zip(g).map(|(a, b)| a - b).collect::<Vec<_>>());
+        let fitted = |p: &[f64], measured: &[f64]| {
+            let mut f = vec![0.0; t.len()];
+            m.force_series(p, &TestInfo { measured, ..TestInfo::default() }, &t, &x, &v, &a, &mut f);
+            f
+        };
+        let fine = fine_intervals(&sim, &t, &v);
+        let share = fine.iter().filter(|&&b| b).count() as f64 / t.len() as f64;
+        assert!(share > 0.2 && share < 0.9, "sub-stepped share {share}");
+        // Every interval marked (non-finite "measured" samples count as near zero), only the
+        // start and the reversals (a measured force far from zero), and the data's windows.
+        let every = fitted(&p, &vec![f64::NAN; t.len()]);
+        let reversals = fitted(&p, &vec![1e9; t.len()]);
+        let windowed = fitted(&p, &sim);
+        let (w, r) = (dist(&windowed, &every), dist(&reversals, &every));
+        assert!(w < 0.002 * rms(&sim), "windows off by {w} N rms against {} N", rms(&sim));
+        assert!(r > 10.0 * w, "reversals only {r} N rms against windows {w} N");
+        // Gap swept in steps of 0.1 µm: each step changes the force by about the same amount.
+        let j = m.param_names().iter().position(|n| *n == "delta").unwrap();
+        let forces: Vec<Vec<f64>> = (0..12)
+            .map(|k| {
+                let mut q = p.clone();
+                q[j] = 2e-4 + k as f64 * 1e-7;
+                fitted(&q, &sim)
+            })
+            .collect();
+        let steps: Vec<f64> = forces.windows(2).map(|w| dist(&w[0], &w[1])).collect();
+        let mut sorted = steps.clone();
+        sorted.sort_by(f64::total_cmp);
+        let median = sorted[sorted.len() / 2];
+        assert!(median > 0.0 && sorted[sorted.len() - 1] < 3.0 * median, "force steps along δ: {steps:?}");
+        eprintln!("share {share:.2}, windows {w:.3} N, reversals only {r:.1} N, of {:.0} N rms; steps {steps:.3?}", rms(&sim));
     }
 
     #[test]

@@ -147,7 +147,7 @@ impl Effect for Thermal {
         let motion: Vec<Motion> = ev.tests.iter().map(|s| Motion::new(s.t.to_vec(), s.v.to_vec())).collect();
         let (mut warmest, mut last_start) = (0.0f64, 0.0);
         for (k, s) in ev.tests.iter().enumerate() {
-            let st = ev.model.states(ev.params, &TestInfo { freq: s.freq, before: &motion[..k] }, s.t, s.v);
+            let st = ev.model.states(ev.params, &TestInfo { freq: s.freq, before: &motion[..k], measured: &[] }, s.t, s.v);
             if let Some(dt) = st.into_iter().flatten().next() {
                 warmest = warmest.max(dt.last().copied().unwrap_or(0.0));
                 last_start = dt.first().copied().unwrap_or(0.0);
@@ -218,7 +218,7 @@ mod tests {
     }
 
     fn dt(m: &Model, p: &[f64], before: &[Motion], s: &Motion) -> Vec<f64> {
-        m.states(p, &TestInfo { freq: 5.0, before }, &s.t, &s.v).into_iter().flatten().next().unwrap()
+        m.states(p, &TestInfo { freq: 5.0, before, measured: &[] }, &s.t, &s.v).into_iter().flatten().next().unwrap()
     }
 
     #[test]

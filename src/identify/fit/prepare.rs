@@ -137,7 +137,7 @@ fn harmonic_continuation(t: &[f64], x: &[f64], freq: f64, rate: f64, times: &[f6
         s.x.push(xx);
         s.v.push(vv);
         s.a.push(aa);
-        s.f.push(0.0);
+        s.f.push(f64::NAN);
         s.w.push(0.0);
     }
     s
@@ -169,7 +169,7 @@ fn periodic_continuation(g: &Series, freq: f64, times: &[f64]) -> Option<Series>
         s.x.push(at(&g.x));
         s.v.push(at(&g.v));
         s.a.push(at(&g.a));
-        s.f.push(0.0);
+        s.f.push(at(&g.f));
         s.w.push(0.0);
     }
     Some(s)
@@ -187,19 +187,19 @@ pub(super) fn simulate(model: &Model, p: &[f64], s: &Prepared, full: bool, out: 
     if model.connection().is_some() && !pre.is_empty() {
         let ext = concat(pre, g);
         let mut f = vec![0.0; ext.len()];
-        model.force_series(p, &s.info(), &ext.t, &ext.x, &ext.v, &ext.a, &mut f);
+        model.force_series(p, &TestInfo { measured: &ext.f, ..s.info() }, &ext.t, &ext.x, &ext.v, &ext.a, &mut f);
         out.clear();
         out.extend_from_slice(&f[pre.len()..]);
     } else {
         out.resize(g.len(), 0.0);
-        model.force_series(p, &s.info(), &g.t, &g.x, &g.v, &g.a, out);
+        model.force_series(p, &TestInfo { measured: &g.f, ..s.info() }, &g.t, &g.x, &g.v, &g.a, out);
     }
 }
 
 impl Prepared {
     /// What the force laws see of this test.
     pub fn info(&self) -> TestInfo<'_> {
-        TestInfo { freq: self.freq, before: &self.campaign[..self.index.min(self.campaign.len())] }
+        TestInfo { freq: self.freq, before: &self.campaign[..self.index.min(self.campaign.len())], measured: &[] }
     }
 }
 
