@@ -27,13 +27,26 @@ fn initial_design_scores_one_and_bounds_are_eq23() {
 fn small_car_optimisation_improves_and_is_deterministic() {
     let p = CarProblem::new(&short_scenario()).unwrap();
     for algo in Algo::ALL {
+        let js: Vec<f64> = (1..=9)
+            .map(|seed| {
+                let s = OptimizeSettings { algo, pop: 12, gens: 6, seed, ..Default::default() };
+                run_native(&s, &p, false, &mut |_: &Progress| Control::Continue).unwrap().objective
+            })
+            .collect();
+        // 72 evaluations of a stochastic search: nearly every seed improves on the initial
+        // design, not necessarily every one (QGA seed 3 reached 1.006, measured 2026-12-19).
+        let improved = js.iter().filter(|&&j| j < 1.0).count();
+        let mut sorted = js.clone();
+        sorted.sort_by(f64::total_cmp);
+        assert!(improved >= 8 && sorted[4] < 0.95, "{}: J over seeds 1–9 {js:?}", algo.id());
+    }
+    for algo in Algo::ALL {
         let s = OptimizeSettings { algo, pop: 12, gens: 6, seed: 3, ..Default::default() };
         let par = run_native(&s, &p, true, &mut |_: &Progress| Control::Continue).unwrap();
         let ser = run_native(&s, &p, false, &mut |_: &Progress| Control::Continue).unwrap();
         assert_eq!(par.best_design, ser.best_design, "{}: serial and parallel differ", algo.id());
         assert_eq!(par.history, ser.history);
         assert!(par.feasible, "{}: best infeasible", algo.id());
-        assert!(par.objective < 1.0, "{}: J = {} does not improve on the initial design", algo.id(), par.objective);
         let summary = car_problem::summarize(&p, par.clone(), 2).unwrap();
         assert!((summary.objective - par.objective).abs() < 1e-12);
         let rc = summary.recheck.unwrap();

@@ -4,7 +4,7 @@
 //! trial). A mutant variable outside its bounds is put at a random point between x_r1 and
 //! the violated bound.
 use super::{better, deb_cmp, random_design, Bound, Evaluation, Solver};
-use rand::rngs::StdRng;
+use super::SolverRng;
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 
@@ -37,7 +37,7 @@ pub struct De {
     bounds: Vec<Bound>,
     pop: usize,
     s: DeSettings,
-    rng: StdRng,
+    rng: SolverRng,
     population: Vec<(Vec<f64>, Evaluation)>,
     trials: Vec<Vec<f64>>,
     best: usize,
@@ -45,7 +45,7 @@ pub struct De {
 
 impl De {
     pub fn new(bounds: Vec<Bound>, pop: usize, seed: u64, s: DeSettings) -> Self {
-        Self { bounds, pop, s, rng: StdRng::seed_from_u64(seed), population: Vec::new(), trials: Vec::new(), best: 0 }
+        Self { bounds, pop, s, rng: SolverRng::seed_from_u64(seed), population: Vec::new(), trials: Vec::new(), best: 0 }
     }
 
     /// An index in 0..n other than those in `not`.

@@ -2,7 +2,7 @@
 //! feasibility rules, simulated binary crossover (SBX, bounded form) and polynomial mutation,
 //! (μ + λ) survival: parents and `pop` offspring compete, the best `pop` survive (elitist).
 use super::{deb_cmp, random_design, Bound, Evaluation, Solver};
-use rand::rngs::StdRng;
+use super::SolverRng;
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 
@@ -45,7 +45,7 @@ pub struct RealGa {
     bounds: Vec<Bound>,
     pop: usize,
     s: GaSettings,
-    rng: StdRng,
+    rng: SolverRng,
     /// Survivors, best first.
     population: Vec<(Vec<f64>, Evaluation)>,
     offspring: Vec<Vec<f64>>,
@@ -53,7 +53,7 @@ pub struct RealGa {
 
 impl RealGa {
     pub fn new(bounds: Vec<Bound>, pop: usize, seed: u64, s: GaSettings) -> Self {
-        Self { bounds, pop, s, rng: StdRng::seed_from_u64(seed), population: Vec::new(), offspring: Vec::new() }
+        Self { bounds, pop, s, rng: SolverRng::seed_from_u64(seed), population: Vec::new(), offspring: Vec::new() }
     }
 
     fn tournament(&mut self) -> usize {

@@ -109,9 +109,15 @@ pub trait Problem: Send + Sync {
     }
 }
 
+/// The solvers' random numbers: Xoshiro256++ (the same stream on every platform, seeded by
+/// `seed_from_u64`). Was ChaCha12 (`StdRng`) until 2026-12-19: in wasm32, which has no SIMD
+/// backend for it, ChaCha took 45 % of the QGA's ask/tell time against 9 % natively (profiles
+/// in Node and perf); an optimiser needs no cryptographic stream.
+pub type SolverRng = rand::rngs::Xoshiro256PlusPlus;
+
 /// One generation per `ask`/`tell`: `ask` proposes designs (inside the bounds), `tell` gets
 /// their evaluations in the same order. Never blocks, never spawns threads; all randomness
-/// comes from the solver's own seeded `StdRng`, so a seed fixes the whole run.
+/// comes from the solver's own seeded [`SolverRng`], so a seed fixes the whole run.
 pub trait Solver {
     fn name(&self) -> &'static str;
     fn ask(&mut self) -> Vec<Vec<f64>>;
@@ -221,7 +227,7 @@ impl OptimizeSettings {
 }
 
 /// Uniform random design inside the bounds.
-pub(crate) fn random_design(rng: &mut rand::rngs::StdRng, bounds: &[Bound]) -> Vec<f64> {
+pub(crate) fn random_design(rng: &mut SolverRng, bounds: &[Bound]) -> Vec<f64> {
     use rand::RngExt;
     bounds.iter().map(|b| b.lo + (b.hi - b.lo) * rng.random::<f64>()).collect()
 }

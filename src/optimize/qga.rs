@@ -32,7 +32,7 @@
 //! the same everywhere (tested in `tests`). The QGA repeats many bit strings as it converges;
 //! the [`Runner`](super::Runner)'s cache answers those.
 use super::{better, Bound, Evaluation, Solver};
-use rand::rngs::StdRng;
+use super::SolverRng;
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -86,7 +86,7 @@ pub struct Qga {
     bounds: Vec<Bound>,
     pop: usize,
     bits: usize,
-    rng: StdRng,
+    rng: SolverRng,
     /// (cos, sin) of ±Δθ, computed once.
     cs_plus: (f64, f64),
     cs_minus: (f64, f64),
@@ -104,7 +104,7 @@ impl Qga {
         Self {
             pop,
             bits: s.bits,
-            rng: StdRng::seed_from_u64(seed),
+            rng: SolverRng::seed_from_u64(seed),
             cs_plus: (s.delta_theta.cos(), s.delta_theta.sin()),
             cs_minus: (s.delta_theta.cos(), -s.delta_theta.sin()),
             q: vec![[h, h]; n],

@@ -4,7 +4,7 @@
 use super::{deb_cmp, Evaluation, Problem, Solver};
 use crate::InputError;
 use serde::{Deserialize, Serialize};
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 
 /// Reported once per generation (CLI prints it, the worker posts it).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -110,12 +110,19 @@ fn key(x: &[f64]) -> Vec<u64> {
 }
 
 struct Pending {
-    /// Every design the solver asked for, by its key.
+    /// Every design the solver asked for, by its key (the key is the design's bits).
     keys: Vec<Vec<u64>>,
-    /// The designs to evaluate (not cached, first occurrence in this generation).
-    to_eval: Vec<Vec<f64>>,
+    /// Which of them to evaluate (not cached, first occurrence in this generation), in order.
+    to_eval: Vec<usize>,
     /// Without a cache: the solver's designs themselves, evaluated one by one.
     direct: bool,
+}
+
+impl Pending {
+    /// The designs to evaluate, rebuilt from their keys (bit for bit).
+    fn designs(&self) -> Vec<Vec<f64>> {
+        self.to_eval.iter().map(|&j| self.keys[j].iter().map(|&b| f64::from_bits(b)).collect()).collect()
+    }
 }
 
 /// Drives a [`Solver`] through generations. Use [`Runner::run`] with an [`Executor`], or,
@@ -143,7 +150,7 @@ impl Runner {
             solver,
             generations,
             use_cache: cache,
-            cache: HashMap::new(),
+            cache: HashMap::default(),
             pending: None,
             generation: 0,
             evaluations: 0,
@@ -174,24 +181,26 @@ impl Runner {
             return None;
         }
         if let Some(p) = &self.pending {
-            return Some(p.to_eval.clone());
+            return Some(p.designs());
         }
         let xs = self.solver.ask();
         let keys: Vec<Vec<u64>> = xs.iter().map(|x| key(x)).collect();
-        let pending = if self.use_cache {
-            let mut seen: HashMap<&[u64], ()> = HashMap::new();
+        let (to_eval, out) = if self.use_cache {
+            let mut seen: HashMap<&[u64], ()> = HashMap::default();
+            seen.reserve(keys.len());
             let mut to_eval = Vec::new();
-            for (x, k) in xs.iter().zip(&keys) {
+            let mut out = Vec::new();
+            for (j, (x, k)) in xs.into_iter().zip(&keys).enumerate() {
                 if !self.cache.contains_key(k) && seen.insert(k.as_slice(), ()).is_none() {
-                    to_eval.push(x.clone());
+                    to_eval.push(j);
+                    out.push(x);
                 }
             }
-            Pending { to_eval, keys: keys.clone(), direct: false }
+            (to_eval, out)
         } else {
-            Pending { to_eval: xs, keys, direct: true }
+            ((0..xs.len()).collect(), xs)
         };
-        let out = pending.to_eval.clone();
-        self.pending = Some(pending);
+        self.pending = Some(Pending { keys, to_eval, direct: !self.use_cache });
         Some(out)
     }
 
@@ -209,11 +218,24 @@ impl Runner {
         let full: Vec<Evaluation> = if p.direct {
             evals
         } else {
-            for (x, e) in p.to_eval.iter().zip(evals) {
-                self.cache.insert(key(x), e);
-            }
             self.cache_hits += p.keys.len() - p.to_eval.len();
-            p.keys.iter().map(|k| self.cache[k].clone()).collect()
+            let mut fresh: Vec<Option<Evaluation>> = vec![None; p.keys.len()];
+            for (&j, e) in p.to_eval.iter().zip(evals) {
+                fresh[j] = Some(e);
+            }
+            // The new evaluations go into the cache under the keys already made (moved, not
+            // rebuilt); repeats and cached designs are looked up.
+            let mut full = Vec::with_capacity(p.keys.len());
+            for (k, e) in p.keys.into_iter().zip(fresh) {
+                match e {
+                    Some(e) => {
+                        full.push(e.clone());
+                        self.cache.insert(k, e);
+                    }
+                    None => full.push(self.cache[&k].clone()),
+                }
+            }
+            full
         };
         let finite: Vec<f64> = full.iter().map(|e| e.objective).filter(|v| v.is_finite()).collect();
         let mean = if finite.is_empty() { f64::NAN } else { finite.iter().sum::<f64>() / finite.len() as f64 };
