@@ -185,6 +185,11 @@ impl Runner {
         }
         let xs = self.solver.ask();
         let keys: Vec<Vec<u64>> = xs.iter().map(|x| key(x)).collect();
+        if self.use_cache && self.cache.is_empty() {
+            // The whole run's designs at most (growing the table took 9 % of the GA's time in
+            // wasm); capped so that a huge budget does not reserve memory it may never use.
+            self.cache.reserve((keys.len() * self.generations).min(1 << 16));
+        }
         let (to_eval, out) = if self.use_cache {
             let mut seen: HashMap<&[u64], ()> = HashMap::default();
             seen.reserve(keys.len());
