@@ -960,6 +960,11 @@ fn simulate_connection(
     let omega = if mass > 0.0 { (k_link / mass).sqrt() } else { f64::INFINITY };
     // One step of length h from `cur` (the step before it from `prev`, of length hp; hp = 0:
     // none) to sample i.
+    // dG/dẏ (ẏ = ẋ − ė, the device's velocity) by a difference, kept from step to step and
+    // taken again only where ẏ has moved by more than a tenth of the friction smoothing speed
+    // and by more than SLOPE_REUSE of itself since: Newton needs a slope, not an exact one (its
+    // bracket guards it), and away from a reversal the law's slope changes slowly with ẏ.
+    let slope = std::cell::Cell::new((f64::NAN, 0.0));
     #[allow(clippy::too_many_arguments)]
     let step = |cur: &LinkState, prev: &LinkState, hp: f64, h: f64, i: usize, tr: f64, xa: f64, va: f64, aa: f64| -> LinkState {
         // BDF2 (variable step, ratio w = h/hp) where the step resolves the link's resonance,
@@ -978,19 +983,17 @@ fn simulate_connection(
         let q0 = c0 * cur.q - c1 * prev.q;
         // q⁺ = q0 + β·(u⁺ − q⁺/τ), linear in u⁺.
         let relax = 1.0 / (1.0 + beta / tau);
-        // dG/dẏ (ẏ = ẋ − ė) by a difference, taken again only where ė has moved by more than a
-        // tenth of the friction smoothing speed since (the slope Newton needs, at half the cost).
-        let slope = std::cell::Cell::new((f64::NAN, 0.0));
         let resid = |un: f64| -> (f64, f64) {
             let en = e0 + beta * un;
             let (fc, fe, fed) = conn.connection(cp, en, un, mass);
             let qn = (q0 + beta * un) * relax;
             let gw = g(i, tr, xa, va, en, un);
             let (at, mut gd) = slope.get();
-            if !((un - at).abs() <= 0.1 * FRICTION_SMOOTHING_SPEED) {
+            let yd = va - un;
+            if !((yd - at).abs() <= (0.1 * FRICTION_SMOOTHING_SPEED).max(SLOPE_REUSE * yd.abs())) {
                 let du = 1e-7 * (1.0 + va.abs() + un.abs());
                 gd = (gw - g(i, tr, xa, va, en, un + du)) / du;
-                slope.set((un, gd));
+                slope.set((yd, gd));
             }
             let fu = beta * fe + fed + km * beta * relax;
             (mass * (un - u0) - beta * (mass * aa + gw - fc - km * qn), mass + beta * (gd + fu))
@@ -1041,6 +1044,9 @@ pub const LINK_SUBSTEP: f64 = 2.5e-4;
 /// Longest sub-step when a link is simulated (no measured force), s: every interval is cut,
 /// so the data the lab makes are the law resolved, not the fit's discretisation of it.
 pub const LINK_SUBSTEP_SIMULATED: f64 = 1.25e-4;
+/// Relative change of the device's velocity within which the link integrator's Newton reuses
+/// the device law's slope dG/dẏ.
+const SLOPE_REUSE: f64 = 0.05;
 /// ω·h at or below which the link integrator takes one step per interval (ω the link's
 /// resonance with the inertance at the test's force level, h the mean sample interval).
 pub const LINK_OMEGA_STEP: f64 = 0.05;
