@@ -312,6 +312,33 @@ pub fn lookup(id: &str) -> Option<&'static dyn Effect> {
     REGISTRY.iter().copied().find(|e| e.info().id == id)
 }
 
+struct DeviceTerm<'a> {
+    effect: &'a dyn Effect,
+    params: &'a [f64],
+    dep: [f64; MAX_READS],
+    nd: usize,
+    state: Option<&'a [f64]>,
+}
+
+/// [`Model::device_plan`].
+pub struct DevicePlan<'a> {
+    terms: Vec<DeviceTerm<'a>>,
+    channel: &'a Channel,
+}
+
+impl DevicePlan<'_> {
+    /// Force of the `Device` laws at kinematics `k`, their states at sample `i`.
+    #[inline]
+    pub fn force(&self, k: &Kinematics, i: usize) -> f64 {
+        let mut f = 0.0;
+        for t in &self.terms {
+            let state = t.state.map_or(0.0, |s| s[i]);
+            f += t.effect.force(t.params, k, &Ctx { channel: self.channel, dep: &t.dep[..t.nd], state });
+        }
+        f
+    }
+}
+
 /// What one test gives the force laws besides the kinematics.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct TestInfo<'a> {
@@ -698,6 +725,21 @@ impl Model {
         f
     }
 
+    /// The `Device` laws of one test looked up once (parameter slices, dependencies, state
+    /// series): [`DevicePlan::force`] is [`Model::device_force`] bit for bit, without the
+    /// per-call lookups (the link integrator evaluates it a few times per step).
+    pub fn device_plan<'a>(&'a self, params: &'a [f64], states: &'a [Option<Vec<f64>>]) -> DevicePlan<'a> {
+        let mut terms = Vec::new();
+        for (j, (e, sl)) in self.effects.iter().zip(&self.slots).enumerate() {
+            if sl.law == Law::Device {
+                let mut dep = [0.0; MAX_READS];
+                let nd = self.dep_values(j, params, &mut dep);
+                terms.push(DeviceTerm { effect: *e, params: sl.params(params), dep, nd, state: states[j].as_deref() });
+            }
+        }
+        DevicePlan { terms, channel: &self.channel }
+    }
+
     /// Total lag of the force channel, s.
     pub fn delay(&self, params: &[f64]) -> f64 {
         self.effects.iter().zip(&self.slots).filter(|(_, sl)| sl.law == Law::Lag).map(|(e, sl)| e.delay(sl.params(params))).sum()
@@ -937,12 +979,11 @@ fn simulate_connection(
 ) {
     let n = t.len();
     // Device force G (inertia left out) at sample i with link deflection e and rate u.
-    let g = |i: usize, tr: f64, xa: f64, va: f64, e: f64, u: f64| {
-        m.device_force(params, &Kinematics { t: tr, x: xa - e, v: va - u, a: 0.0, f: test.freq }, states, i)
-    };
+    let plan = m.device_plan(params, states);
+    let g = |i: usize, tr: f64, xa: f64, va: f64, e: f64, u: f64| plan.force(&Kinematics { t: tr, x: xa - e, v: va - u, a: 0.0, f: test.freq }, i);
     let gs = |i: usize, e: f64, u: f64| g(i, t[i] - t[0], x[i], v[i], e, u);
     let unit = Kinematics { t: 0.0, x: x[0], v: v[0], a: 1.0, f: test.freq };
-    let mass = (m.device_force(params, &unit, states, 0) - gs(0, 0.0, 0.0)).max(0.0);
+    let mass = (plan.force(&unit, 0) - gs(0, 0.0, 0.0)).max(0.0);
     let (km, tau) = conn.maxwell_arm(cp).unwrap_or((0.0, f64::INFINITY));
     let force = |s: &LinkState| conn.connection(cp, s.e, s.u, mass).0 + km * s.q;
     // Start: device moves with the actuator; the link carries the device force (quasi-static).
