@@ -999,13 +999,13 @@ fn simulate_connection(
         .fold(0.0f64, f64::max)
         + km;
     let omega = if mass > 0.0 { (k_link / mass).sqrt() } else { f64::INFINITY };
-    // One step of length h from `cur` (the step before it from `prev`, of length hp; hp = 0:
-    // none) to sample i.
     // dG/dẏ (ẏ = ẋ − ė, the device's velocity) by a difference, kept from step to step and
     // taken again only where ẏ has moved by more than a tenth of the friction smoothing speed
     // and by more than SLOPE_REUSE of itself since: Newton needs a slope, not an exact one (its
     // bracket guards it), and away from a reversal the law's slope changes slowly with ẏ.
     let slope = std::cell::Cell::new((f64::NAN, 0.0));
+    // One step of length h from `cur` (the step before it from `prev`, of length hp; hp = 0:
+    // none) to the actuator kinematics (tr from the start, xa, va, aa); the states of sample i.
     #[allow(clippy::too_many_arguments)]
     let step = |cur: &LinkState, prev: &LinkState, hp: f64, h: f64, i: usize, tr: f64, xa: f64, va: f64, aa: f64| -> LinkState {
         // BDF2 (variable step, ratio w = h/hp) where the step resolves the link's resonance,
