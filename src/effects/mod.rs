@@ -327,15 +327,29 @@ pub struct DevicePlan<'a> {
 }
 
 impl DevicePlan<'_> {
+    fn ctx<'b>(&'b self, t: &'b DeviceTerm, state: f64) -> Ctx<'b> {
+        Ctx { channel: self.channel, dep: &t.dep[..t.nd], state }
+    }
+
     /// Force of the `Device` laws at kinematics `k`, their states at sample `i`.
     #[inline]
     pub fn force(&self, k: &Kinematics, i: usize) -> f64 {
         let mut f = 0.0;
         for t in &self.terms {
             let state = t.state.map_or(0.0, |s| s[i]);
-            f += t.effect.force(t.params, k, &Ctx { channel: self.channel, dep: &t.dep[..t.nd], state });
+            f += t.effect.force(t.params, k, &self.ctx(t, state));
         }
         f
+    }
+
+    /// Adds the `Device` laws' force along a whole test to `out` ([`Effect::add_force_series`]),
+    /// effect by effect; per sample the same sum, in the same order, as [`DevicePlan::force`].
+    #[allow(clippy::too_many_arguments)]
+    pub fn add_force_series(&self, t: &[f64], x: &[f64], v: &[f64], a: &[f64], freq: f64, out: &mut [f64]) {
+        let n = out.len();
+        for d in &self.terms {
+            d.effect.add_force_series(d.params, &self.ctx(d, 0.0), d.state.map(|s| &s[..n]), t, x, v, a, freq, out);
+        }
     }
 }
 
@@ -713,21 +727,9 @@ impl Model {
         e.force(self.slots[j].params(params), k, &self.ctx(&buf, nd, state))
     }
 
-    /// Force of the `Device` effects at sample `i` of a test whose states are `states`.
-    pub fn device_force(&self, params: &[f64], k: &Kinematics, states: &[Option<Vec<f64>>], i: usize) -> f64 {
-        let mut f = 0.0;
-        for (j, sl) in self.slots.iter().enumerate() {
-            match sl.law {
-                Law::Device => f += self.effect_force(j, params, k, states, i),
-                Law::Link | Law::Lag | Law::Additive => {}
-            }
-        }
-        f
-    }
-
     /// The `Device` laws of one test looked up once (parameter slices, dependencies, state
-    /// series): [`DevicePlan::force`] is [`Model::device_force`] bit for bit, without the
-    /// per-call lookups (the link integrator evaluates it a few times per step).
+    /// series), in the model's order: what does not change along the test is not looked up
+    /// again per sample (the link integrator evaluates them a few times per step).
     pub fn device_plan<'a>(&'a self, params: &'a [f64], states: &'a [Option<Vec<f64>>]) -> DevicePlan<'a> {
         let mut terms = Vec::new();
         for (j, (e, sl)) in self.effects.iter().zip(&self.slots).enumerate() {
@@ -803,26 +805,14 @@ impl Model {
         let states = self.states(params, test, t, v);
         match self.connection() {
             None => {
-                // Effect by effect over the whole test (the sum per sample in the order of
-                // `device_force`, so the same bits): what does not change along the test
-                // (law, parameter slice, dependencies, state series) is looked up once.
+                // Effect by effect over the whole test (per sample the sum of DevicePlan::force,
+                // so the same bits).
                 let (t, x, v, a, out) = (&t[..n], &x[..n], &v[..n], &a[..n], &mut out[..n]);
                 out.fill(0.0);
-                let mut buf = [0.0; MAX_READS];
-                for (j, (e, sl)) in self.effects.iter().zip(&self.slots).enumerate() {
-                    match sl.law {
-                        Law::Device => {}
-                        Law::Link | Law::Lag | Law::Additive => continue,
-                    }
-                    let p = sl.params(params);
-                    let nd = self.dep_values(j, params, &mut buf);
-                    let state = states[j].as_deref().map(|s| &s[..n]);
-                    e.add_force_series(p, &self.ctx(&buf, nd, 0.0), state, t, x, v, a, test.freq, out);
-                }
+                let plan = self.device_plan(params, &states);
+                plan.add_force_series(t, x, v, a, test.freq, out);
                 // Between samples the device law is evaluated where ẋ reverses (friction steps).
-                self.apply_lag_resolved(params, t, v, out, &mut |i, s| {
-                    self.device_force(params, &kinematics_between(t, x, v, a, i, s, t[0], test.freq), &states, i)
-                });
+                self.apply_lag_resolved(params, t, v, out, &mut |i, s| plan.force(&kinematics_between(t, x, v, a, i, s, t[0], test.freq), i));
             }
             Some((conn, o)) => {
                 let cp = &params[o..o + conn.info().params.len()];

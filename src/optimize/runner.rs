@@ -112,10 +112,9 @@ fn key(x: &[f64]) -> Vec<u64> {
 struct Pending {
     /// Every design the solver asked for, by its key (the key is the design's bits).
     keys: Vec<Vec<u64>>,
-    /// Which of them to evaluate (not cached, first occurrence in this generation), in order.
+    /// Which of them to evaluate, in order: all without a cache, else those not cached, each
+    /// at its first occurrence in this generation.
     to_eval: Vec<usize>,
-    /// Without a cache: the solver's designs themselves, evaluated one by one.
-    direct: bool,
 }
 
 impl Pending {
@@ -205,7 +204,7 @@ impl Runner {
         } else {
             ((0..xs.len()).collect(), xs)
         };
-        self.pending = Some(Pending { keys, to_eval, direct: !self.use_cache });
+        self.pending = Some(Pending { keys, to_eval });
         Some(out)
     }
 
@@ -220,7 +219,7 @@ impl Runner {
         }
         self.evaluations += evals.len();
         self.requested += p.keys.len();
-        let full: Vec<Evaluation> = if p.direct {
+        let full: Vec<Evaluation> = if !self.use_cache {
             evals
         } else {
             self.cache_hits += p.keys.len() - p.to_eval.len();
