@@ -79,6 +79,12 @@ fn hidden_thermal_is_found() {
     check_hidden("thermal", &[("beta", 0.3), ("tau_th", 300.0)], 5, 1.3);
 }
 
+/// Seals reversing over 2 mm/s (20× the lab's fixed width): shows only around the reversals.
+#[test]
+fn hidden_friction_transition_is_found() {
+    check_hidden("friction_transition", &[("v_tr", 2e-3)], 8, 1.3);
+}
+
 // Effects simulated through the connection, both bench and fit running the link in over whole
 // periods first (a rig records a running test).
 #[test]

@@ -58,8 +58,9 @@ fn cases() -> Vec<Case> {
         // 0.2 mm of free play in a greased rod end: steel Hertz contact, restitution ≈ 0.6 at 0.1 m/s.
         Case {
             name: "backlash_hertz",
+            // The compliant drive's friction reverses over 0.5 mm/s (tanh), five times the lab's fixed width.
             laws: with(13, &|l| l.connection = Connection::HertzGap { delta: 2e-4, k_h: 2e10, alpha: 10.0 }),
-            expect: Expect::Missing("backlash"),
+            expect: Expect::Two("backlash", "friction_transition"),
         },
         // Transition at Re = 3000 (piston 0.40 m/s): the 8, 12 and 15 Hz tests run turbulent.
         Case { name: "turbulent_sharp", laws: with(14, &|l| l.blasius_above = Some(3000.0)), expect: Expect::Missing("turbulent") },
@@ -68,8 +69,9 @@ fn cases() -> Vec<Case> {
         // Mount + hose compliance 20 MN/m (37 Hz with b), Maxwell damping branch, τ = 3 ms.
         Case {
             name: "series_zener",
+            // Friction reversing over 0.5 mm/s, as in `backlash_hertz`.
             laws: with(16, &|l| l.connection = Connection::Zener { ks: 2e7, km: 6e6, cm: 1.8e4 }),
-            expect: Expect::Missing("series_stiffness"),
+            expect: Expect::Two("series_stiffness", "friction_transition"),
         },
         // Anti-alias filter, first order, 530 Hz corner (τ = 0.3 ms).
         Case { name: "lowpass_lag", laws: with(17, &|l| l.lowpass = Some(3e-4)), expect: Expect::Missing("delay") },
@@ -347,10 +349,19 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
                 }
                 Err(e) => fail(&mut fails, e),
             }
-            // Shown in the table, not asserted (issue 9 asks the order above).
-            if let Ok(f) = lab(&cmd("fit", files, &["--effects", &format!("paper,{a},{b}")])) {
-                row.nrmse_after = num(&f, "nrmse").ok();
-                row.heldout_after = num(&f, "heldout_nrmse").ok();
+            // Both effects found: the fit with both at the floor.
+            let effects = format!("paper,{a},{b}");
+            match lab(&cmd("fit", files, &["--effects", &effects])) {
+                Ok(f) => {
+                    row.nrmse_after = num(&f, "nrmse").ok();
+                    row.heldout_after = num(&f, "heldout_nrmse").ok();
+                    match row.nrmse_after {
+                        Some(n) if n <= FLOOR_FACTOR * floor => {}
+                        Some(n) => fail(&mut fails, format!("fit --effects {effects}: nrmse {n:.5} > {FLOOR_FACTOR} × floor {floor:.5}")),
+                        None => fail(&mut fails, format!("fit --effects {effects}: field nrmse missing")),
+                    }
+                }
+                Err(e) => fail(&mut fails, e),
             }
         }
         Expect::Custom { name: cname, expr, signature_mentions } => {
@@ -403,8 +414,7 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
 /// noise floor within ±30 %. If a known gap starts meeting every criterion, the test fails so
 /// that it is taken off this list.
 const KNOWN_GAPS: &[(&str, &str)] = &[
-    ("backlash_hertz", "backlash is named and its Hertz/Hunt–Crossley law refits 0.464 → 0.0086 (held out 0.024) with the rig's own law found (δ 0.198 mm for 0.2, n_bl 1.52 for 1.5, α_bl 10.2 for 10 s/m), not to the floor: the link integrator now sub-steps (4 per 1 ms sample) where the measured force marks it (near zero, reversals, 0.2 s after), 8 would give 0.0070; left are the lab's friction smoothing (0.1 mm/s against the rig's 0.5 mm/s while the piston coasts in the gap: 53 and 76 N rms at the exact law on the 0.3 and 0.5 Hz tests, measured 2026-12-18) and the held-out folds, which stop 2.8× above the in-sample error (measured 2026-12-19)"),
-    ("series_zener", "series_stiffness with its Maxwell arm (km, tau_m) refits 0.0766 → 0.00265 (held out 0.00293; one step per sample gave 0.00448), not to the floor 0.00115: left are the lab's friction smoothing (0.1 mm/s against the rig's 0.5 mm/s: 16 and 10 N rms on the 0.3 and 0.5 Hz tests) and the rig's 15 Hz test recorded before its link ringing has died out (21 N rms) (measured 2026-12-18 and 2026-12-19)"),
+    ("backlash_hertz", "backlash is named first and its Hertz/Hunt–Crossley law refits 0.464 → 0.0086 (held out 0.024) with the rig's own law found (δ 0.198 mm for 0.2, n_bl 1.52 for 1.5, α_bl 10.2 for 10 s/m); adding friction_transition (the rig's friction reverses over 0.5 mm/s; v_tr 0.486 mm/s is found) takes it to 0.00531 (held out 0.0109), but the second diagnosis does not suggest it: it removes 63 % of the error above the floor and a missing effect must remove 2/3, so the status is unexplained. Left is the link integrator's step at the impacts: sub-steps of 0.125 ms instead of 0.25 ms give 0.00328, 0.0625 ms 0.00306, and the 3 Hz test stays at 32 N rms whatever the step (measured 2026-12-20)"),
 ];
 
 fn hard(f: &str) -> bool {

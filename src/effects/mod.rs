@@ -29,6 +29,7 @@ pub mod custom;
 pub mod dean;
 pub mod delay;
 pub mod evidence;
+pub mod friction_transition;
 pub mod inertance;
 pub mod offset;
 pub mod quadratic;
@@ -296,6 +297,7 @@ pub static REGISTRY: &[&dyn Effect] = &[
     &coulomb::Coulomb,
     &offset::Offset,
     &stribeck::Stribeck,
+    &friction_transition::FrictionTransition,
     &series_stiffness::SeriesStiffness,
     &backlash::Backlash,
     &turbulent::Turbulent,
@@ -503,7 +505,8 @@ impl Model {
                 continue;
             }
             if let Some(old) = e.info().replaces {
-                effects.retain(|f| f.info().id != old);
+                // Two refinements of one law (`stribeck`, `friction_transition`) replace each other too.
+                effects.retain(|f| f.info().id != old && f.info().replaces != Some(old));
             }
             if effects.iter().any(|f| f.info().replaces == Some(e.info().id)) {
                 continue; // already replaced by a later refinement
@@ -1323,12 +1326,13 @@ mod tests {
                 assert!(p.lower < p.upper, "{}.{}", i.id, p.name);
             }
         }
-        // Parameter names are unique, except between an effect and the one it replaces
-        // (they never sit in one model).
+        // Parameter names are unique, except between an effect and the one it replaces, or two
+        // that replace the same one (they never sit in one model).
         for a in REGISTRY {
             for b in REGISTRY {
                 let (ia, ib) = (a.info(), b.info());
-                if ia.id >= ib.id || ia.replaces == Some(ib.id) || ib.replaces == Some(ia.id) {
+                let siblings = ia.replaces.is_some() && ia.replaces == ib.replaces;
+                if ia.id >= ib.id || ia.replaces == Some(ib.id) || ib.replaces == Some(ia.id) || siblings {
                     continue;
                 }
                 for p in ia.params {
