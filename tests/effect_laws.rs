@@ -17,6 +17,7 @@ const CAR_MODELS: &[&str] = &[
     "inertance,stribeck",
     "paper",
     "paper,stribeck",
+    "paper,friction_transition",
     "paper,delay",
 ];
 
@@ -87,6 +88,16 @@ fn compare(m: &Model, p: &[f64], what: &str) -> usize {
     // The car's friction starts from its breakaway level.
     assert!((law.sliding_friction(0.0) - law.f_static).abs() <= 1e-12 * (1.0 + law.f_static), "{what}");
     n
+}
+
+/// `stribeck` and `friction_transition` both refine `coulomb`: the later one in a list wins.
+#[test]
+fn two_refinements_of_the_friction_replace_each_other() {
+    for (list, kept) in [("paper,stribeck,friction_transition", "friction_transition"), ("paper,friction_transition,stribeck", "stribeck")] {
+        let m = Model::parse(list).unwrap();
+        let frictions: Vec<&str> = m.ids().into_iter().filter(|id| ["coulomb", "stribeck", "friction_transition"].contains(id)).collect();
+        assert_eq!(frictions, [kept], "{list}");
+    }
 }
 
 #[test]
@@ -209,8 +220,9 @@ fn every_effect_s_evidence_reads_its_own_parameters() {
             }
         }
     }
-    // stribeck, series_stiffness, backlash, turbulent, thermal, dean, delay, with and without a trend.
-    assert_eq!(spoke, 14);
+    // stribeck, friction_transition, series_stiffness, backlash, turbulent, thermal, dean, delay,
+    // with and without a trend.
+    assert_eq!(spoke, 16);
 }
 
 #[path = "common/complex.rs"]

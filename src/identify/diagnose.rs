@@ -415,7 +415,11 @@ pub fn assemble(base: DiagnosisBase, mut cands: Vec<Candidate>, signature: Optio
             let taken: Vec<&str> = model.ids().into_iter().chain(model.customs().iter().map(|e| e.info().id)).collect();
             sig.proposal = verdict::propose(&tests, &res, sig.fixed_frequency, &taken).map(|mut p| {
                 if let Ok(pm) = model.with_custom(&p.definition) {
-                    p.nrmse = Some(fit::report(&pm, &tests, &solve_from_prior(&pm, &tests)).nrmse);
+                    // From the current fit with the proposal's own start values (a link model
+                    // refitted from its prior took most of a diagnosis that ends here).
+                    let named: Vec<(String, f64)> = base.params.iter().map(|q| (q.name.clone(), q.value)).collect();
+                    let sol = fit::solve(&pm, &tests, &merge_start(&pm, &named), &[], 30);
+                    p.nrmse = Some(fit::report(&pm, &tests, &sol).nrmse);
                 }
                 p
             });
