@@ -223,6 +223,23 @@ fn adequacy_property(case: &str, what: &str, d: &Value, fails: &mut Vec<String>)
     }
 }
 
+/// `fit --effects EFFECTS`: its NRMSE and held-out into `row`, and a failure unless the NRMSE is
+/// within FLOOR_FACTOR of `floor`.
+fn refit_to_floor(files: &[String], effects: &str, floor: f64, row: &mut Row, fail: &mut dyn FnMut(String)) {
+    match lab(&cmd("fit", files, &["--effects", effects])) {
+        Ok(f) => {
+            row.nrmse_after = num(&f, "nrmse").ok();
+            row.heldout_after = num(&f, "heldout_nrmse").ok();
+            match row.nrmse_after {
+                Some(n) if n <= FLOOR_FACTOR * floor => {}
+                Some(n) => fail(format!("fit --effects {effects}: nrmse {n:.5} > {FLOOR_FACTOR} × floor {floor:.5}")),
+                None => fail(format!("fit --effects {effects}: field nrmse missing")),
+            }
+        }
+        Err(e) => fail(e),
+    }
+}
+
 fn run_case(case: &Case) -> (Row, Vec<String>) {
     let start = Instant::now();
     let camp = rig::write_campaign(case.name, &case.laws, &rig::short_protocol());
@@ -308,18 +325,7 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
                 Err(e) => fail(&mut fails, format!("diagnose: {e}")),
             }
             let effects = format!("paper,{id}");
-            match lab(&cmd("fit", files, &["--effects", &effects])) {
-                Ok(f) => {
-                    row.nrmse_after = num(&f, "nrmse").ok();
-                    row.heldout_after = num(&f, "heldout_nrmse").ok();
-                    match row.nrmse_after {
-                        Some(n) if n <= FLOOR_FACTOR * floor => {}
-                        Some(n) => fail(&mut fails, format!("fit --effects {effects}: nrmse {n:.5} > {FLOOR_FACTOR} × floor {floor:.5}")),
-                        None => fail(&mut fails, format!("fit --effects {effects}: field nrmse missing")),
-                    }
-                }
-                Err(e) => fail(&mut fails, e),
-            }
+            refit_to_floor(files, &effects, floor, &mut row, &mut |m| fail(&mut fails, m));
         }
         Expect::Two(a, b) => {
             if !status_is("missing_effect") {
@@ -351,18 +357,7 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
             }
             // Both effects found: the fit with both at the floor.
             let effects = format!("paper,{a},{b}");
-            match lab(&cmd("fit", files, &["--effects", &effects])) {
-                Ok(f) => {
-                    row.nrmse_after = num(&f, "nrmse").ok();
-                    row.heldout_after = num(&f, "heldout_nrmse").ok();
-                    match row.nrmse_after {
-                        Some(n) if n <= FLOOR_FACTOR * floor => {}
-                        Some(n) => fail(&mut fails, format!("fit --effects {effects}: nrmse {n:.5} > {FLOOR_FACTOR} × floor {floor:.5}")),
-                        None => fail(&mut fails, format!("fit --effects {effects}: field nrmse missing")),
-                    }
-                }
-                Err(e) => fail(&mut fails, e),
-            }
+            refit_to_floor(files, &effects, floor, &mut row, &mut |m| fail(&mut fails, m));
         }
         Expect::Custom { name: cname, expr, signature_mentions } => {
             if !status_is("unexplained") {
