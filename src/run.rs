@@ -18,7 +18,7 @@ pub struct IdentifiedInerter {
 
 impl IdentifiedInerter {
     pub fn from_fit(r: &FitReport) -> Self {
-        Self { effects: r.effects.join(","), params: r.params.iter().map(|p| (p.name.clone(), p.value)).collect() }
+        Self { effects: r.effects.join(","), params: r.named() }
     }
 }
 

@@ -206,7 +206,7 @@ impl DiagnosisBase {
     /// Stage 2: the model plus candidate `id` fitted and judged against the base.
     pub fn evaluate(&self, id: &str) -> Candidate {
         let (model, tests, base) = (&self.model, &self.tests[..], &self.fit);
-        let named: Vec<(String, f64)> = base.params.iter().map(|p| (p.name.clone(), p.value)).collect();
+        let named = base.named();
         let k0 = base.params.len() as f64;
         let cm = model.with(id);
         let start = merge_start(&cm, &named);
@@ -417,8 +417,7 @@ pub fn assemble(base: DiagnosisBase, mut cands: Vec<Candidate>, signature: Optio
                 if let Ok(pm) = model.with_custom(&p.definition) {
                     // From the current fit with the proposal's own start values (a link model
                     // refitted from its prior took most of a diagnosis that ends here).
-                    let named: Vec<(String, f64)> = base.params.iter().map(|q| (q.name.clone(), q.value)).collect();
-                    let sol = fit::solve(&pm, &tests, &merge_start(&pm, &named), &[], 30);
+                    let sol = fit::solve(&pm, &tests, &merge_start(&pm, &base.named()), &[], 30);
                     p.nrmse = Some(fit::report(&pm, &tests, &sol).nrmse);
                 }
                 p

@@ -157,6 +157,10 @@ impl FitReport {
     pub fn values(&self) -> Vec<f64> {
         self.params.iter().map(|p| p.value).collect()
     }
+    /// (name, value) of every fitted parameter, for [`merge_start`] into another model.
+    pub fn named(&self) -> Vec<(String, f64)> {
+        self.params.iter().map(|p| (p.name.clone(), p.value)).collect()
+    }
 }
 
 /// Fits `model` (seeing `geometry`, Table 1 if None) to all tests of `campaign` jointly.

@@ -179,7 +179,7 @@ pub fn diagnostics_cycles(s: &Prepared, model_f: &[f64]) -> Vec<Cycle> {
 /// The plots for `model` with the fitted parameters of `report`.
 pub fn diagnostics(campaign: &Campaign, model: &Model, report: &FitReport) -> DiagnosticPlots {
     let tests = fit::prepare(campaign);
-    let p = super::merge_start(model, &report.params.iter().map(|q| (q.name.clone(), q.value)).collect::<Vec<_>>());
+    let p = super::merge_start(model, &report.named());
     let forces = fit::model_force(model, &p, &tests, true);
     plots_for(model, &tests, &forces)
 }

@@ -130,10 +130,7 @@ fn on_change() {
 
 fn identified() -> Option<IdentifiedInerter> {
     with_app(|app| {
-        app.measure.report.as_ref().map(|r| IdentifiedInerter {
-            effects: r.effects.join(","),
-            params: r.params.iter().map(|p| (p.name.clone(), p.value)).collect(),
-        })
+        app.measure.report.as_ref().map(IdentifiedInerter::from_fit)
     })
 }
 

@@ -155,10 +155,7 @@ fn start() {
     };
     let (mut settings, identified) = with_app(|app| {
         app.scenario.optimize = opt.clone();
-        let id = app.measure.report.as_ref().map(|r| IdentifiedInerter {
-            effects: r.effects.join(","),
-            params: r.params.iter().map(|p| (p.name.clone(), p.value)).collect(),
-        });
+        let id = app.measure.report.as_ref().map(IdentifiedInerter::from_fit);
         (app.scenario.car.clone(), id)
     });
     scenario_changed();
