@@ -95,11 +95,12 @@ pub fn bench_force_model(n: usize) -> Outcome {
 }
 
 /// One serial optimiser run on a cheap test function (solver + runner + cache cost per
-/// design, no physics): pop 100, 200·scale generations; returns designs asked for.
+/// design, no physics): pop 100, 1000·scale generations; returns designs asked for. (200 gave
+/// runs of 4–13 ms, whose fastest-of-3 moved by 1.7× between runs of the same build natively.)
 pub fn bench_optimizer(algo: crate::optimize::Algo, scale: f64) -> Outcome {
     use crate::optimize::{functions::TestFunction, Control, OptimizeSettings, Problem, Progress, Serial};
     let f = TestFunction::rastrigin(3);
-    let s = OptimizeSettings { algo, gens: (200.0 * scale).ceil() as usize, ..Default::default() };
+    let s = OptimizeSettings { algo, gens: (1000.0 * scale).ceil() as usize, ..Default::default() };
     let mut runner = s.runner(&f.bounds()).unwrap();
     let r = runner.run(&f, &Serial, &mut |_: &Progress| Control::Continue, &|| 0.0);
     Outcome { count: r.requested as f64, checksum: std::hint::black_box(r.objective) }
@@ -178,9 +179,9 @@ pub fn workloads() -> Vec<Workload> {
         ("force model, eq. 14", "evaluations", 0.05, |s| bench_force_model((5.0e6 * s) as usize)),
         ("full car, nonlinear, RK4 steps", "steps", 0.05, bench_car_steps),
         ("full car, one 25-s evaluation (road included)", "evaluations", 0.05, bench_car_evaluation),
-        ("QGA ask/tell overhead, Rastrigin 3-D, pop 100", "designs", 0.05, |s| bench_optimizer(crate::optimize::Algo::Qga, s)),
-        ("GA ask/tell overhead, Rastrigin 3-D, pop 100", "designs", 0.05, |s| bench_optimizer(crate::optimize::Algo::Ga, s)),
-        ("DE ask/tell overhead, Rastrigin 3-D, pop 100", "designs", 0.05, |s| bench_optimizer(crate::optimize::Algo::De, s)),
+        ("QGA ask/tell overhead, Rastrigin 3-D, pop 100", "designs", 0.2, |s| bench_optimizer(crate::optimize::Algo::Qga, s)),
+        ("GA ask/tell overhead, Rastrigin 3-D, pop 100", "designs", 0.2, |s| bench_optimizer(crate::optimize::Algo::Ga, s)),
+        ("DE ask/tell overhead, Rastrigin 3-D, pop 100", "designs", 0.2, |s| bench_optimizer(crate::optimize::Algo::De, s)),
         ("QGA car optimisation, pop 20, 5-s road, serial", "car evaluations", 0.1, bench_car_optimization),
         ("diagnosis, 10-test campaign at 1 kHz (~120k samples)", "samples", 0.0, bench_diagnosis),
     ]

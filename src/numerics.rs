@@ -84,6 +84,27 @@ pub fn phasors(t: &[f64], stride: usize, w: f64, uniform: bool, mut f: impl FnMu
     }
 }
 
+/// Largest |exponent| [`pow_fast`] takes by repeated multiplication.
+const POW_INTEGER_MAX: f64 = 64.0;
+
+/// x^e for x > 0, within [`POW_FAST_TOLERANCE`] (relative) of `x.powf(e)` (tested), for the
+/// GA's random operators, where the bits do not matter: `powi` for an integer |e| ≤ 64, else
+/// e^(e·ln x). In wasm32 `powf` is FreeBSD's `e_pow` in software, twice the cost of `ln` and
+/// `exp` together (Node, 2026-12-20: 35 against 16 ns a call); natively glibc's pow.
+#[inline]
+pub fn pow_fast(x: f64, e: f64) -> f64 {
+    if e.fract() == 0.0 && e.abs() <= POW_INTEGER_MAX {
+        x.powi(e as i32)
+    } else {
+        (e * x.ln()).exp()
+    }
+}
+
+/// What [`pow_fast`] may differ from `powf` by, relative, where |e·ln x| ≤ 40 (beyond, both
+/// under- or overflow alike for the GA's operators: integer exponents −(η+1) of spread factors
+/// ≥ 1, roots 1/(η+1) of numbers in [0, 2]).
+pub const POW_FAST_TOLERANCE: f64 = 1e-13;
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -127,7 +148,9 @@ mod tests {
     fn rotated_phasors_stay_within_rounding_of_sin_cos_and_fall_back_off_grid() {
         let t: Vec<f64> = (0..20_000).map(|i| 0.25 + i as f64 * 1e-3).collect();
         assert!(is_uniform(&t));
-        for (w, stride) in [(2.0 * std::f64::consts::PI * 49.97, 1), (2.0 * std::f64::consts::PI * 0.31, 3), (2.0 * std::f64::consts::PI * 399.0, 1)] {
+        for (w, stride) in
+            [(2.0 * std::f64::consts::PI * 49.97, 1), (2.0 * std::f64::consts::PI * 0.31, 3), (2.0 * std::f64::consts::PI * 399.0, 1)]
+        {
             let mut worst = 0.0f64;
             let mut seen = 0;
             phasors(&t, stride, w, true, |i, c, s| {
@@ -146,5 +169,22 @@ mod tests {
         phasors(&jittered, 1, w, false, |i, c, s| {
             assert_eq!((s, c), sin_cos(w * (jittered[i] - jittered[0])));
         });
+    }
+
+    #[test]
+    fn pow_fast_is_powf_within_its_tolerance() {
+        let mut worst = 0.0f64;
+        for i in 0..2000 {
+            let x = 1e-6 + 2.0 * i as f64 / 2000.0;
+            for e in [1.0 / 16.0, 1.0 / 21.0, 0.5, 1.0, 16.0, 21.0, -16.0, -21.0, 2.5, -0.75, 64.0] {
+                let (got, want) = (pow_fast(x, e), x.powf(e));
+                if want.is_finite() && want != 0.0 && (e * x.ln()).abs() <= 40.0 {
+                    worst = worst.max(((got - want) / want).abs());
+                }
+            }
+        }
+        assert!(worst <= POW_FAST_TOLERANCE, "worst relative difference {worst:e}");
+        assert_eq!(pow_fast(3.0, 2.0), 9.0);
+        assert_eq!(pow_fast(0.0, 3.0), 0.0);
     }
 }

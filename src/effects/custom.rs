@@ -44,7 +44,15 @@ impl MakeOperators<f64> for SpecOps {
             Operator::make_bin("min", BinOp { apply: |a: f64, b: f64| a.min(b), prio: 0, is_commutative: false }),
             Operator::make_bin("max", BinOp { apply: |a: f64, b: f64| a.max(b), prio: 0, is_commutative: false }),
             Operator::make_unary("abs", |a: f64| a.abs()),
-            Operator::make_unary("sign", |a: f64| if a > 0.0 { 1.0 } else if a < 0.0 { -1.0 } else { 0.0 }),
+            Operator::make_unary("sign", |a: f64| {
+                if a > 0.0 {
+                    1.0
+                } else if a < 0.0 {
+                    -1.0
+                } else {
+                    0.0
+                }
+            }),
             Operator::make_unary("tanh", |a: f64| a.tanh()),
             Operator::make_unary("exp", |a: f64| a.exp()),
             Operator::make_unary("ln", |a: f64| a.ln()),
@@ -175,7 +183,10 @@ fn tokens(s: &str, base: usize) -> Result<Vec<Token<'_>>, InputError> {
                 '+' | '-' | '*' | '/' | '^' | ',' | ' ' | '\t' => {}
                 _ => {
                     let ch = s[i..].chars().next().unwrap_or('?');
-                    return Err(err(base + i, format!("the character '{ch}' is not allowed (use numbers, names, + - * / ^, parentheses and commas)")));
+                    return Err(err(
+                        base + i,
+                        format!("the character '{ch}' is not allowed (use numbers, names, + - * / ^, parentheses and commas)"),
+                    ));
                 }
             }
             i += 1;
@@ -316,7 +327,8 @@ fn parse(text: &str) -> Result<CustomEffect, InputError> {
         sources,
         expr,
     };
-    e.check_influence(&start).map_err(|p| err(expr_at, format!("the force does not depend on the parameter '{p}' (it cannot be fitted)")))?;
+    e.check_influence(&start)
+        .map_err(|p| err(expr_at, format!("the force does not depend on the parameter '{p}' (it cannot be fitted)")))?;
     // Linear parameters get start 0 (the least-squares solve does not need one), others 1.
     let lin = e.detect_linear(&start);
     e.start = start.iter().zip(&lin).map(|(s, l)| s.unwrap_or(if *l { 0.0 } else { 1.0 })).collect();

@@ -169,7 +169,18 @@ pub trait Effect: Sync + Send {
     /// its own `force` directly, so the law is inlined (per-sample trait calls were ~30 % of
     /// a wasm diagnosis). The same bits as calling `force` per sample.
     #[allow(clippy::too_many_arguments)]
-    fn add_force_series(&self, p: &[f64], cx: &Ctx, state: Option<&[f64]>, t: &[f64], x: &[f64], v: &[f64], a: &[f64], freq: f64, out: &mut [f64]) {
+    fn add_force_series(
+        &self,
+        p: &[f64],
+        cx: &Ctx,
+        state: Option<&[f64]>,
+        t: &[f64],
+        x: &[f64],
+        v: &[f64],
+        a: &[f64],
+        freq: f64,
+        out: &mut [f64],
+    ) {
         let n = out.len().min(t.len()).min(x.len()).min(v.len()).min(a.len());
         let t0 = t.first().copied().unwrap_or(0.0);
         for i in 0..n {
@@ -815,7 +826,9 @@ impl Model {
                 let plan = self.device_plan(params, &states);
                 plan.add_force_series(t, x, v, a, test.freq, out);
                 // Between samples the device law is evaluated where ẋ reverses (friction steps).
-                self.apply_lag_resolved(params, t, v, out, &mut |i, s| plan.force(&kinematics_between(t, x, v, a, i, s, t[0], test.freq), i));
+                self.apply_lag_resolved(params, t, v, out, &mut |i, s| {
+                    plan.force(&kinematics_between(t, x, v, a, i, s, t[0], test.freq), i)
+                });
             }
             Some((conn, o)) => {
                 let cp = &params[o..o + conn.info().params.len()];
@@ -831,7 +844,15 @@ impl Model {
 
     /// The first sample of a test where the force at `params` is not finite (a custom
     /// expression dividing by zero, ln of a negative number, …): (time, x, v, a).
-    pub fn first_non_finite(&self, params: &[f64], test: &TestInfo, t: &[f64], x: &[f64], v: &[f64], a: &[f64]) -> Option<(f64, f64, f64, f64)> {
+    pub fn first_non_finite(
+        &self,
+        params: &[f64],
+        test: &TestInfo,
+        t: &[f64],
+        x: &[f64],
+        v: &[f64],
+        a: &[f64],
+    ) -> Option<(f64, f64, f64, f64)> {
         let mut out = vec![0.0; t.len()];
         self.force_series(params, test, t, x, v, a, &mut out);
         out.iter().position(|f| !f.is_finite()).map(|i| (t[i] - t[0], x[i], v[i], a[i]))
@@ -886,7 +907,8 @@ pub fn lowpass_in_time_resolved(t: &[f64], f: &mut [f64], tau: f64, inner: &mut 
 pub fn kinematics_between(t: &[f64], x: &[f64], v: &[f64], a: &[f64], i: usize, s: f64, t0: f64, freq: f64) -> Kinematics {
     let h = t[i] - t[i - 1];
     let (s2, s3) = (s * s, s * s * s);
-    let xs = (2.0 * s3 - 3.0 * s2 + 1.0) * x[i - 1] + (s3 - 2.0 * s2 + s) * h * v[i - 1] + (3.0 * s2 - 2.0 * s3) * x[i] + (s3 - s2) * h * v[i];
+    let xs =
+        (2.0 * s3 - 3.0 * s2 + 1.0) * x[i - 1] + (s3 - 2.0 * s2 + s) * h * v[i - 1] + (3.0 * s2 - 2.0 * s3) * x[i] + (s3 - s2) * h * v[i];
     Kinematics { t: t[i - 1] + s * h - t0, x: xs, v: v[i - 1] + s * (v[i] - v[i - 1]), a: a[i - 1] + s * (a[i] - a[i - 1]), f: freq }
 }
 
@@ -973,7 +995,9 @@ fn simulate_connection(
     let n = t.len();
     // Device force G (inertia left out) at sample i with link deflection e and rate u.
     let plan = m.device_plan(params, states);
-    let g = |i: usize, tr: f64, xa: f64, va: f64, e: f64, u: f64| plan.force(&Kinematics { t: tr, x: xa - e, v: va - u, a: 0.0, f: test.freq }, i);
+    let g = |i: usize, tr: f64, xa: f64, va: f64, e: f64, u: f64| {
+        plan.force(&Kinematics { t: tr, x: xa - e, v: va - u, a: 0.0, f: test.freq }, i)
+    };
     let gs = |i: usize, e: f64, u: f64| g(i, t[i] - t[0], x[i], v[i], e, u);
     let unit = Kinematics { t: 0.0, x: x[0], v: v[0], a: 1.0, f: test.freq };
     let mass = (plan.force(&unit, 0) - gs(0, 0.0, 0.0)).max(0.0);

@@ -19,8 +19,8 @@ use super::plots::{equivalent, Equivalent};
 use super::verdict::{self, Check, Signature};
 use super::{check_prepared, merge_start, solve_from_prior, Campaign, FitReport};
 use crate::effects::{self, Model};
-use crate::InputError;
 use crate::inerter::Geometry;
+use crate::InputError;
 use serde::{Deserialize, Serialize};
 
 pub const BIC_STRONG: f64 = 10.0;
@@ -156,7 +156,12 @@ impl DiagnosisBase {
     }
 
     /// [`DiagnosisBase::new`] on tests already prepared ([`fit::prepare`] of the campaign).
-    pub fn from_prepared(tests: Vec<Prepared>, model: &Model, geometry: Option<&Geometry>, progress: &mut dyn FnMut(f64, &str)) -> DiagnosisBase {
+    pub fn from_prepared(
+        tests: Vec<Prepared>,
+        model: &Model,
+        geometry: Option<&Geometry>,
+        progress: &mut dyn FnMut(f64, &str),
+    ) -> DiagnosisBase {
         let model = with_geometry(model, geometry);
         progress(0.05, "fitting the current model");
         let sol = solve_from_prior(&model, &tests);
@@ -201,6 +206,20 @@ impl DiagnosisBase {
     /// Effects tried on top of the model (library and custom), in the order [`assemble`] expects.
     pub fn candidates(&self) -> Vec<&'static str> {
         candidates_for(&self.model)
+    }
+
+    /// Stage 2's tasks in the order a pool should hand them out, one at a time, the slowest
+    /// first (so its workers stay busy to the end): Some(i), candidate i of
+    /// [`DiagnosisBase::candidates`]; None, the residual's signature (only when
+    /// [`DiagnosisBase::needs_signature`]). Links first, whose fits integrate the link at every
+    /// evaluation (5–30× a device law's on mystery-a), then the signature, then the others, each
+    /// group in library order.
+    pub fn stage2_order(&self) -> Vec<Option<usize>> {
+        let ids = self.candidates();
+        let is_link = |id: &str| self.model.with(id).effects().iter().any(|e| e.info().id == id && e.law() == crate::effects::Law::Link);
+        let (links, rest): (Vec<usize>, Vec<usize>) = (0..ids.len()).partition(|&i| is_link(ids[i]));
+        let signature = self.needs_signature().then_some(None);
+        links.into_iter().map(Some).chain(signature).chain(rest.into_iter().map(Some)).collect()
     }
 
     /// Stage 2: the model plus candidate `id` fitted and judged against the base.
@@ -311,7 +330,12 @@ fn run(base: DiagnosisBase, progress: &mut dyn FnMut(f64, &str)) -> Diagnosis {
 /// Stage 3: ranks the evaluated candidates (in [`DiagnosisBase::candidates`] order), finds the
 /// pairs the data cannot separate, reads the residual's signature and states the verdict.
 /// `signature`: [`DiagnosisBase::signature`] (computed anywhere, as the candidates are).
-pub fn assemble(base: DiagnosisBase, mut cands: Vec<Candidate>, signature: Option<Signature>, progress: &mut dyn FnMut(f64, &str)) -> Diagnosis {
+pub fn assemble(
+    base: DiagnosisBase,
+    mut cands: Vec<Candidate>,
+    signature: Option<Signature>,
+    progress: &mut dyn FnMut(f64, &str),
+) -> Diagnosis {
     let DiagnosisBase { model, tests, fit: base, forces: base_f, checks: base_checks, equivalent: base_eq } = base;
     let base_adequate = base_checks.iter().all(|c| c.pass);
     // An effect whose fitted law is another's (backlash with no gap is a series spring): the

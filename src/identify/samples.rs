@@ -62,7 +62,13 @@ const RECIPES: &[Recipe] = &[
         note: "an oil that thins fast as it heats (β exaggerated ~10× so it shows in short tests)",
         seed: 16,
     },
-    Recipe { name: "mystery-g", hidden: Some("backlash"), params: &[("delta", 3e-4), ("k_bl", 1e8), ("zeta_bl", 0.3)], note: "a loose rod end", seed: 17 },
+    Recipe {
+        name: "mystery-g",
+        hidden: Some("backlash"),
+        params: &[("delta", 3e-4), ("k_bl", 1e8), ("zeta_bl", 0.3)],
+        note: "a loose rod end",
+        seed: 17,
+    },
     Recipe { name: "mystery-h", hidden: Some("dean"), params: &[("k_de", 0.5)], note: "curved-channel secondary flow", seed: 18 },
 ];
 

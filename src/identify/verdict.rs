@@ -137,7 +137,12 @@ const MEDIAN_CHI2_1: f64 = 0.454_936_4;
 
 /// Cubic Lagrange weights at u ∈ [0, 1) on the nodes −1, 0, 1, 2.
 pub(crate) fn lagrange4(u: f64) -> [f64; 4] {
-    [-u * (u - 1.0) * (u - 2.0) / 6.0, (u + 1.0) * (u - 1.0) * (u - 2.0) / 2.0, -(u + 1.0) * u * (u - 2.0) / 2.0, (u + 1.0) * u * (u - 1.0) / 6.0]
+    [
+        -u * (u - 1.0) * (u - 2.0) / 6.0,
+        (u + 1.0) * (u - 1.0) * (u - 2.0) / 2.0,
+        -(u + 1.0) * u * (u - 2.0) / 2.0,
+        (u + 1.0) * u * (u - 1.0) / 6.0,
+    ]
 }
 
 /// Cycle differences of residual `r` (on `s.full`): d_i = r_i − r(t_i + k·T), the later value
@@ -186,7 +191,11 @@ pub fn cycle_differences(s: &Prepared, r: &[f64]) -> Option<(f64, Vec<f64>, usiz
 
 /// Residuals of each test on its `full` grid, zero where the sample is not used.
 pub fn residuals(tests: &[Prepared], forces: &[Vec<f64>]) -> Vec<Vec<f64>> {
-    tests.iter().zip(forces).map(|(s, f)| (0..s.full.len()).map(|i| if s.full.w[i] > 0.0 { s.full.f[i] - f[i] } else { 0.0 }).collect()).collect()
+    tests
+        .iter()
+        .zip(forces)
+        .map(|(s, f)| (0..s.full.len()).map(|i| if s.full.w[i] > 0.0 { s.full.f[i] - f[i] } else { 0.0 }).collect())
+        .collect()
 }
 
 fn sum_sq_force(s: &Prepared) -> f64 {
@@ -378,7 +387,8 @@ fn line_power(s: &Prepared, r: &[f64], f: f64, uniform: bool) -> f64 {
 /// `uniform`: per test, whether `full.t` is on one grid ([`crate::numerics::is_uniform`]).
 fn fixed_line(tests: &[Prepared], res: &[Vec<f64>], uniform: &[bool]) -> Option<(f64, f64)> {
     let max_f = tests.iter().map(|s| s.rate / 2.5).fold(f64::INFINITY, f64::min).min(400.0);
-    let durations: Vec<f64> = tests.iter().map(|s| s.full.t.last().copied().unwrap_or(0.0) - s.full.t.first().copied().unwrap_or(0.0)).collect();
+    let durations: Vec<f64> =
+        tests.iter().map(|s| s.full.t.last().copied().unwrap_or(0.0) - s.full.t.first().copied().unwrap_or(0.0)).collect();
     let resolution = 1.0 / durations.iter().cloned().fold(f64::INFINITY, f64::min).max(0.1);
     let step = (resolution / 2.0).max(0.05);
     // Per test: samples used and residual variance (the same at every frequency).
@@ -536,7 +546,8 @@ pub fn signature(tests: &[Prepared], res: &[Vec<f64>], floor: &NoiseFloor, model
         let (share, odd, even) = binned(&u[col], &z, ratio);
         follows.push(Follows { variable: name.into(), share, parity: Some(parity(odd, even)) });
     }
-    let t_share = per_test_share(res, |k, i| tests[k].full.t[i] - 0.5 * (tests[k].full.t[0] + tests[k].full.t[tests[k].full.len() - 1]), tests);
+    let t_share =
+        per_test_share(res, |k, i| tests[k].full.t[i] - 0.5 * (tests[k].full.t[0] + tests[k].full.t[tests[k].full.len() - 1]), tests);
     follows.push(Follows { variable: "t".into(), share: t_share, parity: None });
     let c_share = per_test_share(res, |_, _| 1.0, tests);
     follows.push(Follows { variable: "test".into(), share: c_share, parity: None });
@@ -636,7 +647,20 @@ fn describe(follows: &[Follows], line: Option<f64>, tf: f64, ts: f64) -> (String
 /// Generic probe terms (SPEC expression syntax) for the sparse regression.
 fn probe_terms(line: Option<f64>) -> Vec<String> {
     let mut t: Vec<String> = [
-        "x", "x^3", "x*abs(x)", "x^2", "abs(x)", "v^3", "abs(v)", "v^2", "x*v", "abs(x)*v", "x^2*sign(v)", "abs(x)*sign(v)", "a*abs(x)", "t",
+        "x",
+        "x^3",
+        "x*abs(x)",
+        "x^2",
+        "abs(x)",
+        "v^3",
+        "abs(v)",
+        "v^2",
+        "x*v",
+        "abs(x)*v",
+        "x^2*sign(v)",
+        "abs(x)*sign(v)",
+        "a*abs(x)",
+        "t",
         "t*v",
     ]
     .iter()
@@ -651,7 +675,15 @@ fn probe_terms(line: Option<f64>) -> Vec<String> {
 }
 
 fn probe_value(term: &str, x: f64, v: f64, a: f64, t: f64) -> f64 {
-    let sg = |u: f64| if u > 0.0 { 1.0 } else if u < 0.0 { -1.0 } else { 0.0 };
+    let sg = |u: f64| {
+        if u > 0.0 {
+            1.0
+        } else if u < 0.0 {
+            -1.0
+        } else {
+            0.0
+        }
+    };
     match term {
         "x" => x,
         "x^3" => x * x * x,
@@ -766,7 +798,8 @@ pub fn propose(tests: &[Prepared], res: &[Vec<f64>], line: Option<f64>, taken: &
             counts[j] += 1;
         }
     }
-    let stable: Vec<(usize, f64)> = full.into_iter().filter(|(j, _)| counts[*j] as f64 >= PROBE_STABILITY * PROBE_BOOTSTRAP as f64).collect();
+    let stable: Vec<(usize, f64)> =
+        full.into_iter().filter(|(j, _)| counts[*j] as f64 >= PROBE_STABILITY * PROBE_BOOTSTRAP as f64).collect();
     if stable.is_empty() {
         return None;
     }

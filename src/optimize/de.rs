@@ -3,8 +3,8 @@
 //! one-to-one survival of the trial against its target under Deb's rules (ties go to the
 //! trial). A mutant variable outside its bounds is put at a random point between x_r1 and
 //! the violated bound.
-use super::{better, deb_cmp, random_design, Bound, Evaluation, Solver};
 use super::SolverRng;
+use super::{better, deb_cmp, random_design, Bound, Evaluation, Solver};
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 

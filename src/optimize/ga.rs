@@ -1,8 +1,9 @@
 //! Baseline: a real-coded GA (Deb & Agrawal 1995; Deb 2000). Binary tournament under Deb's
 //! feasibility rules, simulated binary crossover (SBX, bounded form) and polynomial mutation,
 //! (μ + λ) survival: parents and `pop` offspring compete, the best `pop` survive (elitist).
-use super::{deb_cmp, random_design, Bound, Evaluation, Solver};
 use super::SolverRng;
+use super::{deb_cmp, random_design, Bound, Evaluation, Solver};
+use crate::numerics::pow_fast;
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 
@@ -76,11 +77,11 @@ impl RealGa {
         let eta = self.s.eta_c;
         let u: f64 = self.rng.random();
         let betaq = |beta: f64| {
-            let alpha = 2.0 - beta.powf(-(eta + 1.0));
+            let alpha = 2.0 - pow_fast(beta, -(eta + 1.0));
             if u <= 1.0 / alpha {
-                (u * alpha).powf(1.0 / (eta + 1.0))
+                pow_fast(u * alpha, 1.0 / (eta + 1.0))
             } else {
-                (1.0 / (2.0 - u * alpha)).powf(1.0 / (eta + 1.0))
+                pow_fast(1.0 / (2.0 - u * alpha), 1.0 / (eta + 1.0))
             }
         };
         let b1 = betaq(1.0 + 2.0 * (y1 - lo) / (y2 - y1));
@@ -100,9 +101,9 @@ impl RealGa {
         let u: f64 = self.rng.random();
         let m = self.s.eta_m + 1.0;
         let dq = if u < 0.5 {
-            (2.0 * u + (1.0 - 2.0 * u) * (1.0 - d1).powf(m)).powf(1.0 / m) - 1.0
+            pow_fast(2.0 * u + (1.0 - 2.0 * u) * pow_fast(1.0 - d1, m), 1.0 / m) - 1.0
         } else {
-            1.0 - (2.0 * (1.0 - u) + 2.0 * (u - 0.5) * (1.0 - d2).powf(m)).powf(1.0 / m)
+            1.0 - pow_fast(2.0 * (1.0 - u) + 2.0 * (u - 0.5) * pow_fast(1.0 - d2, m), 1.0 / m)
         };
         (y + dq * (hi - lo)).clamp(lo, hi)
     }

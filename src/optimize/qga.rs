@@ -31,8 +31,8 @@
 //! angle and hence β²; the quadrant rule flips it elsewhere so the direction in probability is
 //! the same everywhere (tested in `tests`). The QGA repeats many bit strings as it converges;
 //! the [`Runner`](super::Runner)'s cache answers those.
-use super::{better, Bound, Evaluation, Solver};
 use super::SolverRng;
+use super::{better, Bound, Evaluation, Solver};
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;

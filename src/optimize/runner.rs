@@ -3,8 +3,8 @@
 //! runner drives serial, threaded (rayon) and Web-Worker-pool evaluation.
 use super::{deb_cmp, Evaluation, Problem, Solver};
 use crate::InputError;
-use serde::{Deserialize, Serialize};
 use rustc_hash::FxHashMap as HashMap;
+use serde::{Deserialize, Serialize};
 
 /// Reported once per generation (CLI prints it, the worker posts it).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

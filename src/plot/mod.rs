@@ -287,7 +287,11 @@ impl<DB: DrawingBackend> Texts<'_, DB> {
 
 /// Clears the canvas and draws the title (one or two lines, centred): the texts, the size in
 /// pixels and the height used.
-fn begin<'a, DB: DrawingBackend>(root: &'a DrawingArea<DB, Shift>, scale: f64, title: &str) -> Result<(Texts<'a, DB>, i32, i32, i32), String> {
+fn begin<'a, DB: DrawingBackend>(
+    root: &'a DrawingArea<DB, Shift>,
+    scale: f64,
+    title: &str,
+) -> Result<(Texts<'a, DB>, i32, i32, i32), String> {
     let tx = Texts { root, scale: scale.max(0.5) };
     let (w, h) = root.dim_in_pixel();
     let (w, h) = (w as i32, h as i32);
@@ -492,8 +496,7 @@ fn layout<DB: DrawingBackend>(tx: &Texts<DB>, chart: &Chart, w: i32, h: i32, y: 
     if right - left < px(60.0) {
         return Err(format!("a {w}×{h} px canvas is too narrow for this chart"));
     }
-    let frame =
-        Frame { left, top, right, bottom, x: (x0, x1), y: (y0, y1), x_log: chart.x_log, y_log: chart.y_log, legend: None };
+    let frame = Frame { left, top, right, bottom, x: (x0, x1), y: (y0, y1), x_log: chart.x_log, y_log: chart.y_log, legend: None };
     Ok(Layout { frame, yt, y_label, top_of_ylabel, x_desc_top })
 }
 

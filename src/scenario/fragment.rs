@@ -70,7 +70,6 @@ impl Scenario {
     }
 }
 
-
 fn shorten(s: &str) -> String {
     let mut t: String = s.chars().take(40).collect();
     if s.chars().count() > 40 {

@@ -203,7 +203,8 @@ impl Default for OptimizeScenario {
 
 impl OptimizeScenario {
     pub fn settings(&self) -> Result<crate::optimize::OptimizeSettings, crate::InputError> {
-        let s = crate::optimize::OptimizeSettings { algo: self.algo, pop: self.pop, gens: self.gens, seed: self.seed, ..Default::default() };
+        let s =
+            crate::optimize::OptimizeSettings { algo: self.algo, pop: self.pop, gens: self.gens, seed: self.seed, ..Default::default() };
         s.validate()?;
         if self.recheck > 100 {
             return Err(crate::InputError::new("recheck", "at most 100 fresh roads"));

@@ -3,10 +3,13 @@
 use crate::bench::BenchTest;
 use crate::car::{self, audit::Audit, CarMetrics, InerterLaw, Limits, Psd, SuspensionDesign};
 use crate::effects::Model;
+use crate::identify::{
+    self, diagnose::DiagnosisBase, fit::Prepared, samples::SampleInfo, verdict::Signature, Campaign, Candidate, Diagnosis, DiagnosticPlots,
+    FitReport,
+};
+use crate::inerter::{ChannelFlow, Derived, Geometry};
 use crate::optimize::car_problem::{self, CarOptimization, CarProblem};
 use crate::optimize::{Evaluation, OptResult, Problem};
-use crate::identify::{self, diagnose::DiagnosisBase, fit::Prepared, samples::SampleInfo, verdict::Signature, Campaign, Candidate, DiagnosticPlots, Diagnosis, FitReport};
-use crate::inerter::{ChannelFlow, Derived, Geometry};
 use crate::scenario::{CarSettings, Scenario};
 use crate::InputError;
 use serde::{Deserialize, Serialize};
@@ -18,16 +21,34 @@ use crate::identify::PLOT_MAX_POINTS;
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum Request {
     /// Designer: b, C1, C2 and the flow numbers at the bench test's peak speed.
-    Geometry { id: u32, geometry: Geometry, test: BenchTest },
+    Geometry {
+        id: u32,
+        geometry: Geometry,
+        test: BenchTest,
+    },
     /// Bench: simulate one test with the ideal (inertance only) and the chosen model.
-    Bench { id: u32, scenario: Scenario },
+    Bench {
+        id: u32,
+        scenario: Scenario,
+    },
     /// Measurements: add CSV files (name, text); each is parsed on its own, a bad one is
     /// reported and the others stay loaded.
-    MeasureFiles { id: u32, files: Vec<(String, String)> },
+    MeasureFiles {
+        id: u32,
+        files: Vec<(String, String)>,
+    },
     /// Measurements: replace the loaded tests by a built-in synthetic sample campaign.
-    MeasureSample { id: u32, name: String },
-    MeasureRemove { id: u32, file: String },
-    MeasureClear { id: u32 },
+    MeasureSample {
+        id: u32,
+        name: String,
+    },
+    MeasureRemove {
+        id: u32,
+        file: String,
+    },
+    MeasureClear {
+        id: u32,
+    },
     /// Fit `effects` to the loaded tests (geometry gives the prior).
     /// `customs`: the user's own effects (`NAME=EXPR`), which `effects` may name.
     Fit {
@@ -48,16 +69,36 @@ pub enum Request {
     /// Suspension: the car with the chosen inerter and design, beside the ideal inerter with
     /// the same design and the nonlinear inerter with Table 3's design (Table 4's columns).
     /// `identified` is the measurement section's fitted model (effects, params by name).
-    Car { id: u32, settings: CarSettings, identified: Option<IdentifiedInerter> },
+    Car {
+        id: u32,
+        settings: CarSettings,
+        identified: Option<IdentifiedInerter>,
+    },
     /// Suspension: Table 4 beside the lab over several road seeds, on the settings' road.
-    CarAudit { id: u32, settings: CarSettings, seeds: Vec<u64> },
+    CarAudit {
+        id: u32,
+        settings: CarSettings,
+        seeds: Vec<u64>,
+    },
     /// Optimiser (pool worker): evaluate designs x = [k1, k2, c] of eq. 24 on the settings' road
     /// against the initial design. The worker keeps the problem (road, A0, B0, C0) between calls
     /// of the same `run`.
-    Evaluate { id: u32, run: u32, settings: CarSettings, identified: Option<IdentifiedInerter>, xs: Vec<Vec<f64>> },
+    Evaluate {
+        id: u32,
+        run: u32,
+        settings: CarSettings,
+        identified: Option<IdentifiedInerter>,
+        xs: Vec<Vec<f64>>,
+    },
     /// Optimiser: the finished run's summary (best design's metrics, Table 3 beside it, the
     /// re-check on `recheck` fresh roads).
-    OptimizeSummary { id: u32, settings: CarSettings, identified: Option<IdentifiedInerter>, result: OptResult, recheck: usize },
+    OptimizeSummary {
+        id: u32,
+        settings: CarSettings,
+        identified: Option<IdentifiedInerter>,
+        result: OptResult,
+        recheck: usize,
+    },
 }
 
 pub use crate::run::IdentifiedInerter;
@@ -158,7 +199,11 @@ pub fn handle_pool(state: &mut WorkerState, req: PoolRequest) -> Option<PoolAnsw
                 state.pool_base = None;
             }
             if state.campaign_version != version {
-                return Some(PoolAnswer::Failed { job, index, error: InputError::new("diagnose", "the pool worker holds another campaign") });
+                return Some(PoolAnswer::Failed {
+                    job,
+                    index,
+                    error: InputError::new("diagnose", "the pool worker holds another campaign"),
+                });
             }
             if state.pool_base.as_ref().map(|(j, _)| *j) != Some(job) {
                 let model = match Model::parse_with(&effects, &customs) {
@@ -189,17 +234,22 @@ pub struct SpreadDiagnosis {
     geometry: Geometry,
     base: DiagnosisBase,
     ids: Vec<&'static str>,
+    /// The tasks in the order they are handed out ([`DiagnosisBase::stage2_order`]).
+    order: Vec<Option<usize>>,
     slots: Vec<Option<Candidate>>,
     /// The residual's signature: None while out, Some(None) when the model needs none.
     signature: Option<Option<Signature>>,
-    /// Whether the signature is a task (handed out first).
-    signature_task: bool,
     handed: usize,
 }
 
 impl SpreadDiagnosis {
     /// Stage 1 of a `Request::Diagnose`; Err is the page's answer (bad input).
-    pub fn start(state: &mut WorkerState, req: Request, job: u32, progress: &mut dyn FnMut(f64, &str)) -> Result<SpreadDiagnosis, Response> {
+    pub fn start(
+        state: &mut WorkerState,
+        req: Request,
+        job: u32,
+        progress: &mut dyn FnMut(f64, &str),
+    ) -> Result<SpreadDiagnosis, Response> {
         let Request::Diagnose { id, effects, customs, geometry } = req else {
             return Err(Response::Error { id: req.id(), error: InputError::new("diagnose", "not a diagnosis request") });
         };
@@ -212,20 +262,18 @@ impl SpreadDiagnosis {
         let ids = base.candidates();
         let slots = vec![None; ids.len()];
         // An adequate model reads no signature (nothing to hand out).
-        let signature_task = base.needs_signature();
-        let signature = (!signature_task).then_some(None);
-        Ok(SpreadDiagnosis { id, job, effects, customs, geometry, base, ids, slots, signature, signature_task, handed: 0 })
+        let signature = (!base.needs_signature()).then_some(None);
+        let order = base.stage2_order();
+        Ok(SpreadDiagnosis { id, job, effects, customs, geometry, base, ids, order, slots, signature, handed: 0 })
     }
 
-    /// The next task to hand out (the signature first: it takes as long as a slow candidate),
-    /// with the campaign if that worker lacks `version`.
+    /// The next task to hand out, with the campaign if that worker lacks `version`.
     pub fn next_request(&mut self, campaign: Option<&Campaign>, version: u32) -> Option<PoolRequest> {
-        let sig = usize::from(self.signature_task);
-        if self.handed >= self.ids.len() + sig {
-            return None;
-        }
-        let (index, candidate) =
-            if self.handed < sig { (self.ids.len(), None) } else { (self.handed - sig, Some(self.ids[self.handed - sig].to_string())) };
+        let task = *self.order.get(self.handed)?;
+        let (index, candidate) = match task {
+            Some(i) => (i, Some(self.ids[i].to_string())),
+            None => (self.ids.len(), None),
+        };
         self.handed += 1;
         Some(PoolRequest::DiagnoseCandidate {
             job: self.job,
@@ -287,18 +335,58 @@ pub struct TestSummary {
 pub enum Response {
     /// The worker's wasm is initialised; messages sent before this are lost.
     Ready,
-    Progress { id: u32, fraction: f64, message: String },
-    Error { id: u32, error: InputError },
-    Geometry { id: u32, derived: Derived, flow: ChannelFlow },
-    Bench { id: u32, result: BenchResult },
+    Progress {
+        id: u32,
+        fraction: f64,
+        message: String,
+    },
+    Error {
+        id: u32,
+        error: InputError,
+    },
+    Geometry {
+        id: u32,
+        derived: Derived,
+        flow: ChannelFlow,
+    },
+    Bench {
+        id: u32,
+        result: BenchResult,
+    },
     /// The loaded tests after a measurement request, and the files refused.
-    Campaign { id: u32, tests: Vec<TestSummary>, errors: Vec<InputError>, sample: Option<SampleInfo> },
-    Fit { id: u32, report: FitReport, plots: DiagnosticPlots },
-    Diagnosis { id: u32, diagnosis: Diagnosis, plots: DiagnosticPlots },
-    Car { id: u32, result: CarResult },
-    CarAudit { id: u32, audit: Audit },
-    Evaluations { id: u32, run: u32, evals: Vec<Evaluation> },
-    Optimization { id: u32, summary: CarOptimization },
+    Campaign {
+        id: u32,
+        tests: Vec<TestSummary>,
+        errors: Vec<InputError>,
+        sample: Option<SampleInfo>,
+    },
+    Fit {
+        id: u32,
+        report: FitReport,
+        plots: DiagnosticPlots,
+    },
+    Diagnosis {
+        id: u32,
+        diagnosis: Diagnosis,
+        plots: DiagnosticPlots,
+    },
+    Car {
+        id: u32,
+        result: CarResult,
+    },
+    CarAudit {
+        id: u32,
+        audit: Audit,
+    },
+    Evaluations {
+        id: u32,
+        run: u32,
+        evals: Vec<Evaluation>,
+    },
+    Optimization {
+        id: u32,
+        summary: CarOptimization,
+    },
 }
 
 /// One configuration of the car run, decimated for plotting.
@@ -413,10 +501,9 @@ pub fn handle(state: &mut WorkerState, req: Request, progress: &mut dyn FnMut(f6
             Err(error) => Response::Error { id, error },
         },
         Request::CarAudit { id, settings, seeds } => {
-            let audit = settings
-                .car_scenario(InerterLaw::paper())
-                .map_err(car::CarError::from)
-                .and_then(|base| car::audit::paper_audit(&base, &seeds, &mut |f| progress(f, "running Table 4's three configurations over the seeds")));
+            let audit = settings.car_scenario(InerterLaw::paper()).map_err(car::CarError::from).and_then(|base| {
+                car::audit::paper_audit(&base, &seeds, &mut |f| progress(f, "running Table 4's three configurations over the seeds"))
+            });
             match audit {
                 Ok(audit) => Response::CarAudit { id, audit },
                 Err(e) => Response::Error { id, error: InputError::new("car", e.to_string()) },
@@ -501,7 +588,11 @@ fn run_bench(s: &Scenario, progress: &mut dyn FnMut(f64, &str)) -> Result<BenchR
     })
 }
 
-fn run_car(settings: &CarSettings, identified: Option<&IdentifiedInerter>, progress: &mut dyn FnMut(f64, &str)) -> Result<CarResult, InputError> {
+fn run_car(
+    settings: &CarSettings,
+    identified: Option<&IdentifiedInerter>,
+    progress: &mut dyn FnMut(f64, &str),
+) -> Result<CarResult, InputError> {
     let (runs, limits) = crate::run::car(settings, identified, progress)?;
     let columns = runs
         .into_iter()

@@ -6,11 +6,11 @@
 //! `Response::Diagnosis` the single-thread path gives. Without a pool it runs [`handle`].
 //! The page starts the pool workers and relays the messages both ways
 //! ([`crate::web::page::workers::DiagnosisPool`]): this worker starts no worker itself.
+use super::page::workers::{field, relay, wrap};
 use super::protocol::{handle, handle_pool, to_js, PoolAnswer, PoolRequest, Request, Response, SpreadDiagnosis, WorkerState};
 use serde::Deserialize;
 use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
-use super::page::workers::{field, relay, wrap};
 use web_sys::{DedicatedWorkerGlobalScope, MessageEvent};
 
 fn scope() -> DedicatedWorkerGlobalScope {

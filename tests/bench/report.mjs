@@ -10,6 +10,8 @@ import path from 'node:path';
 const dir = process.argv[2];
 const read = (f) => (existsSync(path.join(dir, f)) ? JSON.parse(readFileSync(path.join(dir, f), 'utf8')) : null);
 const native = read('native.json');
+// The same workloads natively on one thread (RAYON_NUM_THREADS=1; only those that use threads).
+const native1 = read('native-1thread.json');
 const node = read('node.json');
 const browser = read('browser.json');
 const e2e = read('native-e2e.json');
@@ -24,8 +26,11 @@ const workloads = (native?.results ?? []).map((n) => {
   const c = find(browser?.chromium, n.name);
   const side = (r) => (r ? { per_second: r.per_second, seconds: r.seconds, count: r.count, checksum: r.checksum,
     ratio: n.per_second / r.per_second, checksum_agrees: agree(n.checksum, r.checksum) } : null);
+  const one = find(native1, n.name);
   return { name: n.name, unit: n.unit, native: { per_second: n.per_second, seconds: n.seconds, count: n.count, checksum: n.checksum },
-    node: side(w), chromium: side(c) };
+    node: side(w), chromium: side(c),
+    ...(one ? { native_one_thread: { per_second: one.per_second, seconds: one.seconds, checksum_agrees: agree(n.checksum, one.checksum),
+      ratio_node: w ? one.per_second / w.per_second : null, ratio_chromium: c ? one.per_second / c.per_second : null } } : {}) };
 });
 const wall = (what) => {
   const p = browser?.page?.[what];
@@ -52,6 +57,8 @@ if (process.argv.includes('--json')) {
   console.log(`${'workload'.padEnd(54)} ${'native'.padStart(9)} ${'node'.padStart(9)} ${'chromium'.padStart(9)} ${'n/node'.padStart(7)} ${'n/chr'.padStart(7)}`);
   for (const w of workloads) {
     console.log(`${w.name.padEnd(54)} ${e(w.native.per_second).padStart(9)} ${e(w.node?.per_second).padStart(9)} ${e(w.chromium?.per_second).padStart(9)} ${(r(w.node?.ratio) + ok(w.node)).padStart(7)} ${(r(w.chromium?.ratio) + ok(w.chromium)).padStart(7)}`);
+    const o = w.native_one_thread;
+    if (o) console.log(`${'  the same, native on one thread'.padEnd(54)} ${e(o.per_second).padStart(9)} ${''.padStart(9)} ${''.padStart(9)} ${(r(o.ratio_node) + (o.checksum_agrees ? '' : ' ≠')).padStart(7)} ${r(o.ratio_chromium).padStart(7)}`);
   }
   for (const [k, v] of Object.entries(out.page)) {
     if (v) console.log(`${('page ' + k + (k === 'optimisation' ? ` ${v.pop}x${v.gens}` : ' of mystery-a') + ' (wall, s)').padEnd(54)} ${(v.native_s?.toFixed(2) ?? '—').padStart(9)} ${''.padStart(9)} ${(v.page_s?.toFixed(2) ?? '—').padStart(9)} ${''.padStart(7)} ${r(v.ratio).padStart(7)}  (page/native)`);

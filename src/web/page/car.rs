@@ -129,9 +129,7 @@ fn on_change() {
 }
 
 fn identified() -> Option<IdentifiedInerter> {
-    with_app(|app| {
-        app.measure.report.as_ref().map(IdentifiedInerter::from_fit)
-    })
+    with_app(|app| app.measure.report.as_ref().map(IdentifiedInerter::from_fit))
 }
 
 pub fn run() {

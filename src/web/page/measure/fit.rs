@@ -262,9 +262,10 @@ pub(super) fn show_customs() {
         let _ = label.append_child(&dom::element("code", &text));
         let _ = li.append_child(&label);
         let params: Vec<String> = with_app(|app| {
-            app.measure.report.as_ref().map(|r| {
-                r.params.iter().filter(|p| p.effect == name).map(|p| format!("{} = {}", p.name, sig(p.value))).collect()
-            })
+            app.measure
+                .report
+                .as_ref()
+                .map(|r| r.params.iter().filter(|p| p.effect == name).map(|p| format!("{} = {}", p.name, sig(p.value))).collect())
         })
         .unwrap_or_default();
         if !params.is_empty() {

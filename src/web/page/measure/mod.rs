@@ -205,7 +205,8 @@ fn load_sample(name: &str) {
 }
 
 fn on_effects_changed() {
-    let customs: Vec<&'static str> = current_customs().iter().filter_map(|c| crate::effects::custom::define(c).ok()).map(|e| e.info().id).collect();
+    let customs: Vec<&'static str> =
+        current_customs().iter().filter_map(|c| crate::effects::custom::define(c).ok()).map(|e| e.info().id).collect();
     let ids: Vec<&str> = addable().into_iter().chain(customs).filter(|id| dom::checked(&format!("measure-eff-{id}"))).collect();
     let effects = normalise(&ids);
     set_model(effects, None);
