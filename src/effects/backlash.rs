@@ -126,7 +126,8 @@ pub fn contact(p: &[f64], e: f64, ed: f64, mass: f64) -> (f64, f64, f64) {
     let (fs, ks) = if n == 1.0 {
         (k * pen, k)
     } else {
-        let r = (pen / P_REF).powf(n - 1.0);
+        // pow_fast: wasm's software powf took 6 % of a diagnosis there (within 1e-13 of it).
+        let r = crate::numerics::pow_fast(pen / P_REF, n - 1.0);
         (k * pen * r, n * k * r)
     };
     // Hunt–Crossley fs·(1 + α·ṗ); the bounded damper |c·ṗ| ≤ fs, so the contact force starts at
