@@ -408,9 +408,7 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
 /// for every campaign: the adequacy property (never "adequate" above the floor) and the
 /// noise floor within ±30 %. If a known gap starts meeting every criterion, the test fails so
 /// that it is taken off this list.
-const KNOWN_GAPS: &[(&str, &str)] = &[
-    ("backlash_hertz", "backlash is named first and its Hertz/Hunt–Crossley law refits 0.464 → 0.0086 (held out 0.024) with the rig's own law found (δ 0.198 mm for 0.2, n_bl 1.52 for 1.5, α_bl 10.2 for 10 s/m); adding friction_transition (the rig's friction reverses over 0.5 mm/s; v_tr 0.486 mm/s is found) takes it to 0.00531 (held out 0.0109), but the second diagnosis does not suggest it: it removes 63 % of the error above the floor and a missing effect must remove 2/3, so the status is unexplained. Left is the link integrator's step at the impacts: sub-steps of 0.125 ms instead of 0.25 ms give 0.00328, 0.0625 ms 0.00306, and the 3 Hz test stays at 32 N rms whatever the step (measured 2026-12-20)"),
-];
+const KNOWN_GAPS: &[(&str, &str)] = &[];
 
 fn hard(f: &str) -> bool {
     f.contains("says adequate") || f.contains("noise_floor") && f.contains("not within")

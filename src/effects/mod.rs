@@ -951,6 +951,8 @@ struct LinkState {
     e: f64,
     u: f64,
     q: f64,
+    /// ü, the rate of u at this state (from the step that reached it; 0 at the start).
+    ud: f64,
 }
 
 /// The deflection at which a link carries force `f` (Newton from `e`, steps ≤ 1 mm), ė = 0.
@@ -1021,24 +1023,10 @@ fn simulate_connection(
     // and by more than SLOPE_REUSE of itself since: Newton needs a slope, not an exact one (its
     // bracket guards it), and away from a reversal the law's slope changes slowly with ẏ.
     let slope = std::cell::Cell::new((f64::NAN, 0.0));
-    // One step of length h from `cur` (the step before it from `prev`, of length hp; hp = 0:
-    // none) to the actuator kinematics (tr from the start, xa, va, aa); the states of sample i.
+    // One implicit solve y⁺ = Y0 + β·ẏ⁺ (for e, ė and q) at the actuator kinematics (tr, xa, va,
+    // aa) of sample i, Newton from `guess`.
     #[allow(clippy::too_many_arguments)]
-    let step = |cur: &LinkState, prev: &LinkState, hp: f64, h: f64, i: usize, tr: f64, xa: f64, va: f64, aa: f64| -> LinkState {
-        // BDF2 (variable step, ratio w = h/hp) where the step resolves the link's resonance,
-        // backward Euler elsewhere (first step, large step changes, stiff links: it damps what
-        // a step cannot resolve instead of ringing): y⁺ = Y0 + β·ẏ⁺ for e, ė and q.
-        let bdf2 = omega * h < LINK_RESOLVED && hp > 0.0 && h <= BDF2_MAX_RATIO * hp;
-        let (c0, c1, beta) = if bdf2 {
-            let w = h / hp;
-            let d = 1.0 + 2.0 * w;
-            ((1.0 + w) * (1.0 + w) / d, w * w / d, h * (1.0 + w) / d)
-        } else {
-            (1.0, 0.0, h)
-        };
-        let e0 = c0 * cur.e - c1 * prev.e;
-        let u0 = c0 * cur.u - c1 * prev.u;
-        let q0 = c0 * cur.q - c1 * prev.q;
+    let solve = |e0: f64, u0: f64, q0: f64, beta: f64, guess: f64, span_u: f64, i: usize, tr: f64, xa: f64, va: f64, aa: f64| -> LinkState {
         // q⁺ = q0 + β·(u⁺ − q⁺/τ), linear in u⁺.
         let relax = 1.0 / (1.0 + beta / tau);
         let resid = |un: f64| -> (f64, f64) {
@@ -1056,10 +1044,61 @@ fn simulate_connection(
             let fu = beta * fe + fed + km * beta * relax;
             (mass * (un - u0) - beta * (mass * aa + gw - fc - km * qn), mass + beta * (gd + fu))
         };
+        let un = solve_monotone(resid, guess, (va.abs() + span_u.abs()) * 2.0 + 1e-3);
+        LinkState { e: e0 + beta * un, u: un, q: (q0 + beta * un) * relax, ud: (un - u0) / beta }
+    };
+    // The kinematics at fraction s of interval i (s = 1: the sample itself).
+    let kin_at = |i: usize, s: f64| -> (f64, f64, f64, f64) {
+        if s >= 1.0 {
+            (t[i] - t[0], x[i], v[i], a[i])
+        } else {
+            let kn = kinematics_between(t, x, v, a, i, s, t[0], test.freq);
+            (kn.t, kn.x, kn.v, kn.a)
+        }
+    };
+    // One step of length h from `cur` (the step before it from `prev`, of length hp; hp = 0:
+    // none) over fractions (s0, s1] of interval i; `sub`: a sub-step of a cut interval.
+    #[allow(clippy::too_many_arguments)]
+    let step = |cur: &LinkState, prev: &LinkState, hp: f64, h: f64, i: usize, s0: f64, s1: f64, sub: bool| -> LinkState {
+        let (tr, xa, va, aa) = kin_at(i, s1);
+        let resolved = omega * h < LINK_RESOLVED;
+        if sub && resolved {
+            // Sub-steps (impacts, the ringing after them): TR-BDF2 (Bank et al. 1985, γ = 2 − √2),
+            // a trapezoidal stage to t + γh, then BDF2 through t, t + γh, t + h. L-stable and
+            // second order like BDF2, with a quarter of its phase error at the same step
+            // (ω·h = 0.146: frequency 0.9991 against 0.9931 of the true one) for two solves: a
+            // Hertz contact ringing at 100 Hz through 60 ms of contact kept BDF2's phase error
+            // (backlash_hertz at the rig's own law: 287 N rms at 5 Hz with 0.25 ms BDF2
+            // sub-steps, 78 N at 0.125 ms, 40 N with TR-BDF2 at 0.25 ms; measured 2026-12-20).
+            const G: f64 = 2.0 - std::f64::consts::SQRT_2;
+            let b1 = 0.5 * G * h;
+            let (tg, xg, vg, ag) = kin_at(i, s0 + G * (s1 - s0));
+            let qd = cur.u - cur.q / tau;
+            let guess = cur.u + b1 * cur.ud;
+            let mid = solve(cur.e + b1 * cur.u, cur.u + b1 * cur.ud, cur.q + b1 * qd, b1, guess, cur.u, i, tg, xg, vg, ag);
+            let ca = 1.0 / (G * (2.0 - G));
+            let cb = (1.0 - G) * (1.0 - G) * ca;
+            let b2 = (1.0 - G) / (2.0 - G) * h;
+            let guess = cur.u + (mid.u - cur.u) / G;
+            let mut out = solve(ca * mid.e - cb * cur.e, ca * mid.u - cb * cur.u, ca * mid.q - cb * cur.q, b2, guess, cur.u, i, tr, xa, va, aa);
+            // ud from the stage's own relation (exact at convergence).
+            out.ud = (out.u - (ca * mid.u - cb * cur.u)) / b2;
+            return out;
+        }
+        // BDF2 (variable step, ratio w = h/hp) where the step resolves the link's resonance,
+        // backward Euler elsewhere (first step, large step changes, stiff links: it damps what
+        // a step cannot resolve instead of ringing): y⁺ = Y0 + β·ẏ⁺ for e, ė and q.
+        let bdf2 = resolved && hp > 0.0 && h <= BDF2_MAX_RATIO * hp;
+        let (c0, c1, beta) = if bdf2 {
+            let w = h / hp;
+            let d = 1.0 + 2.0 * w;
+            ((1.0 + w) * (1.0 + w) / d, w * w / d, h * (1.0 + w) / d)
+        } else {
+            (1.0, 0.0, h)
+        };
         // Newton from the linear extrapolation of ė (within a step's change of it).
         let guess = if hp > 0.0 { cur.u + (cur.u - prev.u) * (h / hp).min(1.0) } else { cur.u };
-        let un = solve_monotone(resid, guess, (va.abs() + cur.u.abs()) * 2.0 + 1e-3);
-        LinkState { e: e0 + beta * un, u: un, q: (q0 + beta * un) * relax }
+        solve(c0 * cur.e - c1 * prev.e, c0 * cur.u - c1 * prev.u, c0 * cur.q - c1 * prev.q, beta, guess, cur.u, i, tr, xa, va, aa)
     };
     let mut cur = LinkState { e: e0, ..Default::default() };
     let (mut prev, mut hp) = (cur, 0.0);
@@ -1081,12 +1120,8 @@ fn simulate_connection(
         let k = if fine[i] { k_sub } else { 1 };
         let hs = h / k as f64;
         for j in 1..=k {
-            let next = if j == k {
-                step(&cur, &prev, hp, hs, i, t[i] - t[0], x[i], v[i], a[i])
-            } else {
-                let kn = kinematics_between(t, x, v, a, i, j as f64 / k as f64, t[0], test.freq);
-                step(&cur, &prev, hp, hs, i, kn.t, kn.x, kn.v, kn.a)
-            };
+            let s1 = if j == k { 1.0 } else { j as f64 / k as f64 };
+            let next = step(&cur, &prev, hp, hs, i, (j - 1) as f64 / k as f64, s1, k > 1);
             (prev, cur, hp) = (cur, next, hs);
         }
         out[i] = force(&cur);
@@ -1094,11 +1129,12 @@ fn simulate_connection(
 }
 
 /// Longest sub-step in the intervals the measured force marks, when fitting a link, s
-/// ([`fine_intervals`]): 4 sub-steps at 1 kHz, 8 at 500 Hz (from the sample rate, not from the
+/// ([`fine_intervals`]): 5 sub-steps at 1 kHz, 10 at 500 Hz (from the sample rate, not from the
 /// parameters). Measured on the second generator at 1 kHz (2026-12-19): 4 sub-steps against 8
 /// gave backlash_hertz 0.0084 against 0.0070, series_zener 0.0027 against 0.0026, at half the
-/// cost.
-pub const LINK_SUBSTEP: f64 = 2.5e-4;
+/// cost; with TR-BDF2 sub-steps (2026-12-20) backlash_hertz (paper,backlash,friction_transition)
+/// 0.00176 with 4, 0.00163 with 5, 0.00158 with 6, 0.00159 with 8 (noise floor 0.00113).
+pub const LINK_SUBSTEP: f64 = 2.0e-4;
 /// Longest sub-step when a link is simulated (no measured force), s: every interval is cut,
 /// so the data the lab makes are the law resolved, not the fit's discretisation of it.
 pub const LINK_SUBSTEP_SIMULATED: f64 = 1.25e-4;

@@ -159,6 +159,19 @@ impl Laws {
         }
     }
 
+    /// Run-in before a record, s: max(1 period, 0.25 s) on a rigid drive; max(3 periods, 0.5 s)
+    /// behind a compliant connection, whose state must be periodic at t = 0. One period was
+    /// not enough for the Hertz gap: the ringing after the first impacts (≈ 100 Hz, ζ ≈ 0.01)
+    /// left the first period of the 3 Hz test 42 N rms off its periodic state (2.6 N the
+    /// second, 0.2 N the third; measured 2026-12-20).
+    pub fn run_in_seconds(&self, test: &SineTest) -> f64 {
+        let period = 1.0 / test.freq;
+        match self.connection {
+            Connection::Rigid => period.max(0.25),
+            Connection::Zener { .. } | Connection::HertzGap { .. } => (3.0 * period).max(0.5),
+        }
+    }
+
     /// One line per law that departs from the paper, for the CSV comments.
     pub fn describe(&self) -> Vec<String> {
         let d = &self.device;
@@ -209,7 +222,10 @@ impl Laws {
         }
         v.push(
             if self.run_in {
-                "recorded after a run-in of max(1 period, 0.25 s) (periodic connection state)"
+                match self.connection {
+                    Connection::Rigid => "recorded after a run-in of max(1 period, 0.25 s) (periodic connection state)",
+                    _ => "recorded after a run-in of max(3 periods, 0.5 s) (periodic connection state)",
+                }
             } else {
                 "recorded from the start: piston at the actuator's position and velocity at t = 0"
             }
@@ -396,7 +412,7 @@ fn rk4(laws: &Laws, test: &SineTest, t: f64, s: &State, h: f64) -> State {
 /// temperature rise carried in; `gain` the load-cell gain. The sensors sample at `RATE`.
 pub fn simulate_test(laws: &Laws, test: &SineTest, dt0: f64, gain: f64, rng: &mut rand::rngs::StdRng) -> TestRecord {
     let h = 1.0 / (RATE * SUBSTEPS as f64);
-    let lead_samples = if laws.run_in { ((1.0 / test.freq).max(0.25) * RATE).ceil() as usize } else { 0 };
+    let lead_samples = if laws.run_in { (laws.run_in_seconds(test) * RATE).ceil() as usize } else { 0 };
     let n = (test.duration * RATE).round() as usize;
     let t0 = -(lead_samples as f64) / RATE;
     let (x0, xd0, _) = actuator(test, t0);
