@@ -34,7 +34,8 @@ enum Expect {
     /// Structure outside every effect, library or custom: never adequate.
     NotAdequate,
     /// A force outside the library, then explained by a custom effect NAME=EXPR.
-    Custom { name: &'static str, expr: &'static str, signature_mentions: Option<&'static str> },
+    /// `signature_line`: the fixed frequency the signature must name (Hz, within 0.5 Hz).
+    Custom { name: &'static str, expr: &'static str, signature_mentions: Option<&'static str>, signature_line: Option<f64> },
 }
 
 struct Case {
@@ -93,19 +94,24 @@ fn cases() -> Vec<Case> {
         Case {
             name: "gas_spring",
             laws: with(20, &|l| l.gas = Some((3e4, 5e7))),
-            expect: Expect::Custom { name: "gas", expr: "gas=k*x+k3*x^3", signature_mentions: Some("x") },
+            expect: Expect::Custom { name: "gas", expr: "gas=k*x+k3*x^3", signature_mentions: Some("x"), signature_line: None },
         },
         // 25 N of 50 Hz mains pick-up on the force channel.
         Case {
             name: "mains_hum",
             laws: with(21, &|l| l.hum = Some((25.0, 50.0))),
-            expect: Expect::Custom { name: "hum", expr: "hum=hs*sin(314.1592654*t)+hc*cos(314.1592654*t)", signature_mentions: None },
+            expect: Expect::Custom {
+                name: "hum",
+                expr: "hum=hs*sin(314.1592654*t)+hc*cos(314.1592654*t)",
+                signature_mentions: None,
+                signature_line: Some(50.0),
+            },
         },
         // A seal that binds towards the stroke ends: +30 % friction at 20 mm.
         Case {
             name: "position_friction",
             laws: with(22, &|l| l.friction_position = Some(750.0)),
-            expect: Expect::Custom { name: "pf", expr: "pf=k*x^2*sign(v)", signature_mentions: None },
+            expect: Expect::Custom { name: "pf", expr: "pf=k*x^2*sign(v)", signature_mentions: None, signature_line: None },
         },
         // The load-cell amplifier re-zeroed and re-ranged between tests: gains within ±1.5 %.
         Case {
@@ -359,7 +365,7 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
             let effects = format!("paper,{a},{b}");
             refit_to_floor(files, &effects, floor, &mut row, &mut |m| fail(&mut fails, m));
         }
-        Expect::Custom { name: cname, expr, signature_mentions } => {
+        Expect::Custom { name: cname, expr, signature_mentions, signature_line } => {
             if !status_is("unexplained") {
                 fail(&mut fails, format!("status {status:?}, expected \"unexplained\" (a force outside the library)"));
             }
@@ -370,6 +376,12 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
                     if let Some(w) = signature_mentions {
                         if !mentions(sig, w) && !mentions(sig, "displacement") {
                             fail(&mut fails, format!("signature does not say the residual follows {w:?}: {sig}"));
+                        }
+                    }
+                    if let Some(hz) = signature_line {
+                        let got = sig["fixed_frequency"].as_f64();
+                        if got.is_none_or(|f| (f - hz).abs() > 0.5) {
+                            fail(&mut fails, format!("signature names the line {got:?} Hz, not {hz} Hz: {sig}"));
                         }
                     }
                 }

@@ -1026,27 +1026,28 @@ fn simulate_connection(
     // One implicit solve y⁺ = Y0 + β·ẏ⁺ (for e, ė and q) at the actuator kinematics (tr, xa, va,
     // aa) of sample i, Newton from `guess`.
     #[allow(clippy::too_many_arguments)]
-    let solve = |e0: f64, u0: f64, q0: f64, beta: f64, guess: f64, span_u: f64, i: usize, tr: f64, xa: f64, va: f64, aa: f64| -> LinkState {
-        // q⁺ = q0 + β·(u⁺ − q⁺/τ), linear in u⁺.
-        let relax = 1.0 / (1.0 + beta / tau);
-        let resid = |un: f64| -> (f64, f64) {
-            let en = e0 + beta * un;
-            let (fc, fe, fed) = conn.connection(cp, en, un, mass);
-            let qn = (q0 + beta * un) * relax;
-            let gw = g(i, tr, xa, va, en, un);
-            let (at, mut gd) = slope.get();
-            let yd = va - un;
-            if !((yd - at).abs() <= (0.1 * FRICTION_SMOOTHING_SPEED).max(SLOPE_REUSE * yd.abs())) {
-                let du = 1e-7 * (1.0 + va.abs() + un.abs());
-                gd = (gw - g(i, tr, xa, va, en, un + du)) / du;
-                slope.set((yd, gd));
-            }
-            let fu = beta * fe + fed + km * beta * relax;
-            (mass * (un - u0) - beta * (mass * aa + gw - fc - km * qn), mass + beta * (gd + fu))
+    let solve =
+        |e0: f64, u0: f64, q0: f64, beta: f64, guess: f64, span_u: f64, i: usize, tr: f64, xa: f64, va: f64, aa: f64| -> LinkState {
+            // q⁺ = q0 + β·(u⁺ − q⁺/τ), linear in u⁺.
+            let relax = 1.0 / (1.0 + beta / tau);
+            let resid = |un: f64| -> (f64, f64) {
+                let en = e0 + beta * un;
+                let (fc, fe, fed) = conn.connection(cp, en, un, mass);
+                let qn = (q0 + beta * un) * relax;
+                let gw = g(i, tr, xa, va, en, un);
+                let (at, mut gd) = slope.get();
+                let yd = va - un;
+                if !((yd - at).abs() <= (0.1 * FRICTION_SMOOTHING_SPEED).max(SLOPE_REUSE * yd.abs())) {
+                    let du = 1e-7 * (1.0 + va.abs() + un.abs());
+                    gd = (gw - g(i, tr, xa, va, en, un + du)) / du;
+                    slope.set((yd, gd));
+                }
+                let fu = beta * fe + fed + km * beta * relax;
+                (mass * (un - u0) - beta * (mass * aa + gw - fc - km * qn), mass + beta * (gd + fu))
+            };
+            let un = solve_monotone(resid, guess, (va.abs() + span_u.abs()) * 2.0 + 1e-3);
+            LinkState { e: e0 + beta * un, u: un, q: (q0 + beta * un) * relax, ud: (un - u0) / beta }
         };
-        let un = solve_monotone(resid, guess, (va.abs() + span_u.abs()) * 2.0 + 1e-3);
-        LinkState { e: e0 + beta * un, u: un, q: (q0 + beta * un) * relax, ud: (un - u0) / beta }
-    };
     // The kinematics at fraction s of interval i (s = 1: the sample itself).
     let kin_at = |i: usize, s: f64| -> (f64, f64, f64, f64) {
         if s >= 1.0 {
@@ -1080,7 +1081,8 @@ fn simulate_connection(
             let cb = (1.0 - G) * (1.0 - G) * ca;
             let b2 = (1.0 - G) / (2.0 - G) * h;
             let guess = cur.u + (mid.u - cur.u) / G;
-            let mut out = solve(ca * mid.e - cb * cur.e, ca * mid.u - cb * cur.u, ca * mid.q - cb * cur.q, b2, guess, cur.u, i, tr, xa, va, aa);
+            let mut out =
+                solve(ca * mid.e - cb * cur.e, ca * mid.u - cb * cur.u, ca * mid.q - cb * cur.q, b2, guess, cur.u, i, tr, xa, va, aa);
             // ud from the stage's own relation (exact at convergence).
             out.ud = (out.u - (ca * mid.u - cb * cur.u)) / b2;
             return out;

@@ -383,7 +383,12 @@ fn line_power(s: &Prepared, r: &[f64], f: f64, uniform: bool) -> f64 {
 }
 
 /// A line common to the tests at a frequency that is no harmonic of theirs (mains hum,
-/// a pump, a fan): (Hz, share of residual variance at it, pooled).
+/// a pump, a fan): (Hz, share of residual variance at it, pooled over the tests that see it).
+/// A test does not see a frequency within 1.5 resolution cells of one of its own harmonics
+/// (up to 12×: its own structure would pass for a line): such a test is left out there, and a
+/// line must stand in every other test, at least half of them (50 Hz is the 10th harmonic of a
+/// 5 Hz test, and the second generator's hum campaign went unnamed while any test's harmonic
+/// excluded a frequency for all of them).
 /// `uniform`: per test, whether `full.t` is on one grid ([`crate::numerics::is_uniform`]).
 fn fixed_line(tests: &[Prepared], res: &[Vec<f64>], uniform: &[bool]) -> Option<(f64, f64)> {
     let max_f = tests.iter().map(|s| s.rate / 2.5).fold(f64::INFINITY, f64::min).min(400.0);
@@ -400,25 +405,31 @@ fn fixed_line(tests: &[Prepared], res: &[Vec<f64>], uniform: &[bool]) -> Option<
             (n, r.iter().map(|v| v * v).sum::<f64>() / n)
         })
         .collect();
+    let sees = |s: &Prepared, f: f64| !(1..=12).any(|h| (f - h as f64 * s.freq).abs() < 1.5 * resolution);
+    let least = tests.len().div_ceil(2).max(1);
+    // Pooled share at f over the tests that see it; None when fewer than `least` do, or when
+    // `everywhere` and one of them lacks the line.
+    let share_at = |f: f64, everywhere: bool| -> Option<f64> {
+        let (mut p, mut tot, mut seen) = (0.0, 0.0, 0);
+        for (((s, r), &u), &(n, var)) in tests.iter().zip(res).zip(uniform).zip(&used_var) {
+            if !sees(s, f) {
+                continue;
+            }
+            let pw = line_power(s, r, f, u) / 2.0; // variance of a sinusoid = amplitude²/2
+            if everywhere && pw <= 0.05 * var {
+                return None; // a line must be in every test that sees it
+            }
+            p += pw * n;
+            tot += var * n;
+            seen += 1;
+        }
+        (seen >= least).then(|| p / tot.max(1e-300))
+    };
     let mut best: Option<(f64, f64)> = None;
     let mut f = 2.0;
     while f < max_f {
-        // Skip frequencies within a resolution cell of a harmonic of some test (up to 12×).
-        let harmonic = tests.iter().any(|s| (1..=12).any(|h| (f - h as f64 * s.freq).abs() < 1.5 * resolution));
-        if !harmonic {
-            let (mut p, mut tot) = (0.0, 0.0);
-            let mut everywhere = true;
-            for (((s, r), &u), &(n, var)) in tests.iter().zip(res).zip(uniform).zip(&used_var) {
-                let pw = line_power(s, r, f, u) / 2.0; // variance of a sinusoid = amplitude²/2
-                everywhere &= pw > 0.05 * var;
-                if !everywhere {
-                    break; // a line must be in every test: the rest cannot make it count
-                }
-                p += pw * n;
-                tot += var * n;
-            }
-            let share = p / tot.max(1e-300);
-            if everywhere && best.is_none_or(|b| share > b.1) {
+        if let Some(share) = share_at(f, true) {
+            if best.is_none_or(|b| share > b.1) {
                 best = Some((f, share));
             }
         }
@@ -429,14 +440,10 @@ fn fixed_line(tests: &[Prepared], res: &[Vec<f64>], uniform: &[bool]) -> Option<
     let mut refined = best?;
     let mut g = f0 - step;
     while g <= f0 + step {
-        let (mut p, mut tot) = (0.0, 0.0);
-        for (((s, r), &u), &(n, var)) in tests.iter().zip(res).zip(uniform).zip(&used_var) {
-            p += line_power(s, r, g, u) / 2.0 * n;
-            tot += var * n;
-        }
-        let share = p / tot.max(1e-300);
-        if share > refined.1 {
-            refined = (g, share);
+        if let Some(share) = share_at(g, false) {
+            if share > refined.1 {
+                refined = (g, share);
+            }
         }
         g += step / 20.0;
     }
@@ -607,6 +614,8 @@ fn describe(follows: &[Follows], line: Option<f64>, tf: f64, ts: f64) -> (String
         .filter(|f| f.share >= 0.05)
         .take(3)
         .map(|f| {
+            let line_words =
+                format!("a fixed frequency, {:.2} Hz, in every test that is not at a harmonic of it", line.unwrap_or(f64::NAN));
             let what = match f.variable.as_str() {
                 "x" => "the displacement x",
                 "v" => "the velocity ẋ",
@@ -614,7 +623,7 @@ fn describe(follows: &[Follows], line: Option<f64>, tf: f64, ts: f64) -> (String
                 "t" => "time within each test",
                 "test" => "a constant that differs from test to test",
                 "force" => "the force itself, by a different factor in each test",
-                _ => "a fixed frequency common to all tests",
+                _ => line_words.as_str(),
             };
             let par = f.parity.as_ref().map(|p| format!(", {p}")).unwrap_or_default();
             format!("{what} ({}{par})", pct(f))
