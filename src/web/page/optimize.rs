@@ -10,6 +10,19 @@ use crate::web::plot::{self, Series};
 use crate::web::protocol::{IdentifiedInerter, Request, Response};
 use crate::InputError;
 use std::cell::RefCell;
+use std::collections::VecDeque;
+
+/// Chunks per pool worker and generation. The designs' costs differ (stick–slip switching, a
+/// diverging design stops early): with one fixed half per worker, one of two workers idled up
+/// to 90 ms of a 230 ms generation (paper-size QGA, Chromium, 2026-12-20). Small chunks handed
+/// out as the workers answer balance the load, as rayon's work stealing does natively.
+const CHUNKS_PER_WORKER: usize = 6;
+/// Chunks kept posted to each worker, so that it starts the next while the page handles its
+/// answer.
+const IN_FLIGHT: usize = 2;
+/// The convergence plot is redrawn at most this often (ms) while a run goes on: the page's
+/// thread shares the cores with the pool.
+const REDRAW_MS: f64 = 250.0;
 
 /// One optimisation in progress.
 struct Job {
@@ -19,6 +32,12 @@ struct Job {
     identified: Option<IdentifiedInerter>,
     recheck: usize,
     started_ms: f64,
+    /// When the convergence plot was last drawn.
+    drawn_ms: f64,
+    /// Chunks of the generation not yet posted: (slot, designs).
+    queue: VecDeque<(usize, Vec<Vec<f64>>)>,
+    /// Chunks posted to each pool worker and not yet answered.
+    in_flight: Vec<usize>,
     /// Slots of the generation being evaluated, one per chunk.
     slots: Vec<Option<Vec<Evaluation>>>,
     /// (best J, mean J, best is within the limits) per generation.
@@ -48,9 +67,9 @@ fn pool_size() -> usize {
 fn ensure_pool() {
     let have = POOL.with(|p| p.borrow().workers.len());
     let want = pool_size();
-    for _ in have..want {
-        let on_response = |resp: Response| match resp {
-            Response::Evaluations { id, run, evals } => on_evaluations(run, id as usize, evals),
+    for member in have..want {
+        let on_response = move |resp: Response| match resp {
+            Response::Evaluations { id, run, evals } => on_evaluations(member, run, id as usize, evals),
             Response::Error { error, .. } => fail(&error),
             _ => {}
         };
@@ -73,9 +92,22 @@ fn ensure_pool() {
     dom::set_text("optimize-workers", &format!("{want}"));
 }
 
-fn post(i: usize, req: Request) {
-    if let Some(w) = POOL.with(|p| p.borrow().workers.get(i).cloned()) {
-        w.post(&req);
+/// Posts each request to its pool worker.
+fn post_all(requests: Vec<(usize, Request)>) {
+    for (i, req) in requests {
+        if let Some(w) = POOL.with(|p| p.borrow().workers.get(i).cloned()) {
+            w.post(&req);
+        }
+    }
+}
+
+impl Job {
+    /// The next queued chunk as a request for pool worker `member`, counted in flight.
+    fn next_request(&mut self, member: usize) -> Option<(usize, Request)> {
+        let (slot, xs) = self.queue.pop_front()?;
+        *self.in_flight.get_mut(member)? += 1;
+        let (run, settings, identified) = (self.run, self.settings.clone(), self.identified.clone());
+        Some((member, Request::Evaluate { id: slot as u32, run, settings, identified, xs }))
     }
 }
 
@@ -180,6 +212,9 @@ fn start() {
             identified,
             recheck: opt.recheck,
             started_ms: now_ms(),
+            drawn_ms: f64::NEG_INFINITY,
+            queue: VecDeque::new(),
+            in_flight: Vec::new(),
             slots: Vec::new(),
             history: Vec::new(),
         });
@@ -193,45 +228,51 @@ fn start() {
     next_generation();
 }
 
-/// Asks the runner for the next generation and spreads it over the pool; finishes when done.
+/// Asks the runner for the next generation, cuts it into chunks and posts the first
+/// [`IN_FLIGHT`] to each pool worker; finishes when done.
 fn next_generation() {
     let dispatch = POOL.with(|p| {
         let mut p = p.borrow_mut();
         let n = p.workers.len().max(1);
         let job = p.job.as_mut()?;
         let xs = job.runner.ask()?;
-        let chunk = xs.len().div_ceil(n).max(1);
-        let chunks: Vec<Vec<Vec<f64>>> = xs.chunks(chunk).map(|c| c.to_vec()).collect();
-        job.slots = vec![None; chunks.len()];
-        Some((job.run, job.settings.clone(), job.identified.clone(), chunks))
+        let chunk = xs.len().div_ceil(n * CHUNKS_PER_WORKER).max(1);
+        job.queue = xs.chunks(chunk).map(|c| c.to_vec()).enumerate().collect();
+        job.slots = vec![None; job.queue.len()];
+        job.in_flight = vec![0; n];
+        let mut requests = Vec::new();
+        for _ in 0..IN_FLIGHT {
+            requests.extend((0..n).filter_map(|member| job.next_request(member)));
+        }
+        Some(requests)
     });
     match dispatch {
         None => finish(),
-        Some((_, _, _, chunks)) if chunks.is_empty() => {
-            // Every design cached: tell an empty generation.
-            tell(Vec::new());
-        }
-        Some((run, settings, identified, chunks)) => {
-            for (i, xs) in chunks.into_iter().enumerate() {
-                post(i, Request::Evaluate { id: i as u32, run, settings: settings.clone(), identified: identified.clone(), xs });
-            }
-        }
+        // Every design cached: tell an empty generation.
+        Some(requests) if requests.is_empty() => tell(Vec::new()),
+        Some(requests) => post_all(requests),
     }
 }
 
-fn on_evaluations(run: u32, slot: usize, evals: Vec<Evaluation>) {
-    let complete = POOL.with(|p| {
+/// Pool worker `member` answered chunk `slot`: post it the next chunk; tell the runner when
+/// the generation is complete.
+fn on_evaluations(member: usize, run: u32, slot: usize, evals: Vec<Evaluation>) {
+    let step = POOL.with(|p| {
         let mut p = p.borrow_mut();
         let job = p.job.as_mut().filter(|j| j.run == run)?;
         *job.slots.get_mut(slot)? = Some(evals);
-        if job.slots.iter().all(|s| s.is_some()) {
-            Some(job.slots.drain(..).flat_map(|s| s.unwrap()).collect::<Vec<_>>())
-        } else {
-            None
+        if let Some(k) = job.in_flight.get_mut(member) {
+            *k = k.saturating_sub(1);
         }
+        let next = job.next_request(member);
+        let complete = job.slots.iter().all(|s| s.is_some());
+        Some((next, complete.then(|| job.slots.drain(..).flatten().flatten().collect::<Vec<_>>())))
     });
-    if let Some(all) = complete {
-        tell(all);
+    if let Some((next, complete)) = step {
+        post_all(next.into_iter().collect());
+        if let Some(all) = complete {
+            tell(all);
+        }
     }
 }
 
@@ -260,6 +301,16 @@ fn show_progress(p: &Progress) {
     let frac = p.generation as f64 / p.generations.max(1) as f64;
     dom::set_attr("optimize-progress", "value", &format!("{frac}"));
     dom::set_attr("optimize-progress", "data-generation", &p.generation.to_string());
+    let due = POOL.with(|pool| {
+        let mut pool = pool.borrow_mut();
+        let job = pool.job.as_mut()?;
+        let now = now_ms();
+        let due = p.generation >= p.generations || now - job.drawn_ms >= REDRAW_MS;
+        if due {
+            job.drawn_ms = now;
+        }
+        Some(due)
+    });
     let design = car_problem::design(&p.best_design);
     dom::set_text(
         "optimize-status",
@@ -279,7 +330,9 @@ fn show_progress(p: &Progress) {
             p.eta_s
         ),
     );
-    draw_convergence();
+    if due == Some(true) {
+        draw_convergence();
+    }
 }
 
 fn draw_convergence() {
@@ -320,6 +373,10 @@ fn cancel() {
 
 /// The run is over: ask the main worker for the summary (metrics, Table 3, re-check).
 fn finish() {
+    // The last generations may not be drawn yet (REDRAW_MS).
+    if POOL.with(|p| p.borrow().job.is_some()) {
+        draw_convergence();
+    }
     let Some(job) = POOL.with(|p| p.borrow_mut().job.take()) else { return };
     let result: OptResult = job.runner.result();
     dom::set_hidden("optimize-cancel", true);
