@@ -85,12 +85,17 @@ pub fn main() -> i32 {
     };
     match result {
         Ok(r) => {
-            if cli.json {
-                println!("{}", r.json);
-            } else {
-                print!("{}", r.table);
+            use std::io::Write;
+            let mut out = std::io::stdout().lock();
+            let written = if cli.json { writeln!(out, "{}", r.json) } else { write!(out, "{}", r.table) };
+            match written.and_then(|_| out.flush()) {
+                // A reader that stopped early (`| head`) is not an error of ours.
+                Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+                    eprintln!("inerter-lab: cannot write the result: {e}");
+                    1
+                }
+                _ => 0,
             }
-            0
         }
         Err(CliError::Input(e)) => {
             eprintln!("inerter-lab: bad input: {e}");
