@@ -9,6 +9,7 @@
 //! without redrawing the plot. Time plots zoom by dragging and reset by double-click.
 use crate::plot::{self, Chart, Frame, Mark};
 use plotters::prelude::*;
+use plotters_backend::{BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind};
 use plotters_canvas::CanvasBackend;
 use std::cell::RefCell;
 use std::collections::HashMap;
@@ -92,7 +93,7 @@ fn draw(id: &str) {
     c.set_width(w);
     c.set_height(h);
     let result = CanvasBackend::with_canvas_object(c.clone()).ok_or_else(|| "canvas backend".to_string()).and_then(|b| {
-        let root = b.into_drawing_area();
+        let root = TextSizeCache(b).into_drawing_area();
         match device {
             Some(g) => plot::device::draw(&root, d, &g).map(|_| None),
             None => plot::draw(&root, d, &chart).map(Some),
@@ -115,6 +116,66 @@ fn draw(id: &str) {
         }
         // A box too small for a chart (a squeezed layout) is not an error of the page.
         Err(e) => web_sys::console::warn_1(&format!("plot {id}: {e}").into()),
+    }
+}
+
+thread_local! {
+    /// Text sizes by font and text, as plotters measured them (see [`TextSizeCache`]).
+    static TEXT_SIZES: RefCell<HashMap<String, (u32, u32)>> = RefCell::new(HashMap::new());
+}
+
+/// The canvas backend with its text sizes remembered. plotters measures a text by adding a
+/// span to the document and reading its offsetHeight, a forced layout per tick label: 126 of
+/// the 270 ms that drawing a diagnosis's plots took in Chromium (2026-12-20). The same labels
+/// recur across plots and redraws; the page has no web fonts, so a size does not change.
+struct TextSizeCache(CanvasBackend);
+
+impl DrawingBackend for TextSizeCache {
+    type ErrorType = <CanvasBackend as DrawingBackend>::ErrorType;
+    fn get_size(&self) -> (u32, u32) {
+        self.0.get_size()
+    }
+    fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.0.ensure_prepared()
+    }
+    fn present(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.0.present()
+    }
+    fn draw_pixel(&mut self, p: BackendCoord, c: BackendColor) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.0.draw_pixel(p, c)
+    }
+    fn draw_line<S: BackendStyle>(&mut self, a: BackendCoord, b: BackendCoord, s: &S) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.0.draw_line(a, b, s)
+    }
+    fn draw_rect<S: BackendStyle>(&mut self, a: BackendCoord, b: BackendCoord, s: &S, fill: bool) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.0.draw_rect(a, b, s, fill)
+    }
+    fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(&mut self, p: I, s: &S) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.0.draw_path(p, s)
+    }
+    fn draw_circle<S: BackendStyle>(&mut self, c: BackendCoord, r: u32, s: &S, fill: bool) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.0.draw_circle(c, r, s, fill)
+    }
+    fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(&mut self, v: I, s: &S) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.0.fill_polygon(v, s)
+    }
+    fn draw_text<T: BackendTextStyle>(&mut self, text: &str, style: &T, pos: BackendCoord) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.0.draw_text(text, style, pos)
+    }
+    fn estimate_text_size<T: BackendTextStyle>(&self, text: &str, style: &T) -> Result<(u32, u32), DrawingErrorKind<Self::ErrorType>> {
+        let key = format!("{} {} {}|{text}", style.style().as_str(), style.size(), style.family().as_str());
+        if let Some(size) = TEXT_SIZES.with(|m| m.borrow().get(&key).copied()) {
+            return Ok(size);
+        }
+        let size = self.0.estimate_text_size(text, style)?;
+        TEXT_SIZES.with(|m| {
+            let mut m = m.borrow_mut();
+            if m.len() >= 4096 {
+                m.clear();
+            }
+            m.insert(key, size);
+        });
+        Ok(size)
     }
 }
 
