@@ -1,0 +1,68 @@
+//! The lab's own sample campaigns (`inerter-lab campaign mystery-X`, the page's "load a sample"),
+//! diagnosed with the paper's model as a user would: the one without a hidden effect is
+//! adequate, every other names its hidden effect first and refits to ≤ 1.5× the noise floor,
+//! and (issue 9's property) adequate is never said above 1.5× the floor. One test per sample,
+//! so that they run side by side.
+use inerter_lab::effects::Model;
+use inerter_lab::identify::{self, samples, Status};
+
+const NAMES: [&str; 8] = ["mystery-a", "mystery-b", "mystery-c", "mystery-d", "mystery-e", "mystery-f", "mystery-g", "mystery-h"];
+
+#[test]
+fn every_sample_is_checked() {
+    let listed: Vec<String> = samples::list().into_iter().map(|s| s.name).collect();
+    assert_eq!(listed, NAMES, "a sample was added or renamed: give it a test below");
+}
+
+fn check(name: &str) {
+    let info = samples::list().into_iter().find(|s| s.name == name).expect("listed");
+    let c = samples::campaign(name).expect("sample");
+    let d = identify::diagnose(&c, &Model::parse("paper").unwrap(), None, &mut |_, _| {});
+    let top = d.suggestions.first();
+    println!("{name}: {:?}, nrmse {:.5}, floor {:.5}, first {:?}", d.status, d.fit.nrmse, d.noise_floor, top.map(|s| (&s.effect, s.nrmse)));
+    if d.adequate {
+        assert!(d.fit.nrmse <= 1.5 * d.noise_floor, "{name}: adequate at {:.5} against a floor of {:.5}", d.fit.nrmse, d.noise_floor);
+    }
+    match &info.hidden_effect {
+        None => assert_eq!(d.status, Status::Adequate, "{name}: nothing hidden"),
+        Some(h) => {
+            let s = top.unwrap_or_else(|| panic!("{name}: {h} hidden, no suggestion ({:?})", d.status));
+            // Effects that the data cannot tell apart are listed with the first.
+            assert!(s.effect == *h || s.equally_good_with.contains(h), "{name}: {h} hidden, first suggestion {}", s.effect);
+            assert!(s.nrmse <= 1.5 * d.noise_floor, "{name}: {h} refits to {:.5}, over 1.5× the floor {:.5}", s.nrmse, d.noise_floor);
+        }
+    }
+}
+
+#[test]
+fn mystery_a() {
+    check("mystery-a");
+}
+#[test]
+fn mystery_b() {
+    check("mystery-b");
+}
+#[test]
+fn mystery_c() {
+    check("mystery-c");
+}
+#[test]
+fn mystery_d() {
+    check("mystery-d");
+}
+#[test]
+fn mystery_e() {
+    check("mystery-e");
+}
+#[test]
+fn mystery_f() {
+    check("mystery-f");
+}
+#[test]
+fn mystery_g() {
+    check("mystery-g");
+}
+#[test]
+fn mystery_h() {
+    check("mystery-h");
+}
