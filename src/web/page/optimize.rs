@@ -36,8 +36,6 @@ struct Job {
     drawn_ms: f64,
     /// Chunks of the generation not yet posted: (slot, designs).
     queue: VecDeque<(usize, Vec<Vec<f64>>)>,
-    /// Chunks posted to each pool worker and not yet answered.
-    in_flight: Vec<usize>,
     /// Slots of the generation being evaluated, one per chunk.
     slots: Vec<Option<Vec<Evaluation>>>,
     /// (best J, mean J, best is within the limits) per generation.
@@ -102,10 +100,9 @@ fn post_all(requests: Vec<(usize, Request)>) {
 }
 
 impl Job {
-    /// The next queued chunk as a request for pool worker `member`, counted in flight.
+    /// The next queued chunk as a request for pool worker `member`.
     fn next_request(&mut self, member: usize) -> Option<(usize, Request)> {
         let (slot, xs) = self.queue.pop_front()?;
-        *self.in_flight.get_mut(member)? += 1;
         let (run, settings, identified) = (self.run, self.settings.clone(), self.identified.clone());
         Some((member, Request::Evaluate { id: slot as u32, run, settings, identified, xs }))
     }
@@ -214,7 +211,6 @@ fn start() {
             started_ms: now_ms(),
             drawn_ms: f64::NEG_INFINITY,
             queue: VecDeque::new(),
-            in_flight: Vec::new(),
             slots: Vec::new(),
             history: Vec::new(),
         });
@@ -239,7 +235,6 @@ fn next_generation() {
         let chunk = xs.len().div_ceil(n * CHUNKS_PER_WORKER).max(1);
         job.queue = xs.chunks(chunk).map(|c| c.to_vec()).enumerate().collect();
         job.slots = vec![None; job.queue.len()];
-        job.in_flight = vec![0; n];
         let mut requests = Vec::new();
         for _ in 0..IN_FLIGHT {
             requests.extend((0..n).filter_map(|member| job.next_request(member)));
@@ -261,9 +256,6 @@ fn on_evaluations(member: usize, run: u32, slot: usize, evals: Vec<Evaluation>) 
         let mut p = p.borrow_mut();
         let job = p.job.as_mut().filter(|j| j.run == run)?;
         *job.slots.get_mut(slot)? = Some(evals);
-        if let Some(k) = job.in_flight.get_mut(member) {
-            *k = k.saturating_sub(1);
-        }
         let next = job.next_request(member);
         let complete = job.slots.iter().all(|s| s.is_some());
         Some((next, complete.then(|| job.slots.drain(..).flatten().flatten().collect::<Vec<_>>())))
