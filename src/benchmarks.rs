@@ -192,9 +192,19 @@ pub fn workloads() -> Vec<Workload> {
 /// a function is entered again (no on-stack replacement for wasm): in Chromium the simulator's
 /// first three runs after the warm-up went 4.8e6, 7.8e6, 7.1e6, then 1.6e7–1.8e7 samples/s.
 pub const TIMED_RUNS: usize = 3;
+/// Short workloads run until this much time is timed (at most [`MAX_TIMED_RUNS`] runs): the
+/// fastest of 3 runs of 20–120 ms moved by up to 1.7× between two `./lab bench` runs on a
+/// noisy 2-core VM (2026-12-20).
+pub const MIN_TIMED_SECONDS: f64 = 0.5;
+pub const MAX_TIMED_RUNS: usize = 30;
+
+/// Whether a workload has been timed enough after `runs` runs taking `total` seconds.
+pub fn timed_enough(runs: usize, total: f64) -> bool {
+    runs >= MAX_TIMED_RUNS || (runs >= TIMED_RUNS && total >= MIN_TIMED_SECONDS)
+}
 
 /// Runs the workloads whose name contains `only` (all for ""), timed by `clock`: the fastest
-/// of [`TIMED_RUNS`] runs after the warm-up.
+/// run after the warm-up, of at least [`TIMED_RUNS`] and until [`timed_enough`].
 pub fn run_with(clock: &dyn Clock, scale: f64, only: &str) -> Vec<BenchResult> {
     workloads()
         .into_iter()
@@ -204,10 +214,13 @@ pub fn run_with(clock: &dyn Clock, scale: f64, only: &str) -> Vec<BenchResult> {
                 std::hint::black_box(f(warm * scale));
             }
             let (mut seconds, mut out) = (f64::INFINITY, Outcome { count: 0.0, checksum: 0.0 });
-            for _ in 0..TIMED_RUNS {
+            let (mut runs, mut total) = (0, 0.0);
+            while !timed_enough(runs, total) {
                 let t0 = clock.now();
                 out = f(scale);
-                seconds = seconds.min(clock.now() - t0);
+                let dt = clock.now() - t0;
+                seconds = seconds.min(dt);
+                (runs, total) = (runs + 1, total + dt);
             }
             let Outcome { count, checksum } = out;
             BenchResult { name: name.into(), unit: unit.into(), count, seconds, per_second: count / seconds.max(1e-12), checksum }
@@ -218,4 +231,16 @@ pub fn run_with(clock: &dyn Clock, scale: f64, only: &str) -> Vec<BenchResult> {
 #[cfg(not(target_arch = "wasm32"))]
 pub fn run_all(scale: f64, only: &str) -> Vec<BenchResult> {
     run_with(&NativeClock(std::time::Instant::now()), scale, only)
+}
+
+#[cfg(test)]
+mod timing_tests {
+    use super::*;
+
+    #[test]
+    fn a_workload_runs_three_times_and_until_half_a_second_is_timed() {
+        assert!(!timed_enough(2, 10.0), "a long workload still runs three times");
+        assert!(!timed_enough(3, 0.4) && timed_enough(3, 0.5) && timed_enough(12, 0.51));
+        assert!(timed_enough(MAX_TIMED_RUNS, 0.0), "a workload that takes no time stops at the cap");
+    }
 }

@@ -53,3 +53,10 @@ pub fn benchmark_run(index: usize, scale: f64) -> Vec<f64> {
 pub fn benchmark_names() -> Vec<String> {
     crate::benchmarks::workloads().iter().map(|w| format!("{}|{}|{}", w.0, w.1, w.2)).collect()
 }
+
+/// Whether a workload has been timed enough after `runs` runs taking `total` seconds: the
+/// wasm hosts' bench loops stop by the native rule ([`crate::benchmarks::timed_enough`]).
+#[wasm_bindgen]
+pub fn benchmark_timed_enough(runs: usize, total: f64) -> bool {
+    crate::benchmarks::timed_enough(runs, total)
+}

@@ -80,12 +80,14 @@ const rows = await page.evaluate(async ([only, noWarm]) => {
   return lab.benchmark_names().map((entry, i) => [entry, i]).filter(([e]) => new RegExp(only).test(e)).map(([entry, i]) => {
     const [name, unit, warm] = entry.split('|');
     if (Number(warm) > 0 && !noWarm) lab.benchmark_run(i, Number(warm)); // untimed warm-up (src/benchmarks.rs)
-    // The fastest of 3 timed runs, as natively (benchmarks::TIMED_RUNS).
+    // The fastest timed run, runs counted as natively (benchmarks::timed_enough).
     let s = Infinity, count = 0, checksum = 0;
-    for (let r = 0; r < 3; r++) {
+    for (let runs = 0, total = 0; !lab.benchmark_timed_enough(runs, total); runs++) {
       const t0 = performance.now();
       [count, checksum] = lab.benchmark_run(i, 1);
-      s = Math.min(s, (performance.now() - t0) / 1000);
+      const dt = (performance.now() - t0) / 1000;
+      s = Math.min(s, dt);
+      total += dt;
     }
     return { name, unit, count, s, checksum };
   });

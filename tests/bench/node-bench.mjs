@@ -17,12 +17,14 @@ await lab.default({ module_or_path: readFileSync(path.join(dist, 'inerter-lab_bg
 const results = lab.benchmark_names().map((entry, i) => [entry, i]).filter(([e]) => new RegExp(only).test(e)).map(([entry, i]) => {
   const [name, unit, warm] = entry.split('|');
   if (Number(warm) > 0 && !noWarm) lab.benchmark_run(i, Number(warm) * scale); // untimed warm-up (src/benchmarks.rs)
-  // The fastest of 3 timed runs, as natively (benchmarks::TIMED_RUNS).
+  // The fastest timed run, runs counted as natively (benchmarks::timed_enough).
   let seconds = Infinity, count = 0, checksum = 0;
-  for (let r = 0; r < 3; r++) {
+  for (let runs = 0, total = 0; !lab.benchmark_timed_enough(runs, total); runs++) {
     const t0 = performance.now();
     [count, checksum] = lab.benchmark_run(i, scale);
-    seconds = Math.min(seconds, (performance.now() - t0) / 1000);
+    const dt = (performance.now() - t0) / 1000;
+    seconds = Math.min(seconds, dt);
+    total += dt;
   }
   process.stderr.write(`node: ${name.padEnd(54)} ${(count / seconds).toExponential(3)} ${unit}/s (${seconds.toFixed(3)} s)\n`);
   return { name, unit, count, seconds, per_second: count / seconds, checksum };
