@@ -3,7 +3,7 @@
 //! text leaves the canvas and no two texts overlap.
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
-use plotters_backend::{BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind};
+use plotters_backend::{BackendCoord, BackendTextStyle, DrawingErrorKind};
 use std::cell::RefCell;
 use std::rc::Rc;
 
@@ -35,55 +35,73 @@ impl<B: DrawingBackend> TextRecorder<B> {
     }
 }
 
+/// The [`DrawingBackend`] methods a wrapping backend passes on unchanged to its field `$f`
+/// (all but `draw_text` and `estimate_text_size`, which the wrappers change).
+#[macro_export]
+macro_rules! forward_drawing_backend {
+    ($f:tt) => {
+        fn get_size(&self) -> (u32, u32) {
+            self.$f.get_size()
+        }
+        fn ensure_prepared(&mut self) -> Result<(), plotters_backend::DrawingErrorKind<Self::ErrorType>> {
+            self.$f.ensure_prepared()
+        }
+        fn present(&mut self) -> Result<(), plotters_backend::DrawingErrorKind<Self::ErrorType>> {
+            self.$f.present()
+        }
+        fn draw_pixel(
+            &mut self,
+            p: plotters_backend::BackendCoord,
+            c: plotters_backend::BackendColor,
+        ) -> Result<(), plotters_backend::DrawingErrorKind<Self::ErrorType>> {
+            self.$f.draw_pixel(p, c)
+        }
+        fn draw_line<S: plotters_backend::BackendStyle>(
+            &mut self,
+            a: plotters_backend::BackendCoord,
+            b: plotters_backend::BackendCoord,
+            s: &S,
+        ) -> Result<(), plotters_backend::DrawingErrorKind<Self::ErrorType>> {
+            self.$f.draw_line(a, b, s)
+        }
+        fn draw_rect<S: plotters_backend::BackendStyle>(
+            &mut self,
+            a: plotters_backend::BackendCoord,
+            b: plotters_backend::BackendCoord,
+            s: &S,
+            fill: bool,
+        ) -> Result<(), plotters_backend::DrawingErrorKind<Self::ErrorType>> {
+            self.$f.draw_rect(a, b, s, fill)
+        }
+        fn draw_path<S: plotters_backend::BackendStyle, I: IntoIterator<Item = plotters_backend::BackendCoord>>(
+            &mut self,
+            p: I,
+            s: &S,
+        ) -> Result<(), plotters_backend::DrawingErrorKind<Self::ErrorType>> {
+            self.$f.draw_path(p, s)
+        }
+        fn draw_circle<S: plotters_backend::BackendStyle>(
+            &mut self,
+            c: plotters_backend::BackendCoord,
+            r: u32,
+            s: &S,
+            fill: bool,
+        ) -> Result<(), plotters_backend::DrawingErrorKind<Self::ErrorType>> {
+            self.$f.draw_circle(c, r, s, fill)
+        }
+        fn fill_polygon<S: plotters_backend::BackendStyle, I: IntoIterator<Item = plotters_backend::BackendCoord>>(
+            &mut self,
+            v: I,
+            s: &S,
+        ) -> Result<(), plotters_backend::DrawingErrorKind<Self::ErrorType>> {
+            self.$f.fill_polygon(v, s)
+        }
+    };
+}
+
 impl<B: DrawingBackend> DrawingBackend for TextRecorder<B> {
     type ErrorType = B::ErrorType;
-    fn get_size(&self) -> (u32, u32) {
-        self.inner.get_size()
-    }
-    fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-        self.inner.ensure_prepared()
-    }
-    fn present(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-        self.inner.present()
-    }
-    fn draw_pixel(&mut self, p: BackendCoord, c: BackendColor) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-        self.inner.draw_pixel(p, c)
-    }
-    fn draw_line<S: BackendStyle>(&mut self, a: BackendCoord, b: BackendCoord, s: &S) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-        self.inner.draw_line(a, b, s)
-    }
-    fn draw_rect<S: BackendStyle>(
-        &mut self,
-        a: BackendCoord,
-        b: BackendCoord,
-        s: &S,
-        fill: bool,
-    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-        self.inner.draw_rect(a, b, s, fill)
-    }
-    fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
-        &mut self,
-        p: I,
-        s: &S,
-    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-        self.inner.draw_path(p, s)
-    }
-    fn draw_circle<S: BackendStyle>(
-        &mut self,
-        c: BackendCoord,
-        r: u32,
-        s: &S,
-        fill: bool,
-    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-        self.inner.draw_circle(c, r, s, fill)
-    }
-    fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
-        &mut self,
-        v: I,
-        s: &S,
-    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-        self.inner.fill_polygon(v, s)
-    }
+    forward_drawing_backend!(inner);
     fn draw_text<T: BackendTextStyle>(
         &mut self,
         text: &str,
