@@ -297,7 +297,8 @@ fn show_progress(p: &Progress) {
         let mut pool = pool.borrow_mut();
         let job = pool.job.as_mut()?;
         let now = now_ms();
-        let due = p.generation >= p.generations || now - job.drawn_ms >= REDRAW_MS;
+        // The last generation is drawn by `finish`.
+        let due = now - job.drawn_ms >= REDRAW_MS;
         if due {
             job.drawn_ms = now;
         }
