@@ -20,6 +20,29 @@ pub fn tanh(x: f64) -> f64 {
     }
 }
 
+/// `a.max(b)` without wasm32's libcall: wasm's `f64.max` propagates NaN where Rust's `max`
+/// ignores it, so LLVM calls compiler-builtins' `fmax` for every `f64::max` there (2 % of a wasm
+/// diagnosis, in the link integrator). The same value as `a.max(b)`: NaN only if both are.
+/// (For a = ±0 = b it returns b; `f64::max` leaves the sign of such a zero unspecified.)
+#[inline(always)]
+pub fn max(a: f64, b: f64) -> f64 {
+    if a > b || b.is_nan() {
+        a
+    } else {
+        b
+    }
+}
+
+/// `a.min(b)` without wasm32's libcall ([`max`]).
+#[inline(always)]
+pub fn min(a: f64, b: f64) -> f64 {
+    if a < b || b.is_nan() {
+        a
+    } else {
+        b
+    }
+}
+
 /// (sin x, cos x), the same bits as `(x.sin(), x.cos())` on each platform, in one argument
 /// reduction: natively LLVM already fuses the pair into glibc's `sincos`; in wasm32 the two libm
 /// calls stay separate, so this calls `libm::sincos`, the same FreeBSD/musl kernels (`k_sin`,
@@ -127,6 +150,20 @@ mod tests {
             assert_eq!(tanh(x).to_bits(), x.tanh().to_bits());
         }
         assert!(tanh(f64::NAN).is_nan());
+    }
+
+    #[test]
+    fn max_and_min_are_f64_max_and_min() {
+        let xs = [-f64::INFINITY, -3.5, -1e-300, 0.0, 1e-300, 2.0, 7.25, f64::INFINITY, f64::NAN];
+        for &a in &xs {
+            for &b in &xs {
+                let (m, n) = (max(a, b), min(a, b));
+                assert!(m == a.max(b) || (m.is_nan() && a.max(b).is_nan()), "max({a}, {b}) = {m}");
+                assert!(n == a.min(b) || (n.is_nan() && a.min(b).is_nan()), "min({a}, {b}) = {n}");
+            }
+        }
+        assert_eq!(max(f64::NAN, 1.0), 1.0);
+        assert_eq!(min(1.0, f64::NAN), 1.0);
     }
 
     #[test]

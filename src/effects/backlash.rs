@@ -108,12 +108,9 @@ pub const P_REF: f64 = 3.0e-5;
 /// p = [δ, k_bl, ζ, n_bl, α_bl]; the first three alone (older parameter lists) give n = 1, α = 0.
 pub fn contact(p: &[f64], e: f64, ed: f64, mass: f64) -> (f64, f64, f64) {
     let half = 0.5 * p[0];
-    let k = p[1];
-    let c = 2.0 * p[2] * (k * mass.max(1.0)).sqrt();
-    let n = p.get(3).copied().unwrap_or(1.0);
-    let alpha = p.get(4).copied().unwrap_or(0.0);
     // Penetration pen ≥ 0 on side s, its rate ṗ = s·ė; F = s·F_pen, and the derivatives of F
-    // in (e, ė) equal those of F_pen in (pen, ṗ).
+    // in (e, ė) equal those of F_pen in (pen, ṗ). Inside the gap nothing else is computed (the
+    // link integrator asks there most of the time).
     let (pen, s) = if e > half {
         (e - half, 1.0)
     } else if e < -half {
@@ -121,6 +118,10 @@ pub fn contact(p: &[f64], e: f64, ed: f64, mass: f64) -> (f64, f64, f64) {
     } else {
         return (0.0, 0.0, 0.0);
     };
+    let k = p[1];
+    let c = 2.0 * p[2] * (k * crate::numerics::max(mass, 1.0)).sqrt();
+    let n = p.get(3).copied().unwrap_or(1.0);
+    let alpha = p.get(4).copied().unwrap_or(0.0);
     let pd = s * ed;
     // Spring k·P_REF·(pen/P_REF)^n and its slope (n = 1 exactly linear).
     let (fs, ks) = if n == 1.0 {

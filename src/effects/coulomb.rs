@@ -1,6 +1,6 @@
 //! `coulomb`: seal friction between piston rod and cylinder, F = f0·sign(ẋ) (eq. 8).
 //! sign is regularised as tanh(ẋ/v_s), v_s = 1e-4 m/s ([`super::smooth_sign`]).
-use super::{smooth_sign, Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec};
+use super::{Channel, Ctx, Effect, EffectInfo, InlineLaw, Kinematics, ParamSpec};
 
 pub struct Coulomb;
 
@@ -32,7 +32,10 @@ impl Effect for Coulomb {
         vec![PAPER_F0]
     }
     fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
-        p[0] * smooth_sign(k.v)
+        InlineLaw::SmoothSign.force(p[0], k)
+    }
+    fn inline_law(&self) -> Option<InlineLaw> {
+        Some(InlineLaw::SmoothSign)
     }
     fn car_term(&self, p: &[f64]) -> super::CarTerm {
         let f0 = super::evidence::own(&INFO, p, "f0");

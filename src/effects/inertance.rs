@@ -1,5 +1,5 @@
 //! `inertance`: the fluid flywheel in the helical channel, F = b·ẍ (eqs. 1–6).
-use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec};
+use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, InlineLaw, Kinematics, ParamSpec};
 
 pub struct Inertance;
 
@@ -28,7 +28,10 @@ impl Effect for Inertance {
         vec![ch.derived.b]
     }
     fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
-        p[0] * k.a
+        InlineLaw::Acceleration.force(p[0], k)
+    }
+    fn inline_law(&self) -> Option<InlineLaw> {
+        Some(InlineLaw::Acceleration)
     }
     fn confounded_with(&self) -> Option<(&'static str, &'static str)> {
         Some(("fixture mass", "both give a force proportional to ẍ: a moving fixture mass is counted in b"))

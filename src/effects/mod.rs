@@ -19,6 +19,7 @@
 //! capacity); its parameters are laid out flat, effect by effect, in the order of the list.
 //! [`Model::force_series`] gives the measured force along a displacement history.
 use crate::inerter::{Derived, Geometry};
+use crate::numerics::{max, min};
 use crate::InputError;
 pub use evidence::EvidenceCtx;
 use serde::{Deserialize, Serialize};
@@ -164,6 +165,12 @@ pub trait Effect: Sync + Send {
     fn prior(&self, channel: &Channel) -> Vec<f64>;
     /// Force contribution at one sample, N (`Device` and `Additive` effects).
     fn force(&self, p: &[f64], k: &Kinematics, cx: &Ctx) -> f64;
+    /// The law as p[0]·φ(kinematics) with φ one of the [`InlineLaw`]s (no state, no reads), if
+    /// it is one: the link integrator evaluates those inline instead of by a dynamic call per
+    /// sample. `force` must then be `InlineLaw::force` itself (tested for every effect).
+    fn inline_law(&self) -> Option<InlineLaw> {
+        None
+    }
     /// `out[i] += force(p, k_i, cx with state[i])` along one test, k_i from the samples (t
     /// from t[0]). One dynamic call per test: each effect's copy of this default loop calls
     /// its own `force` directly, so the law is inlined (per-sample trait calls were ~30 % of
@@ -325,7 +332,38 @@ pub fn lookup(id: &str) -> Option<&'static dyn Effect> {
     REGISTRY.iter().copied().find(|e| e.info().id == id)
 }
 
+/// The simplest `Device` laws, F = c·φ(ẍ, ẋ), evaluated by [`DevicePlan::force`] without a
+/// dynamic call: in the link integrator, per Newton iteration, the paper's four terms took
+/// 2.8 s of the bench's 16.8-s wasm diagnosis against 1.1 s natively (call_indirect, the
+/// context built on wasm's shadow stack; profiles of 2026-12-20). Inline, the same bits, that
+/// diagnosis took 10.5–11.6 s in Node against 15.6–16.6 s (two runs each, same session).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InlineLaw {
+    /// c·ẍ (inertance, eq. 2).
+    Acceleration,
+    /// c·ẋ (viscous damping, eq. 13).
+    Velocity,
+    /// c·ẋ·|ẋ| (quadratic damping, eq. 12).
+    VelocitySquared,
+    /// c·tanh(ẋ/v_s) (Coulomb friction, eq. 8, [`smooth_sign`]).
+    SmoothSign,
+}
+
+impl InlineLaw {
+    #[inline(always)]
+    pub fn force(self, c: f64, k: &Kinematics) -> f64 {
+        match self {
+            InlineLaw::Acceleration => c * k.a,
+            InlineLaw::Velocity => c * k.v,
+            InlineLaw::VelocitySquared => c * k.v * k.v.abs(),
+            InlineLaw::SmoothSign => c * smooth_sign(k.v),
+        }
+    }
+}
+
 struct DeviceTerm<'a> {
+    /// The law's [`InlineLaw`] and coefficient p[0], if it has one.
+    inline: Option<(InlineLaw, f64)>,
     effect: &'a dyn Effect,
     params: &'a [f64],
     dep: [f64; MAX_READS],
@@ -349,8 +387,10 @@ impl DevicePlan<'_> {
     pub fn force(&self, k: &Kinematics, i: usize) -> f64 {
         let mut f = 0.0;
         for t in &self.terms {
-            let state = t.state.map_or(0.0, |s| s[i]);
-            f += t.effect.force(t.params, k, &self.ctx(t, state));
+            f += match t.inline {
+                Some((law, c)) => law.force(c, k),
+                None => t.effect.force(t.params, k, &self.ctx(t, t.state.map_or(0.0, |s| s[i]))),
+            };
         }
         f
     }
@@ -750,7 +790,9 @@ impl Model {
             if sl.law == Law::Device {
                 let mut dep = [0.0; MAX_READS];
                 let nd = self.dep_values(j, params, &mut dep);
-                terms.push(DeviceTerm { effect: *e, params: sl.params(params), dep, nd, state: states[j].as_deref() });
+                let p = sl.params(params);
+                let inline = e.inline_law().filter(|_| !e.has_state() && nd == 0).map(|law| (law, p[0]));
+                terms.push(DeviceTerm { inline, effect: *e, params: p, dep, nd, state: states[j].as_deref() });
             }
         }
         DevicePlan { terms, channel: &self.channel }
@@ -959,7 +1001,7 @@ struct LinkState {
 fn link_deflection(conn: &dyn Effect, cp: &[f64], f: f64, mass: f64, mut e: f64) -> f64 {
     for _ in 0..80 {
         let (fc, fe, _) = conn.connection(cp, e, 0.0, mass);
-        let de = (f - fc) / fe.max(1e-3);
+        let de = (f - fc) / max(fe, 1e-3);
         e += de.clamp(-1e-3, 1e-3);
         if de.abs() < 1e-15 {
             break;
@@ -1037,7 +1079,7 @@ fn simulate_connection(
                 let gw = g(i, tr, xa, va, en, un);
                 let (at, mut gd) = slope.get();
                 let yd = va - un;
-                if !((yd - at).abs() <= (0.1 * FRICTION_SMOOTHING_SPEED).max(SLOPE_REUSE * yd.abs())) {
+                if !((yd - at).abs() <= max(0.1 * FRICTION_SMOOTHING_SPEED, SLOPE_REUSE * yd.abs())) {
                     let du = 1e-7 * (1.0 + va.abs() + un.abs());
                     gd = (gw - g(i, tr, xa, va, en, un + du)) / du;
                     slope.set((yd, gd));
@@ -1099,7 +1141,7 @@ fn simulate_connection(
             (1.0, 0.0, h)
         };
         // Newton from the linear extrapolation of ė (within a step's change of it).
-        let guess = if hp > 0.0 { cur.u + (cur.u - prev.u) * (h / hp).min(1.0) } else { cur.u };
+        let guess = if hp > 0.0 { cur.u + (cur.u - prev.u) * min(h / hp, 1.0) } else { cur.u };
         solve(c0 * cur.e - c1 * prev.e, c0 * cur.u - c1 * prev.u, c0 * cur.q - c1 * prev.q, beta, guess, cur.u, i, tr, xa, va, aa)
     };
     let mut cur = LinkState { e: e0, ..Default::default() };
@@ -1166,7 +1208,7 @@ pub const FINE_RING: f64 = 0.2;
 /// near zero.
 pub fn fine_intervals(measured: &[f64], t: &[f64], v: &[f64]) -> Vec<bool> {
     let n = t.len().min(measured.len()).min(v.len());
-    let amp = measured[..n].iter().filter(|f| f.is_finite()).fold(0.0f64, |m, f| m.max(f.abs()));
+    let amp = measured[..n].iter().filter(|f| f.is_finite()).fold(0.0f64, |m, f| max(m, f.abs()));
     let near = |f: f64| !(f.abs() >= FINE_FORCE_BAND * amp);
     let mut fine = vec![false; n];
     let mut until = t.first().map_or(f64::NEG_INFINITY, |t0| t0 + FINE_RING);
@@ -1223,6 +1265,34 @@ pub fn smooth_sign(v: f64) -> f64 {
 mod tests {
     use super::*;
     use crate::inerter::Geometry;
+
+    #[test]
+    fn every_inline_law_is_its_effects_force_bit_for_bit() {
+        let ch = Channel::default();
+        let inline: Vec<_> = REGISTRY.iter().filter_map(|e| e.inline_law().map(|l| (*e, l))).collect();
+        assert_eq!(inline.len(), 4, "inertance, viscous, quadratic, coulomb");
+        for (e, law) in inline {
+            assert!(!e.has_state() && e.reads().is_empty(), "{}", e.info().id);
+            let mut p = e.prior(&ch);
+            for (j, &c) in [0.0, 1.3, -7.5e3, 4.01e3].iter().enumerate() {
+                p[0] = c;
+                for i in 0..500 {
+                    let s = (i as f64 * 0.37 + j as f64).sin();
+                    let k = Kinematics { t: i as f64 * 1e-3, x: 0.02 * s, v: 3e-3 * s * s.abs().powf(3.0 * s.abs()), a: -9.0 * s, f: 2.5 };
+                    let cx = Ctx { channel: &ch, dep: &[], state: 0.0 };
+                    assert_eq!(e.force(&p, &k, &cx).to_bits(), law.force(c, &k).to_bits(), "{} at {k:?}", e.info().id);
+                }
+            }
+        }
+        // The plan evaluates them inline, in the same order, the others by their dynamic call.
+        let m = Model::parse("paper,turbulent").unwrap();
+        let params = m.prior(&Geometry::default().derive().unwrap());
+        let states = vec![None; m.effects.len()];
+        let plan = m.device_plan(&params, &states);
+        assert_eq!((plan.terms.len(), plan.terms.iter().filter(|t| t.inline.is_some()).count()), (5, 4));
+        let k = Kinematics { t: 0.1, x: 0.003, v: -2e-4, a: 0.7, f: 1.0 };
+        assert_eq!(plan.force(&k, 0), m.force(&params, &k));
+    }
 
     #[test]
     fn paper_model_has_eq14_parameters_with_geometry_prior() {

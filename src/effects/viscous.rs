@@ -1,5 +1,5 @@
 //! `viscous`: laminar Hagen–Poiseuille loss in the channel, F = C2·ẋ (eqs. 9–13).
-use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec};
+use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, InlineLaw, Kinematics, ParamSpec};
 
 pub struct Viscous;
 
@@ -27,7 +27,10 @@ impl Effect for Viscous {
         vec![ch.derived.c2]
     }
     fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
-        p[0] * k.v
+        InlineLaw::Velocity.force(p[0], k)
+    }
+    fn inline_law(&self) -> Option<InlineLaw> {
+        Some(InlineLaw::Velocity)
     }
     fn car_term(&self, p: &[f64]) -> CarTerm {
         CarTerm::Viscous(p[0])
