@@ -2,7 +2,8 @@
 // first computed inertance) in Chromium and Firefox; then, in Chromium, the library's
 // workloads in wasm on the page thread, the full diagnosis of a 10-test campaign in the
 // worker, and a paper-size optimisation on the worker pool.
-// Usage: node tests/bench/browser-bench.mjs DIST [--quick] [--first-b-only] [--workloads-only [--only NAME-REGEX]] [--out FILE]
+// Usage: node tests/bench/browser-bench.mjs DIST [--quick] [--first-b-only] [--workloads-only [--only NAME-REGEX]] [--page-only] [--out FILE]
+// --page-only: only the page's diagnosis and optimisation (./lab bench runs them twice, between native runs).
 // --out FILE: also writes the figures as one JSON object (first_b, chromium workloads with
 // their checksums, page diagnosis and optimisation wall times).
 import { writeFileSync } from 'node:fs';
@@ -51,7 +52,8 @@ async function firstB(engine, newProfile, loads = 5) {
 const workloadsOnly = process.argv.includes('--workloads-only');
 const onlyAt = process.argv.indexOf('--only');
 const only = onlyAt > 0 ? process.argv[onlyAt + 1] : '';
-if (!workloadsOnly) {
+const pageOnly = process.argv.includes('--page-only');
+if (!workloadsOnly && !pageOnly) {
   console.log('== first b: navigation to the first computed b (budget 1 s) ==');
   const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: chromiumArgs });
   await firstB('Chromium', async () => {
@@ -75,7 +77,7 @@ const page = await browser.newPage();
 const open = async (hash) => { await page.goto(base + '#' + hash); await page.waitForSelector('#app[data-ready="1"]'); };
 
 await open('v=1');
-const rows = await page.evaluate(async ([only, noWarm]) => {
+const rows = pageOnly ? [] : await page.evaluate(async ([only, noWarm]) => {
   const lab = await import('./inerter-lab.js');
   return lab.benchmark_names().map((entry, i) => [entry, i]).filter(([e]) => new RegExp(only).test(e)).map(([entry, i]) => {
     const [name, unit, warm] = entry.split('|');
@@ -93,7 +95,7 @@ const rows = await page.evaluate(async ([only, noWarm]) => {
   });
 }, [only, process.env.BENCH_COLD === '1']);
 out.chromium.results = rows.map((r) => ({ name: r.name, unit: r.unit, count: r.count, seconds: r.s, per_second: r.count / r.s, checksum: r.checksum }));
-console.log('== wasm in Chromium (page thread), same workloads as bench-suite ==');
+if (!pageOnly) console.log('== wasm in Chromium (page thread), same workloads as bench-suite ==');
 for (const r of rows) console.log(`${r.name.padEnd(48)} ${(r.count / r.s).toExponential(3).padStart(10)}  ${r.unit}/s  (${r.count} in ${r.s.toFixed(3)} s)`);
 if (workloadsOnly) { await browser.close(); save(); server.close(); process.exit(0); }
 

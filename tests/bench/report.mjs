@@ -3,7 +3,7 @@
 // each workload's checksum agrees with native's; the page's diagnosis and optimisation wall
 // times against the CLI's; .wasm sizes.
 // Usage: node tests/bench/report.mjs DIR [--json]   (DIR holds native.json, node.json,
-// browser.json, native-e2e.json, sizes.json written by ./lab bench)
+// browser.json, native-e2e.json, native-e2e-2.json, browser-page-2.json, sizes.json written by ./lab bench)
 import { existsSync, readFileSync } from 'node:fs';
 import path from 'node:path';
 
@@ -14,7 +14,9 @@ const native = read('native.json');
 const native1 = read('native-1thread.json');
 const node = read('node.json');
 const browser = read('browser.json');
-const e2e = read('native-e2e.json');
+// The page's end-to-end work and the CLI's, in two alternating rounds (./lab bench).
+const e2eRounds = [read('native-e2e.json'), read('native-e2e-2.json')].filter(Boolean);
+const pageRounds = [browser?.page, read('browser-page-2.json')?.page].filter(Boolean);
 const sizes = read('sizes.json');
 // Same as benchmarks::CHECKSUM_TOLERANCE (relative).
 const TOL = native?.checksum_tolerance ?? 1e-9;
@@ -32,10 +34,13 @@ const workloads = (native?.results ?? []).map((n) => {
     ...(one ? { native_one_thread: { per_second: one.per_second, seconds: one.seconds, checksum_agrees: agree(n.checksum, one.checksum),
       ratio_node: w ? one.per_second / w.per_second : null, ratio_chromium: c ? one.per_second / c.per_second : null } } : {}) };
 });
+// Each side's fastest round, and every round's time.
+const fastest = (rounds, what) => rounds.map((r) => r[what]).filter(Boolean).reduce((b, x) => (!b || x.seconds < b.seconds ? x : b), null);
 const wall = (what) => {
-  const p = browser?.page?.[what];
-  const n = e2e?.[what];
+  const p = fastest(pageRounds, what);
+  const n = fastest(e2eRounds, what);
   return p || n ? { page_s: p?.seconds ?? null, native_s: n?.seconds ?? null, ratio: p && n ? p.seconds / n.seconds : null,
+    page_rounds_s: pageRounds.map((r) => r[what]?.seconds ?? null), native_rounds_s: e2eRounds.map((r) => r[what]?.seconds ?? null),
     ...(what === 'optimisation' ? { pop: n?.pop ?? p?.pop, gens: n?.gens ?? p?.gens, page_workers: p?.workers ?? null } : { sample: 'mystery-a' }) } : null;
 };
 const mismatches = workloads.flatMap((w) => ['node', 'chromium'].filter((h) => w[h] && !w[h].checksum_agrees).map((h) => `${w.name} (${h})`));
@@ -61,7 +66,8 @@ if (process.argv.includes('--json')) {
     if (o) console.log(`${'  the same, native on one thread'.padEnd(54)} ${e(o.per_second).padStart(9)} ${''.padStart(9)} ${''.padStart(9)} ${(r(o.ratio_node) + (o.checksum_agrees ? '' : ' ≠')).padStart(7)} ${r(o.ratio_chromium).padStart(7)}`);
   }
   for (const [k, v] of Object.entries(out.page)) {
-    if (v) console.log(`${('page ' + k + (k === 'optimisation' ? ` ${v.pop}x${v.gens}` : ' of mystery-a') + ' (wall, s)').padEnd(54)} ${(v.native_s?.toFixed(2) ?? '—').padStart(9)} ${''.padStart(9)} ${(v.page_s?.toFixed(2) ?? '—').padStart(9)} ${''.padStart(7)} ${r(v.ratio).padStart(7)}  (page/native)`);
+    const rounds = (xs) => xs.map((x) => x?.toFixed(2) ?? '—').join(', ');
+    if (v) console.log(`${('page ' + k + (k === 'optimisation' ? ` ${v.pop}x${v.gens}` : ' of mystery-a') + ' (wall, s)').padEnd(54)} ${(v.native_s?.toFixed(2) ?? '—').padStart(9)} ${''.padStart(9)} ${(v.page_s?.toFixed(2) ?? '—').padStart(9)} ${''.padStart(7)} ${r(v.ratio).padStart(7)}  (page/native, faster of rounds: CLI ${rounds(v.native_rounds_s)}; page ${rounds(v.page_rounds_s)})`);
   }
   if (sizes) console.log(`dist .wasm: ${sizes.raw_bytes} bytes, ${sizes.gzip_bytes} gzipped (wasm-opt -O${sizes.wasm_opt})`);
   console.log(mismatches.length ? `CHECKSUMS DIFFER from native beyond ${TOL} (relative): ${mismatches.join('; ')}` : `checksums: every wasm result agrees with native within ${TOL} (relative)`);
