@@ -3,8 +3,8 @@
 // each workload's checksum agrees with native's; the page's diagnosis and optimisation wall
 // times against the CLI's; .wasm sizes.
 // Usage: node tests/bench/report.mjs DIR [--json]   (DIR holds native.json, node.json,
-// browser.json, native-e2e.json, native-e2e-2.json, browser-page-2.json, sizes.json written by ./lab bench)
-import { existsSync, readFileSync } from 'node:fs';
+// browser.json, native-e2e-R.json, browser-page-R.json (R ≥ 2), sizes.json written by ./lab bench)
+import { existsSync, readdirSync, readFileSync } from 'node:fs';
 import path from 'node:path';
 
 const dir = process.argv[2];
@@ -14,9 +14,11 @@ const native = read('native.json');
 const native1 = read('native-1thread.json');
 const node = read('node.json');
 const browser = read('browser.json');
-// The page's end-to-end work and the CLI's, in two alternating rounds (./lab bench).
-const e2eRounds = [read('native-e2e.json'), read('native-e2e-2.json')].filter(Boolean);
-const pageRounds = [browser?.page, read('browser-page-2.json')?.page].filter(Boolean);
+// The page's end-to-end work and the CLI's, in alternating rounds (./lab bench, BENCH_ROUNDS):
+// native-e2e-R.json; the page's first round in browser.json, the others in browser-page-R.json.
+const rounds = readdirSync(dir).map((f) => Number(/^native-e2e-(\d+)\.json$/.exec(f)?.[1])).filter(Boolean).sort((a, b) => a - b);
+const e2eRounds = rounds.map((r) => read(`native-e2e-${r}.json`));
+const pageRounds = [browser?.page, ...rounds.slice(1).map((r) => read(`browser-page-${r}.json`)?.page)].filter(Boolean);
 const sizes = read('sizes.json');
 // Same as benchmarks::CHECKSUM_TOLERANCE (relative).
 const TOL = native?.checksum_tolerance ?? 1e-9;
@@ -66,8 +68,8 @@ if (process.argv.includes('--json')) {
     if (o) console.log(`${'  the same, native on one thread'.padEnd(54)} ${e(o.per_second).padStart(9)} ${''.padStart(9)} ${''.padStart(9)} ${(r(o.ratio_node) + (o.checksum_agrees ? '' : ' ≠')).padStart(7)} ${r(o.ratio_chromium).padStart(7)}`);
   }
   for (const [k, v] of Object.entries(out.page)) {
-    const rounds = (xs) => xs.map((x) => x?.toFixed(2) ?? '—').join(', ');
-    if (v) console.log(`${('page ' + k + (k === 'optimisation' ? ` ${v.pop}x${v.gens}` : ' of mystery-a') + ' (wall, s)').padEnd(54)} ${(v.native_s?.toFixed(2) ?? '—').padStart(9)} ${''.padStart(9)} ${(v.page_s?.toFixed(2) ?? '—').padStart(9)} ${''.padStart(7)} ${r(v.ratio).padStart(7)}  (page/native, faster of rounds: CLI ${rounds(v.native_rounds_s)}; page ${rounds(v.page_rounds_s)})`);
+    const list = (xs) => xs.map((x) => x?.toFixed(2) ?? '—').join(', ');
+    if (v) console.log(`${('page ' + k + (k === 'optimisation' ? ` ${v.pop}x${v.gens}` : ' of mystery-a') + ' (wall, s)').padEnd(54)} ${(v.native_s?.toFixed(2) ?? '—').padStart(9)} ${''.padStart(9)} ${(v.page_s?.toFixed(2) ?? '—').padStart(9)} ${''.padStart(7)} ${r(v.ratio).padStart(7)}  (page/native, fastest of rounds: CLI ${list(v.native_rounds_s)}; page ${list(v.page_rounds_s)})`);
   }
   if (sizes) console.log(`dist .wasm: ${sizes.raw_bytes} bytes, ${sizes.gzip_bytes} gzipped (wasm-opt -O${sizes.wasm_opt})`);
   console.log(mismatches.length ? `CHECKSUMS DIFFER from native beyond ${TOL} (relative): ${mismatches.join('; ')}` : `checksums: every wasm result agrees with native within ${TOL} (relative)`);

@@ -15,8 +15,13 @@ use std::collections::VecDeque;
 /// Chunks per pool worker and generation. The designs' costs differ (stick–slip switching, a
 /// diverging design stops early): with one fixed half per worker, one of two workers idled up
 /// to 90 ms of a 230 ms generation (paper-size QGA, Chromium, 2026-12-20). Small chunks handed
-/// out as the workers answer balance the load, as rayon's work stealing does natively.
-const CHUNKS_PER_WORKER: usize = 6;
+/// out as the workers answer balance the load, as rayon's work stealing does natively. The
+/// last chunk of a generation leaves the other worker idle for about half a chunk: 16 chunks
+/// (about 3 designs, 12 ms) instead of 6 (8 designs, 32 ms) cut that from about 9 % to 3 % of a
+/// 180-ms generation. Alternating runs could not show it through this VM's spread (6: 38.9,
+/// 36.5, 37.9, 31.7 s; 16: 34.9, 28.7, 36.9, 36.8, 32.8, 40.0 s; the CLI 31.1 and 18.2 s in
+/// between, 2026-12-20).
+const CHUNKS_PER_WORKER: usize = 16;
 /// Chunks kept posted to each worker, so that it starts the next while the page handles its
 /// answer.
 const IN_FLIGHT: usize = 2;
