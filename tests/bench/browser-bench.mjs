@@ -3,7 +3,7 @@
 // workloads in wasm on the page thread, the full diagnosis of a 10-test campaign in the
 // worker, and a paper-size optimisation on the worker pool.
 // Usage: node tests/bench/browser-bench.mjs DIST [--quick] [--first-b-only] [--workloads-only [--only NAME-REGEX]] [--page-only] [--out FILE]
-// --page-only: only the page's diagnosis and optimisation (./lab bench runs them twice, between native runs).
+// --page-only: only the page's diagnosis and optimisation; --skip-first-b: all but first b (./lab bench's later rounds).
 // --out FILE: also writes the figures as one JSON object (first_b, chromium workloads with
 // their checksums, page diagnosis and optimisation wall times).
 import { writeFileSync } from 'node:fs';
@@ -53,7 +53,7 @@ const workloadsOnly = process.argv.includes('--workloads-only');
 const onlyAt = process.argv.indexOf('--only');
 const only = onlyAt > 0 ? process.argv[onlyAt + 1] : '';
 const pageOnly = process.argv.includes('--page-only');
-if (!workloadsOnly && !pageOnly) {
+if (!workloadsOnly && !pageOnly && !process.argv.includes('--skip-first-b')) {
   console.log('== first b: navigation to the first computed b (budget 1 s) ==');
   const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: chromiumArgs });
   await firstB('Chromium', async () => {

@@ -2,23 +2,41 @@
 // Node and Chromium rates per workload side by side with native/wasm ratios and a check that
 // each workload's checksum agrees with native's; the page's diagnosis and optimisation wall
 // times against the CLI's; .wasm sizes.
-// Usage: node tests/bench/report.mjs DIR [--json]   (DIR holds native.json, node.json,
-// browser.json, native-e2e-R.json, browser-page-R.json (R ≥ 2), sizes.json written by ./lab bench)
+// Usage: node tests/bench/report.mjs DIR [--json]   (DIR holds, for each round R written by
+// ./lab bench: native-R.json, native-1thread-R.json, node-R.json, native-e2e-R.json,
+// browser-R.json (first b in round 1 only); and sizes.json)
+// Per workload and host, and for the end-to-end work per side, the fastest round is reported,
+// every round's figure beside it.
 import { existsSync, readdirSync, readFileSync } from 'node:fs';
 import path from 'node:path';
 
 const dir = process.argv[2];
 const read = (f) => (existsSync(path.join(dir, f)) ? JSON.parse(readFileSync(path.join(dir, f), 'utf8')) : null);
-const native = read('native.json');
+const rounds = readdirSync(dir).map((f) => Number(/^native-(\d+)\.json$/.exec(f)?.[1])).filter(Boolean).sort((a, b) => a - b);
+const each = (name) => rounds.map((r) => read(`${name}-${r}.json`)).filter(Boolean);
+// One result set of the fastest round per workload; `rounds_per_second` lists every round's
+// rate and `checksums` every round's checksum.
+const merge = (all) => {
+  const sets = all.filter(Boolean);
+  const byName = new Map();
+  for (const set of sets) {
+    for (const r of set?.results ?? []) {
+      const m = byName.get(r.name);
+      const all = { rounds_per_second: [...(m?.rounds_per_second ?? []), r.per_second], checksums: [...(m?.checksums ?? []), r.checksum] };
+      byName.set(r.name, { ...(!m || r.per_second > m.per_second ? r : m), ...all });
+    }
+  }
+  return sets.length ? { checksum_tolerance: sets[0].checksum_tolerance, results: [...byName.values()] } : null;
+};
+const native = merge(each('native'));
 // The same workloads natively on one thread (RAYON_NUM_THREADS=1; only those that use threads).
-const native1 = read('native-1thread.json');
-const node = read('node.json');
-const browser = read('browser.json');
-// The page's end-to-end work and the CLI's, in alternating rounds (./lab bench, BENCH_ROUNDS):
-// native-e2e-R.json; the page's first round in browser.json, the others in browser-page-R.json.
-const rounds = readdirSync(dir).map((f) => Number(/^native-e2e-(\d+)\.json$/.exec(f)?.[1])).filter(Boolean).sort((a, b) => a - b);
-const e2eRounds = rounds.map((r) => read(`native-e2e-${r}.json`));
-const pageRounds = [browser?.page, ...rounds.slice(1).map((r) => read(`browser-page-${r}.json`)?.page)].filter(Boolean);
+const native1 = merge(each('native-1thread'));
+const node = merge(each('node'));
+const browsers = each('browser');
+const browser = { first_b: browsers[0]?.first_b ?? null, chromium: merge(browsers.map((b) => b.chromium)) };
+// The page's end-to-end work and the CLI's, one of each per round.
+const e2eRounds = each('native-e2e');
+const pageRounds = browsers.map((b) => b.page).filter(Boolean);
 const sizes = read('sizes.json');
 // Same as benchmarks::CHECKSUM_TOLERANCE (relative).
 const TOL = native?.checksum_tolerance ?? 1e-9;
@@ -28,12 +46,13 @@ const find = (set, name) => set?.results?.find((r) => r.name === name) ?? null;
 const workloads = (native?.results ?? []).map((n) => {
   const w = find(node, n.name);
   const c = find(browser?.chromium, n.name);
+  const agreeAll = (r) => r.checksums.every((x) => n.checksums.every((y) => agree(x, y)));
   const side = (r) => (r ? { per_second: r.per_second, seconds: r.seconds, count: r.count, checksum: r.checksum,
-    ratio: n.per_second / r.per_second, checksum_agrees: agree(n.checksum, r.checksum) } : null);
+    rounds_per_second: r.rounds_per_second, ratio: n.per_second / r.per_second, checksum_agrees: agreeAll(r) } : null);
   const one = find(native1, n.name);
-  return { name: n.name, unit: n.unit, native: { per_second: n.per_second, seconds: n.seconds, count: n.count, checksum: n.checksum },
-    node: side(w), chromium: side(c),
-    ...(one ? { native_one_thread: { per_second: one.per_second, seconds: one.seconds, checksum_agrees: agree(n.checksum, one.checksum),
+  return { name: n.name, unit: n.unit, native: { per_second: n.per_second, seconds: n.seconds, count: n.count, checksum: n.checksum,
+    rounds_per_second: n.rounds_per_second }, node: side(w), chromium: side(c),
+    ...(one ? { native_one_thread: { per_second: one.per_second, seconds: one.seconds, rounds_per_second: one.rounds_per_second, checksum_agrees: agreeAll(one),
       ratio_node: w ? one.per_second / w.per_second : null, ratio_chromium: c ? one.per_second / c.per_second : null } } : {}) };
 });
 // Each side's fastest round, and every round's time.
@@ -60,7 +79,7 @@ if (process.argv.includes('--json')) {
   const e = (x) => (x == null ? '—' : x.toExponential(2));
   const r = (x) => (x == null ? '—' : `${x.toFixed(2)}x`);
   const ok = (s) => (s == null ? '' : s.checksum_agrees ? '' : ' ≠');
-  console.log('\n== inerter-lab bench: one run, rates in units/s; ratio = native rate / wasm rate ==');
+  console.log(`\n== inerter-lab bench: one run of ${rounds.length} round(s), each host's fastest round; rates in units/s; ratio = native rate / wasm rate ==`);
   console.log(`${'workload'.padEnd(54)} ${'native'.padStart(9)} ${'node'.padStart(9)} ${'chromium'.padStart(9)} ${'n/node'.padStart(7)} ${'n/chr'.padStart(7)}`);
   for (const w of workloads) {
     console.log(`${w.name.padEnd(54)} ${e(w.native.per_second).padStart(9)} ${e(w.node?.per_second).padStart(9)} ${e(w.chromium?.per_second).padStart(9)} ${(r(w.node?.ratio) + ok(w.node)).padStart(7)} ${(r(w.chromium?.ratio) + ok(w.chromium)).padStart(7)}`);
