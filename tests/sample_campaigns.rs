@@ -4,7 +4,7 @@
 //! and (issue 9's property) adequate is never said above 1.5× the floor. One test per sample,
 //! so that they run side by side.
 use inerter_lab::effects::Model;
-use inerter_lab::identify::{self, samples, Status};
+use inerter_lab::identify::{self, samples, Diagnosis, Status};
 
 const NAMES: [&str; 8] = ["mystery-a", "mystery-b", "mystery-c", "mystery-d", "mystery-e", "mystery-f", "mystery-g", "mystery-h"];
 
@@ -18,6 +18,7 @@ fn check(name: &str) {
     let info = samples::list().into_iter().find(|s| s.name == name).expect("listed");
     let c = samples::campaign(name).expect("sample");
     let d = identify::diagnose(&c, &Model::parse("paper").unwrap(), None, &mut |_, _| {});
+    same_as_fixture(name, &d);
     let top = d.suggestions.first();
     println!("{name}: {:?}, nrmse {:.5}, floor {:.5}, first {:?}", d.status, d.fit.nrmse, d.noise_floor, top.map(|s| (&s.effect, s.nrmse)));
     if d.adequate {
@@ -65,4 +66,26 @@ fn mystery_g() {
 #[test]
 fn mystery_h() {
     check("mystery-h");
+}
+
+/// The diagnosis as JSON, byte for byte what `tests/fixtures/diagnosis/NAME.json` holds: a
+/// restructuring that changes any figure, word or order of a sample's diagnosis fails here.
+/// `BLESS=1 cargo test --test sample_campaigns` rewrites the fixtures (for a change of answers
+/// that is meant, said in its commit).
+fn same_as_fixture(name: &str, d: &Diagnosis) {
+    let path = format!("{}/tests/fixtures/diagnosis/{name}.json", env!("CARGO_MANIFEST_DIR"));
+    let now = serde_json::to_string_pretty(d).expect("a diagnosis serialises") + "\n";
+    if std::env::var_os("BLESS").is_some() {
+        std::fs::create_dir_all(std::path::Path::new(&path).parent().unwrap()).unwrap();
+        std::fs::write(&path, &now).unwrap();
+        return;
+    }
+    let old = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e} (BLESS=1 writes it)"));
+    if now != old {
+        let (i, (a, b)) = old.lines().zip(now.lines()).enumerate().find(|(_, (a, b))| a != b).unwrap_or((
+            old.lines().count().min(now.lines().count()),
+            ("<end>", "<end>"),
+        ));
+        panic!("{name}: the diagnosis differs from {path} at line {}:\n  fixture: {a}\n  now:     {b}", i + 1);
+    }
 }
