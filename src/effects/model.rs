@@ -1,0 +1,460 @@
+//! A device model: an ordered list of effects with their parameters laid out flat (eq. 14 and
+//! beyond), and the measured force it gives along a displacement history.
+use super::link::simulate_connection;
+use super::plan::DeviceTerm;
+use super::{
+    custom, kinematics_between, lookup, lowpass_in_time_resolved, shift_in_time, Channel, Ctx, DevicePlan, Effect, Kinematics, Law,
+    ParamSpec, TestInfo, PAPER, REGISTRY,
+};
+use crate::inerter::{Derived, Geometry};
+use crate::InputError;
+
+/// A device model: an ordered list of effects, the flat layout of their parameters and the
+/// channel geometry the laws see.
+#[derive(Clone)]
+pub struct Model {
+    pub(super) effects: Vec<&'static dyn Effect>,
+    /// Custom effects this model knows by name (in use or not): `with`, `parse_with` and the
+    /// diagnosis's candidates find them here.
+    pub(super) known: Vec<&'static dyn Effect>,
+    /// Per effect, offset of its parameters in the flat vector.
+    pub(super) offs: Vec<usize>,
+    /// Per effect, what the hot loops need without a virtual call (law, parameter range, the
+    /// flat indexes of the parameters it reads): filled with `offs`.
+    pub(super) slots: Vec<Slot>,
+    pub(super) channel: Channel,
+}
+
+/// Most parameters of other effects a law may read ([`Effect::reads`]).
+pub const MAX_READS: usize = 4;
+
+/// One effect's place in a [`Model`], looked up once when the model is built.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Slot {
+    law: Law,
+    off: usize,
+    len: usize,
+    /// Flat index of each parameter read, `usize::MAX` when the model lacks it (reads 0).
+    deps: [usize; MAX_READS],
+    nd: usize,
+}
+
+impl Slot {
+    #[inline]
+    fn params<'a>(&self, params: &'a [f64]) -> &'a [f64] {
+        &params[self.off..self.off + self.len]
+    }
+}
+
+impl std::fmt::Debug for Model {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_list().entries(self.ids()).finish()
+    }
+}
+
+impl Model {
+    /// Parses `paper,turbulent`-style lists. Effects [`Effect::always_fitted`] (`offset`) are
+    /// always included (SPEC). An effect
+    /// that replaces another removes it. Duplicates are ignored.
+    pub fn parse(list: &str) -> Result<Model, InputError> {
+        Model::parse_with(list, &[])
+    }
+
+    /// As [`Model::parse`], with user-written effects (`NAME=EXPR` definitions, see
+    /// [`custom`]) that the list may name and that the diagnosis tries as candidates.
+    pub fn parse_with(list: &str, customs: &[String]) -> Result<Model, InputError> {
+        let mut known: Vec<&'static dyn Effect> = Vec::new();
+        for c in customs.iter().filter(|c| !c.trim().is_empty()) {
+            let e = custom::define(c)?;
+            if known.iter().any(|k| k.info().id == e.info().id) {
+                return Err(InputError::new("custom", format!("two custom effects are named '{}'", e.info().id)));
+            }
+            known.push(e);
+        }
+        let mut ids: Vec<&str> = Vec::new();
+        for raw in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+            if raw == "paper" {
+                ids.extend(PAPER);
+            } else if lookup(raw).is_some() || known.iter().any(|k| k.info().id == raw) {
+                ids.push(raw);
+            } else {
+                let mut names: Vec<&str> = REGISTRY.iter().map(|e| e.info().id).collect();
+                names.extend(known.iter().map(|k| k.info().id));
+                return Err(InputError::new(
+                    "effects",
+                    format!("unknown effect '{raw}' (known: paper, {}; write your own with --custom NAME=EXPR)", names.join(", ")),
+                ));
+            }
+        }
+        for e in REGISTRY.iter().filter(|e| e.always_fitted()) {
+            if !ids.contains(&e.info().id) {
+                ids.push(e.info().id);
+            }
+        }
+        Ok(Model::build(&ids, known, Channel::default()))
+    }
+
+    /// Builds a model from known ids (unknown ids are skipped), applying `replaces`; a second
+    /// `Link` effect replaces the first. Table 1 geometry.
+    pub fn from_ids(ids: &[&str]) -> Model {
+        Model::build(ids, Vec::new(), Channel::default())
+    }
+
+    /// A library effect, or a custom one this model knows, by id.
+    pub fn known_effect(&self, id: &str) -> Option<&'static dyn Effect> {
+        lookup(id).or_else(|| self.known.iter().copied().find(|k| k.info().id == id))
+    }
+
+    fn build(ids: &[&str], known: Vec<&'static dyn Effect>, channel: Channel) -> Model {
+        let probe = Model { effects: Vec::new(), known, offs: Vec::new(), slots: Vec::new(), channel };
+        let mut effects: Vec<&'static dyn Effect> = Vec::new();
+        for id in ids {
+            let Some(e) = probe.known_effect(id) else { continue };
+            if effects.iter().any(|f| f.info().id == e.info().id) {
+                continue;
+            }
+            if let Some(old) = e.info().replaces {
+                // Two refinements of one law (`stribeck`, `friction_transition`) replace each other too.
+                effects.retain(|f| f.info().id != old && f.info().replaces != Some(old));
+            }
+            if effects.iter().any(|f| f.info().replaces == Some(e.info().id)) {
+                continue; // already replaced by a later refinement
+            }
+            if e.law() == Law::Link {
+                effects.retain(|f| f.law() != Law::Link);
+            }
+            effects.push(e);
+        }
+        let mut m = Model { effects, ..probe };
+        m.resolve_deps();
+        m
+    }
+
+    fn resolve_deps(&mut self) {
+        let names = self.param_names();
+        let mut at = 0;
+        self.offs = self
+            .effects
+            .iter()
+            .map(|e| {
+                let o = at;
+                at += e.info().params.len();
+                o
+            })
+            .collect();
+        self.slots = self
+            .effects
+            .iter()
+            .zip(&self.offs)
+            .map(|(e, &off)| {
+                let reads = e.reads();
+                assert!(reads.len() <= MAX_READS, "{} reads more than {MAX_READS} parameters", e.info().id);
+                let mut deps = [usize::MAX; MAX_READS];
+                for (d, r) in deps.iter_mut().zip(reads) {
+                    *d = names.iter().position(|n| n == r).unwrap_or(usize::MAX);
+                }
+                Slot { law: e.law(), off, len: e.info().params.len(), deps, nd: reads.len() }
+            })
+            .collect();
+    }
+
+    /// The same effects seeing geometry `g` (Re, De, heat capacity, priors).
+    pub fn with_geometry(&self, g: &Geometry) -> Model {
+        Model { channel: Channel::new(g), ..self.clone() }
+    }
+
+    pub fn channel(&self) -> &Channel {
+        &self.channel
+    }
+
+    /// The model with one more effect (a library id or a custom effect it knows).
+    pub fn with(&self, id: &str) -> Model {
+        let mut ids = self.ids();
+        ids.push(id);
+        Model::build(&ids, self.known.clone(), self.channel)
+    }
+
+    /// The model with a custom effect defined by `text` added (and known).
+    pub fn with_custom(&self, text: &str) -> Result<Model, InputError> {
+        let e = custom::define(text)?;
+        let mut known = self.known.clone();
+        known.retain(|k| k.info().id != e.info().id);
+        known.push(e);
+        let mut ids = self.ids();
+        ids.push(e.info().id);
+        Ok(Model::build(&ids, known, self.channel))
+    }
+
+    /// The model without effect `id` (an effect always fitted, `offset`, stays).
+    pub fn without(&self, id: &str) -> Model {
+        let ids: Vec<&str> = self.effects.iter().filter(|e| e.info().id != id || e.always_fitted()).map(|e| e.info().id).collect();
+        Model::build(&ids, self.known.clone(), self.channel)
+    }
+
+    pub fn ids(&self) -> Vec<&'static str> {
+        self.effects.iter().map(|e| e.info().id).collect()
+    }
+
+    pub fn effects(&self) -> &[&'static dyn Effect] {
+        &self.effects
+    }
+
+    /// Custom effects this model knows (in use or not).
+    pub fn customs(&self) -> &[&'static dyn Effect] {
+        &self.known
+    }
+
+    /// Effects that can be tried on top of this model (library candidates and known customs).
+    pub fn candidates(&self) -> Vec<&'static str> {
+        REGISTRY
+            .iter()
+            .chain(self.known.iter())
+            .filter(|e| e.info().candidate)
+            .map(|e| e.info().id)
+            .filter(|id| !self.contains(id))
+            .filter(|id| self.with(id).ids() != self.ids())
+            .collect()
+    }
+
+    pub fn contains(&self, id: &str) -> bool {
+        self.effects.iter().any(|e| e.info().id == id)
+    }
+
+    /// Flat parameter layout: (effect id, spec) in order.
+    pub fn param_specs(&self) -> Vec<(&'static str, ParamSpec)> {
+        self.effects.iter().flat_map(|e| e.info().params.iter().map(move |p| (e.info().id, *p))).collect()
+    }
+
+    pub fn param_names(&self) -> Vec<&'static str> {
+        self.param_specs().into_iter().map(|(_, p)| p.name).collect()
+    }
+
+    /// Offset of each effect's parameters in the flat vector.
+    pub fn offsets(&self) -> &[usize] {
+        &self.offs
+    }
+
+    /// Parameters predicted by the geometry the model sees (argument kept for callers that
+    /// pass their own derived values: b, C1, C2 are taken from it).
+    pub fn prior(&self, derived: &Derived) -> Vec<f64> {
+        let ch = if *derived == self.channel.derived { self.channel } else { Channel { derived: *derived, ..self.channel } };
+        self.effects.iter().flat_map(|e| e.prior(&ch)).collect()
+    }
+
+    /// Sets `name` in a flat parameter vector.
+    pub fn set_param(&self, params: &mut [f64], name: &str, value: f64) -> Result<(), InputError> {
+        let i = self
+            .param_names()
+            .iter()
+            .position(|n| *n == name)
+            .ok_or_else(|| InputError::new(name, format!("not a parameter of this model (has: {})", self.param_names().join(", "))))?;
+        if !value.is_finite() {
+            return Err(InputError::new(name, "must be a finite number"));
+        }
+        params[i] = value;
+        Ok(())
+    }
+
+    /// The link effect, if any, with its parameter offset.
+    pub fn connection(&self) -> Option<(&'static dyn Effect, usize)> {
+        self.effects.iter().zip(&self.slots).find(|(_, sl)| sl.law == Law::Link).map(|(e, sl)| (*e, sl.off))
+    }
+
+    /// Whether the force depends on the history (state, link or lag), not only on the
+    /// kinematics of the same sample.
+    pub fn has_memory(&self) -> bool {
+        self.effects.iter().any(|e| {
+            e.has_state()
+                || match e.law() {
+                    Law::Link | Law::Lag => true,
+                    Law::Device | Law::Additive => false,
+                }
+        })
+    }
+
+    #[inline]
+    fn dep_values(&self, i: usize, params: &[f64], buf: &mut [f64; MAX_READS]) -> usize {
+        let sl = &self.slots[i];
+        for (b, &k) in buf.iter_mut().zip(&sl.deps[..sl.nd]) {
+            *b = if k == usize::MAX { 0.0 } else { params[k] };
+        }
+        sl.nd
+    }
+
+    fn ctx<'a>(&'a self, buf: &'a [f64; MAX_READS], nd: usize, state: f64) -> Ctx<'a> {
+        Ctx { channel: &self.channel, dep: &buf[..nd], state }
+    }
+
+    /// Memoryless force at one sample: the `Device` laws with their state at its initial
+    /// value, plus the `Additive` ones (no link, no lag).
+    pub fn force(&self, params: &[f64], k: &Kinematics) -> f64 {
+        let mut f = 0.0;
+        let mut buf = [0.0; MAX_READS];
+        for (i, (e, sl)) in self.effects.iter().zip(&self.slots).enumerate() {
+            match sl.law {
+                Law::Device | Law::Additive => {
+                    let nd = self.dep_values(i, params, &mut buf);
+                    f += e.force(sl.params(params), k, &self.ctx(&buf, nd, 0.0));
+                }
+                Law::Link | Law::Lag => {}
+            }
+        }
+        f
+    }
+
+    /// State series of every stateful effect for one test (None for the others), started from
+    /// what [`Effect::carry`] brings through the tests before it (`test.before`), else 0.
+    pub fn states(&self, params: &[f64], test: &TestInfo, t: &[f64], v: &[f64]) -> Vec<Option<Vec<f64>>> {
+        let mut buf = [0.0; MAX_READS];
+        self.effects
+            .iter()
+            .zip(&self.slots)
+            .enumerate()
+            .map(|(i, (e, sl))| {
+                if !e.has_state() {
+                    return None;
+                }
+                let p = sl.params(params);
+                let nd = self.dep_values(i, params, &mut buf);
+                let kappa = e.carry(p);
+                let mut start = 0.0;
+                if kappa != 0.0 {
+                    for m in test.before {
+                        start = kappa * e.state_after(p, &self.ctx(&buf, nd, start), m);
+                    }
+                }
+                let mut out = vec![0.0; t.len()];
+                e.state_series(p, &self.ctx(&buf, nd, start), t, v, &mut out);
+                Some(out)
+            })
+            .collect()
+    }
+
+    /// Force of effect number `j` alone at sample `i` of a test whose states are `states`.
+    pub fn effect_force(&self, j: usize, params: &[f64], k: &Kinematics, states: &[Option<Vec<f64>>], i: usize) -> f64 {
+        let e = self.effects[j];
+        let mut buf = [0.0; MAX_READS];
+        let nd = self.dep_values(j, params, &mut buf);
+        let state = states[j].as_ref().map(|s| s[i]).unwrap_or(0.0);
+        e.force(self.slots[j].params(params), k, &self.ctx(&buf, nd, state))
+    }
+
+    /// The `Device` laws of one test looked up once (parameter slices, dependencies, state
+    /// series), in the model's order: what does not change along the test is not looked up
+    /// again per sample (the link integrator evaluates them a few times per step).
+    pub fn device_plan<'a>(&'a self, params: &'a [f64], states: &'a [Option<Vec<f64>>]) -> DevicePlan<'a> {
+        let mut terms = Vec::new();
+        for (j, (e, sl)) in self.effects.iter().zip(&self.slots).enumerate() {
+            if sl.law == Law::Device {
+                let mut dep = [0.0; MAX_READS];
+                let nd = self.dep_values(j, params, &mut dep);
+                let p = sl.params(params);
+                let inline = e.inline_law().filter(|_| !e.has_state() && nd == 0).map(|law| (law, p[0]));
+                terms.push(DeviceTerm { inline, effect: *e, params: p, dep, nd, state: states[j].as_deref() });
+            }
+        }
+        DevicePlan { terms, channel: &self.channel }
+    }
+
+    /// Total lag of the force channel, s.
+    pub fn delay(&self, params: &[f64]) -> f64 {
+        self.effects.iter().zip(&self.slots).filter(|(_, sl)| sl.law == Law::Lag).map(|(e, sl)| e.delay(sl.params(params))).sum()
+    }
+
+    /// Total first-order low-pass time constant of the force channel, s.
+    pub fn lowpass(&self, params: &[f64]) -> f64 {
+        self.effects.iter().zip(&self.slots).filter(|(_, sl)| sl.law == Law::Lag).map(|(e, sl)| e.lowpass(sl.params(params))).sum()
+    }
+
+    /// What the force channel does to a force history: the low-pass, then the delay (the
+    /// `Lag` effects; a linear operation, so it applies to basis columns as well).
+    pub fn apply_lag(&self, params: &[f64], t: &[f64], f: &mut [f64]) {
+        self.apply_lag_resolved(params, t, &[], f, &mut |_, _| 0.0);
+    }
+
+    /// [`Model::apply_lag`] with the force between samples where the velocity `v` reverses:
+    /// `at(i, s)` is the force at fraction s ∈ (0, 1) of the interval (t[i−1], t[i]). A friction
+    /// step falls between samples; the first-order hold would filter it as a ramp over the whole
+    /// interval, wrong when τ_f is shorter than the sample step ([`lowpass_in_time_resolved`]).
+    /// Empty `v`: no interval is resolved.
+    pub fn apply_lag_resolved(&self, params: &[f64], t: &[f64], v: &[f64], f: &mut [f64], at: &mut dyn FnMut(usize, f64) -> f64) {
+        let tf = self.lowpass(params);
+        if tf > 0.0 {
+            let n = f.len();
+            lowpass_in_time_resolved(t, f, tf, &mut |i, buf| {
+                if v.len() != n || v[i - 1] * v[i] > 0.0 {
+                    return false;
+                }
+                let k = buf.len() - 1;
+                for (j, b) in buf.iter_mut().enumerate().take(k).skip(1) {
+                    *b = at(i, j as f64 / k as f64);
+                }
+                true
+            });
+        }
+        let tau = self.delay(params);
+        if tau != 0.0 {
+            shift_in_time(t, f, tau);
+        }
+    }
+
+    /// Additive measurement force (offset), N.
+    pub fn measurement_offset(&self, params: &[f64]) -> f64 {
+        let k = Kinematics::default();
+        let none: Vec<Option<Vec<f64>>> = vec![None; self.effects.len()];
+        (0..self.effects.len()).filter(|&j| self.slots[j].law == Law::Additive).map(|j| self.effect_force(j, params, &k, &none, 0)).sum()
+    }
+
+    /// Measured force along one test's displacement history (x, ẋ, ẍ given; uniform or not),
+    /// written to `out`: device laws with their states, simulated through the link if there is
+    /// one, lagged, plus the additive terms. The history starts at rest state (ΔT = 0 or as
+    /// carried in from `test.before`, the link relaxed at the first sample's force); the laws
+    /// see time from the first sample.
+    #[allow(clippy::too_many_arguments)]
+    pub fn force_series(&self, params: &[f64], test: &TestInfo, t: &[f64], x: &[f64], v: &[f64], a: &[f64], out: &mut [f64]) {
+        let n = t.len();
+        if n == 0 {
+            return;
+        }
+        let states = self.states(params, test, t, v);
+        match self.connection() {
+            None => {
+                // Effect by effect over the whole test (per sample the sum of DevicePlan::force,
+                // so the same bits).
+                let (t, x, v, a, out) = (&t[..n], &x[..n], &v[..n], &a[..n], &mut out[..n]);
+                out.fill(0.0);
+                let plan = self.device_plan(params, &states);
+                plan.add_force_series(t, x, v, a, test.freq, out);
+                // Between samples the device law is evaluated where ẋ reverses (friction steps).
+                self.apply_lag_resolved(params, t, v, out, &mut |i, s| {
+                    plan.force(&kinematics_between(t, x, v, a, i, s, t[0], test.freq), i)
+                });
+            }
+            Some((conn, o)) => {
+                let cp = &params[o..o + conn.info().params.len()];
+                simulate_connection(self, params, &states, conn, cp, test, t, x, v, a, out);
+                self.apply_lag(params, t, out);
+            }
+        }
+        let off = self.measurement_offset(params);
+        if off != 0.0 {
+            out.iter_mut().for_each(|f| *f += off);
+        }
+    }
+
+    /// The first sample of a test where the force at `params` is not finite (a custom
+    /// expression dividing by zero, ln of a negative number, …): (time, x, v, a).
+    pub fn first_non_finite(
+        &self,
+        params: &[f64],
+        test: &TestInfo,
+        t: &[f64],
+        x: &[f64],
+        v: &[f64],
+        a: &[f64],
+    ) -> Option<(f64, f64, f64, f64)> {
+        let mut out = vec![0.0; t.len()];
+        self.force_series(params, test, t, x, v, a, &mut out);
+        out.iter().position(|f| !f.is_finite()).map(|i| (t[i] - t[0], x[i], v[i], a[i]))
+    }
+}
