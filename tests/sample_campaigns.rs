@@ -82,10 +82,12 @@ fn same_as_fixture(name: &str, d: &Diagnosis) {
     }
     let old = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e} (BLESS=1 writes it)"));
     if now != old {
-        let (i, (a, b)) = old.lines().zip(now.lines()).enumerate().find(|(_, (a, b))| a != b).unwrap_or((
-            old.lines().count().min(now.lines().count()),
-            ("<end>", "<end>"),
-        ));
+        let (i, (a, b)) = old
+            .lines()
+            .zip(now.lines())
+            .enumerate()
+            .find(|(_, (a, b))| a != b)
+            .unwrap_or((old.lines().count().min(now.lines().count()), ("<end>", "<end>")));
         panic!("{name}: the diagnosis differs from {path} at line {}:\n  fixture: {a}\n  now:     {b}", i + 1);
     }
 }
