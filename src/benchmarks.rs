@@ -153,7 +153,7 @@ pub fn bench_car_evaluation(scale: f64) -> Outcome {
 pub fn bench_diagnosis(scale: f64) -> Outcome {
     use crate::identify::samples::{custom, DISPLACEMENT_NOISE, FORCE_NOISE};
     let reps = scale.ceil().max(1.0) as usize;
-    let c = custom(Some("stribeck"), &[("fs", 650.0), ("vs", 0.004)], 1000.0, 1.85, (FORCE_NOISE, DISPLACEMENT_NOISE), 21);
+    let c = custom(Some(crate::effects::stribeck::ID), &[("fs", 650.0), ("vs", 0.004)], 1000.0, 1.85, (FORCE_NOISE, DISPLACEMENT_NOISE), 21);
     let model = Model::parse("paper").expect("paper model");
     let mut sum = 0.0;
     for _ in 0..reps {

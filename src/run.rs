@@ -2,7 +2,7 @@
 //! these, so the command line gives exactly the numbers the page shows.
 use crate::bench::{self, BenchRecord, BenchTest, Noise};
 use crate::car::{self, InerterLaw, Road, SuspensionDesign};
-use crate::effects::Model;
+use crate::effects::{inertance, quadratic_as_printed, Model};
 use crate::identify::FitReport;
 use crate::inerter::{ChannelFlow, Geometry};
 use crate::scenario::{CarSettings, InerterChoice, Scenario};
@@ -38,14 +38,14 @@ pub struct BenchRun {
 /// The bench's model: the scenario's effects, C1·ẋ² as printed in eq. 14 if asked for.
 pub fn bench_model(s: &Scenario) -> Result<Model, InputError> {
     let model = Model::parse(&s.bench.effects)?;
-    Ok(if s.bench.as_printed && model.contains("quadratic") { model.with("quadratic_as_printed") } else { model })
+    Ok(if s.bench.as_printed { quadratic_as_printed::in_place_of_quadratic(&model) } else { model })
 }
 
 pub fn bench(s: &Scenario, progress: &mut dyn FnMut(f64, &str)) -> Result<BenchRun, InputError> {
     let derived = s.geometry.derive()?;
     let test = s.bench.bench_test();
     let model = bench_model(s)?;
-    let ideal_model = Model::from_ids(&["inertance"]);
+    let ideal_model = Model::from_ids(&[inertance::ID]);
     progress(0.1, "simulating ideal inerter");
     let ideal = bench::simulate(&test, &ideal_model, &ideal_model.prior(&derived), &Noise::default())?;
     progress(0.5, "simulating nonlinear inerter");

@@ -11,8 +11,11 @@ use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, Law, ParamSpec};
 
 pub struct Backlash;
 
+/// The effect's stable id (the contract's effect table); named only here.
+pub const ID: &str = "backlash";
+
 static INFO: EffectInfo = EffectInfo {
-    id: "backlash",
+    id: ID,
     title: "Backlash (free play in the mounts)",
     params: &[
         ParamSpec { name: "delta", unit: "m", description: "total free play δ", lower: 0.0, upper: 5.0e-3 },
@@ -36,7 +39,7 @@ static INFO: EffectInfo = EffectInfo {
         made again; the force–displacement loop is cut by a horizontal band of width δ.",
     reference: "Wang & Su, Vehicle System Dynamics 46 (2008) 575 (backlash in ball-screw inerters); Hunt & Crossley, \
         J. Appl. Mech. 42 (1975) 440; Nordin & Gutman, Automatica 38 (2002) 1633.",
-    replaces: Some("series_stiffness"),
+    replaces: Some(super::series_stiffness::ID),
     candidate: true,
 };
 
@@ -92,7 +95,7 @@ impl Effect for Backlash {
     /// series_stiffness does not.
     fn same_law_as(&self, p: &[f64]) -> Option<(&'static str, &'static str)> {
         (p[0] < 1e-6 && p[3] < 1.01 && p[4] < 0.1).then_some((
-            "series_stiffness",
+            super::series_stiffness::ID,
             "backlash fitted with no gap is a spring in series with the device: series stiffness and a gap-free contact are the same law",
         ))
     }

@@ -4,11 +4,14 @@ use super::{Channel, Ctx, Effect, EffectInfo, InlineLaw, Kinematics, ParamSpec};
 
 pub struct Coulomb;
 
+/// The effect's stable id (the contract's effect table); named only here.
+pub const ID: &str = "coulomb";
+
 /// Friction amplitude measured in Fig. 4 (0.1 Hz triangle wave).
 pub const PAPER_F0: f64 = 400.0;
 
 static INFO: EffectInfo = EffectInfo {
-    id: "coulomb",
+    id: ID,
     title: "Coulomb friction (seals)",
     params: &[ParamSpec { name: "f0", unit: "N", description: "friction amplitude", lower: 0.0, upper: 1.0e5 }],
     explanation: "The piston and rod seals rub on the cylinder with a force of constant size that always opposes \

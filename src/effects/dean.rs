@@ -6,8 +6,11 @@ use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, EvidenceCtx, Kinematics, 
 
 pub struct Dean;
 
+/// The effect's stable id (the contract's effect table); named only here.
+pub const ID: &str = "dean";
+
 static INFO: EffectInfo = EffectInfo {
-    id: "dean",
+    id: ID,
     title: "Dean flow (curved-channel secondary flow)",
     params: &[ParamSpec {
         name: "k_de",

@@ -5,8 +5,11 @@ use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, EvidenceCtx, Kinematics, 
 
 pub struct Delay;
 
+/// The effect's stable id (the contract's effect table); named only here.
+pub const ID: &str = "delay";
+
 static INFO: EffectInfo = EffectInfo {
-    id: "delay",
+    id: ID,
     title: "Lag between force and displacement channels",
     params: &[
         ParamSpec { name: "tau", unit: "s", description: "pure delay of the force channel τ", lower: -0.02, upper: 0.02 },

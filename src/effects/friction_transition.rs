@@ -5,8 +5,11 @@ use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec};
 
 pub struct FrictionTransition;
 
+/// The effect's stable id (the contract's effect table); named only here.
+pub const ID: &str = "friction_transition";
+
 static INFO: EffectInfo = EffectInfo {
-    id: "friction_transition",
+    id: ID,
     title: "Friction with a finite reversal width",
     params: &[
         ParamSpec { name: "f0", unit: "N", description: "friction amplitude", lower: 0.0, upper: 1.0e5 },
@@ -27,7 +30,7 @@ static INFO: EffectInfo = EffectInfo {
         instead of a jump; the misfit of eq. 8 sits where the piston moves slower than a few v_tr.",
     reference: "Andersson, Söderberg, Björklund, Tribology International 40 (2007) 580 (tanh-regularised friction \
         laws); Shen et al. 2016, eq. 8.",
-    replaces: Some("coulomb"),
+    replaces: Some(super::coulomb::ID),
     candidate: true,
 };
 

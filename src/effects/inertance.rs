@@ -3,8 +3,11 @@ use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, InlineLaw, Kinematics, Pa
 
 pub struct Inertance;
 
+/// The effect's stable id (the contract's effect table); named only here.
+pub const ID: &str = "inertance";
+
 static INFO: EffectInfo = EffectInfo {
-    id: "inertance",
+    id: ID,
     title: "Inertance (fluid flywheel)",
     params: &[ParamSpec { name: "b", unit: "kg", description: "inertance", lower: 0.0, upper: 1.0e5 }],
     explanation: "Oil pushed by the piston must run round the helical channel at S1/S2 times the piston \

@@ -71,7 +71,7 @@ pub static REGISTRY: &[&dyn Effect] = &[
 ];
 
 /// The paper's model, eq. 14, with the load-cell offset.
-pub const PAPER: [&str; 5] = ["inertance", "viscous", "quadratic", "coulomb", "offset"];
+pub const PAPER: [&str; 5] = [inertance::ID, viscous::ID, quadratic::ID, coulomb::ID, offset::ID];
 
 pub fn lookup(id: &str) -> Option<&'static dyn Effect> {
     REGISTRY.iter().copied().find(|e| e.info().id == id)

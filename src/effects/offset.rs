@@ -3,8 +3,11 @@ use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, Kinematics, Law, ParamSpe
 
 pub struct Offset;
 
+/// The effect's stable id (the contract's effect table); named only here.
+pub const ID: &str = "offset";
+
 static INFO: EffectInfo = EffectInfo {
-    id: "offset",
+    id: ID,
     title: "Load-cell offset",
     params: &[ParamSpec { name: "f_off", unit: "N", description: "constant force offset", lower: -1.0e5, upper: 1.0e5 }],
     explanation: "A load cell rarely reads exactly zero at rest (tare, preload of the fixture, gravity on the rod). \

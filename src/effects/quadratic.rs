@@ -7,11 +7,14 @@ use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, InlineLaw, Kinematics, Pa
 
 pub struct Quadratic;
 
+/// The effect's stable id (the contract's effect table); named only here.
+pub const ID: &str = "quadratic";
+
 pub(super) static PARAMS: &[ParamSpec] =
     &[ParamSpec { name: "c1", unit: "N·s²/m²", description: "quadratic damping coefficient C1", lower: 0.0, upper: 1.0e6 }];
 
 static INFO: EffectInfo = EffectInfo {
-    id: "quadratic",
+    id: ID,
     title: "Quadratic (inlet/outlet losses)",
     params: PARAMS,
     explanation: "Flow entering and leaving the channel loses 0.5 and 1.0 dynamic heads ρu²/2 (eq. 11). With u = (S1/S2)·ẋ \

@@ -5,8 +5,21 @@ use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, Kinematics};
 
 pub struct QuadraticAsPrinted;
 
+/// The effect's stable id (the contract's effect table); named only here.
+pub const ID: &str = "quadratic_as_printed";
+
+/// `model` with C1·ẋ² as printed in eq. 14 in place of its `quadratic`, if it has one (the bench's
+/// "as printed" toggle); unchanged otherwise.
+pub fn in_place_of_quadratic(model: &super::Model) -> super::Model {
+    if model.contains(super::quadratic::ID) {
+        model.with(ID)
+    } else {
+        model.clone()
+    }
+}
+
 static INFO: EffectInfo = EffectInfo {
-    id: "quadratic_as_printed",
+    id: ID,
     title: "Quadratic as printed in eq. 14 (C1·ẋ², unphysical)",
     params: super::quadratic::PARAMS,
     explanation: "Eq. 14 prints C1·ẋ². Because ẋ² ≥ 0 this force pushes the same way on both strokes: over a sine \
@@ -14,7 +27,7 @@ static INFO: EffectInfo = EffectInfo {
         the flow, so the physical form is C1·ẋ·|ẋ|.",
     fingerprint: "The force–velocity loop is a parabola symmetric about ẋ = 0; the whole force record is lifted by C1·V²/2.",
     reference: "Shen et al. 2016, eq. 14 (as printed).",
-    replaces: Some("quadratic"),
+    replaces: Some(super::quadratic::ID),
     candidate: false,
 };
 

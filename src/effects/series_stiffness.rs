@@ -9,8 +9,11 @@ use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, EvidenceCtx, Kinematics, 
 
 pub struct SeriesStiffness;
 
+/// The effect's stable id (the contract's effect table); named only here.
+pub const ID: &str = "series_stiffness";
+
 static INFO: EffectInfo = EffectInfo {
-    id: "series_stiffness",
+    id: ID,
     title: "Series stiffness (oil compressibility, hose and mount compliance)",
     params: &[
         ParamSpec { name: "ks", unit: "N/m", description: "series stiffness", lower: 1.0e4, upper: 1.0e10 },

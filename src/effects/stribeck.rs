@@ -5,6 +5,9 @@ use super::{smooth_sign, Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec
 
 pub struct Stribeck;
 
+/// The effect's stable id (the contract's effect table); named only here.
+pub const ID: &str = "stribeck";
+
 /// Where exp(−r^δ) < e^−42 = 5.7e−19: below that the Stribeck excess (fs − f0)·e is under
 /// 1e−18 of fs, and 1 − e rounds to 1, so e = 0 is taken without the `powf` and `exp` calls
 /// (software in wasm32; 11 % of a wasm diagnosis). Equal to the full law within
@@ -31,7 +34,7 @@ fn negligible_above(delta: f64) -> f64 {
 }
 
 static INFO: EffectInfo = EffectInfo {
-    id: "stribeck",
+    id: ID,
     title: "Stribeck friction (static above sliding)",
     params: &[
         ParamSpec { name: "f0", unit: "N", description: "sliding (Coulomb) friction", lower: 0.0, upper: 1.0e5 },
@@ -46,7 +49,7 @@ static INFO: EffectInfo = EffectInfo {
         loop the friction step through the origin has 'horns' of height fs − f0 that decay within ±vs.",
     reference: "Armstrong-Hélouvry, Dupont, Canudas de Wit, Automatica 30 (1994) 1083 (shape exponent 0.5–2); Tustin, \
         J. IEE 94 (1947) 143; Shen et al. 2016, eq. 8.",
-    replaces: Some("coulomb"),
+    replaces: Some(super::coulomb::ID),
     candidate: true,
 };
 

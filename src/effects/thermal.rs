@@ -23,6 +23,9 @@ use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, Motion, ParamSpec, Tes
 
 pub struct Thermal;
 
+/// The effect's stable id (the contract's effect table); named only here.
+pub const ID: &str = "thermal";
+
 /// Steps of the cycle-averaged heat balance ([`averaged`]).
 const AVERAGED_STEPS: usize = 16;
 
@@ -52,7 +55,7 @@ fn averaged(p: &[f64], cx: &Ctx, m: &[f64; 4], dt0: f64, dur: f64) -> f64 {
 }
 
 static INFO: EffectInfo = EffectInfo {
-    id: "thermal",
+    id: ID,
     title: "Thermal thinning of the oil",
     params: &[
         ParamSpec { name: "beta", unit: "1/K", description: "viscosity–temperature coefficient β", lower: 0.0, upper: 2.0 },

@@ -9,8 +9,11 @@ use crate::inerter::geometry::REYNOLDS_CRITICAL;
 
 pub struct Turbulent;
 
+/// The effect's stable id (the contract's effect table); named only here.
+pub const ID: &str = "turbulent";
+
 static INFO: EffectInfo = EffectInfo {
-    id: "turbulent",
+    id: ID,
     title: "Turbulent channel flow (high Reynolds number)",
     params: &[
         ParamSpec { name: "re_c", unit: "", description: "critical Reynolds number of the channel", lower: 300.0, upper: 2.0e4 },

@@ -3,8 +3,11 @@ use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, InlineLaw, Kinematics, Pa
 
 pub struct Viscous;
 
+/// The effect's stable id (the contract's effect table); named only here.
+pub const ID: &str = "viscous";
+
 static INFO: EffectInfo = EffectInfo {
-    id: "viscous",
+    id: ID,
     title: "Viscous (laminar channel loss)",
     params: &[ParamSpec { name: "c2", unit: "N·s/m", description: "viscous damping coefficient C2", lower: 0.0, upper: 1.0e6 }],
     explanation: "In laminar flow the pressure drop along the channel is proportional to the flow (Hagen–Poiseuille, eq. 9). \

@@ -3,7 +3,7 @@
 //! plus one hidden effect (or none), with seeded sensor noise. Nothing here is a measurement.
 use super::{Campaign, Measurement};
 use crate::bench::{self, BenchTest, Noise};
-use crate::effects::Model;
+use crate::effects::{self, Model};
 use crate::inerter::Geometry;
 use serde::{Deserialize, Serialize};
 
@@ -38,38 +38,38 @@ struct Recipe {
 }
 
 const RECIPES: &[Recipe] = &[
-    Recipe { name: "mystery-a", hidden: Some("stribeck"), params: &[("fs", 650.0), ("vs", 0.004)], note: "seals that stick", seed: 11 },
+    Recipe { name: "mystery-a", hidden: Some(effects::stribeck::ID), params: &[("fs", 650.0), ("vs", 0.004)], note: "seals that stick", seed: 11 },
     Recipe { name: "mystery-b", hidden: None, params: &[], note: "exactly the paper's model (eq. 14, Table 1, f0 = 400 N)", seed: 12 },
     Recipe {
         name: "mystery-c",
-        hidden: Some("series_stiffness"),
+        hidden: Some(effects::series_stiffness::ID),
         params: &[("ks", 3.0e7), ("cs", 2.0e4)],
         note: "a compliant mount",
         seed: 13,
     },
     Recipe {
         name: "mystery-d",
-        hidden: Some("turbulent"),
+        hidden: Some(effects::turbulent::ID),
         params: &[("re_c", 2000.0), ("k_tu", 0.6)],
         note: "turbulent channel flow",
         seed: 14,
     },
-    Recipe { name: "mystery-e", hidden: Some("delay"), params: &[("tau", 4e-4)], note: "a skewed force channel", seed: 15 },
+    Recipe { name: "mystery-e", hidden: Some(effects::delay::ID), params: &[("tau", 4e-4)], note: "a skewed force channel", seed: 15 },
     Recipe {
         name: "mystery-f",
-        hidden: Some("thermal"),
+        hidden: Some(effects::thermal::ID),
         params: &[("beta", 0.3), ("tau_th", 300.0)],
         note: "an oil that thins fast as it heats (β exaggerated ~10× so it shows in short tests)",
         seed: 16,
     },
     Recipe {
         name: "mystery-g",
-        hidden: Some("backlash"),
+        hidden: Some(effects::backlash::ID),
         params: &[("delta", 3e-4), ("k_bl", 1e8), ("zeta_bl", 0.3)],
         note: "a loose rod end",
         seed: 17,
     },
-    Recipe { name: "mystery-h", hidden: Some("dean"), params: &[("k_de", 0.5)], note: "curved-channel secondary flow", seed: 18 },
+    Recipe { name: "mystery-h", hidden: Some(effects::dean::ID), params: &[("k_de", 0.5)], note: "curved-channel secondary flow", seed: 18 },
 ];
 
 /// Device model and parameters of a recipe (Table 1 prior + the hidden effect).
@@ -185,18 +185,4 @@ pub fn custom(hidden: Option<&str>, set: &[(&str, f64)], rate: f64, duration_sca
     let tests: Vec<(String, BenchTest)> =
         protocol().into_iter().map(|(n, t)| (n, BenchTest { rate, duration: t.effective_duration() * duration_scale, ..t })).collect();
     Campaign::new(simulate_campaign(&tests, hidden, set, noise, seed).into_iter().map(|(_, m, _)| m).collect())
-}
-
-/// Benchmark workload: full diagnosis (paper model + every missing effect) of a 10-test
-/// campaign of the paper protocol at 1 kHz with durations ×1.85 (≈ 120 000 samples), hidden
-/// Stribeck friction; `scale` repeats it. Returns samples diagnosed.
-pub fn bench_diagnosis(scale: f64) -> f64 {
-    let reps = scale.ceil().max(1.0) as usize;
-    let c = custom(Some("stribeck"), &[("fs", 650.0), ("vs", 0.004)], 1000.0, 1.85, (FORCE_NOISE, DISPLACEMENT_NOISE), 21);
-    let model = Model::parse("paper").expect("paper model");
-    for _ in 0..reps {
-        let d = super::diagnose(&c, &model, None, &mut |_, _| {});
-        std::hint::black_box(d.adequate);
-    }
-    (c.samples() * reps) as f64
 }
