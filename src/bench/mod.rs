@@ -228,7 +228,7 @@ pub fn simulate(test: &BenchTest, model: &Model, params: &[f64], noise: &Noise) 
         // A rig records a test already running: the link is run in over whole periods (at
         // least RUN_IN s) of the same motion first, so it starts in its periodic state.
         let period = 1.0 / test.freq;
-        let m = ((crate::identify::fit::RUN_IN / period).ceil().max(1.0) * period * test.rate).round() as usize;
+        let m = ((crate::effects::link::RUN_IN / period).ceil().max(1.0) * period * test.rate).round() as usize;
         let shift = (m as f64 / test.rate / period).ceil() * period;
         let mut ext = [Vec::with_capacity(m + n), Vec::with_capacity(m + n), Vec::with_capacity(m + n), Vec::with_capacity(m + n)];
         for i in 0..m {
@@ -278,7 +278,7 @@ pub fn write_csv<W: std::io::Write>(rec: &BenchRecord, comments: &[String], out:
 
 /// Half the peak-to-peak force over the last full period: the paper's "force amplitude"
 /// (Fig. 5) read off a simulated record. Measured records, with noise and spikes, are read
-/// by quantiles instead (`identify::fit::force_amplitude`).
+/// by quantiles instead (the identification's `force_amplitude`).
 pub fn half_peak_to_peak_last_period(rec: &BenchRecord, test: &BenchTest) -> f64 {
     let per = (test.rate / test.freq).round() as usize;
     let n = rec.force.len();

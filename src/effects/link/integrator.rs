@@ -194,6 +194,11 @@ pub(in crate::effects) fn simulate_connection(
     }
 }
 
+/// Least duration of the run-in before a record for models with a link, s. 0.3 s was one
+/// period at 3 Hz, after which a Hertz gap's ringing (≈ 100 Hz, ζ ≈ 0.01) still left the first
+/// period of the record 19 N rms off the link's periodic state (5 N the next ones; 2026-12-20).
+pub const RUN_IN: f64 = 0.6;
+
 /// Longest sub-step in the intervals the measured force marks, when fitting a link, s
 /// ([`fine_intervals`]): 5 sub-steps at 1 kHz, 10 at 500 Hz (from the sample rate, not from the
 /// parameters). Measured on the second generator at 1 kHz (2026-12-19): 4 sub-steps against 8

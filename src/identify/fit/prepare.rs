@@ -93,10 +93,8 @@ pub struct Prepared {
     pub index: usize,
 }
 
-/// Least duration of the run-in before a record for models with a link, s. 0.3 s was one
-/// period at 3 Hz, after which a Hertz gap's ringing (≈ 100 Hz, ζ ≈ 0.01) still left the first
-/// period of the record 19 N rms off the link's periodic state (5 N the next ones; 2026-12-20).
-pub const RUN_IN: f64 = 0.6;
+/// Least duration of the run-in before a record for models with a link ([`crate::effects::link::RUN_IN`]).
+pub use crate::effects::link::RUN_IN;
 /// Harmonics of the displacement's series used for the run-in.
 pub const RUN_IN_HARMONICS: usize = 15;
 

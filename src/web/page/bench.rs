@@ -109,8 +109,7 @@ fn on_change() {
     }
     with_app(|app| app.scenario.bench = b);
     scenario_changed();
-    super::designer::recompute(); // Reynolds number follows the test
-    run();
+    super::device_changed();
 }
 
 pub fn run() {
@@ -137,7 +136,7 @@ pub fn show(r: BenchResult) {
     dom::set_text("bench-amp-model", &format!("{:.1}", r.amplitude_model));
     dom::set_text("bench-mean-model", &format!("{:.1}", r.mean_force_model));
     dom::set_text("bench-re", &format!("{:.0}", r.flow.reynolds));
-    let printed = r.effects.iter().any(|e| e == "quadratic_as_printed");
+    let printed = r.effects.iter().any(|e| e == crate::effects::quadratic_as_printed::ID);
     dom::set_text(
         "bench-printed-note",
         &if printed {

@@ -61,10 +61,8 @@ fn on_input(name: &'static str) {
         return;
     }
     with_app(|app| app.scenario.geometry = g);
-    recompute();
     scenario_changed();
-    // Geometry changes the bench forces too.
-    super::bench::run();
+    super::device_changed();
 }
 
 /// Asks the worker for b, C1, C2 of the scenario's geometry.

@@ -167,6 +167,13 @@ pub fn show_notices(messages: &[String]) {
     }
 }
 
+/// The geometry or the bench test changed: b, C1, C2 and Re follow both (the Reynolds number
+/// follows the test), and the bench forces follow the geometry.
+pub fn device_changed() {
+    designer::recompute();
+    bench::run();
+}
+
 /// Writes the scenario to the URL fragment and the share link.
 pub fn scenario_changed() {
     let frag = with_app(|app| {

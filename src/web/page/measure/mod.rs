@@ -76,6 +76,8 @@ fn model_ids(effects: &str) -> Vec<&'static str> {
 }
 
 pub fn bind() {
+    // The file size limit as the library enforces it (the message of `files.rs` gives the same).
+    dom::set_text("measure-limit", &format!("{:.0} MB", MAX_FILE_BYTES as f64 / 1e6));
     // Effect checkboxes, one per effect of the library, with its explanation as a tooltip.
     if let Some(list) = dom::by_id("measure-effects") {
         for id in addable() {
