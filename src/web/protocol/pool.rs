@@ -1,0 +1,180 @@
+//! The diagnosing worker's pool: stage 2 of a diagnosis spread over pool workers, one task at
+//! a time ([`PoolRequest`], [`PoolAnswer`], [`SpreadDiagnosis`]).
+use super::{model_inputs, Request, Response, WorkerState};
+use crate::effects::Model;
+use crate::identify::{self, diagnose::DiagnosisBase, verdict::Signature, Campaign, Candidate, FitReport};
+use crate::inerter::Geometry;
+use crate::InputError;
+use serde::{Deserialize, Serialize};
+
+/// What the diagnosing worker asks of its pool workers: stage 2 of a diagnosis, one task at a
+/// time (a candidate, [`DiagnosisBase::evaluate`], or the residual's signature,
+/// [`DiagnosisBase::signature`], when `candidate` is None).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum PoolRequest {
+    /// The campaign of `version`, sent to every pool worker when it is loaded: the worker
+    /// prepares it at once (no answer), so a diagnosis finds its derivatives ready.
+    Campaign { version: u32, campaign: Campaign },
+    DiagnoseCandidate {
+        job: u32,
+        index: usize,
+        candidate: Option<String>,
+        /// The campaign, sent once per pool worker and `version`.
+        campaign: Option<Campaign>,
+        version: u32,
+        effects: String,
+        customs: Vec<String>,
+        geometry: Geometry,
+        /// The current model's fit (stage 1).
+        base: FitReport,
+    },
+}
+
+/// A pool worker's answer.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum PoolAnswer {
+    Candidate { job: u32, index: usize, candidate: Box<Candidate> },
+    Signature { job: u32, signature: Option<Box<Signature>> },
+    Failed { job: u32, index: usize, error: InputError },
+}
+
+/// Answers one [`PoolRequest`] (pure, like [`handle`]); None for `Campaign`.
+pub fn handle_pool(state: &mut WorkerState, req: PoolRequest) -> Option<PoolAnswer> {
+    Some(match req {
+        PoolRequest::Campaign { version, campaign } => {
+            state.campaign = campaign;
+            state.campaign_version = version;
+            state.pool_base = None;
+            let _ = state.prepared();
+            return None;
+        }
+        PoolRequest::DiagnoseCandidate { job, index, candidate, campaign, version, effects, customs, geometry, base } => {
+            if let Some(c) = campaign {
+                state.campaign = c;
+                state.campaign_version += 1;
+                state.campaign_version = version;
+                state.pool_base = None;
+            }
+            if state.campaign_version != version {
+                return Some(PoolAnswer::Failed {
+                    job,
+                    index,
+                    error: InputError::new("diagnose", "the pool worker holds another campaign"),
+                });
+            }
+            if state.pool_base.as_ref().map(|(j, _)| *j) != Some(job) {
+                let model = match Model::parse_with(&effects, &customs) {
+                    Ok(m) => m.with_geometry(&geometry),
+                    Err(error) => return Some(PoolAnswer::Failed { job, index, error }),
+                };
+                let tests = state.prepared();
+                state.pool_base = Some((job, DiagnosisBase::from_fit_prepared(tests, &model, Some(&geometry), base)));
+            }
+            let b = &state.pool_base.as_ref().expect("set above").1;
+            match candidate {
+                Some(id) => PoolAnswer::Candidate { job, index, candidate: Box::new(b.evaluate(&id)) },
+                None => PoolAnswer::Signature { job, signature: b.signature().map(Box::new) },
+            }
+        }
+    })
+}
+
+/// A diagnosis spread over pool workers: stage 1 (the base fit) where it starts, the candidates
+/// handed out one at a time by [`SpreadDiagnosis::next_request`], stage 3 by
+/// [`SpreadDiagnosis::finish`] once every answer is in. The result equals [`handle`]'s.
+pub struct SpreadDiagnosis {
+    /// The page's request id.
+    pub id: u32,
+    pub job: u32,
+    effects: String,
+    customs: Vec<String>,
+    geometry: Geometry,
+    base: DiagnosisBase,
+    ids: Vec<&'static str>,
+    /// The tasks in the order they are handed out ([`DiagnosisBase::stage2_order`]).
+    order: Vec<Option<usize>>,
+    slots: Vec<Option<Candidate>>,
+    /// The residual's signature: None while out, Some(None) when the model needs none.
+    signature: Option<Option<Signature>>,
+    handed: usize,
+}
+
+impl SpreadDiagnosis {
+    /// Stage 1 of a `Request::Diagnose`; Err is the page's answer (bad input).
+    pub fn start(
+        state: &mut WorkerState,
+        req: Request,
+        job: u32,
+        progress: &mut dyn FnMut(f64, &str),
+    ) -> Result<SpreadDiagnosis, Response> {
+        let Request::Diagnose { id, effects, customs, geometry } = req else {
+            return Err(Response::Error { id: req.id(), error: InputError::new("diagnose", "not a diagnosis request") });
+        };
+        let err = |error| Response::Error { id, error };
+        let model = model_inputs(state, &effects, &customs, &geometry).map_err(err)?;
+        progress(0.0, "deriving velocity and acceleration");
+        let tests = state.prepared();
+        identify::check_prepared(&tests, &model).map_err(err)?;
+        let base = DiagnosisBase::from_prepared(tests, &model, Some(&geometry), &mut |f, m| progress(0.95 * f, m));
+        let ids = base.candidates();
+        let slots = vec![None; ids.len()];
+        // An adequate model reads no signature (nothing to hand out).
+        let signature = (!base.needs_signature()).then_some(None);
+        let order = base.stage2_order();
+        Ok(SpreadDiagnosis { id, job, effects, customs, geometry, base, ids, order, slots, signature, handed: 0 })
+    }
+
+    /// The next task to hand out, with the campaign if that worker lacks `version`.
+    pub fn next_request(&mut self, campaign: Option<&Campaign>, version: u32) -> Option<PoolRequest> {
+        let task = *self.order.get(self.handed)?;
+        let (index, candidate) = match task {
+            Some(i) => (i, Some(self.ids[i].to_string())),
+            None => (self.ids.len(), None),
+        };
+        self.handed += 1;
+        Some(PoolRequest::DiagnoseCandidate {
+            job: self.job,
+            index,
+            candidate,
+            campaign: campaign.cloned(),
+            version,
+            effects: self.effects.clone(),
+            customs: self.customs.clone(),
+            geometry: self.geometry,
+            base: self.base.fit.clone(),
+        })
+    }
+
+    /// Files an answer; returns (answers in, candidates) for progress.
+    pub fn receive(&mut self, index: usize, candidate: Candidate) -> (usize, usize) {
+        if let Some(s) = self.slots.get_mut(index) {
+            *s = Some(candidate);
+        }
+        (self.slots.iter().filter(|s| s.is_some()).count(), self.slots.len())
+    }
+
+    pub fn receive_signature(&mut self, signature: Option<Signature>) {
+        self.signature = Some(signature);
+    }
+
+    pub fn effect(&self, index: usize) -> &str {
+        self.ids.get(index).copied().unwrap_or("")
+    }
+
+    pub fn done(&self) -> bool {
+        self.signature.is_some() && self.slots.iter().all(|s| s.is_some())
+    }
+
+    /// Stage 3 and the plots: the page's `Response::Diagnosis`.
+    pub fn finish(self, campaign: &Campaign, progress: &mut dyn FnMut(f64, &str)) -> Response {
+        let cands: Vec<Candidate> = self.slots.into_iter().map(|c| c.expect("finish after done")).collect();
+        let model = self.base.model.clone();
+        let signature = self.signature.flatten();
+        let diagnosis = identify::diagnose::assemble(self.base, cands, signature, &mut |f, m| progress(0.95 * f, m));
+        progress(0.97, "computing diagnostics");
+        let plots = identify::diagnostics(campaign, &model, &diagnosis.fit);
+        Response::Diagnosis { id: self.id, diagnosis, plots }
+    }
+}
