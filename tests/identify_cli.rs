@@ -56,6 +56,7 @@ fn fit_and_diagnose_json_have_spec_fields() {
     let s = d["suggestions"].as_array().unwrap();
     assert_eq!(s[0]["effect"], "turbulent", "{s:?}");
     assert!(s[0]["nrmse"].is_f64() && !s[0]["evidence"].as_str().unwrap().is_empty());
+    same_fields_as_the_contract(&j, &d);
     // Adding the suggestion lowers the error.
     let out = bin().arg("fit").args(&files).args(["--effects", "paper,turbulent", "--json"]).output().unwrap();
     let j2: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -100,4 +101,39 @@ fn campaign_lists_and_writes_samples() {
     let out = bin().args(["campaign", "no-such"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The backticked words of the "JSON fields" cell of `subcommand`'s row in docs/contract.md.
+fn contract_fields(subcommand: &str) -> std::collections::BTreeSet<String> {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/contract.md")).unwrap();
+    let row = text.lines().find(|l| l.starts_with(&format!("| `{subcommand}` |"))).unwrap_or_else(|| panic!("no row for {subcommand}"));
+    let cell = row.trim_end_matches('|').rsplit(" | ").next().unwrap();
+    cell.split('`').skip(1).step_by(2).map(str::to_string).collect()
+}
+
+fn keys(v: &serde_json::Value) -> std::collections::BTreeSet<String> {
+    v.as_object().map(|o| o.keys().cloned().collect()).unwrap_or_default()
+}
+
+/// `fit --json` and `diagnose --json` print exactly the fields docs/contract.md names (the one
+/// serde schema of `identify::output`): the top-level keys and those of a test, a check and a
+/// suggestion, no more and no fewer.
+fn same_fields_as_the_contract(fit: &serde_json::Value, diagnose: &serde_json::Value) {
+    let printed_fit: std::collections::BTreeSet<String> = keys(fit).into_iter().chain(keys(&fit["tests"][0])).collect();
+    assert_eq!(printed_fit, contract_fields("fit"), "fit --json against the contract");
+    // The contract also names the status values and the signature's `proposal` (null here when
+    // the residual is explained), which are not keys of this output.
+    let mut named = contract_fields("diagnose");
+    named.extend(contract_fields("fit"));
+    for value in ["adequate", "missing_effect", "unexplained", "proposal"] {
+        named.remove(value);
+    }
+    named.insert("adequate".into());
+    let printed: std::collections::BTreeSet<String> = keys(diagnose)
+        .into_iter()
+        .chain(keys(&diagnose["tests"][0]))
+        .chain(keys(&diagnose["checks"][0]))
+        .chain(keys(&diagnose["suggestions"][0]))
+        .collect();
+    assert_eq!(printed, named, "diagnose --json against the contract");
 }

@@ -1,9 +1,10 @@
 //! `inerter-lab fit`, `diagnose` and `campaign` (SPEC "Command line").
 use super::{table, CliError, Report};
 use inerter_lab::effects::Model;
+use inerter_lab::identify::output::{self, DiagnoseOutput, FitOutput};
 use inerter_lab::identify::{self, samples, Campaign, FitReport};
 use inerter_lab::InputError;
-use serde_json::{json, Map, Value};
+use serde_json::json;
 
 #[derive(clap::Args)]
 pub struct FitArgs {
@@ -48,27 +49,6 @@ fn load(files: &[std::path::PathBuf]) -> Result<Campaign, CliError> {
         c.add(identify::parse_measurement_bytes(&name, &bytes)?);
     }
     Ok(c)
-}
-
-fn fit_json(r: &FitReport) -> Value {
-    let params: Map<String, Value> = r.params.iter().map(|p| (p.name.clone(), json!(p.value))).collect();
-    let se: Map<String, Value> = r.params.iter().map(|p| (p.name.clone(), json!(finite(p.std_error)))).collect();
-    let prior: Map<String, Value> = r.params.iter().map(|p| (p.name.clone(), json!(p.prior))).collect();
-    let tests: Vec<Value> = r
-        .tests
-        .iter()
-        .map(|t| {
-            json!({"file": t.file, "nrmse": t.nrmse, "heldout_nrmse": finite(t.heldout_nrmse), "amplitude_error": t.amplitude_error,
-                   "freq": t.freq, "rms_residual": t.rms_residual, "noise_sd": t.noise_floor, "samples": t.samples})
-        })
-        .collect();
-    json!({"effects": r.effects, "params": params, "std_errors": se, "priors": prior, "nrmse": r.nrmse,
-           "heldout_nrmse": finite(r.heldout_nrmse), "noise_floor": r.noise_floor, "noise": r.noise, "tests": tests,
-           "warnings": r.warnings, "samples": r.samples})
-}
-
-fn finite(v: f64) -> Option<f64> {
-    v.is_finite().then_some(v)
 }
 
 fn fit_rows(r: &FitReport) -> Vec<(String, String, String)> {
@@ -117,7 +97,7 @@ pub fn run_fit(a: FitArgs) -> Result<Report, CliError> {
     let r = identify::fit(&c, &model, None);
     let mut rows = reading_rows(&c);
     rows.extend(fit_rows(&r));
-    Ok(Report { json: fit_json(&r), table: table(&rows) })
+    Ok(Report { json: output::to_json(&FitOutput::from(&r)), table: table(&rows) })
 }
 
 /// `json`: the global `--json` flag (then no progress on stderr).
@@ -134,34 +114,7 @@ pub fn run_diagnose(a: DiagnoseArgs, json: bool) -> Result<Report, CliError> {
     if !quiet {
         eprintln!();
     }
-    let mut json = fit_json(&d.fit);
-    let o = json.as_object_mut().expect("object");
-    o.insert("noise_floor".into(), json!(d.noise_floor));
-    o.insert("status".into(), json!(d.status));
-    o.insert("adequate".into(), json!(d.adequate));
-    o.insert("checks".into(), json!(d.checks));
-    o.insert("signature".into(), json!(d.signature));
-    o.insert(
-        "suggestions".into(),
-        json!(d
-            .suggestions
-            .iter()
-            .map(|s| json!({"effect": s.effect, "nrmse": s.nrmse, "heldout_nrmse": finite(s.heldout_nrmse), "evidence": s.evidence,
-                             "delta_bic": s.delta_bic, "adequate_after": s.adequate_after, "equally_good_with": s.equally_good_with}))
-            .collect::<Vec<_>>()),
-    );
-    o.insert(
-        "candidates".into(),
-        json!(d
-            .candidates
-            .iter()
-            .map(|c| json!({"effect": c.effect, "nrmse": c.nrmse, "heldout_nrmse": finite(c.heldout_nrmse), "delta_bic": c.delta_bic,
-                             "explained_excess": c.explained_excess, "earns": c.earns}))
-            .collect::<Vec<_>>()),
-    );
-    o.insert("indistinguishable".into(), json!(d.indistinguishable));
-    o.insert("criterion".into(), json!(d.criterion));
-    o.insert("verdict".into(), json!(d.verdict));
+    let json = output::to_json(&DiagnoseOutput::from(&d));
     let mut rows = reading_rows(&c);
     rows.extend(fit_rows(&d.fit));
     rows.push(("status".into(), d.status.as_str().into(), String::new()));

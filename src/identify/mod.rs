@@ -38,6 +38,7 @@ pub mod derivatives;
 pub mod diagnose;
 pub mod fit;
 pub mod measurement;
+pub mod output;
 pub mod plots;
 pub mod samples;
 pub mod verdict;

@@ -180,10 +180,8 @@ pub(super) fn export_json() {
         serde_json::json!({
             "scenario": app.scenario,
             "fit": app.measure.report,
-            "diagnosis": app.measure.diagnosis.as_ref().map(|d| serde_json::json!({
-                "adequate": d.adequate, "verdict": d.verdict, "suggestions": d.suggestions, "criterion": d.criterion,
-                "noise_floor": d.noise_floor, "indistinguishable": d.indistinguishable,
-            })),
+            // The diagnosis as `inerter-lab diagnose --json` prints it.
+            "diagnosis": app.measure.diagnosis.as_ref().map(|d| crate::identify::output::to_json(&crate::identify::output::DiagnoseOutput::from(d))),
         })
     });
     export::text_file(&serde_json::to_string_pretty(&doc).unwrap_or_default(), "application/json", "inerter-fit.json");
