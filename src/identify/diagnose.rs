@@ -1,6 +1,6 @@
 //! Is the model adequate, and if not, which effect is missing? Three outcomes ([`Status`]):
 //!
-//! - `adequate`: every check of [`verdict::checks`] passes — the error is at the noise floor
+//! - `adequate`: every check of [`checks::checks`] passes — the error is at the noise floor
 //!   (cycle-to-cycle estimate), the residual is white against the noise's own colour and
 //!   independent of x, ẋ, ẍ. Never said of an error well above the floor.
 //! - `missing_effect`: a candidate (library effect or the user's custom one) earns: BIC =
@@ -14,9 +14,12 @@
 //!
 //! Candidates whose NRMSE is within [`EQUAL_NRMSE`] of the best are presented as equally good,
 //! and pairs the data cannot separate are listed.
+use super::checks::{self, Check, LEVEL_FACTOR};
 use super::fit::{self, model_force, Prepared};
+use super::noise::{noise_floor, residuals};
 use super::plots::{equivalent, Equivalent};
-use super::verdict::{self, Check, Signature};
+use super::signature::{self, Signature};
+use super::sparse;
 use super::{check_prepared, merge_start, solve_from_prior, Campaign, FitReport};
 use crate::effects::{self, Model};
 use crate::inerter::Geometry;
@@ -194,8 +197,8 @@ impl DiagnosisBase {
         if !self.needs_signature() {
             return None;
         }
-        let res = verdict::residuals(&self.tests, &self.forces);
-        Some(verdict::signature(&self.tests, &res, &self.fit.noise, &self.forces, self.fit.effective_samples))
+        let res = residuals(&self.tests, &self.forces);
+        Some(signature::signature(&self.tests, &res, &self.fit.noise, &self.forces, self.fit.effective_samples))
     }
 
     /// Whether the model fails a check (then the residual's signature is read).
@@ -435,9 +438,9 @@ pub fn assemble(
     let signature = signature.filter(|_| !adequate).map(|mut sig| {
         if status == Status::Unexplained {
             progress(0.97, "proposing a term for what the residual follows");
-            let res = verdict::residuals(&tests, &base_f);
+            let res = residuals(&tests, &base_f);
             let taken: Vec<&str> = model.ids().into_iter().chain(model.customs().iter().map(|e| e.info().id)).collect();
-            sig.proposal = verdict::propose(&tests, &res, sig.fixed_frequency, &taken).map(|mut p| {
+            sig.proposal = sparse::propose(&tests, &res, sig.fixed_frequency, &taken).map(|mut p| {
                 if let Ok(pm) = model.with_custom(&p.definition) {
                     // From the current fit with the proposal's own start values (a link model
                     // refitted from its prior took most of a diagnosis that ends here).
@@ -511,7 +514,7 @@ pub fn assemble(
         indistinguishable: indist,
         criterion: format!(
             "adequate: every check passes (level ≤ {}× the floor, whiteness, independence of x, ẋ, ẍ). A candidate earns when BIC with the effective number of independent residuals falls by more than {BIC_STRONG}, it removes at least {:.0} % of the residual variance and {:.0} % of the error above the floor, and it lowers the held-out (leave one test out) error of most tests",
-            verdict::LEVEL_FACTOR,
+            LEVEL_FACTOR,
             MATERIAL_FRACTION * 100.0,
             EXPLAINED_EXCESS * 100.0
         ),
@@ -527,10 +530,10 @@ fn capitalise(s: &str) -> String {
 
 /// The stated checks of a fit whose full-grid forces are `forces`.
 fn checks_of(tests: &[Prepared], rep: &FitReport, forces: &[Vec<f64>]) -> Vec<Check> {
-    let res = verdict::residuals(tests, forces);
+    let res = residuals(tests, forces);
     let highpass: Vec<f64> = rep.noise.tests.iter().map(|t| t.sigma_highpass).collect();
-    let (floor, diffs) = verdict::noise_floor(tests, &res, &highpass);
-    verdict::checks(tests, &res, &floor, &diffs, rep.nrmse, rep.effective_samples)
+    let (floor, diffs) = noise_floor(tests, &res, &highpass);
+    checks::checks(tests, &res, &floor, &diffs, rep.nrmse, rep.effective_samples)
 }
 
 fn rms(v: impl Iterator<Item = f64>) -> f64 {

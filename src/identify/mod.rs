@@ -33,13 +33,17 @@ use crate::effects::Model;
 use crate::inerter::Geometry;
 use serde::{Deserialize, Serialize};
 
+pub mod checks;
 pub mod contribution;
 pub mod derivatives;
 pub mod diagnose;
 pub mod fit;
 pub mod measurement;
+pub mod noise;
 pub mod plots;
 pub mod samples;
+pub mod signature;
+pub mod sparse;
 pub mod verdict;
 
 pub use diagnose::{assemble, diagnose, diagnose_checked, Candidate, Diagnosis, DiagnosisBase, Status, Suggestion};
@@ -130,11 +134,11 @@ pub struct FitReport {
     pub params: Vec<ParamFit>,
     /// SPEC: RMS(measured − model)/RMS(measured) over all samples of all tests.
     pub nrmse: f64,
-    /// NRMSE the noise alone would give (`noise.nrmse`, see [`verdict::NoiseFloor`]).
+    /// NRMSE the noise alone would give (`noise.nrmse`, see [`noise::NoiseFloor`]).
     pub noise_floor: f64,
     /// SPEC `heldout_nrmse`: each test predicted by a fit to the others (leave one test out).
     pub heldout_nrmse: f64,
-    pub noise: verdict::NoiseFloor,
+    pub noise: noise::NoiseFloor,
     /// Residual sum of squares over all samples, N².
     pub rss: f64,
     pub samples: usize,

@@ -165,7 +165,7 @@ fn periodic_continuation(g: &Series, freq: f64, times: &[f64]) -> Option<Series>
         let pos = src / h;
         let j = (pos.floor() as usize).clamp(1, n - 3);
         let u = pos - j as f64;
-        let w = crate::identify::verdict::lagrange4(u);
+        let w = crate::identify::noise::lagrange4(u);
         let at = |v: &Vec<f64>| (0..4).map(|q| w[q] * v[j - 1 + q]).sum::<f64>();
         s.t.push(tt);
         s.x.push(at(&g.x));

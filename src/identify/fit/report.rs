@@ -6,7 +6,7 @@ use super::lm::{first_points, solve_seeded, Jacobian, Solution};
 use super::prepare::{model_force, Prepared};
 use super::CORRELATION_WARNING;
 use crate::effects::Model;
-use crate::identify::{verdict, Correlation, FitReport, ParamFit, TestFit};
+use crate::identify::{noise, Correlation, FitReport, ParamFit, TestFit};
 use nalgebra::{DMatrix, DVector};
 
 /// Effective number of independent residuals: Σ n·(1 − ρ1)/(1 + ρ1) per test (AR(1)).
@@ -236,8 +236,8 @@ pub fn report_forces(model: &Model, tests: &[Prepared], sol: &Solution) -> (FitR
     let samples = n_all;
     // Noise floor: cycle-to-cycle variation of this fit's residual, high-pass as cross-check.
     let highpass: Vec<f64> = test_fits.iter().map(|t| t.noise_floor).collect();
-    let res = verdict::residuals(tests, &full);
-    let (noise, _) = verdict::noise_floor(tests, &res, &highpass);
+    let res = noise::residuals(tests, &full);
+    let (noise, _) = noise::noise_floor(tests, &res, &highpass);
     for (t, tn) in test_fits.iter_mut().zip(&noise.tests) {
         t.noise_floor = tn.sigma();
     }

@@ -1,0 +1,185 @@
+//! The noise floor by cycles (Pintelon & Schoukens, *System Identification*, 2012, ch. 2):
+//! the tests are periodic, so whatever the model misses repeats from cycle to cycle while the
+//! noise does not. The difference of the residual with itself k periods later (k chosen so
+//! k·period falls on a sample, else interpolated) holds noise only; its robust variance
+//! gives σ per test. The high-pass estimate (4th differences of the force, displacement
+//! noise carried through b·ẍ and C2·ẋ) stays as a cross-check; their disagreement is a
+//! finding (drift or heating makes cycles differ; impacts fool the high-pass).
+use super::fit::Prepared;
+use serde::{Deserialize, Serialize};
+
+/// Noise of one test.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TestNoise {
+    pub file: String,
+    /// σ of the residual's cycle-to-cycle variation, N (None: fewer than two cycles).
+    pub sigma_cycles: Option<f64>,
+    /// σ from the high-pass estimate, N.
+    pub sigma_highpass: f64,
+    /// Periods between the compared samples, and the fractional sample offset interpolated.
+    pub periods: usize,
+    pub offset: f64,
+}
+
+impl TestNoise {
+    /// The σ the verdict uses (see [`NoiseFloor::nrmse`]).
+    pub fn sigma(&self) -> f64 {
+        self.sigma_cycles.map_or(self.sigma_highpass, |c| c.min(self.sigma_highpass))
+    }
+}
+
+/// The noise floor, as an NRMSE, by both estimates.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct NoiseFloor {
+    /// What the verdict uses: per test the smaller of the cycle and high-pass estimates (each is
+    /// fooled only upwards: by disturbances not locked to the motion, by impacts), the
+    /// high-pass alone where a test has fewer than two cycles.
+    pub nrmse: f64,
+    /// From cycles (the high-pass for tests with fewer than two cycles; NaN if no test has
+    /// two), and from the high-pass alone.
+    pub cycles: f64,
+    pub highpass: f64,
+    pub tests: Vec<TestNoise>,
+    /// What the two estimates say together, in words.
+    pub note: String,
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    let k = v.len() / 2;
+    v.select_nth_unstable_by(k, |a, b| a.total_cmp(b));
+    v[k]
+}
+
+/// Median of χ²₁ (robust variance of Gaussian samples = median(d²)/this).
+const MEDIAN_CHI2_1: f64 = 0.454_936_4;
+
+/// Cubic Lagrange weights at u ∈ [0, 1) on the nodes −1, 0, 1, 2.
+pub(crate) fn lagrange4(u: f64) -> [f64; 4] {
+    [
+        -u * (u - 1.0) * (u - 2.0) / 6.0,
+        (u + 1.0) * (u - 1.0) * (u - 2.0) / 2.0,
+        -(u + 1.0) * u * (u - 2.0) / 2.0,
+        (u + 1.0) * u * (u - 1.0) / 6.0,
+    ]
+}
+
+/// Cycle differences of residual `r` (on `s.full`): d_i = r_i − r(t_i + k·T), the later value
+/// by cubic interpolation when k·T is not a whole number of samples (error ~ h⁴·r'''' even for
+/// a large smooth residual), normalised to the noise σ (white-noise variance factor 1 + Σw²).
+/// Returns (σ, the differences for the whiteness check, periods k, fractional offset). The
+/// whiteness check takes the nearest-sample differences (r_i − r_{i+round(kP)}): interpolation
+/// would correlate neighbouring differences (Σ w_k·w_{k+1}) and look like colour.
+pub fn cycle_differences(s: &Prepared, r: &[f64]) -> Option<(f64, Vec<f64>, usize, f64)> {
+    let n = r.len();
+    let per = s.rate / s.freq;
+    let cycles = (n as f64 / per).floor() as usize;
+    if cycles < 2 || per < 4.0 {
+        return None;
+    }
+    // k·T closest to a whole number of samples.
+    let (k, lag, u) = (1..cycles)
+        .map(|k| {
+            let l = k as f64 * per;
+            let u = l - l.floor();
+            (k, l.floor() as usize, u)
+        })
+        .min_by(|a, b| (a.2.min(1.0 - a.2)).total_cmp(&b.2.min(1.0 - b.2)))?;
+    let exact = u.min(1.0 - u) < 1e-6;
+    let (lag, u) = if exact && u > 0.5 { (lag + 1, 0.0) } else { (lag, u) };
+    let wts = if exact { [0.0, 1.0, 0.0, 0.0] } else { lagrange4(u) };
+    let factor = 1.0 + wts.iter().map(|w| w * w).sum::<f64>();
+    let mut d = Vec::new();
+    let mut nearest = Vec::new();
+    let near = if u > 0.5 { lag + 1 } else { lag };
+    for i in 0..n {
+        let j = i + lag;
+        if j + 2 >= n || j < 1 || s.full.w[i] == 0.0 || (j - 1..=j + 2).any(|q| s.full.w[q] == 0.0) {
+            continue;
+        }
+        let other: f64 = (0..4).map(|q| wts[q] * r[j - 1 + q]).sum();
+        d.push((r[i] - other) / factor.sqrt());
+        nearest.push((r[i] - r[i + near]) / std::f64::consts::SQRT_2);
+    }
+    if d.len() < 20 {
+        return None;
+    }
+    let sigma = (median(d.iter().map(|v| v * v).collect()) / MEDIAN_CHI2_1).sqrt();
+    Some((sigma, nearest, k, u))
+}
+
+/// Residuals of each test on its `full` grid, zero where the sample is not used.
+pub fn residuals(tests: &[Prepared], forces: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    tests
+        .iter()
+        .zip(forces)
+        .map(|(s, f)| (0..s.full.len()).map(|i| if s.full.w[i] > 0.0 { s.full.f[i] - f[i] } else { 0.0 }).collect())
+        .collect()
+}
+
+fn sum_sq_force(s: &Prepared) -> f64 {
+    (0..s.full.len()).map(|i| (s.full.w[i] * s.full.f[i]).powi(2)).sum()
+}
+
+/// Samples a test uses (Σw², at least 1).
+pub(super) fn used(s: &Prepared) -> f64 {
+    s.full.w.iter().map(|w| w * w).sum::<f64>().max(1.0)
+}
+
+/// Noise floor of a fit whose residuals are `res`; `highpass` is each test's high-pass σ, N.
+pub fn noise_floor(tests: &[Prepared], res: &[Vec<f64>], highpass: &[f64]) -> (NoiseFloor, Vec<Option<Vec<f64>>>) {
+    let (mut num, mut num_c, mut num_h, mut den) = (0.0, 0.0, 0.0, 0.0);
+    let mut per_test = Vec::new();
+    let mut diffs = Vec::new();
+    for ((s, r), &hp) in tests.iter().zip(res).zip(highpass) {
+        let n = used(s);
+        let ff = sum_sq_force(s);
+        den += ff;
+        num_h += n * hp * hp;
+        let c = cycle_differences(s, r);
+        let sigma_c = c.as_ref().map(|c| c.0);
+        num_c += n * sigma_c.unwrap_or(hp).powi(2);
+        // The smaller of the two: cycles count disturbances not locked to the motion as noise,
+        // the high-pass counts impacts and friction steps as noise; neither errs low.
+        let sigma = sigma_c.map_or(hp, |c| c.min(hp));
+        num += n * sigma * sigma;
+        per_test.push(TestNoise {
+            file: s.file.clone(),
+            sigma_cycles: sigma_c,
+            sigma_highpass: hp,
+            periods: c.as_ref().map(|c| c.2).unwrap_or(0),
+            offset: c.as_ref().map(|c| c.3).unwrap_or(0.0),
+        });
+        diffs.push(c.map(|c| c.1));
+    }
+    let nrmse = (num / den.max(1e-300)).sqrt();
+    let any_cycles = per_test.iter().any(|t| t.sigma_cycles.is_some());
+    let cycles = if any_cycles { (num_c / den.max(1e-300)).sqrt() } else { f64::NAN };
+    let highpass = (num_h / den.max(1e-300)).sqrt();
+    // Compare on the tests that have both.
+    let (mut a, mut b) = (0.0, 0.0);
+    for t in &per_test {
+        if let Some(c) = t.sigma_cycles {
+            a += c * c;
+            b += t.sigma_highpass * t.sigma_highpass;
+        }
+    }
+    let ratio = if b > 0.0 { (a / b).sqrt() } else { f64::NAN };
+    let note = if !ratio.is_finite() {
+        "no test has two whole cycles: the floor is the high-pass estimate only".to_string()
+    } else if ratio > 1.3 {
+        format!(
+            "the residual varies from cycle to cycle {ratio:.2}× more than the high-pass noise: consistent with drift within tests (heating, wear) or a disturbance not locked to the motion"
+        )
+    } else if ratio < 1.0 / 1.3 {
+        format!(
+            "the high-pass noise is {:.2}× the cycle-to-cycle variation: consistent with sharp periodic events (impacts, friction steps) that a high-pass counts as noise",
+            1.0 / ratio
+        )
+    } else {
+        format!("the cycle-to-cycle and high-pass estimates agree ({ratio:.2}×)")
+    };
+    (NoiseFloor { nrmse, cycles, highpass, tests: per_test, note }, diffs)
+}

@@ -1,0 +1,278 @@
+//! What the residual follows: which of x, ẋ, ẍ, t, the test, a fixed frequency, the force
+//! itself, odd or even, in words with the kind of term that would fit it. The sparse
+//! regression over probe terms ([`super::sparse`]) proposes that term as a custom effect.
+use super::checks::{binned, parity, per_test_share};
+use super::fit::Prepared;
+use super::noise::{used, NoiseFloor};
+use super::sparse::Proposal;
+use serde::{Deserialize, Serialize};
+
+/// A variable the residual follows.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Follows {
+    /// "x", "v", "a", "t", "test" (a constant per test), "force" (scales with the force per test),
+    /// or "fixed_frequency".
+    pub variable: String,
+    /// Share of the residual variance it explains (0..1).
+    pub share: f64,
+    /// "odd", "even" or "mixed" (x, v, a only).
+    pub parity: Option<String>,
+}
+
+/// What the residual follows (SPEC `signature`).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Signature {
+    /// Largest first.
+    pub follows: Vec<Follows>,
+    /// Residual amplitude at 1…7× the test frequency, relative to the first (pooled).
+    pub harmonics: Vec<f64>,
+    /// A line at one frequency, Hz, common to the tests and not a harmonic of them.
+    pub fixed_frequency: Option<f64>,
+    /// Correlation of each test's excess error with its frequency and with its peak speed.
+    pub trend_with_frequency: f64,
+    pub trend_with_speed: f64,
+    /// In words, and the kind of term that would fit it ("consistent with", never a mechanism).
+    pub words: String,
+    pub term_kind: String,
+    pub proposal: Option<Proposal>,
+}
+
+fn pearson(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len() as f64;
+    if a.len() < 3 {
+        return 0.0;
+    }
+    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
+    let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
+    for (x, y) in a.iter().zip(b) {
+        sab += (x - ma) * (y - mb);
+        saa += (x - ma).powi(2);
+        sbb += (y - mb).powi(2);
+    }
+    if saa <= 0.0 || sbb <= 0.0 {
+        0.0
+    } else {
+        sab / (saa * sbb).sqrt()
+    }
+}
+
+/// Amplitude of `r` at frequency `f` over the test (least squares on sin/cos). `uniform`:
+/// `s.full.t` is on one grid ([`crate::numerics::is_uniform`]), so the phasor is rotated.
+fn line_power(s: &Prepared, r: &[f64], f: f64, uniform: bool) -> f64 {
+    let w = 2.0 * std::f64::consts::PI * f;
+    let (mut sc, mut ss) = (0.0, 0.0);
+    let mut n = 0.0;
+    let m = r.len().min(s.full.t.len());
+    crate::numerics::phasors(&s.full.t[..m], 1, w, uniform, |i, c, si| {
+        if s.full.w[i] != 0.0 {
+            sc += r[i] * c;
+            ss += r[i] * si;
+            n += 1.0;
+        }
+    });
+    if n == 0.0 {
+        0.0
+    } else {
+        4.0 * (sc * sc + ss * ss) / (n * n)
+    }
+}
+
+/// A line common to the tests at a frequency that is no harmonic of theirs (mains hum,
+/// a pump, a fan): (Hz, share of residual variance at it, pooled over the tests that see it).
+/// A test does not see a frequency within 1.5 resolution cells of one of its own harmonics
+/// (up to 12×: its own structure would pass for a line): such a test is left out there, and a
+/// line must stand in every other test, at least half of them (50 Hz is the 10th harmonic of a
+/// 5 Hz test, and the second generator's hum campaign went unnamed while any test's harmonic
+/// excluded a frequency for all of them).
+/// `uniform`: per test, whether `full.t` is on one grid ([`crate::numerics::is_uniform`]).
+fn fixed_line(tests: &[Prepared], res: &[Vec<f64>], uniform: &[bool]) -> Option<(f64, f64)> {
+    let max_f = tests.iter().map(|s| s.rate / 2.5).fold(f64::INFINITY, f64::min).min(400.0);
+    let durations: Vec<f64> =
+        tests.iter().map(|s| s.full.t.last().copied().unwrap_or(0.0) - s.full.t.first().copied().unwrap_or(0.0)).collect();
+    let resolution = 1.0 / durations.iter().cloned().fold(f64::INFINITY, f64::min).max(0.1);
+    let step = (resolution / 2.0).max(0.05);
+    // Per test: samples used and residual variance (the same at every frequency).
+    let used_var: Vec<(f64, f64)> = tests
+        .iter()
+        .zip(res)
+        .map(|(s, r)| {
+            let n = s.full.w.iter().filter(|w| **w > 0.0).count().max(1) as f64;
+            (n, r.iter().map(|v| v * v).sum::<f64>() / n)
+        })
+        .collect();
+    let sees = |s: &Prepared, f: f64| !(1..=12).any(|h| (f - h as f64 * s.freq).abs() < 1.5 * resolution);
+    let least = tests.len().div_ceil(2).max(1);
+    // Pooled share at f over the tests that see it; None when fewer than `least` do, or when
+    // `everywhere` and one of them lacks the line.
+    let share_at = |f: f64, everywhere: bool| -> Option<f64> {
+        let (mut p, mut tot, mut seen) = (0.0, 0.0, 0);
+        for (((s, r), &u), &(n, var)) in tests.iter().zip(res).zip(uniform).zip(&used_var) {
+            if !sees(s, f) {
+                continue;
+            }
+            let pw = line_power(s, r, f, u) / 2.0; // variance of a sinusoid = amplitude²/2
+            if everywhere && pw <= 0.05 * var {
+                return None; // a line must be in every test that sees it
+            }
+            p += pw * n;
+            tot += var * n;
+            seen += 1;
+        }
+        (seen >= least).then(|| p / tot.max(1e-300))
+    };
+    let mut best: Option<(f64, f64)> = None;
+    let mut f = 2.0;
+    while f < max_f {
+        if let Some(share) = share_at(f, true) {
+            if best.is_none_or(|b| share > b.1) {
+                best = Some((f, share));
+            }
+        }
+        f += step;
+    }
+    // Refine around the best with a finer step.
+    let (f0, _) = best?;
+    let mut refined = best?;
+    let mut g = f0 - step;
+    while g <= f0 + step {
+        if let Some(share) = share_at(g, false) {
+            if share > refined.1 {
+                refined = (g, share);
+            }
+        }
+        g += step / 20.0;
+    }
+    (refined.1 >= 0.2).then_some(refined)
+}
+
+/// x, v, a and the residual in noise units, pooled over the used samples of every test.
+pub(super) fn pooled(tests: &[Prepared], res: &[Vec<f64>], floor: &NoiseFloor) -> ([Vec<f64>; 3], Vec<f64>) {
+    let mut u: [Vec<f64>; 3] = [Vec::new(), Vec::new(), Vec::new()];
+    let mut z = Vec::new();
+    for ((s, r), tn) in tests.iter().zip(res).zip(&floor.tests) {
+        let sigma = tn.sigma().max(1e-12);
+        for i in 0..r.len() {
+            if s.full.w[i] == 0.0 {
+                continue;
+            }
+            u[0].push(s.full.x[i]);
+            // Velocity on a signed log scale (1 mm/s knee): what happens at low speed (friction
+            // near reversals) gets bins of its own instead of sharing the central one.
+            let v = s.full.v[i];
+            u[1].push(v.signum() * (1.0 + v.abs() / 1e-3).ln());
+            u[2].push(s.full.a[i]);
+            z.push(r[i] / sigma);
+        }
+    }
+    (u, z)
+}
+
+/// What the residual follows (see the module doc). `model_force` per test on `full`.
+pub fn signature(tests: &[Prepared], res: &[Vec<f64>], floor: &NoiseFloor, model_force: &[Vec<f64>], n_eff: f64) -> Signature {
+    let (u, z) = pooled(tests, res, floor);
+    let n = z.len() as f64;
+    let ratio = (n / n_eff.max(1.0)).max(1.0);
+    let mut follows = Vec::new();
+    for (name, col) in [("x", 0usize), ("v", 1), ("a", 2)] {
+        let (share, odd, even) = binned(&u[col], &z, ratio);
+        follows.push(Follows { variable: name.into(), share, parity: Some(parity(odd, even)) });
+    }
+    let t_share =
+        per_test_share(res, |k, i| tests[k].full.t[i] - 0.5 * (tests[k].full.t[0] + tests[k].full.t[tests[k].full.len() - 1]), tests);
+    follows.push(Follows { variable: "t".into(), share: t_share, parity: None });
+    let c_share = per_test_share(res, |_, _| 1.0, tests);
+    follows.push(Follows { variable: "test".into(), share: c_share, parity: None });
+    let f_share = per_test_share(res, |k, i| model_force[k][i], tests);
+    follows.push(Follows { variable: "force".into(), share: f_share, parity: None });
+    let uniform: Vec<bool> = tests.iter().map(|s| crate::numerics::is_uniform(&s.full.t)).collect();
+    let line = fixed_line(tests, res, &uniform);
+    if let Some((_, share)) = line {
+        follows.push(Follows { variable: "fixed_frequency".into(), share, parity: None });
+    }
+    follows.sort_by(|a, b| b.share.total_cmp(&a.share));
+    // Harmonics of the test frequency, pooled (relative to the first).
+    let mut harmonics = vec![0.0; 7];
+    for ((s, r), &u) in tests.iter().zip(res).zip(&uniform) {
+        for (h, slot) in harmonics.iter_mut().enumerate() {
+            *slot += line_power(s, r, (h + 1) as f64 * s.freq, u).sqrt();
+        }
+    }
+    let h1 = harmonics[0].max(1e-300);
+    harmonics.iter_mut().for_each(|h| *h /= h1);
+    // Excess error per test against frequency and peak speed.
+    let mut excess = Vec::new();
+    let mut freq = Vec::new();
+    let mut speed = Vec::new();
+    for ((s, r), tn) in tests.iter().zip(res).zip(&floor.tests) {
+        let n = used(s);
+        let sigma = tn.sigma();
+        excess.push(r.iter().map(|v| v * v).sum::<f64>() / n - sigma * sigma);
+        freq.push(s.freq);
+        speed.push(s.full.v.iter().fold(0.0f64, |m, v| m.max(v.abs())));
+    }
+    let trend_with_frequency = pearson(&excess, &freq);
+    let trend_with_speed = pearson(&excess, &speed);
+    let (words, term_kind) = describe(&follows, line.map(|l| l.0), trend_with_frequency, trend_with_speed);
+    Signature {
+        follows,
+        harmonics,
+        fixed_frequency: line.map(|l| l.0),
+        trend_with_frequency,
+        trend_with_speed,
+        words,
+        term_kind,
+        proposal: None,
+    }
+}
+
+fn describe(follows: &[Follows], line: Option<f64>, tf: f64, ts: f64) -> (String, String) {
+    let Some(top) = follows.first().filter(|f| f.share >= 0.05) else {
+        return (
+            "the residual follows none of x, ẋ, ẍ, t, the test or a fixed frequency clearly".into(),
+            "a term with memory (history-dependent), or noise that is not stationary".into(),
+        );
+    };
+    let pct = |f: &Follows| format!("{:.0} %", 100.0 * f.share);
+    let mut parts: Vec<String> = follows
+        .iter()
+        .filter(|f| f.share >= 0.05)
+        .take(3)
+        .map(|f| {
+            let line_words =
+                format!("a fixed frequency, {:.2} Hz, in every test that is not at a harmonic of it", line.unwrap_or(f64::NAN));
+            let what = match f.variable.as_str() {
+                "x" => "the displacement x",
+                "v" => "the velocity ẋ",
+                "a" => "the acceleration ẍ",
+                "t" => "time within each test",
+                "test" => "a constant that differs from test to test",
+                "force" => "the force itself, by a different factor in each test",
+                _ => line_words.as_str(),
+            };
+            let par = f.parity.as_ref().map(|p| format!(", {p}")).unwrap_or_default();
+            format!("{what} ({}{par})", pct(f))
+        })
+        .collect();
+    if tf.abs() > 0.7 {
+        parts.push(format!("the excess error {} with the test frequency (r = {tf:+.2})", if tf > 0.0 { "grows" } else { "falls" }));
+    } else if ts.abs() > 0.7 {
+        parts.push(format!("the excess error {} with the peak speed (r = {ts:+.2})", if ts > 0.0 { "grows" } else { "falls" }));
+    }
+    let words = format!("the residual follows {}", parts.join("; "));
+    let kind = match (top.variable.as_str(), top.parity.as_deref()) {
+        ("x", Some("odd")) => "consistent with a spring-like force odd in x (k·x, k3·x³: a gas charge or an end stop)".to_string(),
+        ("x", Some("even")) => "consistent with a force even in x (x², |x|: a one-sided preload, or friction that depends on position when it also changes sign with ẋ)".to_string(),
+        ("x", _) => "consistent with a position-dependent force (terms in x, x², x³, possibly times sign(ẋ))".to_string(),
+        ("v", Some("odd")) => "consistent with a friction or damping law of another shape in ẋ (a friction that changes with speed near reversals, ẋ³, ẋ·|ẋ|^n, tanh)".to_string(),
+        ("v", _) => "consistent with a force even in ẋ (ẋ², |ẋ|), which no passive loss gives: check the sign conventions (eq. 14 as printed)".to_string(),
+        ("a", _) => "consistent with an inertia-like term that differs between tests (a mass or compliance effect)".to_string(),
+        ("t", _) => "consistent with a drift within each test (heating, a creeping zero)".to_string(),
+        ("test", _) => "consistent with a load-cell zero that changes between tests".to_string(),
+        ("force", _) => "consistent with a force-channel gain that differs between tests (amplifier range, calibration)".to_string(),
+        _ => format!(
+            "consistent with a disturbance at {:.2} Hz picked up by the force channel (mains, a pump): a·sin(2π·f0·t) + c·cos(2π·f0·t)",
+            line.unwrap_or(f64::NAN)
+        ),
+    };
+    (words, kind)
+}

@@ -1,0 +1,88 @@
+//! The proposal: STLSQ on all rows, kept where it is stable over bootstrap resamples of the
+//! tests, written as a ready custom effect.
+use super::library::{kept_value, probe_terms, KEPT};
+use super::stlsq::stlsq;
+use super::{PROBE_BOOTSTRAP, PROBE_STABILITY};
+use crate::identify::fit::Prepared;
+use serde::{Deserialize, Serialize};
+
+/// A custom effect the probe regression proposes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Proposal {
+    /// Ready for `--custom` / the page's editor.
+    pub definition: String,
+    pub terms: Vec<String>,
+    /// Share of bootstrap resamples of the tests in which each term survived.
+    pub stability: Vec<f64>,
+    /// NRMSE of the model with the proposal fitted jointly (filled by the diagnosis).
+    pub nrmse: Option<f64>,
+}
+
+/// Sparse regression of the residual on probe terms, stable over bootstrap resamples of the
+/// tests: the proposed custom effect, or None when no term survives.
+pub fn propose(tests: &[Prepared], res: &[Vec<f64>], line: Option<f64>, taken: &[&str]) -> Option<Proposal> {
+    let terms = probe_terms(line);
+    // Rows: used samples, at most ~4000 per test (evenly thinned). Columns: the kept paper
+    // terms, then the probes.
+    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); KEPT + terms.len()];
+    let mut y = Vec::new();
+    let mut test_rows: Vec<Vec<usize>> = Vec::new();
+    for (s, r) in tests.iter().zip(res) {
+        let stride = (s.full.len() / 4000).max(1);
+        let mut rows = Vec::new();
+        for i in (0..s.full.len()).step_by(stride) {
+            if s.full.w[i] == 0.0 {
+                continue;
+            }
+            let (x, v, a, t) = (s.full.x[i], s.full.v[i], s.full.a[i], s.full.t[i] - s.full.t[0]);
+            for (j, c) in cols.iter_mut().enumerate() {
+                c.push(if j < KEPT { kept_value(j, v, a) } else { terms[j - KEPT].value(x, v, a, t) });
+            }
+            rows.push(y.len());
+            y.push(r[i]);
+        }
+        test_rows.push(rows);
+    }
+    if y.len() < 50 {
+        return None;
+    }
+    let all: Vec<usize> = (0..y.len()).collect();
+    let full = stlsq(&cols, &y, &all);
+    if full.is_empty() {
+        return None;
+    }
+    // Bootstrap over tests (deterministic LCG so the verdict is reproducible).
+    let nt = tests.len();
+    let mut counts = vec![0usize; terms.len()];
+    let mut seed: u64 = 0x9E37_79B9_7F4A_7C15;
+    for _ in 0..PROBE_BOOTSTRAP {
+        let mut rows = Vec::new();
+        for _ in 0..nt {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let k = ((seed >> 33) as usize) % nt;
+            rows.extend(&test_rows[k]);
+        }
+        for (j, _) in stlsq(&cols, &y, &rows) {
+            counts[j] += 1;
+        }
+    }
+    let stable: Vec<(usize, f64)> =
+        full.into_iter().filter(|(j, _)| counts[*j] as f64 >= PROBE_STABILITY * PROBE_BOOTSTRAP as f64).collect();
+    if stable.is_empty() {
+        return None;
+    }
+    let mut name = "probe".to_string();
+    let mut k = 2;
+    while taken.contains(&name.as_str()) {
+        name = format!("probe{k}");
+        k += 1;
+    }
+    let expr: Vec<String> = stable.iter().enumerate().map(|(i, (j, _))| format!("p{}*{}", i + 1, terms[*j].name())).collect();
+    let starts: Vec<String> = stable.iter().enumerate().map(|(i, (_, c))| format!("p{}~{:.4e}", i + 1, c)).collect();
+    Some(Proposal {
+        definition: format!("{name}={}, {}", expr.join("+"), starts.join(", ")),
+        terms: stable.iter().map(|(j, _)| terms[*j].name()).collect(),
+        stability: stable.iter().map(|(j, _)| counts[*j] as f64 / PROBE_BOOTSTRAP as f64).collect(),
+        nrmse: None,
+    })
+}
