@@ -15,13 +15,14 @@
 //! Candidates whose NRMSE is within [`EQUAL_NRMSE`] of the best are presented as equally good,
 //! and pairs the data cannot separate are listed.
 use super::checks::{self, Check, LEVEL_FACTOR};
+use super::evidence::evidence;
 use super::fit::{self, model_force, Prepared};
 use super::noise::{noise_floor, residuals};
 use super::plots::{equivalent, Equivalent};
 use super::signature::{self, Signature};
-use super::sparse;
+use super::sparse::{self, Proposal};
 use super::{check_prepared, merge_start, solve_from_prior, Campaign, FitReport};
-use crate::effects::{self, Model};
+use crate::effects::Model;
 use crate::inerter::Geometry;
 use crate::InputError;
 use serde::{Deserialize, Serialize};
@@ -341,18 +342,61 @@ pub fn assemble(
 ) -> Diagnosis {
     let DiagnosisBase { model, tests, fit: base, forces: base_f, checks: base_checks, equivalent: base_eq } = base;
     let base_adequate = base_checks.iter().all(|c| c.pass);
-    // An effect whose fitted law is another's (backlash with no gap is a series spring): the
-    // two cannot be told apart. (candidate, the other, why)
-    let same_law: Vec<(String, String, &'static str)> = cands
+    let same_law = same_laws(&model, &cands);
+    rank(&mut cands, &same_law);
+    let indist = indistinguishable(&model, &cands, &same_law);
+    let status = if base_adequate {
+        Status::Adequate
+    } else if cands.iter().any(|c| c.earns) {
+        Status::MissingEffect
+    } else {
+        Status::Unexplained
+    };
+    let suggestions = suggestions(&cands, status);
+    let adequate = status == Status::Adequate;
+    let signature = signature.filter(|_| !adequate).map(|mut sig| {
+        if status == Status::Unexplained {
+            progress(0.97, "proposing a term for what the residual follows");
+            sig.proposal = proposal(&model, &tests, &base, &base_f, sig.fixed_frequency);
+        }
+        sig
+    });
+    let verdict = verdict_text(status, &base, &base_checks, &suggestions, signature.as_ref());
+    progress(1.0, "done");
+    Diagnosis {
+        noise_floor: base.noise_floor,
+        fit: base,
+        status,
+        adequate,
+        checks: base_checks,
+        signature,
+        suggestions,
+        candidates: cands,
+        indistinguishable: indist,
+        criterion: criterion(),
+        verdict,
+        equivalent: base_eq,
+    }
+}
+
+/// An effect whose fitted law is another's (backlash with no gap is a series spring): the
+/// two cannot be told apart. (candidate, the other, why)
+fn same_laws(model: &Model, cands: &[Candidate]) -> Vec<(String, String, &'static str)> {
+    cands
         .iter()
         .filter_map(|c| {
             let e = model.known_effect(&c.effect)?;
             let own: Vec<f64> = c.fit.params.iter().filter(|p| p.effect == c.effect).map(|p| p.value).collect();
             e.same_law_as(&own).map(|(o, why)| (c.effect.clone(), o.to_string(), why))
         })
-        .collect();
+        .collect()
+}
+
+/// Best (lowest ΔBIC) first, each earning candidate with those it cannot be told from: the
+/// same law, or earning within [`EQUAL_NRMSE`] of it.
+fn rank(cands: &mut [Candidate], same_law: &[(String, String, &'static str)]) {
     for c in cands.iter_mut() {
-        for (a, o, _) in &same_law {
+        for (a, o, _) in same_law {
             if *a == c.effect && c.earns {
                 c.equally_good_with.push(o.clone());
             }
@@ -370,19 +414,24 @@ pub fn assemble(
                 c.equally_good_with.push(id.clone());
             }
         }
-        for (a, o, _) in &same_law {
+        for (a, o, _) in same_law {
             if *o == c.effect && snapshot.iter().any(|(id, _, e)| id == a && *e) && !c.equally_good_with.contains(a) {
                 c.equally_good_with.push(a.clone());
             }
         }
     }
+}
+
+/// Pairs the data cannot separate: effects of the model confounded by nature, a candidate's
+/// parameter correlated with another's, and candidates that fit equally well.
+fn indistinguishable(model: &Model, cands: &[Candidate], same_law: &[(String, String, &'static str)]) -> Vec<Indistinguishable> {
     let mut indist = Vec::new();
     for e in model.effects() {
         if let Some((other, why)) = e.confounded_with() {
             indist.push(Indistinguishable { a: e.info().id.into(), b: other.into(), why: why.into() });
         }
     }
-    for c in &cands {
+    for c in cands {
         let new: Vec<String> = c.fit.params.iter().filter(|p| p.effect == c.effect).map(|p| p.name.clone()).collect();
         for corr in &c.fit.correlations {
             let (mine, other) = if new.contains(&corr.a) && !new.contains(&corr.b) {
@@ -414,14 +463,12 @@ pub fn assemble(
             }
         }
     }
-    let status = if base_adequate {
-        Status::Adequate
-    } else if cands.iter().any(|c| c.earns) {
-        Status::MissingEffect
-    } else {
-        Status::Unexplained
-    };
-    let suggestions: Vec<Suggestion> = cands
+    indist
+}
+
+/// The earning candidates, best first, when one is the missing effect.
+fn suggestions(cands: &[Candidate], status: Status) -> Vec<Suggestion> {
+    cands
         .iter()
         .filter(|c| c.earns && status == Status::MissingEffect)
         .map(|c| Suggestion {
@@ -433,28 +480,30 @@ pub fn assemble(
             delta_bic: c.delta_bic,
             equally_good_with: c.equally_good_with.clone(),
         })
-        .collect();
-    let adequate = status == Status::Adequate;
-    let signature = signature.filter(|_| !adequate).map(|mut sig| {
-        if status == Status::Unexplained {
-            progress(0.97, "proposing a term for what the residual follows");
-            let res = residuals(&tests, &base_f);
-            let taken: Vec<&str> = model.ids().into_iter().chain(model.customs().iter().map(|e| e.info().id)).collect();
-            sig.proposal = sparse::propose(&tests, &res, sig.fixed_frequency, &taken).map(|mut p| {
-                if let Ok(pm) = model.with_custom(&p.definition) {
-                    // From the current fit with the proposal's own start values (a link model
-                    // refitted from its prior took most of a diagnosis that ends here).
-                    let sol = fit::solve(&pm, &tests, &merge_start(&pm, &base.named()), &[], 30);
-                    p.nrmse = Some(fit::report(&pm, &tests, &sol).nrmse);
-                }
-                p
-            });
+        .collect()
+}
+
+/// The probe regression's custom effect for the current model's residual, with the NRMSE of
+/// the model refitted with it.
+fn proposal(model: &Model, tests: &[Prepared], base: &FitReport, base_f: &[Vec<f64>], line: Option<f64>) -> Option<Proposal> {
+    let res = residuals(tests, base_f);
+    let taken: Vec<&str> = model.ids().into_iter().chain(model.customs().iter().map(|e| e.info().id)).collect();
+    sparse::propose(tests, &res, line, &taken).map(|mut p| {
+        if let Ok(pm) = model.with_custom(&p.definition) {
+            // From the current fit with the proposal's own start values (a link model
+            // refitted from its prior took most of a diagnosis that ends here).
+            let sol = fit::solve(&pm, tests, &merge_start(&pm, &base.named()), &[], 30);
+            p.nrmse = Some(fit::report(&pm, tests, &sol).nrmse);
         }
-        sig
-    });
+        p
+    })
+}
+
+/// The verdict in words.
+fn verdict_text(status: Status, base: &FitReport, checks: &[Check], suggestions: &[Suggestion], signature: Option<&Signature>) -> String {
     let ratio = base.nrmse / base.noise_floor.max(1e-300);
-    let failed: Vec<&str> = base_checks.iter().filter(|c| !c.pass).map(|c| c.name.as_str()).collect();
-    let verdict = match status {
+    let failed: Vec<&str> = checks.iter().filter(|c| !c.pass).map(|c| c.name.as_str()).collect();
+    match status {
         Status::Adequate => format!(
             "The model is adequate: NRMSE {:.4} is at the noise floor {:.4} ({ratio:.2}×, cycle-to-cycle), the residual is white against the noise's own colour and independent of x, ẋ, ẍ.",
             base.nrmse, base.noise_floor
@@ -482,7 +531,7 @@ pub fn assemble(
             )
         }
         Status::Unexplained => {
-            let sig = signature.as_ref().expect("signature when not adequate");
+            let sig = signature.expect("signature when not adequate");
             let prop = match &sig.proposal {
                 Some(p) => format!(
                     " A sparse regression on probe terms proposes `{}`{}.",
@@ -500,27 +549,17 @@ pub fn assemble(
                 sig.term_kind
             )
         }
-    };
-    progress(1.0, "done");
-    Diagnosis {
-        noise_floor: base.noise_floor,
-        fit: base,
-        status,
-        adequate,
-        checks: base_checks,
-        signature,
-        suggestions,
-        candidates: cands,
-        indistinguishable: indist,
-        criterion: format!(
-            "adequate: every check passes (level ≤ {}× the floor, whiteness, independence of x, ẋ, ẍ). A candidate earns when BIC with the effective number of independent residuals falls by more than {BIC_STRONG}, it removes at least {:.0} % of the residual variance and {:.0} % of the error above the floor, and it lowers the held-out (leave one test out) error of most tests",
-            LEVEL_FACTOR,
-            MATERIAL_FRACTION * 100.0,
-            EXPLAINED_EXCESS * 100.0
-        ),
-        verdict,
-        equivalent: base_eq,
     }
+}
+
+/// What `adequate` and earning mean, in words.
+fn criterion() -> String {
+    format!(
+        "adequate: every check passes (level ≤ {}× the floor, whiteness, independence of x, ẋ, ẍ). A candidate earns when BIC with the effective number of independent residuals falls by more than {BIC_STRONG}, it removes at least {:.0} % of the residual variance and {:.0} % of the error above the floor, and it lowers the held-out (leave one test out) error of most tests",
+        LEVEL_FACTOR,
+        MATERIAL_FRACTION * 100.0,
+        EXPLAINED_EXCESS * 100.0
+    )
 }
 
 fn capitalise(s: &str) -> String {
@@ -534,111 +573,4 @@ fn checks_of(tests: &[Prepared], rep: &FitReport, forces: &[Vec<f64>]) -> Vec<Ch
     let highpass: Vec<f64> = rep.noise.tests.iter().map(|t| t.sigma_highpass).collect();
     let (floor, diffs) = noise_floor(tests, &res, &highpass);
     checks::checks(tests, &res, &floor, &diffs, rep.nrmse, rep.effective_samples)
-}
-
-fn rms(v: impl Iterator<Item = f64>) -> f64 {
-    let (mut s, mut n) = (0.0, 0usize);
-    for x in v {
-        s += x * x;
-        n += 1;
-    }
-    if n == 0 {
-        0.0
-    } else {
-        (s / n as f64).sqrt()
-    }
-}
-
-/// Words a student reads: what the data show and what the fit found, with numbers. The
-/// effect's own part comes from [`effects::Effect::evidence`] (its file); the general part —
-/// the error before and after, and where it falls — is the same for every effect.
-#[allow(clippy::too_many_arguments)]
-fn evidence(
-    id: &str,
-    tests: &[Prepared],
-    base: &FitReport,
-    cand: &FitReport,
-    base_f: &[Vec<f64>],
-    cand_f: &[Vec<f64>],
-    base_eq: &[Equivalent],
-    cm: &Model,
-    p: &[f64],
-) -> String {
-    // Where the error falls most.
-    let mut gains: Vec<(String, f64, f64)> = tests
-        .iter()
-        .zip(base_f.iter().zip(cand_f))
-        .map(|(s, (b, c))| {
-            (s.file.clone(), rms(s.full.f.iter().zip(b).map(|(m, v)| m - v)), rms(s.full.f.iter().zip(c).map(|(m, v)| m - v)))
-        })
-        .collect();
-    gains.sort_by(|a, b| (b.1 - b.2).total_cmp(&(a.1 - a.2)));
-    let top: Vec<String> = gains.iter().take(2).map(|(f, a, b)| format!("{f} ({a:.1} → {b:.1} N RMS)")).collect();
-    let general = format!(
-        "Adding it lowers the NRMSE from {:.4} to {:.4} (noise floor {:.4}); the misfit it removes is mostly in {}.",
-        base.nrmse,
-        cand.nrmse,
-        base.noise_floor,
-        top.join(" and ")
-    );
-    let specific = evidence_ctx(tests, base_f, base_eq, cm, p, |ev| {
-        let (j, e) = cm.effects().iter().enumerate().find(|(_, e)| e.info().id == id)?;
-        let o = cm.offsets()[j];
-        e.evidence(&p[o..o + e.info().params.len()], ev)
-    })
-    .unwrap_or_else(|| {
-        // Generic: the fitted values against the geometry's, and the effect's fingerprint.
-        let parts: Vec<String> = cand
-            .params
-            .iter()
-            .filter(|q| q.effect == id)
-            .map(|q| format!("{} = {:.4} {} (geometry: {:.4})", q.name, q.value, q.unit, q.prior))
-            .collect();
-        let fingerprint = cm.effects().iter().find(|e| e.info().id == id).map(|e| e.info().fingerprint).unwrap_or("");
-        format!("The fit finds {}. {fingerprint}", parts.join(", "))
-    });
-    format!("{specific} {general}")
-}
-
-/// The plain data an effect's evidence reads ([`effects::evidence::EvidenceCtx`]), handed to `f`.
-fn evidence_ctx<T>(
-    tests: &[Prepared],
-    base_f: &[Vec<f64>],
-    base_eq: &[Equivalent],
-    cm: &Model,
-    p: &[f64],
-    f: impl FnOnce(&effects::evidence::EvidenceCtx) -> T,
-) -> T {
-    use effects::evidence::{EvidenceCtx, EvidenceTest, Reading};
-    let views: Vec<EvidenceTest> = tests
-        .iter()
-        .zip(base_f)
-        .map(|(s, bf)| {
-            let cyc = super::plots::diagnostics_cycles(s, bf);
-            EvidenceTest {
-                file: &s.file,
-                freq: s.freq,
-                t: &s.full.t,
-                v: &s.full.v,
-                f: &s.full.f,
-                base: bf,
-                c_eq_first_last: (cyc.len() >= 3).then(|| (cyc[0].c_eq_measured, cyc[cyc.len() - 1].c_eq_measured)),
-            }
-        })
-        .collect();
-    // Sine tests sorted by frequency for b_eq/c_eq trends.
-    let mut order: Vec<usize> = (0..tests.len()).filter(|&i| base_eq[i].b_measured.is_finite()).collect();
-    order.sort_by(|&a, &b| tests[a].freq.total_cmp(&tests[b].freq));
-    let reading = |i: usize| Reading {
-        freq: tests[i].freq,
-        b_measured: base_eq[i].b_measured,
-        b_model: base_eq[i].b_model,
-        c_measured: base_eq[i].c_measured,
-        c_model: base_eq[i].c_model,
-    };
-    let trend = match (order.first().copied(), order.last().copied()) {
-        (Some(l), Some(h)) if l != h => Some((reading(l), reading(h))),
-        _ => None,
-    };
-    f(&EvidenceCtx { model: cm, params: p, tests: &views, trend })
 }

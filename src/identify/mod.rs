@@ -37,6 +37,7 @@ pub mod checks;
 pub mod contribution;
 pub mod derivatives;
 pub mod diagnose;
+mod evidence;
 pub mod fit;
 pub mod measurement;
 pub mod noise;
