@@ -142,11 +142,24 @@ pub(super) fn solve_seeded(
     seeds: Option<&Seeds>,
 ) -> Solution {
     let proj = Projector::seeded(model, tests, seeds);
+    let specs = model.param_specs();
+    let nl: Vec<usize> = (0..start.len()).filter(|&j| !proj.lin[j]).collect();
+    let theta: Vec<f64> = start.iter().enumerate().map(|(j, v)| v.clamp(specs[j].1.lower, specs[j].1.upper)).collect();
+    let (theta, r, cost) = multi_start(model, &proj, &theta, search);
+    if nl.is_empty() {
+        return Solution { params: theta, rss: cost, iterations: 1, converged: true };
+    }
+    let coords: Vec<Coord> = nl.iter().map(|&j| Coord::new(specs[j].1.lower, specs[j].1.upper)).collect();
+    let z: Vec<f64> = nl.iter().zip(&coords).map(|(&j, c)| c.to_z(theta[j])).collect();
+    levenberg_marquardt(&proj, &Nonlinear { nl, coords }, Point { z, theta, r, cost }, max_iter, jacobian)
+}
+
+/// The best start: `theta` projected, or a trial that projects to a lower cost. Returns θ,
+/// the projected residual and its cost.
+fn multi_start(model: &Model, proj: &Projector, theta: &[f64], search: &[usize]) -> (Vec<f64>, Vec<f64>, f64) {
     let lin = &proj.lin;
     let specs = model.param_specs();
-    let nl: Vec<usize> = (0..start.len()).filter(|&j| !lin[j]).collect();
-    let mut theta: Vec<f64> = start.iter().enumerate().map(|(j, v)| v.clamp(specs[j].1.lower, specs[j].1.upper)).collect();
-    let (th, r) = proj.project(&theta);
+    let (th, r) = proj.project(theta);
     let cost = sq(&r);
     // Multi-start: a start is kept when its projected cost is lower.
     let mut best = (th, r, cost);
@@ -182,120 +195,61 @@ pub(super) fn solve_seeded(
             }
         }
     }
-    let (th, mut r, mut cost) = best;
-    theta = th;
-    if nl.is_empty() {
-        return Solution { params: theta, rss: cost, iterations: 1, converged: true };
-    }
-    let coords: Vec<Coord> = nl.iter().map(|&j| Coord::new(specs[j].1.lower, specs[j].1.upper)).collect();
-    let mut z: Vec<f64> = nl.iter().zip(&coords).map(|(&j, c)| c.to_z(theta[j])).collect();
-    let set = |theta: &mut Vec<f64>, z: &[f64]| {
-        for (k, &j) in nl.iter().enumerate() {
-            theta[j] = coords[k].value(z[k]);
+    best
+}
+
+/// The nonlinear parameters (indexes into θ) and their internal coordinates.
+struct Nonlinear {
+    nl: Vec<usize>,
+    coords: Vec<Coord>,
+}
+
+impl Nonlinear {
+    /// `theta` with the nonlinear parameters at internal coordinates `z`.
+    fn at(&self, theta: &[f64], z: &[f64]) -> Vec<f64> {
+        let mut t2 = theta.to_vec();
+        for (k, &j) in self.nl.iter().enumerate() {
+            t2[j] = self.coords[k].value(z[k]);
         }
-    };
+        t2
+    }
+}
+
+/// Where the LM stands: internal coordinates, parameters, projected residual and its cost.
+struct Point {
+    z: Vec<f64>,
+    theta: Vec<f64>,
+    r: Vec<f64>,
+    cost: f64,
+}
+
+/// A step the LM accepted: the new point, whether it has converged, and the secant-updated
+/// Jacobian for the next iteration ([`Jacobian::Secant`]).
+struct Step {
+    point: Point,
+    converged: bool,
+    held: Option<DMatrix<f64>>,
+}
+
+/// The LM iterations from `p`.
+fn levenberg_marquardt(proj: &Projector, nlc: &Nonlinear, mut p: Point, max_iter: usize, jacobian: Jacobian) -> Solution {
     let mut lambda = 1e-2;
     let mut converged = false;
     let mut iterations = 0;
-    let m = nl.len();
     // The secant-updated Jacobian for the next iteration ([`Jacobian::Secant`]).
     let mut held: Option<DMatrix<f64>> = None;
     while iterations < max_iter {
         iterations += 1;
-        // Forward-difference Jacobian of the projected residual; normal equations JᵀJ, Jᵀr.
-        let column = |k: usize| -> Vec<f64> {
-            let step = difference_step(coords[k], z[k]);
-            let mut zt = z.clone();
-            zt[k] += step;
-            let mut t2 = theta.clone();
-            set(&mut t2, &zt);
-            let (_, r2) = proj.project(&t2);
-            r2.iter().zip(&r).map(|(a, b)| (a - b) / step).collect()
-        };
-        // Natively the columns are computed in parallel (each a full evaluation of the model).
-        let differences = || -> Vec<Vec<f64>> {
-            #[cfg(not(target_arch = "wasm32"))]
-            {
-                use rayon::prelude::*;
-                (0..m).into_par_iter().map(column).collect()
-            }
-            #[cfg(target_arch = "wasm32")]
-            {
-                (0..m).map(column).collect()
-            }
-        };
         let (jac, secant) = match held.take() {
             Some(j) => (j, true),
-            None => {
-                let cols: Vec<Vec<f64>> = differences();
-                (DMatrix::from_fn(r.len(), m, |i, k| cols[k][i]), false)
-            }
+            None => (differences(proj, nlc, &p), false),
         };
-        let rv = DVector::from_column_slice(&r);
-        let a = jac.tr_mul(&jac);
-        let g = jac.tr_mul(&rv);
-        let mut improved = false;
-        for _ in 0..12 {
-            let mut aa = a.clone();
-            let mut frozen = vec![false; m];
-            for i in 0..m {
-                aa[(i, i)] += lambda * a[(i, i)].max(1e-12 * (1.0 + a.diagonal().max()));
-                // A parameter at a bound whose descent points outward stays there this step.
-                let c = &coords[i];
-                let desc = -g[i];
-                if (z[i] <= c.lo + 1e-12 && desc < 0.0) || (z[i] >= c.hi - 1e-12 && desc > 0.0) {
-                    frozen[i] = true;
-                }
-            }
-            for i in 0..m {
-                if frozen[i] {
-                    for j in 0..m {
-                        aa[(i, j)] = 0.0;
-                        aa[(j, i)] = 0.0;
-                    }
-                    aa[(i, i)] = 1.0;
-                }
-            }
-            let rhs = DVector::from_iterator(m, (0..m).map(|i| if frozen[i] { 0.0 } else { -g[i] }));
-            let Some(dz) = solve_spd(&aa, &rhs) else {
-                lambda *= 10.0;
-                continue;
-            };
-            let zn: Vec<f64> = (0..m).map(|k| (z[k] + dz[k]).clamp(coords[k].lo, coords[k].hi)).collect();
-            let mut t2 = theta.clone();
-            set(&mut t2, &zn);
-            let (t3, r3) = proj.project(&t2);
-            let c3 = sq(&r3);
-            if c3.is_finite() && c3 < cost {
-                let rel = (cost - c3) / cost.max(1e-300);
-                let small_step = (0..m).all(|k| (zn[k] - z[k]).abs() <= 1e-8 * (1.0 + z[k].abs()));
-                if jacobian == Jacobian::Secant {
-                    // Broyden: J += (Δr − J Δz) Δzᵀ / |Δz|².
-                    let dz = DVector::from_iterator(m, (0..m).map(|k| zn[k] - z[k]));
-                    let nz = dz.norm_squared();
-                    if nz > 0.0 {
-                        let dr = DVector::from_iterator(r.len(), r3.iter().zip(&r).map(|(a, b)| a - b));
-                        let u = (dr - &jac * &dz) / nz;
-                        let mut j2 = jac.clone();
-                        j2.ger(1.0, &u, &dz, 1.0);
-                        held = Some(j2);
-                    }
-                }
-                z = zn;
-                theta = t3;
-                r = r3;
-                cost = c3;
-                lambda = (lambda / 3.0).max(1e-9);
-                improved = true;
-                if rel < 1e-7 || small_step {
-                    converged = true;
-                }
-                break;
-            }
-            lambda *= 4.0;
-            if lambda > 1e12 {
-                break;
-            }
+        let step = damped_step(proj, nlc, &jac, &p, &mut lambda, jacobian);
+        let improved = step.is_some();
+        if let Some(s) = step {
+            p = s.point;
+            held = s.held;
+            converged = s.converged;
         }
         if !improved && secant {
             // The updated Jacobian found no descent: differences at the next iteration.
@@ -307,5 +261,99 @@ pub(super) fn solve_seeded(
             break;
         }
     }
-    Solution { params: theta, rss: cost, iterations, converged }
+    Solution { params: p.theta, rss: p.cost, iterations, converged }
+}
+
+/// Forward-difference Jacobian of the projected residual at `p`.
+fn differences(proj: &Projector, nlc: &Nonlinear, p: &Point) -> DMatrix<f64> {
+    let m = nlc.nl.len();
+    let column = |k: usize| -> Vec<f64> {
+        let step = difference_step(nlc.coords[k], p.z[k]);
+        let mut zt = p.z.clone();
+        zt[k] += step;
+        let (_, r2) = proj.project(&nlc.at(&p.theta, &zt));
+        r2.iter().zip(&p.r).map(|(a, b)| (a - b) / step).collect()
+    };
+    // Natively the columns are computed in parallel (each a full evaluation of the model).
+    #[cfg(not(target_arch = "wasm32"))]
+    let cols: Vec<Vec<f64>> = {
+        use rayon::prelude::*;
+        (0..m).into_par_iter().map(column).collect()
+    };
+    #[cfg(target_arch = "wasm32")]
+    let cols: Vec<Vec<f64>> = (0..m).map(column).collect();
+    DMatrix::from_fn(p.r.len(), m, |i, k| cols[k][i])
+}
+
+/// Up to 12 damped steps from `p` on the normal equations JᵀJ, Jᵀr of `jac`, λ raised after
+/// each rejected one: the first that lowers the cost, None when none does.
+fn damped_step(proj: &Projector, nlc: &Nonlinear, jac: &DMatrix<f64>, p: &Point, lambda: &mut f64, jacobian: Jacobian) -> Option<Step> {
+    let m = nlc.nl.len();
+    let rv = DVector::from_column_slice(&p.r);
+    let a = jac.tr_mul(jac);
+    let g = jac.tr_mul(&rv);
+    for _ in 0..12 {
+        let (aa, rhs) = damped_system(&a, &g, *lambda, &p.z, &nlc.coords);
+        let Some(dz) = solve_spd(&aa, &rhs) else {
+            *lambda *= 10.0;
+            continue;
+        };
+        let zn: Vec<f64> = (0..m).map(|k| (p.z[k] + dz[k]).clamp(nlc.coords[k].lo, nlc.coords[k].hi)).collect();
+        let (t3, r3) = proj.project(&nlc.at(&p.theta, &zn));
+        let c3 = sq(&r3);
+        if c3.is_finite() && c3 < p.cost {
+            let rel = (p.cost - c3) / p.cost.max(1e-300);
+            let small_step = (0..m).all(|k| (zn[k] - p.z[k]).abs() <= 1e-8 * (1.0 + p.z[k].abs()));
+            let held = if jacobian == Jacobian::Secant { broyden(jac, &p.z, &zn, &p.r, &r3) } else { None };
+            *lambda = (*lambda / 3.0).max(1e-9);
+            return Some(Step { point: Point { z: zn, theta: t3, r: r3, cost: c3 }, converged: rel < 1e-7 || small_step, held });
+        }
+        *lambda *= 4.0;
+        if *lambda > 1e12 {
+            break;
+        }
+    }
+    None
+}
+
+/// The damped normal equations (Marquardt: λ times the diagonal added) and their right-hand
+/// side; a parameter at a bound whose descent points outward stays there this step.
+fn damped_system(a: &DMatrix<f64>, g: &DVector<f64>, lambda: f64, z: &[f64], coords: &[Coord]) -> (DMatrix<f64>, DVector<f64>) {
+    let m = z.len();
+    let mut aa = a.clone();
+    let mut frozen = vec![false; m];
+    for i in 0..m {
+        aa[(i, i)] += lambda * a[(i, i)].max(1e-12 * (1.0 + a.diagonal().max()));
+        let c = &coords[i];
+        let desc = -g[i];
+        if (z[i] <= c.lo + 1e-12 && desc < 0.0) || (z[i] >= c.hi - 1e-12 && desc > 0.0) {
+            frozen[i] = true;
+        }
+    }
+    for i in 0..m {
+        if frozen[i] {
+            for j in 0..m {
+                aa[(i, j)] = 0.0;
+                aa[(j, i)] = 0.0;
+            }
+            aa[(i, i)] = 1.0;
+        }
+    }
+    let rhs = DVector::from_iterator(m, (0..m).map(|i| if frozen[i] { 0.0 } else { -g[i] }));
+    (aa, rhs)
+}
+
+/// Broyden's update of the Jacobian from an accepted step z → zn, r → rn:
+/// J += (Δr − J Δz) Δzᵀ / |Δz|² (None for a zero step).
+fn broyden(jac: &DMatrix<f64>, z: &[f64], zn: &[f64], r: &[f64], rn: &[f64]) -> Option<DMatrix<f64>> {
+    let m = z.len();
+    let dz = DVector::from_iterator(m, (0..m).map(|k| zn[k] - z[k]));
+    let nz = dz.norm_squared();
+    (nz > 0.0).then(|| {
+        let dr = DVector::from_iterator(r.len(), rn.iter().zip(r).map(|(a, b)| a - b));
+        let u = (dr - jac * &dz) / nz;
+        let mut j2 = jac.clone();
+        j2.ger(1.0, &u, &dz, 1.0);
+        j2
+    })
 }

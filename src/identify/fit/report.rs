@@ -111,123 +111,19 @@ pub fn report(model: &Model, tests: &[Prepared], sol: &Solution) -> FitReport {
 /// [`report`] and the model force over all samples of each test it was computed from.
 pub fn report_forces(model: &Model, tests: &[Prepared], sol: &Solution) -> (FitReport, Vec<Vec<f64>>) {
     let p = &sol.params;
-    let specs = model.param_specs();
     let full = model_force(model, p, tests, true);
-    let (mut ss_res, mut ss_f) = (0.0, 0.0);
-    let mut test_fits = Vec::new();
-    let b_eff = model.param_names().iter().position(|n| *n == "b").map(|i| p[i]).unwrap_or(0.0);
-    let c_eff = model.param_names().iter().position(|n| *n == "c2").map(|i| p[i]).unwrap_or(0.0);
-    for (s, fm) in tests.iter().zip(&full) {
-        let g = &s.full;
-        let r: f64 = (0..g.len()).map(|i| (g.w[i] * (g.f[i] - fm[i])).powi(2)).sum();
-        let ff: f64 = (0..g.len()).map(|i| (g.w[i] * g.f[i]).powi(2)).sum();
-        ss_res += r;
-        ss_f += ff;
-        let n = g.w.iter().map(|w| w * w).sum::<f64>().max(1.0);
-        let floor_var = s.noise_force.powi(2) + (b_eff * s.gain_a * s.noise_x).powi(2) + (c_eff * s.gain_v * s.noise_x).powi(2);
-        let a_meas = force_amplitude(&s.full.f, s.rate, s.freq);
-        let a_model = force_amplitude(fm, s.rate, s.freq);
-        test_fits.push(TestFit {
-            file: s.file.clone(),
-            nrmse: (r / ff.max(1e-300)).sqrt(),
-            amplitude_error: (a_model - a_meas).abs() / a_meas.max(1e-300),
-            rms_residual: (r / n).sqrt(),
-            noise_floor: floor_var.sqrt(),
-            amplitude_measured: a_meas,
-            amplitude_model: a_model,
-            heldout_nrmse: f64::NAN,
-            freq: s.freq,
-            samples: n as usize,
-            window: 2 * s.half_width + 1,
-        });
-    }
-    // Jacobian of the full model on the (weighted) fit grid, all parameters, for standard errors.
+    let (mut test_fits, ss_res, ss_f) = test_fits(model, tests, p, &full);
     let full_res: Vec<Vec<f64>> =
         full.iter().zip(tests).map(|(fm, s)| (0..fm.len()).map(|i| s.full.w[i] * (s.full.f[i] - fm[i])).collect()).collect();
     let n_all: usize = test_fits.iter().map(|t| t.samples).sum();
     let n_fit: usize = tests.iter().map(|s| s.fit.len()).sum();
     let n_eff = effective_samples(&full_res);
     let np = p.len();
-    let weighted = |fm: &[Vec<f64>]| -> Vec<f64> {
-        fm.iter()
-            .zip(tests)
-            .flat_map(|(fm, s)| s.fit.f.iter().zip(fm).zip(&s.fit.w).map(|((a, b), w)| (a - b) * w).collect::<Vec<_>>())
-            .collect()
-    };
-    let base = weighted(&model_force(model, p, tests, false));
-    let column = |j: usize| -> Vec<f64> {
-        let (lo, hi) = (specs[j].1.lower, specs[j].1.upper);
-        let mut h = 1e-6 * p[j].abs().max(1e-6 * (hi - lo).abs()).max(1e-12);
-        if p[j] + h > hi {
-            h = -h;
-        }
-        let mut q = p.clone();
-        q[j] += h;
-        let col = weighted(&model_force(model, &q, tests, false));
-        col.iter().zip(&base).map(|(a, b)| -(a - b) / h).collect()
-    };
-    #[cfg(not(target_arch = "wasm32"))]
-    let cols: Vec<Vec<f64>> = {
-        use rayon::prelude::*;
-        (0..np).into_par_iter().map(column).collect()
-    };
-    #[cfg(target_arch = "wasm32")]
-    let cols: Vec<Vec<f64>> = (0..np).map(column).collect();
-    let jac = DMatrix::from_fn(base.len(), np, |i, j| cols[j][i]);
-    let jtj = jac.tr_mul(&jac);
-    let rss_fit = sq(&base);
+    let (jtj, rss_fit) = normal_matrix(model, tests, p);
     // Residual variance per sample; correlated residuals inflate the variance by n/n_eff.
     let s2_per_sample = ss_res / (n_all as f64 - np as f64).max(1.0) * (n_all as f64 / n_eff);
-    // Scale to unit diagonal before inverting (parameters differ by 10 decades).
-    let d = DVector::from_iterator(np, (0..np).map(|i| jtj[(i, i)].sqrt().max(1e-300)));
-    let dinv = DMatrix::from_diagonal(&d.map(|v| 1.0 / v));
-    let scaled = &dinv * &jtj * &dinv + DMatrix::<f64>::identity(np, np) * 1e-12;
-    let inv = scaled.clone().cholesky().map(|c| c.inverse()).or_else(|| scaled.try_inverse());
-    let mut warnings = Vec::new();
-    let mut correlations = Vec::new();
-    let mut se = vec![f64::NAN; np];
-    let names = model.param_names();
-    if let Some(inv) = &inv {
-        for i in 0..np {
-            let v = inv[(i, i)] / (d[i] * d[i]) * s2_per_sample;
-            se[i] = v.max(0.0).sqrt();
-        }
-        for i in 0..np {
-            for k in i + 1..np {
-                let r = inv[(i, k)] / (inv[(i, i)] * inv[(k, k)]).sqrt();
-                if r.abs() > CORRELATION_WARNING && jtj[(i, i)] > 0.0 && jtj[(k, k)] > 0.0 {
-                    correlations.push(Correlation { a: names[i].to_string(), b: names[k].to_string(), r });
-                    warnings.push(format!(
-                        "{} and {} are correlated at {:+.3}: these data cannot tell them apart well (one can trade for the other)",
-                        names[i], names[k], r
-                    ));
-                }
-            }
-        }
-    }
-    let prior = model.prior(&model.channel().derived);
-    let mut params = Vec::new();
-    for j in 0..np {
-        let (eff, spec) = specs[j];
-        let at_bound =
-            (p[j] - spec.lower).abs() <= 1e-9 * (spec.upper - spec.lower) || (p[j] - spec.upper).abs() <= 1e-9 * (spec.upper - spec.lower);
-        if jtj[(j, j)] <= 1e-300 * (1.0 + rss_fit) {
-            warnings.push(format!("{} ({eff}) has no influence on these data and is not identified", spec.name));
-        } else if at_bound && spec.lower != 0.0 {
-            warnings.push(format!("{} ({eff}) sits at its bound {}", spec.name, p[j]));
-        }
-        params.push(ParamFit {
-            name: spec.name.to_string(),
-            effect: eff.to_string(),
-            unit: spec.unit.to_string(),
-            value: p[j],
-            std_error: se[j],
-            prior: prior[j],
-            lower: spec.lower,
-            upper: spec.upper,
-            at_bound,
-        });
-    }
+    let (se, correlations, mut warnings) = standard_errors(model, &jtj, s2_per_sample);
+    let params = param_fits(model, p, &jtj, rss_fit, &se, &mut warnings);
     for e in model.effects() {
         if let Some((other, why)) = e.confounded_with() {
             warnings.push(format!("{} cannot be told apart from a {other} on force–displacement data: {why}", e.info().id));
@@ -261,4 +157,136 @@ pub fn report_forces(model: &Model, tests: &[Prepared], sol: &Solution) -> (FitR
         warnings,
     };
     (rep, full)
+}
+
+/// Errors of each test over all samples (`full`: the model force there), the high-pass noise
+/// floor as `noise_floor`; with the residual and force sums of squares over all tests.
+fn test_fits(model: &Model, tests: &[Prepared], p: &[f64], full: &[Vec<f64>]) -> (Vec<TestFit>, f64, f64) {
+    let (mut ss_res, mut ss_f) = (0.0, 0.0);
+    let mut test_fits = Vec::new();
+    let b_eff = model.param_names().iter().position(|n| *n == "b").map(|i| p[i]).unwrap_or(0.0);
+    let c_eff = model.param_names().iter().position(|n| *n == "c2").map(|i| p[i]).unwrap_or(0.0);
+    for (s, fm) in tests.iter().zip(full) {
+        let g = &s.full;
+        let r: f64 = (0..g.len()).map(|i| (g.w[i] * (g.f[i] - fm[i])).powi(2)).sum();
+        let ff: f64 = (0..g.len()).map(|i| (g.w[i] * g.f[i]).powi(2)).sum();
+        ss_res += r;
+        ss_f += ff;
+        let n = g.w.iter().map(|w| w * w).sum::<f64>().max(1.0);
+        let floor_var = s.noise_force.powi(2) + (b_eff * s.gain_a * s.noise_x).powi(2) + (c_eff * s.gain_v * s.noise_x).powi(2);
+        let a_meas = force_amplitude(&s.full.f, s.rate, s.freq);
+        let a_model = force_amplitude(fm, s.rate, s.freq);
+        test_fits.push(TestFit {
+            file: s.file.clone(),
+            nrmse: (r / ff.max(1e-300)).sqrt(),
+            amplitude_error: (a_model - a_meas).abs() / a_meas.max(1e-300),
+            rms_residual: (r / n).sqrt(),
+            noise_floor: floor_var.sqrt(),
+            amplitude_measured: a_meas,
+            amplitude_model: a_model,
+            heldout_nrmse: f64::NAN,
+            freq: s.freq,
+            samples: n as usize,
+            window: 2 * s.half_width + 1,
+        });
+    }
+    (test_fits, ss_res, ss_f)
+}
+
+/// JᵀJ of the full model's weighted residual on the fit grid, all parameters (forward
+/// differences), for standard errors; with that residual's sum of squares.
+fn normal_matrix(model: &Model, tests: &[Prepared], p: &[f64]) -> (DMatrix<f64>, f64) {
+    let specs = model.param_specs();
+    let np = p.len();
+    let weighted = |fm: &[Vec<f64>]| -> Vec<f64> {
+        fm.iter()
+            .zip(tests)
+            .flat_map(|(fm, s)| s.fit.f.iter().zip(fm).zip(&s.fit.w).map(|((a, b), w)| (a - b) * w).collect::<Vec<_>>())
+            .collect()
+    };
+    let base = weighted(&model_force(model, p, tests, false));
+    let column = |j: usize| -> Vec<f64> {
+        let (lo, hi) = (specs[j].1.lower, specs[j].1.upper);
+        let mut h = 1e-6 * p[j].abs().max(1e-6 * (hi - lo).abs()).max(1e-12);
+        if p[j] + h > hi {
+            h = -h;
+        }
+        let mut q = p.to_vec();
+        q[j] += h;
+        let col = weighted(&model_force(model, &q, tests, false));
+        col.iter().zip(&base).map(|(a, b)| -(a - b) / h).collect()
+    };
+    #[cfg(not(target_arch = "wasm32"))]
+    let cols: Vec<Vec<f64>> = {
+        use rayon::prelude::*;
+        (0..np).into_par_iter().map(column).collect()
+    };
+    #[cfg(target_arch = "wasm32")]
+    let cols: Vec<Vec<f64>> = (0..np).map(column).collect();
+    let jac = DMatrix::from_fn(base.len(), np, |i, j| cols[j][i]);
+    (jac.tr_mul(&jac), sq(&base))
+}
+
+/// Standard errors from JᵀJ (residual variance `s2_per_sample`), and the parameter pairs
+/// correlated beyond [`CORRELATION_WARNING`] with their warnings.
+fn standard_errors(model: &Model, jtj: &DMatrix<f64>, s2_per_sample: f64) -> (Vec<f64>, Vec<Correlation>, Vec<String>) {
+    let np = jtj.nrows();
+    // Scale to unit diagonal before inverting (parameters differ by 10 decades).
+    let d = DVector::from_iterator(np, (0..np).map(|i| jtj[(i, i)].sqrt().max(1e-300)));
+    let dinv = DMatrix::from_diagonal(&d.map(|v| 1.0 / v));
+    let scaled = &dinv * jtj * &dinv + DMatrix::<f64>::identity(np, np) * 1e-12;
+    let inv = scaled.clone().cholesky().map(|c| c.inverse()).or_else(|| scaled.try_inverse());
+    let mut warnings = Vec::new();
+    let mut correlations = Vec::new();
+    let mut se = vec![f64::NAN; np];
+    let names = model.param_names();
+    if let Some(inv) = &inv {
+        for i in 0..np {
+            let v = inv[(i, i)] / (d[i] * d[i]) * s2_per_sample;
+            se[i] = v.max(0.0).sqrt();
+        }
+        for i in 0..np {
+            for k in i + 1..np {
+                let r = inv[(i, k)] / (inv[(i, i)] * inv[(k, k)]).sqrt();
+                if r.abs() > CORRELATION_WARNING && jtj[(i, i)] > 0.0 && jtj[(k, k)] > 0.0 {
+                    correlations.push(Correlation { a: names[i].to_string(), b: names[k].to_string(), r });
+                    warnings.push(format!(
+                        "{} and {} are correlated at {:+.3}: these data cannot tell them apart well (one can trade for the other)",
+                        names[i], names[k], r
+                    ));
+                }
+            }
+        }
+    }
+    (se, correlations, warnings)
+}
+
+/// Each parameter's fit (value, standard error `se`, prior, bounds), warning of those with no
+/// influence on these data or at a bound.
+fn param_fits(model: &Model, p: &[f64], jtj: &DMatrix<f64>, rss_fit: f64, se: &[f64], warnings: &mut Vec<String>) -> Vec<ParamFit> {
+    let specs = model.param_specs();
+    let prior = model.prior(&model.channel().derived);
+    let mut params = Vec::new();
+    for j in 0..p.len() {
+        let (eff, spec) = specs[j];
+        let at_bound =
+            (p[j] - spec.lower).abs() <= 1e-9 * (spec.upper - spec.lower) || (p[j] - spec.upper).abs() <= 1e-9 * (spec.upper - spec.lower);
+        if jtj[(j, j)] <= 1e-300 * (1.0 + rss_fit) {
+            warnings.push(format!("{} ({eff}) has no influence on these data and is not identified", spec.name));
+        } else if at_bound && spec.lower != 0.0 {
+            warnings.push(format!("{} ({eff}) sits at its bound {}", spec.name, p[j]));
+        }
+        params.push(ParamFit {
+            name: spec.name.to_string(),
+            effect: eff.to_string(),
+            unit: spec.unit.to_string(),
+            value: p[j],
+            std_error: se[j],
+            prior: prior[j],
+            lower: spec.lower,
+            upper: spec.upper,
+            at_bound,
+        });
+    }
+    params
 }
