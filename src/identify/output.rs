@@ -1,8 +1,10 @@
 //! The identification's JSON, one schema for `inerter-lab fit --json`, `diagnose --json` and the
 //! page's "Export JSON" (the contract's "Command line" table): plain serde structs built from a
 //! [`FitReport`] and a [`Diagnosis`]. A number that is not finite is `null`.
+use super::checks::Check;
 use super::diagnose::{Indistinguishable, Status};
-use super::verdict::{Check, NoiseFloor, Signature};
+use super::noise::NoiseFloor;
+use super::signature::Signature;
 use super::{Diagnosis, FitReport};
 use serde::Serialize;
 use std::collections::BTreeMap;
