@@ -186,17 +186,3 @@ pub fn custom(hidden: Option<&str>, set: &[(&str, f64)], rate: f64, duration_sca
         protocol().into_iter().map(|(n, t)| (n, BenchTest { rate, duration: t.effective_duration() * duration_scale, ..t })).collect();
     Campaign::new(simulate_campaign(&tests, hidden, set, noise, seed).into_iter().map(|(_, m, _)| m).collect())
 }
-
-/// Benchmark workload: full diagnosis (paper model + every missing effect) of a 10-test
-/// campaign of the paper protocol at 1 kHz with durations ×1.85 (≈ 120 000 samples), hidden
-/// Stribeck friction; `scale` repeats it. Returns samples diagnosed.
-pub fn bench_diagnosis(scale: f64) -> f64 {
-    let reps = scale.ceil().max(1.0) as usize;
-    let c = custom(Some("stribeck"), &[("fs", 650.0), ("vs", 0.004)], 1000.0, 1.85, (FORCE_NOISE, DISPLACEMENT_NOISE), 21);
-    let model = Model::parse("paper").expect("paper model");
-    for _ in 0..reps {
-        let d = super::diagnose(&c, &model, None, &mut |_, _| {});
-        std::hint::black_box(d.adequate);
-    }
-    (c.samples() * reps) as f64
-}
