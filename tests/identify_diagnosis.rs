@@ -75,7 +75,7 @@ fn hidden_delay_is_found() {
 }
 
 #[test]
-fn hidden_thermal_is_found() {
+fn hidden_thermal_is_suggested_first_and_refits_within_1_3_noise() {
     check_hidden("thermal", &[("beta", 0.3), ("tau_th", 300.0)], 5, 1.3);
 }
 
