@@ -4,6 +4,7 @@
 //! with displacement noise. (Campaigns from an independent simulator: tests/second_generator.rs.)
 //! Short campaigns (paper protocol, half the durations, 500 Hz) keep the suite fast.
 use inerter_lab::effects::{Model, PAPER};
+use inerter_lab::identify::verdict::LEVEL_FACTOR;
 use inerter_lab::identify::{self, samples, Campaign, Diagnosis};
 
 const RATE: f64 = 500.0;
@@ -121,7 +122,14 @@ fn clean_campaign_is_adequate() {
         let d = diagnose(&c, &Model::parse("paper").unwrap());
         assert!(d.adequate, "seed {seed}: {:?}", d.suggestions.iter().map(|s| (&s.effect, s.nrmse, s.delta_bic)).collect::<Vec<_>>());
         assert!(d.suggestions.is_empty() && d.verdict.contains("adequate"));
-        assert!(d.fit.nrmse < 1.3 * d.noise_floor);
+        // Adequate holds the error to the level check's own limit.
+        assert!(
+            d.fit.nrmse <= LEVEL_FACTOR * d.noise_floor,
+            "seed {seed}: adequate at {:.5}, {:.3}× the floor {:.5} (the level check allows {LEVEL_FACTOR}×)",
+            d.fit.nrmse,
+            d.fit.nrmse / d.noise_floor,
+            d.noise_floor
+        );
     }
 }
 

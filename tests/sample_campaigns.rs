@@ -1,9 +1,10 @@
 //! The lab's own sample campaigns (`inerter-lab campaign mystery-X`, the page's "load a sample"),
 //! diagnosed with the paper's model as a user would: the one without a hidden effect is
 //! adequate, every other names its hidden effect first and refits to ≤ 1.5× the noise floor,
-//! and (issue 9's property) adequate is never said above 1.5× the floor. One test per sample,
-//! so that they run side by side.
+//! and adequate is never said above the library's own limit, `LEVEL_FACTOR` × the floor. One
+//! test per sample, so that they run side by side.
 use inerter_lab::effects::Model;
+use inerter_lab::identify::verdict::LEVEL_FACTOR;
 use inerter_lab::identify::{self, samples, Diagnosis, Status};
 
 const NAMES: [&str; 8] = ["mystery-a", "mystery-b", "mystery-c", "mystery-d", "mystery-e", "mystery-f", "mystery-g", "mystery-h"];
@@ -21,8 +22,15 @@ fn check(name: &str) {
     same_as_fixture(name, &d);
     let top = d.suggestions.first();
     println!("{name}: {:?}, nrmse {:.5}, floor {:.5}, first {:?}", d.status, d.fit.nrmse, d.noise_floor, top.map(|s| (&s.effect, s.nrmse)));
+    // Adequate means every check passes, the level check included: NRMSE ≤ LEVEL_FACTOR × floor.
     if d.adequate {
-        assert!(d.fit.nrmse <= 1.5 * d.noise_floor, "{name}: adequate at {:.5} against a floor of {:.5}", d.fit.nrmse, d.noise_floor);
+        assert!(
+            d.fit.nrmse <= LEVEL_FACTOR * d.noise_floor,
+            "{name}: adequate at {:.5} against a floor of {:.5} ({:.3}×, the level check allows {LEVEL_FACTOR}×)",
+            d.fit.nrmse,
+            d.noise_floor,
+            d.fit.nrmse / d.noise_floor
+        );
     }
     match &info.hidden_effect {
         None => assert_eq!(d.status, Status::Adequate, "{name}: nothing hidden"),

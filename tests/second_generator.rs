@@ -5,16 +5,19 @@
 //! `diagnose FILES --effects paper,NAME --custom NAME=EXPR --json`, `fit FILES --effects LIST --json`.
 //! Fields relied on: nrmse, heldout_nrmse, noise_floor, status (and the boolean adequate), signature,
 //! suggestions[].effect, suggestions[].equally_good_with.
+//! From the library only the limit of its level check, `LEVEL_FACTOR`.
 #[path = "common/rig.rs"]
 mod rig;
 
+use inerter_lab::identify::verdict::LEVEL_FACTOR;
 use rig::{Connection, Laws, Thermal};
 use serde_json::Value;
 use std::f64::consts::PI;
 use std::process::Command;
 use std::time::Instant;
 
-/// An adequate model's error is at most this many noise floors (issue 9).
+/// A refit with the effects that made the data is within this many noise floors (issue 9).
+/// (An adequate model's error is held to the library's own limit, `LEVEL_FACTOR`.)
 const FLOOR_FACTOR: f64 = 1.5;
 /// The lab's noise floor must lie within ±30 % of the force-noise NRMSE the generator knows.
 /// Not tighter: displacement noise (1 µm) reaches the model force through the derived velocity
@@ -219,12 +222,13 @@ impl Row {
 }
 
 /// The property that holds for every campaign: whenever a diagnose output says adequate (its
-/// `status` is "adequate", or its boolean `adequate` is true), nrmse ≤ 1.5 × noise_floor.
+/// `status` is "adequate", or its boolean `adequate` is true), nrmse ≤ LEVEL_FACTOR × noise_floor,
+/// the library's own level check.
 fn adequacy_property(case: &str, what: &str, d: &Value, fails: &mut Vec<String>) {
     let says = text(d, "status").is_ok_and(|s| s == "adequate") || d.get("adequate").and_then(Value::as_bool) == Some(true);
     if let (true, Ok(n), Ok(fl)) = (says, num(d, "nrmse"), num(d, "noise_floor")) {
-        if n > FLOOR_FACTOR * fl {
-            fails.push(format!("{case}: {what} says adequate with nrmse {n:.5} > {FLOOR_FACTOR} × floor {fl:.5}"));
+        if n > LEVEL_FACTOR * fl {
+            fails.push(format!("{case}: {what} says adequate with nrmse {n:.5} > {LEVEL_FACTOR} × floor {fl:.5}"));
         }
     }
 }
@@ -302,8 +306,8 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
                 fail(&mut fails, format!("status {status:?}, expected \"adequate\" (data made by the paper's physics)"));
             }
             if let Some(n) = row.nrmse {
-                if !(n <= FLOOR_FACTOR * floor) {
-                    fail(&mut fails, format!("paper model nrmse {n:.5} > {FLOOR_FACTOR} × noise floor {floor:.5}"));
+                if !(n <= LEVEL_FACTOR * floor) {
+                    fail(&mut fails, format!("paper model nrmse {n:.5} > {LEVEL_FACTOR} × noise floor {floor:.5}"));
                 }
                 // Leave-one-test-out prediction cannot be much better than the in-sample fit.
                 if let Some(h) = row.heldout {
@@ -679,7 +683,7 @@ fn write_campaigns_for_inspection() {
 /// Issue 9's property on randomised campaigns: laws drawn at random (each hidden effect present
 /// or not, with a random size; random sensor noise; a random subset of the protocol), made by
 /// the second generator, diagnosed by the CLI. Whenever the status is adequate, the NRMSE is at
-/// most 1.5 × the noise floor; and a campaign with a hidden effect of more than twice the noise
+/// most LEVEL_FACTOR × the noise floor; and a campaign with a hidden effect of more than twice the noise
 /// in force is never called adequate with the paper's model.
 #[test]
 fn adequacy_property_on_randomised_campaigns() {
