@@ -419,17 +419,6 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
     (row, fails)
 }
 
-/// Campaigns whose effect the lab's law cannot yet represent or fit, with why (measured
-/// 2026-12-15). Their unmet criteria are printed, not failed — except the two that must hold
-/// for every campaign: the adequacy property (never "adequate" above the floor) and the
-/// noise floor within ±30 %. If a known gap starts meeting every criterion, the test fails so
-/// that it is taken off this list.
-const KNOWN_GAPS: &[(&str, &str)] = &[];
-
-fn hard(f: &str) -> bool {
-    f.contains("says adequate") || f.contains("noise_floor") && f.contains("not within")
-}
-
 /// Issue 9 on the second generator's campaigns: prints one table row per campaign, then fails
 /// with every unmet criterion listed (campaign: what).
 #[test]
@@ -437,7 +426,7 @@ fn issue9_on_second_generator_campaigns() {
     let t0 = Instant::now();
     let mut rows = Vec::new();
     let mut fails = Vec::new();
-    // INERTER_RIG2_ONLY=a,b runs only those campaigns (to look at one; the known-gap check is then skipped).
+    // INERTER_RIG2_ONLY=a,b runs only those campaigns (to look at one).
     let only = std::env::var("INERTER_RIG2_ONLY").ok();
     for case in cases() {
         if only.as_ref().is_some_and(|o| !o.split(',').any(|c| c == case.name)) {
@@ -455,13 +444,6 @@ fn issue9_on_second_generator_campaigns() {
         println!("{}", r.line());
     }
     println!("total {:.1} s", t0.elapsed().as_secs_f64());
-    let gap = |f: &String| KNOWN_GAPS.iter().find(|(c, _)| f.starts_with(&format!("{c}:")));
-    for (c, why) in KNOWN_GAPS.iter().filter(|(c, _)| only.as_ref().is_none_or(|o| o.split(',').any(|x| x == *c))) {
-        let unmet: Vec<&String> = fails.iter().filter(|f| f.starts_with(&format!("{c}:"))).collect();
-        println!("known gap {c}: {why}; unmet: {}", unmet.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(" | "));
-        assert!(!unmet.is_empty(), "{c} now meets every criterion: take it off KNOWN_GAPS");
-    }
-    let fails: Vec<String> = fails.into_iter().filter(|f| gap(f).is_none() || hard(f)).collect();
     assert!(fails.is_empty(), "{} unmet criteria:\n  {}", fails.len(), fails.join("\n  "));
 }
 
