@@ -3,8 +3,9 @@
 //! (SPEC "Command line"), so these tests do not lean on the library's internal API.
 //! Flags relied on: `diagnose FILES --json`, `diagnose FILES --effects LIST --json`,
 //! `diagnose FILES --effects paper,NAME --custom NAME=EXPR --json`, `fit FILES --effects LIST --json`.
-//! Fields relied on: nrmse, heldout_nrmse, noise_floor, status (and the boolean adequate), signature,
-//! suggestions[].effect, suggestions[].equally_good_with.
+//! Fields relied on: nrmse, heldout_nrmse, noise_floor, status (and the boolean adequate), signature
+//! (follows[].variable, follows[].parity, fixed_frequency), suggestions[].effect,
+//! suggestions[].equally_good_with.
 //! From the library only the limit of its level check, `LEVEL_FACTOR`.
 #[path = "common/rig.rs"]
 mod rig;
@@ -37,8 +38,10 @@ enum Expect {
     /// Structure outside every effect, library or custom: never adequate.
     NotAdequate,
     /// A force outside the library, then explained by a custom effect NAME=EXPR.
-    /// `signature_line`: the fixed frequency the signature must name (Hz, within 0.5 Hz).
-    Custom { name: &'static str, expr: &'static str, signature_mentions: Option<&'static str>, signature_line: Option<f64> },
+    /// `signature_follows`: the variable ("x", "v" or "a") the signature must name first
+    /// (largest share) and its parity ("odd" or "even"); `signature_line`: the fixed frequency
+    /// the signature must name (Hz, within 0.5 Hz).
+    Custom { name: &'static str, expr: &'static str, signature_follows: Option<(&'static str, &'static str)>, signature_line: Option<f64> },
 }
 
 struct Case {
@@ -97,7 +100,8 @@ fn cases() -> Vec<Case> {
         Case {
             name: "gas_spring",
             laws: with(20, &|l| l.gas = Some((3e4, 5e7))),
-            expect: Expect::Custom { name: "gas", expr: "gas=k*x+k3*x^3", signature_mentions: Some("x"), signature_line: None },
+            // k·x + k3·x³: a force of x, odd.
+            expect: Expect::Custom { name: "gas", expr: "gas=k*x+k3*x^3", signature_follows: Some(("x", "odd")), signature_line: None },
         },
         // 25 N of 50 Hz mains pick-up on the force channel.
         Case {
@@ -106,7 +110,7 @@ fn cases() -> Vec<Case> {
             expect: Expect::Custom {
                 name: "hum",
                 expr: "hum=hs*sin(314.1592654*t)+hc*cos(314.1592654*t)",
-                signature_mentions: None,
+                signature_follows: None,
                 signature_line: Some(50.0),
             },
         },
@@ -114,7 +118,7 @@ fn cases() -> Vec<Case> {
         Case {
             name: "position_friction",
             laws: with(22, &|l| l.friction_position = Some(750.0)),
-            expect: Expect::Custom { name: "pf", expr: "pf=k*x^2*sign(v)", signature_mentions: None, signature_line: None },
+            expect: Expect::Custom { name: "pf", expr: "pf=k*x^2*sign(v)", signature_follows: None, signature_line: None },
         },
         // The load-cell amplifier re-zeroed and re-ranged between tests: gains within ±1.5 %.
         Case {
@@ -172,14 +176,10 @@ fn top_suggestion(d: &Value) -> Result<(String, Vec<String>), String> {
     Ok((eff, eq))
 }
 
-/// Does the JSON `v` name `word` as a key or a string value (at any depth)?
-fn mentions(v: &Value, word: &str) -> bool {
-    match v {
-        Value::String(s) => s == word || s.split(|c: char| !c.is_alphanumeric() && c != '_').any(|w| w == word),
-        Value::Array(a) => a.iter().any(|x| mentions(x, word)),
-        Value::Object(m) => m.iter().any(|(k, x)| k == word || mentions(x, word)),
-        _ => false,
-    }
+/// The first variable the signature says the residual follows, with its parity.
+fn signature_first(sig: &Value) -> Option<(String, Option<String>)> {
+    let f = sig.get("follows")?.as_array()?.first()?;
+    Some((f.get("variable")?.as_str()?.to_string(), f.get("parity").and_then(Value::as_str).map(str::to_string)))
 }
 
 // ---------------------------------------------------------------- one campaign
@@ -369,7 +369,7 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
             let effects = format!("paper,{a},{b}");
             refit_to_floor(files, &effects, floor, &mut row, &mut |m| fail(&mut fails, m));
         }
-        Expect::Custom { name: cname, expr, signature_mentions, signature_line } => {
+        Expect::Custom { name: cname, expr, signature_follows, signature_line } => {
             if !status_is("unexplained") {
                 fail(&mut fails, format!("status {status:?}, expected \"unexplained\" (a force outside the library)"));
             }
@@ -377,9 +377,16 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
                 None => fail(&mut fails, "field signature missing".into()),
                 Some(sig) if !sig.is_object() => fail(&mut fails, format!("field signature is not an object: {sig}")),
                 Some(sig) => {
-                    if let Some(w) = signature_mentions {
-                        if !mentions(sig, w) && !mentions(sig, "displacement") {
-                            fail(&mut fails, format!("signature does not say the residual follows {w:?}: {sig}"));
+                    if let Some((var, parity)) = signature_follows {
+                        match signature_first(sig) {
+                            Some((v, p)) if v == *var && p.as_deref() == Some(*parity) => {}
+                            got => fail(
+                                &mut fails,
+                                format!(
+                                    "signature: the residual follows {got:?} first, expected ({var:?}, {parity:?}); follows: {}",
+                                    sig["follows"]
+                                ),
+                            ),
                         }
                     }
                     if let Some(hz) = signature_line {
