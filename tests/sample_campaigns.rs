@@ -1,8 +1,9 @@
 //! The lab's own sample campaigns (`inerter-lab campaign mystery-X`, the page's "load a sample"),
 //! diagnosed with the paper's model as a user would: the one without a hidden effect is
-//! adequate, every other names its hidden effect first and refits to ≤ 1.5× the noise floor,
-//! and adequate is never said above the library's own limit, `LEVEL_FACTOR` × the floor. One
-//! test per sample, so that they run side by side.
+//! adequate, every other names its hidden effect first and refits to ≤ 1.5× the noise floor
+//! with a model that passes every check (`adequate_after`); and adequate is never said above
+//! the library's own limit, `LEVEL_FACTOR` × the floor. One test per sample, so that they run
+//! side by side.
 use inerter_lab::effects::Model;
 use inerter_lab::identify::verdict::LEVEL_FACTOR;
 use inerter_lab::identify::{self, samples, Diagnosis, Status};
@@ -39,9 +40,36 @@ fn check(name: &str) {
             // Effects that the data cannot tell apart are listed with the first.
             assert!(s.effect == *h || s.equally_good_with.contains(h), "{name}: {h} hidden, first suggestion {}", s.effect);
             assert!(s.nrmse <= 1.5 * d.noise_floor, "{name}: {h} refits to {:.5}, over 1.5× the floor {:.5}", s.nrmse, d.noise_floor);
+            // With the effect that made the data the model passes every check (the library's
+            // own `adequate_after`), except where a gap is stated in `ADEQUATE_AFTER_GAPS`.
+            match ADEQUATE_AFTER_GAPS.iter().find(|(n, _)| *n == name) {
+                None => assert!(
+                    s.adequate_after,
+                    "{name}: with {} the model still fails a check (NRMSE {:.5}, floor {:.5})",
+                    s.effect, s.nrmse, d.noise_floor
+                ),
+                Some((_, why)) => println!("{name}: adequate_after {} not asserted: {why}", s.adequate_after),
+            }
         }
     }
 }
+
+/// Samples whose suggestion, the hidden effect itself, does not pass every check once added
+/// (`adequate_after` false; issue 22 part 5, the diagnoses of tests/fixtures/diagnosis/): gaps
+/// of the fit, not of the test. Only the refit-to-1.5×-the-floor claim is asserted for them.
+const ADEQUATE_AFTER_GAPS: &[(&str, &str)] = &[
+    (
+        "mystery-c",
+        "with series_stiffness, the effect that made the data, the residual fails whiteness (1.96× the 3.5-sd band at lag 1 in \
+         sine-8hz) at 1.03× the floor: the fitted link (and its Maxwell arm, km = 3.5e5 where the data had none) does not \
+         reproduce the simulated one",
+    ),
+    (
+        "mystery-g",
+        "with backlash, the effect that made the data, the residual fails whiteness (1.96× the 3.5-sd band at lag 1 in \
+         sine-8hz) at 1.11× the floor: the fitted link does not reproduce the simulated one",
+    ),
+];
 
 #[test]
 fn mystery_a() {

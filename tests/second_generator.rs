@@ -5,7 +5,7 @@
 //! `diagnose FILES --effects paper,NAME --custom NAME=EXPR --json`, `fit FILES --effects LIST --json`.
 //! Fields relied on: nrmse, heldout_nrmse, noise_floor, status (and the boolean adequate), signature
 //! (follows[].variable, follows[].parity, fixed_frequency), suggestions[].effect,
-//! suggestions[].equally_good_with.
+//! suggestions[].equally_good_with, suggestions[].adequate_after.
 //! From the library only the limit of its level check, `LEVEL_FACTOR`.
 #[path = "common/rig.rs"]
 mod rig;
@@ -176,6 +176,53 @@ fn top_suggestion(d: &Value) -> Result<(String, Vec<String>), String> {
     Ok((eff, eq))
 }
 
+/// The suggestion for `id` in a diagnose output: the one whose effect it is, else the first that
+/// lists it as equally good.
+fn suggestion<'a>(d: &'a Value, id: &str) -> Option<&'a Value> {
+    let s = d.get("suggestions")?.as_array()?;
+    s.iter()
+        .find(|x| x["effect"] == id)
+        .or_else(|| s.iter().find(|x| x["equally_good_with"].as_array().is_some_and(|a| a.iter().any(|e| e == id))))
+}
+
+/// Campaigns whose last effect found does not, once added, leave a model that passes every
+/// check (`adequate_after` false; issue 22 part 5, measured on the campaigns of this file): gaps
+/// of the lab's laws against the generator's, not of the test. Only the refit-to-FLOOR_FACTOR
+/// claim is asserted for them.
+const ADEQUATE_AFTER_GAPS: &[(&str, &str)] = &[
+    (
+        "backlash_hertz",
+        "with backlash then friction_transition the model stays at 1.37× the floor (0.00163 against 0.00119): the lab's \
+         contact and friction do not reproduce the generator's Hertz gap on a piston of its own",
+    ),
+    (
+        "turbulent_sharp",
+        "with turbulent the model stays at 1.36× the floor (0.00167 against 0.00123): the lab's transition, a logistic at \
+         least 0.003·Re_c wide, does not reproduce the generator's sharp switch",
+    ),
+    ("breakaway+lowpass", "with delay then stribeck the model stays at 1.22× the floor (0.00156 against 0.00128)"),
+];
+
+/// Fails unless the suggestion for `id` in `d` says the model with it passes every check
+/// (`adequate_after`, the library's own flag); for a campaign of ADEQUATE_AFTER_GAPS only says
+/// what the flag is.
+fn adequate_after(case: &str, d: &Value, id: &str, what: &str, fail: &mut dyn FnMut(String)) {
+    if let Some((_, why)) = ADEQUATE_AFTER_GAPS.iter().find(|(c, _)| *c == case) {
+        let flag = suggestion(d, id).and_then(|s| s["adequate_after"].as_bool());
+        eprintln!("{case}: {what}: adequate_after of {id} {flag:?}, not asserted: {why}");
+        return;
+    }
+    match suggestion(d, id).map(|s| (s["effect"].as_str().unwrap_or("?"), s["adequate_after"].as_bool(), num(s, "nrmse"))) {
+        None => fail(format!("{what}: no suggestion for {id}")),
+        Some((_, Some(true), _)) => {}
+        Some((eff, a, n)) => fail(format!(
+            "{what}: suggestion {eff} has adequate_after {a:?}: with it the model still fails a check (nrmse {}, floor {})",
+            n.map_or("-".into(), |n| format!("{n:.5}")),
+            num(d, "noise_floor").map_or("-".into(), |n| format!("{n:.5}"))
+        )),
+    }
+}
+
 /// The first variable the signature says the residual follows, with its parity.
 fn signature_first(sig: &Value) -> Option<(String, Option<String>)> {
     let f = sig.get("follows")?.as_array()?.first()?;
@@ -334,6 +381,8 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
                 Ok((eff, eq)) => fail(&mut fails, format!("first suggestion {eff} (equally good: {eq:?}), expected {id}")),
                 Err(e) => fail(&mut fails, format!("diagnose: {e}")),
             }
+            // The one missing effect found: with it the model passes every check.
+            adequate_after(name, &d, id, "diagnose", &mut |m| fail(&mut fails, m));
             let effects = format!("paper,{id}");
             refit_to_floor(files, &effects, floor, &mut row, &mut |m| fail(&mut fails, m));
         }
@@ -362,6 +411,8 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
                         Ok((eff, _)) => fail(&mut fails, format!("after adding {first}: first suggestion {eff}, expected {other}")),
                         Err(e) => fail(&mut fails, format!("diagnose --effects {effects}: {e}")),
                     }
+                    // The second effect completes the model: with it every check passes.
+                    adequate_after(name, &d2, other, &format!("diagnose --effects {effects}"), &mut |m| fail(&mut fails, m));
                 }
                 Err(e) => fail(&mut fails, e),
             }
