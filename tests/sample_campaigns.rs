@@ -1,9 +1,10 @@
 //! The lab's own sample campaigns (`inerter-lab campaign mystery-X`, the page's "load a sample"),
 //! diagnosed with the paper's model as a user would: the one without a hidden effect is
 //! adequate, every other names its hidden effect first and refits to ≤ 1.5× the noise floor
-//! with a model that passes every check (`adequate_after`); and adequate is never said above
-//! the library's own limit, `LEVEL_FACTOR` × the floor. One test per sample, so that they run
-//! side by side.
+//! with a model that passes every check (`adequate_after`), and the refitted parameters of the
+//! hidden effect agree with the values that made the data within [`K_SE`] standard errors; and
+//! adequate is never said above the library's own limit, `LEVEL_FACTOR` × the floor. One test
+//! per sample, so that they run side by side.
 use inerter_lab::effects::Model;
 use inerter_lab::identify::verdict::LEVEL_FACTOR;
 use inerter_lab::identify::{self, samples, Diagnosis, Status};
@@ -50,6 +51,7 @@ fn check(name: &str) {
                 ),
                 Some((_, why)) => println!("{name}: adequate_after {} not asserted: {why}", s.adequate_after),
             }
+            hidden_params_match(name, h, &info.hidden_params, &d);
         }
     }
 }
@@ -70,6 +72,67 @@ const ADEQUATE_AFTER_GAPS: &[(&str, &str)] = &[
          sine-8hz) at 1.11× the floor: the fitted link does not reproduce the simulated one",
     ),
 ];
+
+/// Standard errors (`ParamFit::std_error` of the candidate's fit) a refitted parameter of the
+/// hidden effect may lie from the value that made the data. 4: were the standard errors right
+/// and the estimate unbiased, |z| > 4 has probability 6e-5 per parameter, ~1e-3 over the ~25
+/// parameters compared here; a larger miss says the fit (or its standard error) is off.
+const K_SE: f64 = 4.0;
+
+/// Comparisons of a hidden parameter with its true value that fail today, each with why:
+/// printed with their numbers, not asserted (issue 22 part 5). For each a refit started from
+/// the true values returns to the fitted point, whose RSS is below the true values' own: the
+/// least-squares minimum of the lab's model on these data lies there, off the values that made
+/// them by more than the standard errors allow (the bench simulator and the fit do not compute
+/// the effect identically: biases of 0.04–2.1 % where the true value is not 0). The fixtures pin
+/// every figure, so none of these can change unnoticed.
+const PARAM_EXCEPTIONS: &[(&str, &str, &str)] = &[
+    ("mystery-a", "fs", "649.02 ± 0.16 against 650 (z = −6.0, −0.15 %)"),
+    ("mystery-a", "vs", "4.0079e-3 ± 1.6e-6 against 4e-3 (z = +4.9, +0.2 %)"),
+    ("mystery-a", "d_st", "2.0232 ± 0.0034 against 2 (z = +6.8, +1.2 %)"),
+    ("mystery-c", "ks", "2.9654e7 ± 4.1e3 against 3e7 (z = −85, −1.2 %); ks + km = 3.0003e7"),
+    ("mystery-c", "cs", "1.9908e4 ± 9.5 against 2e4 (z = −9.6, −0.46 %)"),
+    ("mystery-c", "km", "3.49e5 ± 3.7e3 against 0, no Maxwell arm in the data (z = +95)"),
+    ("mystery-c", "tau_m", "no true value: the data had no Maxwell arm (km = 0), so τ_m did not act on them"),
+    ("mystery-e", "tau", "3.9162e-4 ± 3.9e-7 against 4e-4 (z = −22, −2.1 %); τ + τ_f = 4.0002e-4"),
+    ("mystery-e", "tau_f", "8.4e-6 ± 3.5e-7 against 0 (z = +24)"),
+    ("mystery-g", "zeta_bl", "0.300111 ± 2.0e-5 against 0.3 (z = +5.7, +0.04 %)"),
+    ("mystery-g", "alpha_bl", "1.96e-3 ± 1.5e-5 s/m against 0 (z = +131; restitution changed by < 0.02 % at 0.1 m/s)"),
+];
+
+/// The hidden effect's parameters as refitted by the diagnosis (its candidate's fit) against the
+/// values that made the data: `hidden_params` of the recipe, the device prior the simulator used
+/// for the effect's other parameters ([`samples::device`]). Not identifiable on these data, said
+/// and not compared: a parameter whose standard error is not finite, or whose ±K_SE band
+/// reaches 0 while its true value is not 0.
+fn hidden_params_match(name: &str, h: &str, hidden: &[(String, f64)], d: &Diagnosis) {
+    let set: Vec<(&str, f64)> = hidden.iter().map(|(n, v)| (n.as_str(), *v)).collect();
+    let (truth_model, truth) = samples::device(Some(h), &set);
+    let names = truth_model.param_names();
+    let cand = d.candidates.iter().find(|c| c.effect == h).unwrap_or_else(|| panic!("{name}: no candidate {h}"));
+    let mut fails = Vec::new();
+    for p in cand.fit.params.iter().filter(|p| p.effect == h) {
+        let t = truth[names.iter().position(|n| *n == p.name).unwrap_or_else(|| panic!("{name}: {} not in the device", p.name))];
+        let z = (p.value - t) / p.std_error;
+        let line = format!("{} = {:.6e} ± {:.3e}, made with {:.6e} (z = {z:+.2})", p.name, p.value, p.std_error, t);
+        if !p.std_error.is_finite() || (t != 0.0 && K_SE * p.std_error >= t.abs()) {
+            println!(
+                "{name}: {h}: {line}: not identifiable on these data (no finite standard error, or ±{K_SE} se reaches 0), not compared"
+            );
+        } else if let Some((_, _, why)) = PARAM_EXCEPTIONS.iter().find(|(n, q, _)| *n == name && *q == p.name) {
+            println!("{name}: {h}: {line}: documented exception, not asserted: {why}");
+        } else if z.abs() > K_SE {
+            fails.push(line);
+        } else {
+            println!("{name}: {h}: {line}");
+        }
+    }
+    assert!(
+        fails.is_empty(),
+        "{name}: refitted {h} parameters more than {K_SE} standard errors from the values that made the data:\n  {}",
+        fails.join("\n  ")
+    );
+}
 
 #[test]
 fn mystery_a() {

@@ -5,8 +5,9 @@
 //! `diagnose FILES --effects paper,NAME --custom NAME=EXPR --json`, `fit FILES --effects LIST --json`.
 //! Fields relied on: nrmse, heldout_nrmse, noise_floor, status (and the boolean adequate), signature
 //! (follows[].variable, follows[].parity, fixed_frequency), suggestions[].effect,
-//! suggestions[].equally_good_with, suggestions[].adequate_after.
-//! From the library only the limit of its level check, `LEVEL_FACTOR`.
+//! suggestions[].equally_good_with, suggestions[].adequate_after, params, std_errors.
+//! From the library only the limit of its level check, `LEVEL_FACTOR`, and the two constants the
+//! library's parametrisation of a true value needs (`backlash::P_REF`, `OIL_SPECIFIC_HEAT`).
 #[path = "common/rig.rs"]
 mod rig;
 
@@ -20,6 +21,10 @@ use std::time::Instant;
 /// A refit with the effects that made the data is within this many noise floors (issue 9).
 /// (An adequate model's error is held to the library's own limit, `LEVEL_FACTOR`.)
 const FLOOR_FACTOR: f64 = 1.5;
+/// Standard errors (`std_errors` of the refit's JSON) a refitted parameter may lie from the
+/// value that made the data. 4: were the standard errors right and the estimate unbiased, |z| > 4
+/// has probability 6e-5 per parameter, ~2e-3 over the ~35 parameters compared here.
+const K_SE: f64 = 4.0;
 /// The lab's noise floor must lie within ±30 % of the force-noise NRMSE the generator knows.
 /// Not tighter: displacement noise (1 µm) reaches the model force through the derived velocity
 /// and acceleration (b·ẍ, C2·ẋ), which adds a little to what is irreducible, and a floor
@@ -48,6 +53,11 @@ struct Case {
     name: &'static str,
     laws: Laws,
     expect: Expect,
+    /// Parameters of the effects refitted (Missing: paper + the effect; Two: paper + both;
+    /// Custom: paper + the custom effect) with the values that made the data, in the library's
+    /// parametrisation. A parameter of the refitted effect whose law has no counterpart in the
+    /// generator is left out, with why, where the case is made.
+    truth: Vec<(&'static str, f64)>,
 }
 
 fn cases() -> Vec<Case> {
@@ -58,35 +68,89 @@ fn cases() -> Vec<Case> {
         f(&mut l);
         l
     };
+    let f0 = rig::PAPER_F0;
+    // The compliant drives' friction reverses over tanh(v/sign_speed): friction_transition's v_tr.
+    let v_tr = p().sign_speed;
+    // Tustin's exponential breakaway is the Stribeck law with shape exponent δ = 1.
+    let tustin = |fs: f64, vs: f64| [("f0", f0), ("fs", fs), ("vs", vs), ("d_st", 1.0)];
+    // The library's contact spring is k_bl·P_REF·(pen/P_REF)^n_bl: Hertz k_h·pen^1.5 is
+    // k_bl = k_h·P_REF^0.5 with n_bl = 1.5; the generator has Hunt-Crossley damping only (ζ = 0).
+    let p_ref = inerter_lab::effects::backlash::P_REF;
+    // The library heats the channel oil, ΔT = ∫P dt / C_th with C_th = fluid mass × its
+    // OIL_SPECIFIC_HEAT; the generator with its own c_th: the same thinning exp(−β·ΔT) is the
+    // library's β = β_rig·C_th,lab/c_th,rig. The heat kept over a pause is exp(−pause/τ).
+    let thermal = Thermal { beta: 0.04, c_th: 960.0, tau: 120.0, pause: 3.0 };
+    let c_th_lab = p().device.m * inerter_lab::effects::OIL_SPECIFIC_HEAT;
     vec![
-        Case { name: "clean", laws: with(11, &|_| {}), expect: Expect::Adequate },
+        Case { name: "clean", laws: with(11, &|_| {}), expect: Expect::Adequate, truth: vec![] },
         // Seal breakaway 1.5× the sliding friction, Tustin's exponential decay over 10 mm/s.
-        Case { name: "breakaway", laws: with(12, &|l| l.breakaway = Some((600.0, 0.01))), expect: Expect::Missing("stribeck") },
+        Case {
+            name: "breakaway",
+            laws: with(12, &|l| l.breakaway = Some((600.0, 0.01))),
+            expect: Expect::Missing("stribeck"),
+            truth: tustin(600.0, 0.01).to_vec(),
+        },
         // 0.2 mm of free play in a greased rod end: steel Hertz contact, restitution ≈ 0.6 at 0.1 m/s.
         Case {
             name: "backlash_hertz",
             // The compliant drive's friction reverses over 0.5 mm/s (tanh), five times the lab's fixed width.
             laws: with(13, &|l| l.connection = Connection::HertzGap { delta: 2e-4, k_h: 2e10, alpha: 10.0 }),
             expect: Expect::Two("backlash", "friction_transition"),
+            truth: vec![
+                ("delta", 2e-4),
+                ("k_bl", 2e10 * p_ref.sqrt()),
+                ("zeta_bl", 0.0),
+                ("n_bl", 1.5),
+                ("alpha_bl", 10.0),
+                ("f0", f0),
+                ("v_tr", v_tr),
+            ],
         },
         // Transition at Re = 3000 (piston 0.40 m/s): the 8, 12 and 15 Hz tests run turbulent.
-        Case { name: "turbulent_sharp", laws: with(14, &|l| l.blasius_above = Some(3000.0)), expect: Expect::Missing("turbulent") },
+        // Blasius' loss itself (k_tu = 1). Not compared: w_tu, the generator's switch is sharp
+        // (width 0, below the library's bound 0.003).
+        Case {
+            name: "turbulent_sharp",
+            laws: with(14, &|l| l.blasius_above = Some(3000.0)),
+            expect: Expect::Missing("turbulent"),
+            truth: vec![("re_c", 3000.0), ("k_tu", 1.0)],
+        },
         // A quarter of the fully developed Mishra-Gupta excess (short helix, developing flow).
-        Case { name: "dean_mishra_gupta", laws: with(15, &|l| l.dean_mishra_gupta = Some(0.25)), expect: Expect::Missing("dean") },
+        // Not compared: k_de scales White's correlation, and no k_de makes Mishra-Gupta's.
+        Case {
+            name: "dean_mishra_gupta",
+            laws: with(15, &|l| l.dean_mishra_gupta = Some(0.25)),
+            expect: Expect::Missing("dean"),
+            truth: vec![],
+        },
         // Mount + hose compliance 20 MN/m (37 Hz with b), Maxwell damping branch, τ = 3 ms.
         Case {
             name: "series_zener",
             // Friction reversing over 0.5 mm/s, as in `backlash_hertz`.
             laws: with(16, &|l| l.connection = Connection::Zener { ks: 2e7, km: 6e6, cm: 1.8e4 }),
             expect: Expect::Two("series_stiffness", "friction_transition"),
+            // The library's Maxwell arm is km in series with a damper km·τ_m; no parallel damper.
+            truth: vec![("ks", 2e7), ("cs", 0.0), ("km", 6e6), ("tau_m", 1.8e4 / 6e6), ("f0", f0), ("v_tr", v_tr)],
         },
-        // Anti-alias filter, first order, 530 Hz corner (τ = 0.3 ms).
-        Case { name: "lowpass_lag", laws: with(17, &|l| l.lowpass = Some(3e-4)), expect: Expect::Missing("delay") },
+        // Anti-alias filter, first order, 530 Hz corner (τ = 0.3 ms): no pure delay.
+        Case {
+            name: "lowpass_lag",
+            laws: with(17, &|l| l.lowpass = Some(3e-4)),
+            expect: Expect::Missing("delay"),
+            truth: vec![("tau", 0.0), ("tau_f", 3e-4)],
+        },
         // Mineral oil β = 0.04/K, channel oil 0.565 kg × 1700 J/(kg K), slow cooling, 3 s between tests.
+        // Not compared: run_in_th, one run-in for the campaign, while the generator runs each
+        // test in for max(1 period, 0.25 s) (0.25-3.3 s): no single value made the data.
         Case {
             name: "thermal_carried",
-            laws: with(18, &|l| l.thermal = Some(Thermal { beta: 0.04, c_th: 960.0, tau: 120.0, pause: 3.0 })),
+            laws: with(18, &|l| l.thermal = Some(thermal)),
             expect: Expect::Missing("thermal"),
+            truth: vec![
+                ("beta", thermal.beta * c_th_lab / thermal.c_th),
+                ("tau_th", thermal.tau),
+                ("carry_th", (-thermal.pause / thermal.tau).exp()),
+            ],
         },
         Case {
             name: "breakaway+lowpass",
@@ -95,6 +159,7 @@ fn cases() -> Vec<Case> {
                 l.lowpass = Some(3e-4);
             }),
             expect: Expect::Two("stribeck", "delay"),
+            truth: [tustin(600.0, 0.01).as_slice(), &[("tau", 0.0), ("tau_f", 3e-4)]].concat(),
         },
         // A gas-charged accumulator: 600 N + 400 N at 20 mm stroke.
         Case {
@@ -102,8 +167,9 @@ fn cases() -> Vec<Case> {
             laws: with(20, &|l| l.gas = Some((3e4, 5e7))),
             // k·x + k3·x³: a force of x, odd.
             expect: Expect::Custom { name: "gas", expr: "gas=k*x+k3*x^3", signature_follows: Some(("x", "odd")), signature_line: None },
+            truth: vec![("gas.k", 3e4), ("gas.k3", 5e7)],
         },
-        // 25 N of 50 Hz mains pick-up on the force channel.
+        // 25 N of 50 Hz mains pick-up on the force channel, 25·sin(2π·50·t + 0.7).
         Case {
             name: "mains_hum",
             laws: with(21, &|l| l.hum = Some((25.0, 50.0))),
@@ -113,18 +179,21 @@ fn cases() -> Vec<Case> {
                 signature_follows: None,
                 signature_line: Some(50.0),
             },
+            truth: vec![("hum.hs", 25.0 * 0.7f64.cos()), ("hum.hc", 25.0 * 0.7f64.sin())],
         },
-        // A seal that binds towards the stroke ends: +30 % friction at 20 mm.
+        // A seal that binds towards the stroke ends: +30 % friction at 20 mm, f0·(1 + kx·x²)·sign v.
         Case {
             name: "position_friction",
             laws: with(22, &|l| l.friction_position = Some(750.0)),
             expect: Expect::Custom { name: "pf", expr: "pf=k*x^2*sign(v)", signature_follows: None, signature_line: None },
+            truth: vec![("pf.k", f0 * 750.0)],
         },
         // The load-cell amplifier re-zeroed and re-ranged between tests: gains within ±1.5 %.
         Case {
             name: "gain_per_test",
             laws: with(23, &|l| l.gain_per_test = Some(vec![1.0, 0.985, 1.012, 0.99, 1.015, 0.988, 1.01])),
             expect: Expect::NotAdequate,
+            truth: vec![],
         },
     ]
 }
@@ -229,6 +298,61 @@ fn signature_first(sig: &Value) -> Option<(String, Option<String>)> {
     Some((f.get("variable")?.as_str()?.to_string(), f.get("parity").and_then(Value::as_str).map(str::to_string)))
 }
 
+/// Comparisons of a refitted parameter with its true value that fail today, each with why:
+/// printed with their numbers, not failed (issue 22 part 5, measured on the campaigns of this
+/// file). In both campaigns the refit with the effects that made the data stays above the floor
+/// (ADEQUATE_AFTER_GAPS): the lab's law is not the generator's, and the parameters take up the
+/// difference.
+const PARAM_EXCEPTIONS: &[(&str, &str, &str)] = &[
+    ("backlash_hertz", "delta", "1.99791e-4 ± 1.2e-8 against 2e-4 (z = −18, −0.10 %)"),
+    ("backlash_hertz", "k_bl", "1.09657e8 ± 1.2e4 against 1.09545e8 (z = +9.3, +0.10 %)"),
+    ("backlash_hertz", "n_bl", "1.50133 ± 8.2e-5 against 1.5 (z = +16, +0.09 %)"),
+    ("backlash_hertz", "alpha_bl", "10.030 ± 1.0e-3 against 10 (z = +29, +0.30 %)"),
+    ("backlash_hertz", "f0", "400.43 ± 0.05 against 400 (z = +8.6, +0.11 %)"),
+    ("backlash_hertz", "v_tr", "4.727e-4 ± 1.5e-6 against 5e-4 (z = −18, −5.5 %)"),
+    ("turbulent_sharp", "re_c", "2993.2 ± 0.19 against 3000 (z = −36, −0.23 %): a logistic fitted to a step"),
+    ("turbulent_sharp", "k_tu", "1.0039 ± 5.7e-4 against 1 (z = +6.8, +0.39 %)"),
+];
+
+/// The refitted parameters in `fit` (a fit or diagnose JSON: `params`, `std_errors`) against
+/// `truth`, the values that made the data: a failure for each more than K_SE standard errors
+/// off. Not identifiable on these data, said and not compared: a parameter with no finite
+/// standard error, or whose ±K_SE band reaches 0 while its true value is not 0. Returns one
+/// line per parameter for the log.
+fn params_match(case: &str, what: &str, fit: &Value, truth: &[(&str, f64)], fail: &mut dyn FnMut(String)) -> Vec<String> {
+    let mut lines = Vec::new();
+    for &(name, t) in truth {
+        let Some(v) = fit["params"][name].as_f64() else {
+            fail(format!("{what}: parameter {name} missing from params"));
+            continue;
+        };
+        let Some(se) = fit["std_errors"][name].as_f64() else {
+            lines.push(format!(
+                "{case}: {name} = {v:.5e}, no finite standard error: not identifiable on these data, not compared with {t:.5e}"
+            ));
+            continue;
+        };
+        if t != 0.0 && K_SE * se >= t.abs() {
+            lines.push(format!(
+                "{case}: {name} = {v:.5e} ± {se:.2e}: not identifiable on these data (±{K_SE} se reaches 0), not compared with {t:.5e}"
+            ));
+            continue;
+        }
+        let z = (v - t) / se;
+        let off = if t != 0.0 { format!(", {:+.2} % off", 100.0 * (v / t - 1.0)) } else { String::new() };
+        let line = format!("{name} = {v:.5e} ± {se:.2e}, made with {t:.5e} (z = {z:+.2}{off})");
+        if let Some((_, _, why)) = PARAM_EXCEPTIONS.iter().find(|(c, p, _)| *c == case && *p == name) {
+            lines.push(format!("{case}: {line}: documented exception, not failed: {why}"));
+        } else if z.abs() > K_SE {
+            fail(format!("{what}: {line}: more than {K_SE} standard errors from the value that made the data"));
+            lines.push(format!("{case}: {line}  FAIL"));
+        } else {
+            lines.push(format!("{case}: {line}"));
+        }
+    }
+    lines
+}
+
 // ---------------------------------------------------------------- one campaign
 
 #[derive(Default)]
@@ -281,8 +405,8 @@ fn adequacy_property(case: &str, what: &str, d: &Value, fails: &mut Vec<String>)
 }
 
 /// `fit --effects EFFECTS`: its NRMSE and held-out into `row`, and a failure unless the NRMSE is
-/// within FLOOR_FACTOR of `floor`.
-fn refit_to_floor(files: &[String], effects: &str, floor: f64, row: &mut Row, fail: &mut dyn FnMut(String)) {
+/// within FLOOR_FACTOR of `floor`. Returns the fit's JSON.
+fn refit_to_floor(files: &[String], effects: &str, floor: f64, row: &mut Row, fail: &mut dyn FnMut(String)) -> Option<Value> {
     match lab(&cmd("fit", files, &["--effects", effects])) {
         Ok(f) => {
             row.nrmse_after = num(&f, "nrmse").ok();
@@ -292,17 +416,23 @@ fn refit_to_floor(files: &[String], effects: &str, floor: f64, row: &mut Row, fa
                 Some(n) => fail(format!("fit --effects {effects}: nrmse {n:.5} > {FLOOR_FACTOR} × floor {floor:.5}")),
                 None => fail(format!("fit --effects {effects}: field nrmse missing")),
             }
+            Some(f)
         }
-        Err(e) => fail(e),
+        Err(e) => {
+            fail(e);
+            None
+        }
     }
 }
 
-fn run_case(case: &Case) -> (Row, Vec<String>) {
+/// One campaign: its table row, its unmet criteria, and the log of its parameter comparisons.
+fn run_case(case: &Case) -> (Row, Vec<String>, Vec<String>) {
     let start = Instant::now();
     let camp = rig::write_campaign(case.name, &case.laws, &rig::short_protocol());
     let files = &camp.files;
     let name = case.name;
     let mut fails: Vec<String> = Vec::new();
+    let mut params_log: Vec<String> = Vec::new();
     let mut row = Row { campaign: name.into(), true_floor: camp.true_floor, samples: camp.samples, ..Default::default() };
     let fail = |fails: &mut Vec<String>, m: String| fails.push(format!("{name}: {m}"));
 
@@ -311,7 +441,7 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
         Err(e) => {
             fail(&mut fails, e);
             row.seconds = start.elapsed().as_secs_f64();
-            return (row, fails);
+            return (row, fails, params_log);
         }
     };
     row.nrmse = num(&d, "nrmse").ok();
@@ -384,7 +514,9 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
             // The one missing effect found: with it the model passes every check.
             adequate_after(name, &d, id, "diagnose", &mut |m| fail(&mut fails, m));
             let effects = format!("paper,{id}");
-            refit_to_floor(files, &effects, floor, &mut row, &mut |m| fail(&mut fails, m));
+            if let Some(f) = refit_to_floor(files, &effects, floor, &mut row, &mut |m| fail(&mut fails, m)) {
+                params_log = params_match(name, &format!("fit --effects {effects}"), &f, &case.truth, &mut |m| fail(&mut fails, m));
+            }
         }
         Expect::Two(a, b) => {
             if !status_is("missing_effect") {
@@ -418,7 +550,9 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
             }
             // Both effects found: the fit with both at the floor.
             let effects = format!("paper,{a},{b}");
-            refit_to_floor(files, &effects, floor, &mut row, &mut |m| fail(&mut fails, m));
+            if let Some(f) = refit_to_floor(files, &effects, floor, &mut row, &mut |m| fail(&mut fails, m)) {
+                params_log = params_match(name, &format!("fit --effects {effects}"), &f, &case.truth, &mut |m| fail(&mut fails, m));
+            }
         }
         Expect::Custom { name: cname, expr, signature_follows, signature_line } => {
             if !status_is("unexplained") {
@@ -464,6 +598,9 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
                         Some(n) => fail(&mut fails, format!("with --custom '{expr}': nrmse {n:.5} > {FLOOR_FACTOR} × floor {fl2:.5}")),
                         None => fail(&mut fails, format!("with --custom '{expr}': field nrmse missing")),
                     }
+                    params_log = params_match(name, &format!("diagnose --effects {effects} --custom"), &d2, &case.truth, &mut |m| {
+                        fail(&mut fails, m)
+                    });
                 }
                 Err(e) => fail(&mut fails, e),
             }
@@ -474,7 +611,7 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
     if std::env::var_os("INERTER_RIG2_KEEP").is_none() {
         let _ = std::fs::remove_dir_all(std::path::Path::new(&files[0]).parent().unwrap());
     }
-    (row, fails)
+    (row, fails, params_log)
 }
 
 /// Issue 9 on the second generator's campaigns: prints one table row per campaign, then fails
@@ -484,16 +621,18 @@ fn issue9_on_second_generator_campaigns() {
     let t0 = Instant::now();
     let mut rows = Vec::new();
     let mut fails = Vec::new();
+    let mut params_log = Vec::new();
     // INERTER_RIG2_ONLY=a,b runs only those campaigns (to look at one).
     let only = std::env::var("INERTER_RIG2_ONLY").ok();
     for case in cases() {
         if only.as_ref().is_some_and(|o| !o.split(',').any(|c| c == case.name)) {
             continue;
         }
-        let (r, f) = run_case(&case);
+        let (r, f, p) = run_case(&case);
         eprintln!("{}", r.line());
         rows.push(r);
         fails.extend(f);
+        params_log.extend(p);
     }
     println!("\nSecond generator (tests/common/rig.rs), {} samples per campaign at {} Hz:", rows[0].samples, rig::RATE);
     println!("| campaign | status | top suggestion | nrmse paper → refit | heldout paper → refit | noise floor | true floor | s |");
@@ -502,6 +641,7 @@ fn issue9_on_second_generator_campaigns() {
         println!("{}", r.line());
     }
     println!("total {:.1} s", t0.elapsed().as_secs_f64());
+    println!("\nRefitted parameters against the values that made the data (±{K_SE} standard errors):\n{}", params_log.join("\n"));
     assert!(fails.is_empty(), "{} unmet criteria:\n  {}", fails.len(), fails.join("\n  "));
 }
 
