@@ -3,19 +3,28 @@
 //! (SPEC "Command line"), so these tests do not lean on the library's internal API.
 //! Flags relied on: `diagnose FILES --json`, `diagnose FILES --effects LIST --json`,
 //! `diagnose FILES --effects paper,NAME --custom NAME=EXPR --json`, `fit FILES --effects LIST --json`.
-//! Fields relied on: nrmse, heldout_nrmse, noise_floor, status (and the boolean adequate), signature,
-//! suggestions[].effect, suggestions[].equally_good_with.
+//! Fields relied on: nrmse, heldout_nrmse, noise_floor, status (and the boolean adequate), signature
+//! (follows[].variable, follows[].parity, fixed_frequency), suggestions[].effect,
+//! suggestions[].equally_good_with, suggestions[].adequate_after, params, std_errors.
+//! From the library only the limit of its level check, `LEVEL_FACTOR`, and the two constants the
+//! library's parametrisation of a true value needs (`backlash::P_REF`, `OIL_SPECIFIC_HEAT`).
 #[path = "common/rig.rs"]
 mod rig;
 
+use inerter_lab::identify::verdict::LEVEL_FACTOR;
 use rig::{Connection, Laws, Thermal};
 use serde_json::Value;
 use std::f64::consts::PI;
 use std::process::Command;
 use std::time::Instant;
 
-/// An adequate model's error is at most this many noise floors (issue 9).
+/// A refit with the effects that made the data is within this many noise floors (issue 9).
+/// (An adequate model's error is held to the library's own limit, `LEVEL_FACTOR`.)
 const FLOOR_FACTOR: f64 = 1.5;
+/// Standard errors (`std_errors` of the refit's JSON) a refitted parameter may lie from the
+/// value that made the data. 4: were the standard errors right and the estimate unbiased, |z| > 4
+/// has probability 6e-5 per parameter, ~2e-3 over the ~35 parameters compared here.
+const K_SE: f64 = 4.0;
 /// The lab's noise floor must lie within ±30 % of the force-noise NRMSE the generator knows.
 /// Not tighter: displacement noise (1 µm) reaches the model force through the derived velocity
 /// and acceleration (b·ẍ, C2·ẋ), which adds a little to what is irreducible, and a floor
@@ -34,14 +43,21 @@ enum Expect {
     /// Structure outside every effect, library or custom: never adequate.
     NotAdequate,
     /// A force outside the library, then explained by a custom effect NAME=EXPR.
-    /// `signature_line`: the fixed frequency the signature must name (Hz, within 0.5 Hz).
-    Custom { name: &'static str, expr: &'static str, signature_mentions: Option<&'static str>, signature_line: Option<f64> },
+    /// `signature_follows`: the variable ("x", "v" or "a") the signature must name first
+    /// (largest share) and its parity ("odd" or "even"); `signature_line`: the fixed frequency
+    /// the signature must name (Hz, within 0.5 Hz).
+    Custom { name: &'static str, expr: &'static str, signature_follows: Option<(&'static str, &'static str)>, signature_line: Option<f64> },
 }
 
 struct Case {
     name: &'static str,
     laws: Laws,
     expect: Expect,
+    /// Parameters of the effects refitted (Missing: paper + the effect; Two: paper + both;
+    /// Custom: paper + the custom effect) with the values that made the data, in the library's
+    /// parametrisation. A parameter of the refitted effect whose law has no counterpart in the
+    /// generator is left out, with why, where the case is made.
+    truth: Vec<(&'static str, f64)>,
 }
 
 fn cases() -> Vec<Case> {
@@ -52,35 +68,89 @@ fn cases() -> Vec<Case> {
         f(&mut l);
         l
     };
+    let f0 = rig::PAPER_F0;
+    // The compliant drives' friction reverses over tanh(v/sign_speed): friction_transition's v_tr.
+    let v_tr = p().sign_speed;
+    // Tustin's exponential breakaway is the Stribeck law with shape exponent δ = 1.
+    let tustin = |fs: f64, vs: f64| [("f0", f0), ("fs", fs), ("vs", vs), ("d_st", 1.0)];
+    // The library's contact spring is k_bl·P_REF·(pen/P_REF)^n_bl: Hertz k_h·pen^1.5 is
+    // k_bl = k_h·P_REF^0.5 with n_bl = 1.5; the generator has Hunt-Crossley damping only (ζ = 0).
+    let p_ref = inerter_lab::effects::backlash::P_REF;
+    // The library heats the channel oil, ΔT = ∫P dt / C_th with C_th = fluid mass × its
+    // OIL_SPECIFIC_HEAT; the generator with its own c_th: the same thinning exp(−β·ΔT) is the
+    // library's β = β_rig·C_th,lab/c_th,rig. The heat kept over a pause is exp(−pause/τ).
+    let thermal = Thermal { beta: 0.04, c_th: 960.0, tau: 120.0, pause: 3.0 };
+    let c_th_lab = p().device.m * inerter_lab::effects::OIL_SPECIFIC_HEAT;
     vec![
-        Case { name: "clean", laws: with(11, &|_| {}), expect: Expect::Adequate },
+        Case { name: "clean", laws: with(11, &|_| {}), expect: Expect::Adequate, truth: vec![] },
         // Seal breakaway 1.5× the sliding friction, Tustin's exponential decay over 10 mm/s.
-        Case { name: "breakaway", laws: with(12, &|l| l.breakaway = Some((600.0, 0.01))), expect: Expect::Missing("stribeck") },
+        Case {
+            name: "breakaway",
+            laws: with(12, &|l| l.breakaway = Some((600.0, 0.01))),
+            expect: Expect::Missing("stribeck"),
+            truth: tustin(600.0, 0.01).to_vec(),
+        },
         // 0.2 mm of free play in a greased rod end: steel Hertz contact, restitution ≈ 0.6 at 0.1 m/s.
         Case {
             name: "backlash_hertz",
             // The compliant drive's friction reverses over 0.5 mm/s (tanh), five times the lab's fixed width.
             laws: with(13, &|l| l.connection = Connection::HertzGap { delta: 2e-4, k_h: 2e10, alpha: 10.0 }),
             expect: Expect::Two("backlash", "friction_transition"),
+            truth: vec![
+                ("delta", 2e-4),
+                ("k_bl", 2e10 * p_ref.sqrt()),
+                ("zeta_bl", 0.0),
+                ("n_bl", 1.5),
+                ("alpha_bl", 10.0),
+                ("f0", f0),
+                ("v_tr", v_tr),
+            ],
         },
         // Transition at Re = 3000 (piston 0.40 m/s): the 8, 12 and 15 Hz tests run turbulent.
-        Case { name: "turbulent_sharp", laws: with(14, &|l| l.blasius_above = Some(3000.0)), expect: Expect::Missing("turbulent") },
+        // Blasius' loss itself (k_tu = 1). Not compared: w_tu, the generator's switch is sharp
+        // (width 0, below the library's bound 0.003).
+        Case {
+            name: "turbulent_sharp",
+            laws: with(14, &|l| l.blasius_above = Some(3000.0)),
+            expect: Expect::Missing("turbulent"),
+            truth: vec![("re_c", 3000.0), ("k_tu", 1.0)],
+        },
         // A quarter of the fully developed Mishra-Gupta excess (short helix, developing flow).
-        Case { name: "dean_mishra_gupta", laws: with(15, &|l| l.dean_mishra_gupta = Some(0.25)), expect: Expect::Missing("dean") },
+        // Not compared: k_de scales White's correlation, and no k_de makes Mishra-Gupta's.
+        Case {
+            name: "dean_mishra_gupta",
+            laws: with(15, &|l| l.dean_mishra_gupta = Some(0.25)),
+            expect: Expect::Missing("dean"),
+            truth: vec![],
+        },
         // Mount + hose compliance 20 MN/m (37 Hz with b), Maxwell damping branch, τ = 3 ms.
         Case {
             name: "series_zener",
             // Friction reversing over 0.5 mm/s, as in `backlash_hertz`.
             laws: with(16, &|l| l.connection = Connection::Zener { ks: 2e7, km: 6e6, cm: 1.8e4 }),
             expect: Expect::Two("series_stiffness", "friction_transition"),
+            // The library's Maxwell arm is km in series with a damper km·τ_m; no parallel damper.
+            truth: vec![("ks", 2e7), ("cs", 0.0), ("km", 6e6), ("tau_m", 1.8e4 / 6e6), ("f0", f0), ("v_tr", v_tr)],
         },
-        // Anti-alias filter, first order, 530 Hz corner (τ = 0.3 ms).
-        Case { name: "lowpass_lag", laws: with(17, &|l| l.lowpass = Some(3e-4)), expect: Expect::Missing("delay") },
+        // Anti-alias filter, first order, 530 Hz corner (τ = 0.3 ms): no pure delay.
+        Case {
+            name: "lowpass_lag",
+            laws: with(17, &|l| l.lowpass = Some(3e-4)),
+            expect: Expect::Missing("delay"),
+            truth: vec![("tau", 0.0), ("tau_f", 3e-4)],
+        },
         // Mineral oil β = 0.04/K, channel oil 0.565 kg × 1700 J/(kg K), slow cooling, 3 s between tests.
+        // Not compared: run_in_th, one run-in for the campaign, while the generator runs each
+        // test in for max(1 period, 0.25 s) (0.25-3.3 s): no single value made the data.
         Case {
             name: "thermal_carried",
-            laws: with(18, &|l| l.thermal = Some(Thermal { beta: 0.04, c_th: 960.0, tau: 120.0, pause: 3.0 })),
+            laws: with(18, &|l| l.thermal = Some(thermal)),
             expect: Expect::Missing("thermal"),
+            truth: vec![
+                ("beta", thermal.beta * c_th_lab / thermal.c_th),
+                ("tau_th", thermal.tau),
+                ("carry_th", (-thermal.pause / thermal.tau).exp()),
+            ],
         },
         Case {
             name: "breakaway+lowpass",
@@ -89,35 +159,41 @@ fn cases() -> Vec<Case> {
                 l.lowpass = Some(3e-4);
             }),
             expect: Expect::Two("stribeck", "delay"),
+            truth: [tustin(600.0, 0.01).as_slice(), &[("tau", 0.0), ("tau_f", 3e-4)]].concat(),
         },
         // A gas-charged accumulator: 600 N + 400 N at 20 mm stroke.
         Case {
             name: "gas_spring",
             laws: with(20, &|l| l.gas = Some((3e4, 5e7))),
-            expect: Expect::Custom { name: "gas", expr: "gas=k*x+k3*x^3", signature_mentions: Some("x"), signature_line: None },
+            // k·x + k3·x³: a force of x, odd.
+            expect: Expect::Custom { name: "gas", expr: "gas=k*x+k3*x^3", signature_follows: Some(("x", "odd")), signature_line: None },
+            truth: vec![("gas.k", 3e4), ("gas.k3", 5e7)],
         },
-        // 25 N of 50 Hz mains pick-up on the force channel.
+        // 25 N of 50 Hz mains pick-up on the force channel, 25·sin(2π·50·t + 0.7).
         Case {
             name: "mains_hum",
             laws: with(21, &|l| l.hum = Some((25.0, 50.0))),
             expect: Expect::Custom {
                 name: "hum",
                 expr: "hum=hs*sin(314.1592654*t)+hc*cos(314.1592654*t)",
-                signature_mentions: None,
+                signature_follows: None,
                 signature_line: Some(50.0),
             },
+            truth: vec![("hum.hs", 25.0 * 0.7f64.cos()), ("hum.hc", 25.0 * 0.7f64.sin())],
         },
-        // A seal that binds towards the stroke ends: +30 % friction at 20 mm.
+        // A seal that binds towards the stroke ends: +30 % friction at 20 mm, f0·(1 + kx·x²)·sign v.
         Case {
             name: "position_friction",
             laws: with(22, &|l| l.friction_position = Some(750.0)),
-            expect: Expect::Custom { name: "pf", expr: "pf=k*x^2*sign(v)", signature_mentions: None, signature_line: None },
+            expect: Expect::Custom { name: "pf", expr: "pf=k*x^2*sign(v)", signature_follows: None, signature_line: None },
+            truth: vec![("pf.k", f0 * 750.0)],
         },
         // The load-cell amplifier re-zeroed and re-ranged between tests: gains within ±1.5 %.
         Case {
             name: "gain_per_test",
             laws: with(23, &|l| l.gain_per_test = Some(vec![1.0, 0.985, 1.012, 0.99, 1.015, 0.988, 1.01])),
             expect: Expect::NotAdequate,
+            truth: vec![],
         },
     ]
 }
@@ -169,14 +245,112 @@ fn top_suggestion(d: &Value) -> Result<(String, Vec<String>), String> {
     Ok((eff, eq))
 }
 
-/// Does the JSON `v` name `word` as a key or a string value (at any depth)?
-fn mentions(v: &Value, word: &str) -> bool {
-    match v {
-        Value::String(s) => s == word || s.split(|c: char| !c.is_alphanumeric() && c != '_').any(|w| w == word),
-        Value::Array(a) => a.iter().any(|x| mentions(x, word)),
-        Value::Object(m) => m.iter().any(|(k, x)| k == word || mentions(x, word)),
-        _ => false,
+/// The suggestion for `id` in a diagnose output: the one whose effect it is, else the first that
+/// lists it as equally good.
+fn suggestion<'a>(d: &'a Value, id: &str) -> Option<&'a Value> {
+    let s = d.get("suggestions")?.as_array()?;
+    s.iter()
+        .find(|x| x["effect"] == id)
+        .or_else(|| s.iter().find(|x| x["equally_good_with"].as_array().is_some_and(|a| a.iter().any(|e| e == id))))
+}
+
+/// Campaigns whose last effect found does not, once added, leave a model that passes every
+/// check (`adequate_after` false; issue 22 part 5, measured on the campaigns of this file): gaps
+/// of the lab's laws against the generator's, not of the test. Only the refit-to-FLOOR_FACTOR
+/// claim is asserted for them.
+const ADEQUATE_AFTER_GAPS: &[(&str, &str)] = &[
+    (
+        "backlash_hertz",
+        "with backlash then friction_transition the model stays at 1.37× the floor (0.00163 against 0.00119): the lab's \
+         contact and friction do not reproduce the generator's Hertz gap on a piston of its own",
+    ),
+    (
+        "turbulent_sharp",
+        "with turbulent the model stays at 1.36× the floor (0.00167 against 0.00123): the lab's transition, a logistic at \
+         least 0.003·Re_c wide, does not reproduce the generator's sharp switch",
+    ),
+    ("breakaway+lowpass", "with delay then stribeck the model stays at 1.22× the floor (0.00156 against 0.00128)"),
+];
+
+/// Fails unless the suggestion for `id` in `d` says the model with it passes every check
+/// (`adequate_after`, the library's own flag); for a campaign of ADEQUATE_AFTER_GAPS only says
+/// what the flag is.
+fn adequate_after(case: &str, d: &Value, id: &str, what: &str, fail: &mut dyn FnMut(String)) {
+    if let Some((_, why)) = ADEQUATE_AFTER_GAPS.iter().find(|(c, _)| *c == case) {
+        let flag = suggestion(d, id).and_then(|s| s["adequate_after"].as_bool());
+        eprintln!("{case}: {what}: adequate_after of {id} {flag:?}, not asserted: {why}");
+        return;
     }
+    match suggestion(d, id).map(|s| (s["effect"].as_str().unwrap_or("?"), s["adequate_after"].as_bool(), num(s, "nrmse"))) {
+        None => fail(format!("{what}: no suggestion for {id}")),
+        Some((_, Some(true), _)) => {}
+        Some((eff, a, n)) => fail(format!(
+            "{what}: suggestion {eff} has adequate_after {a:?}: with it the model still fails a check (nrmse {}, floor {})",
+            n.map_or("-".into(), |n| format!("{n:.5}")),
+            num(d, "noise_floor").map_or("-".into(), |n| format!("{n:.5}"))
+        )),
+    }
+}
+
+/// The first variable the signature says the residual follows, with its parity.
+fn signature_first(sig: &Value) -> Option<(String, Option<String>)> {
+    let f = sig.get("follows")?.as_array()?.first()?;
+    Some((f.get("variable")?.as_str()?.to_string(), f.get("parity").and_then(Value::as_str).map(str::to_string)))
+}
+
+/// Comparisons of a refitted parameter with its true value that fail today, each with why:
+/// printed with their numbers, not failed (issue 22 part 5, measured on the campaigns of this
+/// file). In both campaigns the refit with the effects that made the data stays above the floor
+/// (ADEQUATE_AFTER_GAPS): the lab's law is not the generator's, and the parameters take up the
+/// difference.
+const PARAM_EXCEPTIONS: &[(&str, &str, &str)] = &[
+    ("backlash_hertz", "delta", "1.99791e-4 ± 1.2e-8 against 2e-4 (z = −18, −0.10 %)"),
+    ("backlash_hertz", "k_bl", "1.09657e8 ± 1.2e4 against 1.09545e8 (z = +9.3, +0.10 %)"),
+    ("backlash_hertz", "n_bl", "1.50133 ± 8.2e-5 against 1.5 (z = +16, +0.09 %)"),
+    ("backlash_hertz", "alpha_bl", "10.030 ± 1.0e-3 against 10 (z = +29, +0.30 %)"),
+    ("backlash_hertz", "f0", "400.43 ± 0.05 against 400 (z = +8.6, +0.11 %)"),
+    ("backlash_hertz", "v_tr", "4.727e-4 ± 1.5e-6 against 5e-4 (z = −18, −5.5 %)"),
+    ("turbulent_sharp", "re_c", "2993.2 ± 0.19 against 3000 (z = −36, −0.23 %): a logistic fitted to a step"),
+    ("turbulent_sharp", "k_tu", "1.0039 ± 5.7e-4 against 1 (z = +6.8, +0.39 %)"),
+];
+
+/// The refitted parameters in `fit` (a fit or diagnose JSON: `params`, `std_errors`) against
+/// `truth`, the values that made the data: a failure for each more than K_SE standard errors
+/// off. Not identifiable on these data, said and not compared: a parameter with no finite
+/// standard error, or whose ±K_SE band reaches 0 while its true value is not 0. Returns one
+/// line per parameter for the log.
+fn params_match(case: &str, what: &str, fit: &Value, truth: &[(&str, f64)], fail: &mut dyn FnMut(String)) -> Vec<String> {
+    let mut lines = Vec::new();
+    for &(name, t) in truth {
+        let Some(v) = fit["params"][name].as_f64() else {
+            fail(format!("{what}: parameter {name} missing from params"));
+            continue;
+        };
+        let Some(se) = fit["std_errors"][name].as_f64() else {
+            lines.push(format!(
+                "{case}: {name} = {v:.5e}, no finite standard error: not identifiable on these data, not compared with {t:.5e}"
+            ));
+            continue;
+        };
+        if t != 0.0 && K_SE * se >= t.abs() {
+            lines.push(format!(
+                "{case}: {name} = {v:.5e} ± {se:.2e}: not identifiable on these data (±{K_SE} se reaches 0), not compared with {t:.5e}"
+            ));
+            continue;
+        }
+        let z = (v - t) / se;
+        let off = if t != 0.0 { format!(", {:+.2} % off", 100.0 * (v / t - 1.0)) } else { String::new() };
+        let line = format!("{name} = {v:.5e} ± {se:.2e}, made with {t:.5e} (z = {z:+.2}{off})");
+        if let Some((_, _, why)) = PARAM_EXCEPTIONS.iter().find(|(c, p, _)| *c == case && *p == name) {
+            lines.push(format!("{case}: {line}: documented exception, not failed: {why}"));
+        } else if z.abs() > K_SE {
+            fail(format!("{what}: {line}: more than {K_SE} standard errors from the value that made the data"));
+            lines.push(format!("{case}: {line}  FAIL"));
+        } else {
+            lines.push(format!("{case}: {line}"));
+        }
+    }
+    lines
 }
 
 // ---------------------------------------------------------------- one campaign
@@ -219,19 +393,20 @@ impl Row {
 }
 
 /// The property that holds for every campaign: whenever a diagnose output says adequate (its
-/// `status` is "adequate", or its boolean `adequate` is true), nrmse ≤ 1.5 × noise_floor.
+/// `status` is "adequate", or its boolean `adequate` is true), nrmse ≤ LEVEL_FACTOR × noise_floor,
+/// the library's own level check.
 fn adequacy_property(case: &str, what: &str, d: &Value, fails: &mut Vec<String>) {
     let says = text(d, "status").is_ok_and(|s| s == "adequate") || d.get("adequate").and_then(Value::as_bool) == Some(true);
     if let (true, Ok(n), Ok(fl)) = (says, num(d, "nrmse"), num(d, "noise_floor")) {
-        if n > FLOOR_FACTOR * fl {
-            fails.push(format!("{case}: {what} says adequate with nrmse {n:.5} > {FLOOR_FACTOR} × floor {fl:.5}"));
+        if n > LEVEL_FACTOR * fl {
+            fails.push(format!("{case}: {what} says adequate with nrmse {n:.5} > {LEVEL_FACTOR} × floor {fl:.5}"));
         }
     }
 }
 
 /// `fit --effects EFFECTS`: its NRMSE and held-out into `row`, and a failure unless the NRMSE is
-/// within FLOOR_FACTOR of `floor`.
-fn refit_to_floor(files: &[String], effects: &str, floor: f64, row: &mut Row, fail: &mut dyn FnMut(String)) {
+/// within FLOOR_FACTOR of `floor`. Returns the fit's JSON.
+fn refit_to_floor(files: &[String], effects: &str, floor: f64, row: &mut Row, fail: &mut dyn FnMut(String)) -> Option<Value> {
     match lab(&cmd("fit", files, &["--effects", effects])) {
         Ok(f) => {
             row.nrmse_after = num(&f, "nrmse").ok();
@@ -241,17 +416,23 @@ fn refit_to_floor(files: &[String], effects: &str, floor: f64, row: &mut Row, fa
                 Some(n) => fail(format!("fit --effects {effects}: nrmse {n:.5} > {FLOOR_FACTOR} × floor {floor:.5}")),
                 None => fail(format!("fit --effects {effects}: field nrmse missing")),
             }
+            Some(f)
         }
-        Err(e) => fail(e),
+        Err(e) => {
+            fail(e);
+            None
+        }
     }
 }
 
-fn run_case(case: &Case) -> (Row, Vec<String>) {
+/// One campaign: its table row, its unmet criteria, and the log of its parameter comparisons.
+fn run_case(case: &Case) -> (Row, Vec<String>, Vec<String>) {
     let start = Instant::now();
     let camp = rig::write_campaign(case.name, &case.laws, &rig::short_protocol());
     let files = &camp.files;
     let name = case.name;
     let mut fails: Vec<String> = Vec::new();
+    let mut params_log: Vec<String> = Vec::new();
     let mut row = Row { campaign: name.into(), true_floor: camp.true_floor, samples: camp.samples, ..Default::default() };
     let fail = |fails: &mut Vec<String>, m: String| fails.push(format!("{name}: {m}"));
 
@@ -260,7 +441,7 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
         Err(e) => {
             fail(&mut fails, e);
             row.seconds = start.elapsed().as_secs_f64();
-            return (row, fails);
+            return (row, fails, params_log);
         }
     };
     row.nrmse = num(&d, "nrmse").ok();
@@ -302,8 +483,8 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
                 fail(&mut fails, format!("status {status:?}, expected \"adequate\" (data made by the paper's physics)"));
             }
             if let Some(n) = row.nrmse {
-                if !(n <= FLOOR_FACTOR * floor) {
-                    fail(&mut fails, format!("paper model nrmse {n:.5} > {FLOOR_FACTOR} × noise floor {floor:.5}"));
+                if !(n <= LEVEL_FACTOR * floor) {
+                    fail(&mut fails, format!("paper model nrmse {n:.5} > {LEVEL_FACTOR} × noise floor {floor:.5}"));
                 }
                 // Leave-one-test-out prediction cannot be much better than the in-sample fit.
                 if let Some(h) = row.heldout {
@@ -330,8 +511,12 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
                 Ok((eff, eq)) => fail(&mut fails, format!("first suggestion {eff} (equally good: {eq:?}), expected {id}")),
                 Err(e) => fail(&mut fails, format!("diagnose: {e}")),
             }
+            // The one missing effect found: with it the model passes every check.
+            adequate_after(name, &d, id, "diagnose", &mut |m| fail(&mut fails, m));
             let effects = format!("paper,{id}");
-            refit_to_floor(files, &effects, floor, &mut row, &mut |m| fail(&mut fails, m));
+            if let Some(f) = refit_to_floor(files, &effects, floor, &mut row, &mut |m| fail(&mut fails, m)) {
+                params_log = params_match(name, &format!("fit --effects {effects}"), &f, &case.truth, &mut |m| fail(&mut fails, m));
+            }
         }
         Expect::Two(a, b) => {
             if !status_is("missing_effect") {
@@ -358,14 +543,18 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
                         Ok((eff, _)) => fail(&mut fails, format!("after adding {first}: first suggestion {eff}, expected {other}")),
                         Err(e) => fail(&mut fails, format!("diagnose --effects {effects}: {e}")),
                     }
+                    // The second effect completes the model: with it every check passes.
+                    adequate_after(name, &d2, other, &format!("diagnose --effects {effects}"), &mut |m| fail(&mut fails, m));
                 }
                 Err(e) => fail(&mut fails, e),
             }
             // Both effects found: the fit with both at the floor.
             let effects = format!("paper,{a},{b}");
-            refit_to_floor(files, &effects, floor, &mut row, &mut |m| fail(&mut fails, m));
+            if let Some(f) = refit_to_floor(files, &effects, floor, &mut row, &mut |m| fail(&mut fails, m)) {
+                params_log = params_match(name, &format!("fit --effects {effects}"), &f, &case.truth, &mut |m| fail(&mut fails, m));
+            }
         }
-        Expect::Custom { name: cname, expr, signature_mentions, signature_line } => {
+        Expect::Custom { name: cname, expr, signature_follows, signature_line } => {
             if !status_is("unexplained") {
                 fail(&mut fails, format!("status {status:?}, expected \"unexplained\" (a force outside the library)"));
             }
@@ -373,9 +562,16 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
                 None => fail(&mut fails, "field signature missing".into()),
                 Some(sig) if !sig.is_object() => fail(&mut fails, format!("field signature is not an object: {sig}")),
                 Some(sig) => {
-                    if let Some(w) = signature_mentions {
-                        if !mentions(sig, w) && !mentions(sig, "displacement") {
-                            fail(&mut fails, format!("signature does not say the residual follows {w:?}: {sig}"));
+                    if let Some((var, parity)) = signature_follows {
+                        match signature_first(sig) {
+                            Some((v, p)) if v == *var && p.as_deref() == Some(*parity) => {}
+                            got => fail(
+                                &mut fails,
+                                format!(
+                                    "signature: the residual follows {got:?} first, expected ({var:?}, {parity:?}); follows: {}",
+                                    sig["follows"]
+                                ),
+                            ),
                         }
                     }
                     if let Some(hz) = signature_line {
@@ -402,6 +598,9 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
                         Some(n) => fail(&mut fails, format!("with --custom '{expr}': nrmse {n:.5} > {FLOOR_FACTOR} × floor {fl2:.5}")),
                         None => fail(&mut fails, format!("with --custom '{expr}': field nrmse missing")),
                     }
+                    params_log = params_match(name, &format!("diagnose --effects {effects} --custom"), &d2, &case.truth, &mut |m| {
+                        fail(&mut fails, m)
+                    });
                 }
                 Err(e) => fail(&mut fails, e),
             }
@@ -412,18 +611,7 @@ fn run_case(case: &Case) -> (Row, Vec<String>) {
     if std::env::var_os("INERTER_RIG2_KEEP").is_none() {
         let _ = std::fs::remove_dir_all(std::path::Path::new(&files[0]).parent().unwrap());
     }
-    (row, fails)
-}
-
-/// Campaigns whose effect the lab's law cannot yet represent or fit, with why (measured
-/// 2026-12-15). Their unmet criteria are printed, not failed — except the two that must hold
-/// for every campaign: the adequacy property (never "adequate" above the floor) and the
-/// noise floor within ±30 %. If a known gap starts meeting every criterion, the test fails so
-/// that it is taken off this list.
-const KNOWN_GAPS: &[(&str, &str)] = &[];
-
-fn hard(f: &str) -> bool {
-    f.contains("says adequate") || f.contains("noise_floor") && f.contains("not within")
+    (row, fails, params_log)
 }
 
 /// Issue 9 on the second generator's campaigns: prints one table row per campaign, then fails
@@ -433,16 +621,18 @@ fn issue9_on_second_generator_campaigns() {
     let t0 = Instant::now();
     let mut rows = Vec::new();
     let mut fails = Vec::new();
-    // INERTER_RIG2_ONLY=a,b runs only those campaigns (to look at one; the known-gap check is then skipped).
+    let mut params_log = Vec::new();
+    // INERTER_RIG2_ONLY=a,b runs only those campaigns (to look at one).
     let only = std::env::var("INERTER_RIG2_ONLY").ok();
     for case in cases() {
         if only.as_ref().is_some_and(|o| !o.split(',').any(|c| c == case.name)) {
             continue;
         }
-        let (r, f) = run_case(&case);
+        let (r, f, p) = run_case(&case);
         eprintln!("{}", r.line());
         rows.push(r);
         fails.extend(f);
+        params_log.extend(p);
     }
     println!("\nSecond generator (tests/common/rig.rs), {} samples per campaign at {} Hz:", rows[0].samples, rig::RATE);
     println!("| campaign | status | top suggestion | nrmse paper → refit | heldout paper → refit | noise floor | true floor | s |");
@@ -451,13 +641,7 @@ fn issue9_on_second_generator_campaigns() {
         println!("{}", r.line());
     }
     println!("total {:.1} s", t0.elapsed().as_secs_f64());
-    let gap = |f: &String| KNOWN_GAPS.iter().find(|(c, _)| f.starts_with(&format!("{c}:")));
-    for (c, why) in KNOWN_GAPS.iter().filter(|(c, _)| only.as_ref().is_none_or(|o| o.split(',').any(|x| x == *c))) {
-        let unmet: Vec<&String> = fails.iter().filter(|f| f.starts_with(&format!("{c}:"))).collect();
-        println!("known gap {c}: {why}; unmet: {}", unmet.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(" | "));
-        assert!(!unmet.is_empty(), "{c} now meets every criterion: take it off KNOWN_GAPS");
-    }
-    let fails: Vec<String> = fails.into_iter().filter(|f| gap(f).is_none() || hard(f)).collect();
+    println!("\nRefitted parameters against the values that made the data (±{K_SE} standard errors):\n{}", params_log.join("\n"));
     assert!(fails.is_empty(), "{} unmet criteria:\n  {}", fails.len(), fails.join("\n  "));
 }
 
@@ -679,7 +863,7 @@ fn write_campaigns_for_inspection() {
 /// Issue 9's property on randomised campaigns: laws drawn at random (each hidden effect present
 /// or not, with a random size; random sensor noise; a random subset of the protocol), made by
 /// the second generator, diagnosed by the CLI. Whenever the status is adequate, the NRMSE is at
-/// most 1.5 × the noise floor; and a campaign with a hidden effect of more than twice the noise
+/// most LEVEL_FACTOR × the noise floor; and a campaign with a hidden effect of more than twice the noise
 /// in force is never called adequate with the paper's model.
 #[test]
 fn adequacy_property_on_randomised_campaigns() {
