@@ -19,6 +19,7 @@ use super::evidence::evidence;
 use super::fit::{self, model_force, Prepared};
 use super::noise::{noise_floor, residuals};
 use super::plots::{equivalent, Equivalent};
+use super::session::{Executor, Session};
 use super::signature::{self, Signature};
 use super::sparse::{self, Proposal};
 use super::{check_prepared, merge_start, solve_from_prior, Campaign, FitReport};
@@ -304,31 +305,11 @@ pub fn diagnose_checked(
     Ok(run(base, progress))
 }
 
+/// Stages 2 and 3 where this build runs them by default: over rayon's threads natively, one
+/// candidate after the other in the browser's worker (the page spreads them over its pool
+/// instead, driving a [`Session`] itself).
 fn run(base: DiagnosisBase, progress: &mut dyn FnMut(f64, &str)) -> Diagnosis {
-    let ids = base.candidates();
-    // Natively the candidates (and the residual's signature, which needs only the base) are
-    // fitted in parallel; in the browser's worker one after the other with progress per
-    // candidate (the page spreads them over its pool instead: web/worker.rs).
-    #[cfg(not(target_arch = "wasm32"))]
-    let (signature, cands): (Option<Signature>, Vec<Candidate>) = {
-        use rayon::prelude::*;
-        progress(0.1, &format!("fitting the model + each of {} effects", ids.len()));
-        rayon::join(|| base.signature(), || ids.par_iter().map(|id| base.evaluate(id)).collect())
-    };
-    #[cfg(target_arch = "wasm32")]
-    let (signature, cands): (Option<Signature>, Vec<Candidate>) = {
-        let c = ids
-            .iter()
-            .enumerate()
-            .map(|(i, id)| {
-                progress(0.1 + 0.85 * i as f64 / ids.len() as f64, &format!("fitting the model + {id}"));
-                base.evaluate(id)
-            })
-            .collect();
-        progress(0.95, "reading what the residual follows");
-        (base.signature(), c)
-    };
-    assemble(base, cands, signature, progress)
+    Session::new(base).run(Executor::default(), progress)
 }
 
 /// Stage 3: ranks the evaluated candidates (in [`DiagnosisBase::candidates`] order), finds the

@@ -44,6 +44,7 @@ pub mod noise;
 pub mod output;
 pub mod plots;
 pub mod samples;
+pub mod session;
 pub mod signature;
 pub mod sparse;
 pub mod verdict;

@@ -2,6 +2,7 @@
 //! a time ([`PoolRequest`], [`PoolAnswer`], [`SpreadDiagnosis`]).
 use super::{model_inputs, Request, Response, WorkerState};
 use crate::effects::Model;
+use crate::identify::session::{Answer, Session, Task};
 use crate::identify::{self, diagnose::DiagnosisBase, verdict::Signature, Campaign, Candidate, FitReport};
 use crate::inerter::Geometry;
 use crate::InputError;
@@ -81,9 +82,10 @@ pub fn handle_pool(state: &mut WorkerState, req: PoolRequest) -> Option<PoolAnsw
     })
 }
 
-/// A diagnosis spread over pool workers: stage 1 (the base fit) where it starts, the candidates
-/// handed out one at a time by [`SpreadDiagnosis::next_request`], stage 3 by
-/// [`SpreadDiagnosis::finish`] once every answer is in. The result equals [`handle`]'s.
+/// A diagnosis spread over pool workers: stage 1 (the base fit) where it starts, then the
+/// [`Session`]'s tasks handed out one at a time as [`PoolRequest`]s by
+/// [`SpreadDiagnosis::next_request`], stage 3 by [`SpreadDiagnosis::finish`] once every answer
+/// is in. The result equals [`handle`](super::handle)'s.
 pub struct SpreadDiagnosis {
     /// The page's request id.
     pub id: u32,
@@ -91,14 +93,7 @@ pub struct SpreadDiagnosis {
     effects: String,
     customs: Vec<String>,
     geometry: Geometry,
-    base: DiagnosisBase,
-    ids: Vec<&'static str>,
-    /// The tasks in the order they are handed out ([`DiagnosisBase::stage2_order`]).
-    order: Vec<Option<usize>>,
-    slots: Vec<Option<Candidate>>,
-    /// The residual's signature: None while out, Some(None) when the model needs none.
-    signature: Option<Option<Signature>>,
-    handed: usize,
+    session: Session,
 }
 
 impl SpreadDiagnosis {
@@ -118,22 +113,15 @@ impl SpreadDiagnosis {
         let tests = state.prepared();
         identify::check_prepared(&tests, &model).map_err(err)?;
         let base = DiagnosisBase::from_prepared(tests, &model, Some(&geometry), &mut |f, m| progress(0.95 * f, m));
-        let ids = base.candidates();
-        let slots = vec![None; ids.len()];
-        // An adequate model reads no signature (nothing to hand out).
-        let signature = (!base.needs_signature()).then_some(None);
-        let order = base.stage2_order();
-        Ok(SpreadDiagnosis { id, job, effects, customs, geometry, base, ids, order, slots, signature, handed: 0 })
+        Ok(SpreadDiagnosis { id, job, effects, customs, geometry, session: Session::new(base) })
     }
 
     /// The next task to hand out, with the campaign if that worker lacks `version`.
     pub fn next_request(&mut self, campaign: Option<&Campaign>, version: u32) -> Option<PoolRequest> {
-        let task = *self.order.get(self.handed)?;
-        let (index, candidate) = match task {
-            Some(i) => (i, Some(self.ids[i].to_string())),
-            None => (self.ids.len(), None),
+        let (index, candidate) = match self.session.next_task()? {
+            Task::Candidate(i) => (i, Some(self.session.effect(i).to_string())),
+            Task::Signature => (self.session.candidate_count(), None),
         };
-        self.handed += 1;
         Some(PoolRequest::DiagnoseCandidate {
             job: self.job,
             index,
@@ -143,36 +131,31 @@ impl SpreadDiagnosis {
             effects: self.effects.clone(),
             customs: self.customs.clone(),
             geometry: self.geometry,
-            base: self.base.fit.clone(),
+            base: self.session.base().fit.clone(),
         })
     }
 
     /// Files an answer; returns (answers in, candidates) for progress.
     pub fn receive(&mut self, index: usize, candidate: Candidate) -> (usize, usize) {
-        if let Some(s) = self.slots.get_mut(index) {
-            *s = Some(candidate);
-        }
-        (self.slots.iter().filter(|s| s.is_some()).count(), self.slots.len())
+        self.session.receive(Answer::Candidate(index, Box::new(candidate)))
     }
 
     pub fn receive_signature(&mut self, signature: Option<Signature>) {
-        self.signature = Some(signature);
+        self.session.receive(Answer::Signature(signature.map(Box::new)));
     }
 
     pub fn effect(&self, index: usize) -> &str {
-        self.ids.get(index).copied().unwrap_or("")
+        self.session.effect(index)
     }
 
     pub fn done(&self) -> bool {
-        self.signature.is_some() && self.slots.iter().all(|s| s.is_some())
+        self.session.done()
     }
 
     /// Stage 3 and the plots: the page's `Response::Diagnosis`.
     pub fn finish(self, campaign: &Campaign, progress: &mut dyn FnMut(f64, &str)) -> Response {
-        let cands: Vec<Candidate> = self.slots.into_iter().map(|c| c.expect("finish after done")).collect();
-        let model = self.base.model.clone();
-        let signature = self.signature.flatten();
-        let diagnosis = identify::diagnose::assemble(self.base, cands, signature, &mut |f, m| progress(0.95 * f, m));
+        let model = self.session.base().model.clone();
+        let diagnosis = self.session.finish(&mut |f, m| progress(0.95 * f, m));
         progress(0.97, "computing diagnostics");
         let plots = identify::diagnostics(campaign, &model, &diagnosis.fit);
         Response::Diagnosis { id: self.id, diagnosis, plots }
