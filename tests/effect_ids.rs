@@ -87,7 +87,7 @@ fn the_id_check_sees_an_id_written_elsewhere() {
 fn every_parameter_an_effect_reads_exists() {
     let names: Vec<&str> = REGISTRY.iter().flat_map(|e| e.info().params.iter().map(|p| p.name)).collect();
     for e in REGISTRY {
-        for r in e.reads() {
+        for r in e.law().reads() {
             assert!(names.contains(r), "{} reads '{r}', which no effect has (parameters: {names:?})", e.info().id);
         }
     }

@@ -3,7 +3,7 @@
 //! against `Model::force` on a grid of states (x, ẋ, ẍ), at the priors and at random in-bounds
 //! parameters. And every effect the car does not take is refused with its id and a reason.
 use inerter_lab::car::InerterLaw;
-use inerter_lab::effects::{CarTerm, Kinematics, Model, REGISTRY};
+use inerter_lab::effects::{CarTerm, Kinematics, Law, Model, REGISTRY};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 
@@ -286,7 +286,7 @@ fn series_stiffness_with_a_maxwell_arm_has_the_standard_linear_solids_modulus() 
 /// F = ks·e + cs·ė with ∂F/∂e = ks, ∂F/∂ė = cs, and no internal state.
 #[test]
 fn series_stiffness_prior_is_the_kelvin_link() {
-    let e = inerter_lab::effects::lookup("series_stiffness").unwrap();
+    let Law::Link(e) = inerter_lab::effects::lookup("series_stiffness").unwrap().law() else { panic!("series_stiffness is a link") };
     let m = Model::parse("paper,series_stiffness").unwrap();
     let j = m.ids().iter().position(|id| *id == "series_stiffness").unwrap();
     let o = m.offsets()[j];

@@ -7,7 +7,7 @@
 //! e ≈ 1 − (2/3)·α·v_impact). Either way the contact force starts at 0 on impact and never
 //! pulls. The prior (n_bl = 1, α_bl = 0) is the linear spring–damper exactly. Replaces
 //! `series_stiffness`.
-use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, Law, ParamSpec};
+use super::{Channel, Effect, EffectInfo, Law, LinkLaw, ParamSpec};
 
 pub struct Backlash;
 
@@ -47,17 +47,11 @@ impl Effect for Backlash {
     fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn law(&self) -> Law {
-        Law::Link
-    }
     fn prior(&self, _ch: &Channel) -> Vec<f64> {
         vec![0.0, 1.0e8, 0.2, 1.0, 0.0]
     }
-    fn force(&self, _p: &[f64], _k: &Kinematics, _cx: &Ctx) -> f64 {
-        0.0
-    }
-    fn connection(&self, p: &[f64], e: f64, ed: f64, mass: f64) -> (f64, f64, f64) {
-        contact(p, e, ed, mass)
+    fn law(&self) -> Law<'_> {
+        Law::Link(self)
     }
     fn evidence(&self, p: &[f64], ev: &super::EvidenceCtx) -> Option<String> {
         let get = |n: &str| super::evidence::own(&INFO, p, n);
@@ -98,6 +92,12 @@ impl Effect for Backlash {
             super::series_stiffness::ID,
             "backlash fitted with no gap is a spring in series with the device: series stiffness and a gap-free contact are the same law",
         ))
+    }
+}
+
+impl LinkLaw for Backlash {
+    fn connection(&self, p: &[f64], e: f64, ed: f64, mass: f64) -> (f64, f64, f64) {
+        contact(p, e, ed, mass)
     }
 }
 

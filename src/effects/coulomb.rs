@@ -1,6 +1,6 @@
 //! `coulomb`: seal friction between piston rod and cylinder, F = f0·sign(ẋ) (eq. 8).
 //! sign is regularised as tanh(ẋ/v_s), v_s = 1e-4 m/s ([`super::smooth_sign`]).
-use super::{Channel, Ctx, Effect, EffectInfo, InlineLaw, Kinematics, ParamSpec};
+use super::{Channel, Ctx, DeviceLaw, Effect, EffectInfo, InlineLaw, Kinematics, Law, ParamSpec};
 
 pub struct Coulomb;
 
@@ -28,20 +28,26 @@ impl Effect for Coulomb {
     fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn linear(&self) -> &[bool] {
-        &[true]
-    }
     fn prior(&self, _ch: &Channel) -> Vec<f64> {
         vec![PAPER_F0]
+    }
+    fn law(&self) -> Law<'_> {
+        Law::Device(self)
+    }
+    fn car_term(&self, p: &[f64]) -> super::CarTerm {
+        let f0 = super::evidence::own(&INFO, p, "f0");
+        super::CarTerm::Friction { f0, fs: f0, vs: 0.0, exponent: 2.0, smoothing: super::FRICTION_SMOOTHING_SPEED }
+    }
+}
+
+impl DeviceLaw for Coulomb {
+    fn linear(&self) -> &[bool] {
+        &[true]
     }
     fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
         InlineLaw::SmoothSign.force(p[0], k)
     }
     fn inline_law(&self) -> Option<InlineLaw> {
         Some(InlineLaw::SmoothSign)
-    }
-    fn car_term(&self, p: &[f64]) -> super::CarTerm {
-        let f0 = super::evidence::own(&INFO, p, "f0");
-        super::CarTerm::Friction { f0, fs: f0, vs: 0.0, exponent: 2.0, smoothing: super::FRICTION_SMOOTHING_SPEED }
     }
 }

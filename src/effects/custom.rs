@@ -10,7 +10,7 @@
 //!
 //! A custom effect is an [`Effect`] like the library's: it is interned (one leaked copy per
 //! distinct text), so a [`Model`](super::Model) can hold it as `&'static dyn Effect`.
-use super::{lookup, Channel, Ctx, Effect, EffectInfo, Kinematics, Law, ParamSpec};
+use super::{lookup, Channel, Ctx, DeviceLaw, Effect, EffectInfo, Kinematics, Law, ParamSpec};
 use crate::InputError;
 use exmex::{BinOp, Express, FlatEx, MakeOperators, Operator};
 use std::collections::HashMap;
@@ -369,7 +369,7 @@ impl CustomEffect {
 
     /// Parameters the force is linear in, jointly and with no constant term, checked on random
     /// kinematics with the nonlinear parameters at their starts (the fitter's contract, see
-    /// `Effect::linear`): each parameter affine along its own axis, then the set of those jointly
+    /// `DeviceLaw::linear`): each parameter affine along its own axis, then the set of those jointly
     /// homogeneous (zero force at zero, additive); if the joint test fails every parameter is LM.
     fn detect_linear(&self, start: &[Option<f64>]) -> Vec<bool> {
         let n = start.len();
@@ -441,22 +441,25 @@ impl Effect for CustomEffect {
     fn info(&self) -> &EffectInfo {
         &self.info
     }
-    fn law(&self) -> Law {
-        Law::Device
-    }
     fn prior(&self, _ch: &Channel) -> Vec<f64> {
         self.start.clone()
     }
-    fn linear(&self) -> &[bool] {
-        self.linear
-    }
-    fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
-        self.force_at(p, k)
+    fn law(&self) -> Law<'_> {
+        Law::Device(self)
     }
     fn car_term(&self, _p: &[f64]) -> super::CarTerm {
         super::CarTerm::Unsupported(
             "a custom expression is fitted to bench data only; the car's inerter law (eq. 20) has no place for it".into(),
         )
+    }
+}
+
+impl DeviceLaw for CustomEffect {
+    fn linear(&self) -> &[bool] {
+        self.linear
+    }
+    fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
+        self.force_at(p, k)
     }
 }
 

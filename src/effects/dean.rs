@@ -2,7 +2,7 @@
 //! geometry's C2·ẋ (eq. 13) times the curved-pipe factor φ(De), De = Re·sqrt(r3/r4), with
 //! White's correlation φ = 1/(1 − (1 − (11.6/De)^0.45)^(1/0.45)) for De > 11.6. The effect is
 //! the excess k_de·(φ − 1)·C2·ẋ (k_de = 1: White's correlation on the nominal geometry).
-use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, EvidenceCtx, Kinematics, ParamSpec};
+use super::{CarTerm, Channel, Ctx, DeviceLaw, Effect, EffectInfo, EvidenceCtx, Kinematics, Law, ParamSpec};
 
 pub struct Dean;
 
@@ -43,16 +43,11 @@ impl Effect for Dean {
     fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn linear(&self) -> &[bool] {
-        &[true]
-    }
     fn prior(&self, _ch: &Channel) -> Vec<f64> {
         vec![1.0]
     }
-    fn force(&self, p: &[f64], k: &Kinematics, cx: &Ctx) -> f64 {
-        let g = &cx.channel.geometry;
-        let de = cx.channel.reynolds(k.v) * (g.r3 / g.r4).sqrt();
-        p[0] * (white_factor(de) - 1.0) * cx.channel.derived.c2 * k.v
+    fn law(&self) -> Law<'_> {
+        Law::Device(self)
     }
     fn evidence(&self, p: &[f64], ev: &EvidenceCtx) -> Option<String> {
         let ch = ev.model.channel();
@@ -67,5 +62,16 @@ impl Effect for Dean {
     }
     fn car_term(&self, _p: &[f64]) -> CarTerm {
         CarTerm::Unsupported("a loss set by the channel's Dean number, while eq. 20 carries only C2·ẏ + C1·ẏ·|ẏ|".into())
+    }
+}
+
+impl DeviceLaw for Dean {
+    fn linear(&self) -> &[bool] {
+        &[true]
+    }
+    fn force(&self, p: &[f64], k: &Kinematics, cx: &Ctx) -> f64 {
+        let g = &cx.channel.geometry;
+        let de = cx.channel.reynolds(k.v) * (g.r3 / g.r4).sqrt();
+        p[0] * (white_factor(de) - 1.0) * cx.channel.derived.c2 * k.v
     }
 }

@@ -1,7 +1,7 @@
 //! `delay`: the force channel lags the displacement channel: a first-order low-pass τ_f (an
 //! anti-alias or amplifier filter) and a pure delay τ (acquisition skew), F_meas = LP(F)(t − τ).
 //! A measurement effect, not physics of the device.
-use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, EvidenceCtx, Kinematics, Law, ParamSpec};
+use super::{CarTerm, Channel, Effect, EffectInfo, EvidenceCtx, LagLaw, Law, ParamSpec};
 
 pub struct Delay;
 
@@ -31,29 +31,11 @@ impl Effect for Delay {
     fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn law(&self) -> Law {
-        Law::Lag
-    }
     fn prior(&self, _ch: &Channel) -> Vec<f64> {
         vec![0.0, 0.0]
     }
-    fn force(&self, _p: &[f64], _k: &Kinematics, _cx: &Ctx) -> f64 {
-        0.0
-    }
-    fn delay(&self, p: &[f64]) -> f64 {
-        p[0]
-    }
-    fn lowpass(&self, p: &[f64]) -> f64 {
-        p[1]
-    }
-    /// At low frequency τ and τ_f lag alike (phase ω·(τ + τ_f)): the fit can settle on either
-    /// end of that valley; only friction steps tell them apart. Start from both ends and the middle.
-    fn joint_trials(&self, p: &[f64]) -> Vec<Vec<f64>> {
-        let lag = p[0] + p[1];
-        if lag <= 0.0 {
-            return Vec::new();
-        }
-        vec![vec![lag, 0.0], vec![0.0, lag], vec![0.5 * lag, 0.5 * lag]]
+    fn law(&self) -> Law<'_> {
+        Law::Lag(self)
     }
     fn evidence(&self, p: &[f64], ev: &EvidenceCtx) -> Option<String> {
         let tau = p[0];
@@ -81,6 +63,24 @@ impl Effect for Delay {
     }
     fn car_term(&self, _p: &[f64]) -> CarTerm {
         CarTerm::MeasurementOnly
+    }
+}
+
+impl LagLaw for Delay {
+    fn delay(&self, p: &[f64]) -> f64 {
+        p[0]
+    }
+    fn lowpass(&self, p: &[f64]) -> f64 {
+        p[1]
+    }
+    /// At low frequency τ and τ_f lag alike (phase ω·(τ + τ_f)): the fit can settle on either
+    /// end of that valley; only friction steps tell them apart. Start from both ends and the middle.
+    fn joint_trials(&self, p: &[f64]) -> Vec<Vec<f64>> {
+        let lag = p[0] + p[1];
+        if lag <= 0.0 {
+            return Vec::new();
+        }
+        vec![vec![lag, 0.0], vec![0.0, lag], vec![0.5 * lag, 0.5 * lag]]
     }
 }
 

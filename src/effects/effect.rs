@@ -1,5 +1,6 @@
 //! What an effect is: its description ([`EffectInfo`], [`ParamSpec`]), where it acts ([`Law`]),
-//! what its law sees ([`Ctx`]) and the [`Effect`] trait every effect implements.
+//! what its law sees ([`Ctx`]), the [`Effect`] trait every effect implements and the law
+//! traits by kind ([`DeviceLaw`], [`LinkLaw`], [`LagLaw`]).
 use super::{Channel, EvidenceCtx, InlineLaw, Kinematics, Motion};
 use serde::Serialize;
 
@@ -15,14 +16,70 @@ pub struct ParamSpec {
     pub upper: f64,
 }
 
-/// Where an effect acts (see the module doc).
+/// Where an effect acts (see the module doc), with its law: what [`Effect::law`] returns.
+#[derive(Clone, Copy)]
+pub enum Law<'a> {
+    /// A force of the device terminal's motion, summed (eq. 14).
+    Device(&'a dyn DeviceLaw),
+    /// The connection between actuator and device.
+    Link(&'a dyn LinkLaw),
+    /// The force channel's lag.
+    Lag(&'a dyn LagLaw),
+    /// A force the load cell adds after link and lag (`offset`).
+    Additive(&'a dyn DeviceLaw),
+}
+
+/// Which [`Law`] an effect has, without its payload.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
-pub enum Law {
+pub enum LawKind {
     Device,
     Link,
     Lag,
     Additive,
+}
+
+impl<'a> Law<'a> {
+    pub fn kind(&self) -> LawKind {
+        match self {
+            Law::Device(_) => LawKind::Device,
+            Law::Link(_) => LawKind::Link,
+            Law::Lag(_) => LawKind::Lag,
+            Law::Additive(_) => LawKind::Additive,
+        }
+    }
+    /// The force law of a `Device` or `Additive` effect.
+    pub fn force_law(&self) -> Option<&'a dyn DeviceLaw> {
+        match *self {
+            Law::Device(d) | Law::Additive(d) => Some(d),
+            Law::Link(_) | Law::Lag(_) => None,
+        }
+    }
+    /// [`DeviceLaw::linear`] of a force law; none for a link or a lag.
+    pub fn linear(&self) -> &'a [bool] {
+        self.force_law().map_or(&[], |d| d.linear())
+    }
+    /// [`DeviceLaw::reads`] of a force law; none for a link or a lag.
+    pub fn reads(&self) -> &'static [&'static str] {
+        self.force_law().map_or(&[], |d| d.reads())
+    }
+    /// Whether a force law has internal state ([`DeviceLaw::has_state`]).
+    pub fn has_state(&self) -> bool {
+        self.force_law().is_some_and(|d| d.has_state())
+    }
+    /// Whether the force depends on the history: a stateful force law, a link or a lag.
+    pub fn has_memory(&self) -> bool {
+        match self {
+            Law::Device(d) | Law::Additive(d) => d.has_state(),
+            Law::Link(_) | Law::Lag(_) => true,
+        }
+    }
+}
+
+impl std::fmt::Debug for Law<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.kind().fmt(f)
+    }
 }
 
 /// What an effect is, for people: shown in the page and the CLI.
@@ -48,19 +105,56 @@ pub struct EffectInfo {
 #[derive(Clone, Copy)]
 pub struct Ctx<'a> {
     pub channel: &'a Channel,
-    /// Values of the parameters named by [`Effect::reads`] (0 when the model lacks them).
+    /// Values of the parameters named by [`DeviceLaw::reads`] (0 when the model lacks them).
     pub dep: &'a [f64],
-    /// This effect's internal state at this sample; in [`Effect::state_series`], its state at
-    /// the test's first sample (0, or what [`Effect::carry`] brings from the test before).
+    /// This effect's internal state at this sample; in [`DeviceLaw::state_series`], its state at
+    /// the test's first sample (0, or what [`DeviceLaw::carry`] brings from the test before).
     pub state: f64,
 }
 
-/// One named physical effect.
+/// One named physical effect: what every kind has; its law is [`Effect::law`].
 pub trait Effect: Sync + Send {
     fn info(&self) -> &EffectInfo;
     /// Parameter values the channel geometry predicts (same order as `info().params`).
     fn prior(&self, channel: &Channel) -> Vec<f64>;
-    /// Force contribution at one sample, N (`Device` and `Additive` effects).
+    /// Where it acts, with its law.
+    fn law(&self) -> Law<'_>;
+    /// The effect's own words for the diagnosis when it is tried as a candidate: what the data
+    /// show and what the fit found ("consistent with", never the mechanism as fact), `p` its
+    /// fitted parameters. None: the diagnosis's generic text (fitted values and fingerprint).
+    fn evidence(&self, _p: &[f64], _ev: &EvidenceCtx) -> Option<String> {
+        None
+    }
+    /// Whether every model carries it, chosen or not (`offset`: a load-cell zero is always
+    /// fitted so it is not mistaken for physics, SPEC).
+    fn always_fitted(&self) -> bool {
+        false
+    }
+    /// Something outside the model that force–displacement data cannot tell apart from this
+    /// effect, and why (SPEC: such pairs are reported, not silently traded).
+    fn confounded_with(&self) -> Option<(&'static str, &'static str)> {
+        None
+    }
+    /// At parameters `p`, the library effect whose law this one then is, and why (backlash
+    /// with no gap is a series spring): the diagnosis reports the two as indistinguishable.
+    fn same_law_as(&self, _p: &[f64]) -> Option<(&'static str, &'static str)> {
+        None
+    }
+    /// Whether the page lists it among the effects a user may add (false: a variant kept for a
+    /// demonstration, as eq. 14 printed).
+    fn listed(&self) -> bool {
+        true
+    }
+    /// How the effect enters the full car's inerter law (eq. 20) at parameters `p`.
+    fn car_term(&self, _p: &[f64]) -> CarTerm {
+        CarTerm::Unsupported("the full car's inerter law (eq. 20) has no term for it".into())
+    }
+}
+
+/// A force law (`Device` and `Additive` effects, custom effects): a force of the device
+/// terminal's kinematics, possibly with internal state along a test.
+pub trait DeviceLaw: Sync + Send {
+    /// Force contribution at one sample, N.
     fn force(&self, p: &[f64], k: &Kinematics, cx: &Ctx) -> f64;
     /// The law as p[0]·φ(kinematics) with φ one of the [`InlineLaw`]s (no state, no reads), if
     /// it is one: the link integrator evaluates those inline instead of by a dynamic call per
@@ -93,9 +187,6 @@ pub trait Effect: Sync + Send {
             out[i] += self.force(p, &k, &c);
         }
     }
-    fn law(&self) -> Law {
-        Law::Device
-    }
     /// Which parameters the force is linear in, jointly and without a constant term (the
     /// fitter solves those by linear least squares). Empty = none.
     fn linear(&self) -> &[bool] {
@@ -120,67 +211,39 @@ pub trait Effect: Sync + Send {
         0.0
     }
     /// The state at the end of test `m` from `cx.state` at its start, for the test after it (a
-    /// law may answer cheaper than [`Effect::state_series`], e.g. from the speed moments).
+    /// law may answer cheaper than [`DeviceLaw::state_series`], e.g. from the speed moments).
     fn state_after(&self, p: &[f64], cx: &Ctx, m: &Motion) -> f64 {
         let mut s = vec![0.0; m.t.len()];
         self.state_series(p, cx, &m.t, &m.v, &mut s);
         s.last().copied().unwrap_or(cx.state)
     }
-    /// `Link` effects: force through the link at deflection e = x − y and rate ė, with
+}
+
+/// A `Link` law: the connection between actuator and device (`series_stiffness`, `backlash`).
+pub trait LinkLaw: Sync + Send {
+    /// Force through the link at deflection e = x − y and rate ė, with
     /// ∂F/∂e and ∂F/∂ė; `mass` is the device's inertance (for contact damping).
-    fn connection(&self, _p: &[f64], _e: f64, _ed: f64, _mass: f64) -> (f64, f64, f64) {
-        (0.0, 0.0, 0.0)
-    }
-    /// `Link` effects with internal state: a Maxwell arm (spring km, N/m, in series with a
+    fn connection(&self, p: &[f64], e: f64, ed: f64, mass: f64) -> (f64, f64, f64);
+    /// A Maxwell arm (spring km, N/m, in series with a
     /// damper km·τ) parallel to the link, as (km, τ in s); its deflection q obeys q̇ = ė − q/τ
     /// (q = 0 at the start) and adds km·q to the force through the link. The integrator
     /// advances q implicitly with its step ([`simulate_connection`]). None: no internal state.
     fn maxwell_arm(&self, _p: &[f64]) -> Option<(f64, f64)> {
         None
     }
-    /// `Lag` effects: lag of the force channel behind the displacement channel, s.
-    fn delay(&self, _p: &[f64]) -> f64 {
-        0.0
-    }
-    /// `Lag` effects: time constant of a first-order low-pass on the force channel, s.
-    fn lowpass(&self, _p: &[f64]) -> f64 {
-        0.0
-    }
+}
+
+/// A `Lag` law: what the force channel does to the force (`delay`).
+pub trait LagLaw: Sync + Send {
+    /// Lag of the force channel behind the displacement channel, s.
+    fn delay(&self, p: &[f64]) -> f64;
+    /// Time constant of a first-order low-pass on the force channel, s.
+    fn lowpass(&self, p: &[f64]) -> f64;
     /// Joint start points for this effect's parameters, from their current values `p`, that
     /// the fitter's one-at-a-time scan cannot reach: parameters that trade against each other
     /// along a valley (e.g. `delay`: the same total lag as a pure delay or as a low-pass).
     fn joint_trials(&self, _p: &[f64]) -> Vec<Vec<f64>> {
         Vec::new()
-    }
-    /// The effect's own words for the diagnosis when it is tried as a candidate: what the data
-    /// show and what the fit found ("consistent with", never the mechanism as fact), `p` its
-    /// fitted parameters. None: the diagnosis's generic text (fitted values and fingerprint).
-    fn evidence(&self, _p: &[f64], _ev: &EvidenceCtx) -> Option<String> {
-        None
-    }
-    /// Whether every model carries it, chosen or not (`offset`: a load-cell zero is always
-    /// fitted so it is not mistaken for physics, SPEC).
-    fn always_fitted(&self) -> bool {
-        false
-    }
-    /// Something outside the model that force–displacement data cannot tell apart from this
-    /// effect, and why (SPEC: such pairs are reported, not silently traded).
-    fn confounded_with(&self) -> Option<(&'static str, &'static str)> {
-        None
-    }
-    /// At parameters `p`, the library effect whose law this one then is, and why (backlash
-    /// with no gap is a series spring): the diagnosis reports the two as indistinguishable.
-    fn same_law_as(&self, _p: &[f64]) -> Option<(&'static str, &'static str)> {
-        None
-    }
-    /// Whether the page lists it among the effects a user may add (false: a variant kept for a
-    /// demonstration, as eq. 14 printed).
-    fn listed(&self) -> bool {
-        true
-    }
-    /// How the effect enters the full car's inerter law (eq. 20) at parameters `p`.
-    fn car_term(&self, _p: &[f64]) -> CarTerm {
-        CarTerm::Unsupported("the full car's inerter law (eq. 20) has no term for it".into())
     }
 }
 

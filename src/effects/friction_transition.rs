@@ -1,7 +1,7 @@
 //! `friction_transition`: seal friction whose reversal takes a finite speed range,
 //! F = f0·tanh(ẋ/v_tr), the width v_tr fitted (eq. 8 regularised). Replaces `coulomb`, which is
 //! the same law with v_tr fixed at the lab's 0.1 mm/s ([`super::FRICTION_SMOOTHING_SPEED`]).
-use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec};
+use super::{Channel, Ctx, DeviceLaw, Effect, EffectInfo, Kinematics, Law, ParamSpec};
 
 pub struct FrictionTransition;
 
@@ -38,15 +38,12 @@ impl Effect for FrictionTransition {
     fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn linear(&self) -> &[bool] {
-        &[true, false]
-    }
     fn prior(&self, _ch: &Channel) -> Vec<f64> {
         // Starts as `coulomb`: the paper's f0 with the lab's smoothing width.
         vec![super::coulomb::PAPER_F0, super::FRICTION_SMOOTHING_SPEED]
     }
-    fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
-        p[0] * crate::numerics::tanh(k.v / p[1])
+    fn law(&self) -> Law<'_> {
+        Law::Device(self)
     }
     fn evidence(&self, p: &[f64], ev: &super::EvidenceCtx) -> Option<String> {
         let get = |n: &str| super::evidence::own(&INFO, p, n);
@@ -67,6 +64,15 @@ impl Effect for FrictionTransition {
         let get = |n: &str| super::evidence::own(&INFO, p, n);
         let f0 = get("f0");
         super::CarTerm::Friction { f0, fs: f0, vs: 0.0, exponent: 2.0, smoothing: get("v_tr") }
+    }
+}
+
+impl DeviceLaw for FrictionTransition {
+    fn linear(&self) -> &[bool] {
+        &[true, false]
+    }
+    fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
+        p[0] * crate::numerics::tanh(k.v / p[1])
     }
 }
 

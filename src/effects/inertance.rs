@@ -1,5 +1,5 @@
 //! `inertance`: the fluid flywheel in the helical channel, F = b·ẍ (eqs. 1–6).
-use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, InlineLaw, Kinematics, ParamSpec};
+use super::{CarTerm, Channel, Ctx, DeviceLaw, Effect, EffectInfo, InlineLaw, Kinematics, Law, ParamSpec};
 
 pub struct Inertance;
 
@@ -24,22 +24,28 @@ impl Effect for Inertance {
     fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn linear(&self) -> &[bool] {
-        &[true]
-    }
     fn prior(&self, ch: &Channel) -> Vec<f64> {
         vec![ch.derived.b]
     }
-    fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
-        InlineLaw::Acceleration.force(p[0], k)
-    }
-    fn inline_law(&self) -> Option<InlineLaw> {
-        Some(InlineLaw::Acceleration)
+    fn law(&self) -> Law<'_> {
+        Law::Device(self)
     }
     fn confounded_with(&self) -> Option<(&'static str, &'static str)> {
         Some(("fixture mass", "both give a force proportional to ẍ: a moving fixture mass is counted in b"))
     }
     fn car_term(&self, p: &[f64]) -> CarTerm {
         CarTerm::Inertance(p[0])
+    }
+}
+
+impl DeviceLaw for Inertance {
+    fn linear(&self) -> &[bool] {
+        &[true]
+    }
+    fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
+        InlineLaw::Acceleration.force(p[0], k)
+    }
+    fn inline_law(&self) -> Option<InlineLaw> {
+        Some(InlineLaw::Acceleration)
     }
 }

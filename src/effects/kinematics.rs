@@ -23,7 +23,7 @@ pub struct TestInfo<'a> {
     pub freq: f64,
     /// The motion of the tests run before this one on the rig, in the order they were loaded
     /// (empty: a test on its own). Stateful laws that carry their state from test to test
-    /// ([`Effect::carry`]) integrate through these first.
+    /// ([`DeviceLaw::carry`](super::DeviceLaw::carry)) integrate through these first.
     pub before: &'a [Motion],
     /// The measured force on the same samples as the kinematics, if there is one (empty when
     /// simulating): the link integrator places its sub-steps from it, so that where they go

@@ -5,7 +5,8 @@
 //! physical explanation and a reference. Adding an effect = adding a file and one line in
 //! [`REGISTRY`].
 //!
-//! Where an effect acts is its [`Law`], matched exhaustively by [`Model`]:
+//! Where an effect acts is its [`Law`], which carries the law itself ([`DeviceLaw`],
+//! [`LinkLaw`], [`LagLaw`]), matched exhaustively by [`Model`]:
 //! - `Device`: a force of the device terminal's motion, summed (eq. 14); may carry internal
 //!   state along the test (`thermal`: oil temperature), integrated from the test's start.
 //!   Custom effects ([`custom`]) are device forces too.
@@ -45,7 +46,7 @@ pub mod turbulent;
 pub mod viscous;
 
 pub use channel::{Channel, OIL_BULK_MODULUS, OIL_SPECIFIC_HEAT};
-pub use effect::{CarTerm, Ctx, Effect, EffectInfo, Law, ParamSpec};
+pub use effect::{CarTerm, Ctx, DeviceLaw, Effect, EffectInfo, LagLaw, Law, LawKind, LinkLaw, ParamSpec};
 pub use kinematics::{kinematics_between, speed_moments, Kinematics, Motion, TestInfo};
 pub use lag::{lowpass_in_time, lowpass_in_time_resolved, shift_in_time, LAG_SUBSTEPS};
 pub use link::{fine_intervals, FINE_FORCE_BAND, FINE_RING, LINK_OMEGA_STEP, LINK_SUBSTEP, LINK_SUBSTEP_SIMULATED};

@@ -4,7 +4,7 @@ use super::link::simulate_connection;
 use super::plan::DeviceTerm;
 use super::{
     custom, kinematics_between, lookup, lowpass_in_time_resolved, shift_in_time, Channel, Ctx, DevicePlan, Effect, Kinematics, Law,
-    ParamSpec, TestInfo, PAPER, REGISTRY,
+    LawKind, LinkLaw, ParamSpec, TestInfo, PAPER, REGISTRY,
 };
 use crate::inerter::{Derived, Geometry};
 use crate::InputError;
@@ -19,19 +19,20 @@ pub struct Model {
     pub(super) known: Vec<&'static dyn Effect>,
     /// Per effect, offset of its parameters in the flat vector.
     pub(super) offs: Vec<usize>,
-    /// Per effect, what the hot loops need without a virtual call (law, parameter range, the
-    /// flat indexes of the parameters it reads): filled with `offs`.
+    /// Per effect, what the hot loops need without a virtual call (its law, parameter range,
+    /// the flat indexes of the parameters it reads): filled with `offs`.
     pub(super) slots: Vec<Slot>,
     pub(super) channel: Channel,
 }
 
-/// Most parameters of other effects a law may read ([`Effect::reads`]).
+/// Most parameters of other effects a law may read ([`DeviceLaw::reads`](super::DeviceLaw::reads)).
 pub const MAX_READS: usize = 4;
 
 /// One effect's place in a [`Model`], looked up once when the model is built.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Slot {
-    law: Law,
+    /// [`Effect::law`], looked up once: its kind and the law to call.
+    law: Law<'static>,
     off: usize,
     len: usize,
     /// Flat index of each parameter read, `usize::MAX` when the model lacks it (reads 0).
@@ -120,8 +121,8 @@ impl Model {
             if effects.iter().any(|f| f.info().replaces == Some(e.info().id)) {
                 continue; // already replaced by a later refinement
             }
-            if e.law() == Law::Link {
-                effects.retain(|f| f.law() != Law::Link);
+            if e.law().kind() == LawKind::Link {
+                effects.retain(|f| f.law().kind() != LawKind::Link);
             }
             effects.push(e);
         }
@@ -147,13 +148,14 @@ impl Model {
             .iter()
             .zip(&self.offs)
             .map(|(e, &off)| {
-                let reads = e.reads();
+                let law = e.law();
+                let reads = law.reads();
                 assert!(reads.len() <= MAX_READS, "{} reads more than {MAX_READS} parameters", e.info().id);
                 let mut deps = [usize::MAX; MAX_READS];
                 for (d, r) in deps.iter_mut().zip(reads) {
                     *d = names.iter().position(|n| n == r).unwrap_or(usize::MAX);
                 }
-                Slot { law: e.law(), off, len: e.info().params.len(), deps, nd: reads.len() }
+                Slot { law, off, len: e.info().params.len(), deps, nd: reads.len() }
             })
             .collect();
     }
@@ -255,21 +257,18 @@ impl Model {
         Ok(())
     }
 
-    /// The link effect, if any, with its parameter offset.
-    pub fn connection(&self) -> Option<(&'static dyn Effect, usize)> {
-        self.effects.iter().zip(&self.slots).find(|(_, sl)| sl.law == Law::Link).map(|(e, sl)| (*e, sl.off))
+    /// The link effect's law, if any, with the range of its parameters in the flat vector.
+    pub fn connection(&self) -> Option<(&'static dyn LinkLaw, std::ops::Range<usize>)> {
+        self.slots.iter().find_map(|sl| match sl.law {
+            Law::Link(l) => Some((l, sl.off..sl.off + sl.len)),
+            Law::Device(_) | Law::Lag(_) | Law::Additive(_) => None,
+        })
     }
 
     /// Whether the force depends on the history (state, link or lag), not only on the
     /// kinematics of the same sample.
     pub fn has_memory(&self) -> bool {
-        self.effects.iter().any(|e| {
-            e.has_state()
-                || match e.law() {
-                    Law::Link | Law::Lag => true,
-                    Law::Device | Law::Additive => false,
-                }
-        })
+        self.slots.iter().any(|sl| sl.law.has_memory())
     }
 
     #[inline]
@@ -290,30 +289,31 @@ impl Model {
     pub fn force(&self, params: &[f64], k: &Kinematics) -> f64 {
         let mut f = 0.0;
         let mut buf = [0.0; MAX_READS];
-        for (i, (e, sl)) in self.effects.iter().zip(&self.slots).enumerate() {
+        for (i, sl) in self.slots.iter().enumerate() {
             match sl.law {
-                Law::Device | Law::Additive => {
+                Law::Device(d) | Law::Additive(d) => {
                     let nd = self.dep_values(i, params, &mut buf);
-                    f += e.force(sl.params(params), k, &self.ctx(&buf, nd, 0.0));
+                    f += d.force(sl.params(params), k, &self.ctx(&buf, nd, 0.0));
                 }
-                Law::Link | Law::Lag => {}
+                Law::Link(_) | Law::Lag(_) => {}
             }
         }
         f
     }
 
     /// State series of every stateful effect for one test (None for the others), started from
-    /// what [`Effect::carry`] brings through the tests before it (`test.before`), else 0.
+    /// what [`DeviceLaw::carry`](super::DeviceLaw::carry) brings through the tests before it
+    /// (`test.before`), else 0.
     pub fn states(&self, params: &[f64], test: &TestInfo, t: &[f64], v: &[f64]) -> Vec<Option<Vec<f64>>> {
         let mut buf = [0.0; MAX_READS];
-        self.effects
+        self.slots
             .iter()
-            .zip(&self.slots)
             .enumerate()
-            .map(|(i, (e, sl))| {
-                if !e.has_state() {
-                    return None;
-                }
+            .map(|(i, sl)| {
+                let e = match sl.law {
+                    Law::Device(d) | Law::Additive(d) if d.has_state() => d,
+                    Law::Device(_) | Law::Additive(_) | Law::Link(_) | Law::Lag(_) => return None,
+                };
                 let p = sl.params(params);
                 let nd = self.dep_values(i, params, &mut buf);
                 let kappa = e.carry(p);
@@ -330,9 +330,13 @@ impl Model {
             .collect()
     }
 
-    /// Force of effect number `j` alone at sample `i` of a test whose states are `states`.
+    /// Force of effect number `j` alone at sample `i` of a test whose states are `states` (0
+    /// for a link or a lag: they have no force of their own).
     pub fn effect_force(&self, j: usize, params: &[f64], k: &Kinematics, states: &[Option<Vec<f64>>], i: usize) -> f64 {
-        let e = self.effects[j];
+        let e = match self.slots[j].law {
+            Law::Device(d) | Law::Additive(d) => d,
+            Law::Link(_) | Law::Lag(_) => return 0.0,
+        };
         let mut buf = [0.0; MAX_READS];
         let nd = self.dep_values(j, params, &mut buf);
         let state = states[j].as_ref().map(|s| s[i]).unwrap_or(0.0);
@@ -344,13 +348,13 @@ impl Model {
     /// again per sample (the link integrator evaluates them a few times per step).
     pub fn device_plan<'a>(&'a self, params: &'a [f64], states: &'a [Option<Vec<f64>>]) -> DevicePlan<'a> {
         let mut terms = Vec::new();
-        for (j, (e, sl)) in self.effects.iter().zip(&self.slots).enumerate() {
-            if sl.law == Law::Device {
+        for (j, sl) in self.slots.iter().enumerate() {
+            if let Law::Device(e) = sl.law {
                 let mut dep = [0.0; MAX_READS];
                 let nd = self.dep_values(j, params, &mut dep);
                 let p = sl.params(params);
                 let inline = e.inline_law().filter(|_| !e.has_state() && nd == 0).map(|law| (law, p[0]));
-                terms.push(DeviceTerm { inline, effect: *e, params: p, dep, nd, state: states[j].as_deref() });
+                terms.push(DeviceTerm { inline, law: e, params: p, dep, nd, state: states[j].as_deref() });
             }
         }
         DevicePlan { terms, channel: &self.channel }
@@ -358,12 +362,24 @@ impl Model {
 
     /// Total lag of the force channel, s.
     pub fn delay(&self, params: &[f64]) -> f64 {
-        self.effects.iter().zip(&self.slots).filter(|(_, sl)| sl.law == Law::Lag).map(|(e, sl)| e.delay(sl.params(params))).sum()
+        self.slots
+            .iter()
+            .filter_map(|sl| match sl.law {
+                Law::Lag(l) => Some(l.delay(sl.params(params))),
+                Law::Device(_) | Law::Link(_) | Law::Additive(_) => None,
+            })
+            .sum()
     }
 
     /// Total first-order low-pass time constant of the force channel, s.
     pub fn lowpass(&self, params: &[f64]) -> f64 {
-        self.effects.iter().zip(&self.slots).filter(|(_, sl)| sl.law == Law::Lag).map(|(e, sl)| e.lowpass(sl.params(params))).sum()
+        self.slots
+            .iter()
+            .filter_map(|sl| match sl.law {
+                Law::Lag(l) => Some(l.lowpass(sl.params(params))),
+                Law::Device(_) | Law::Link(_) | Law::Additive(_) => None,
+            })
+            .sum()
     }
 
     /// What the force channel does to a force history: the low-pass, then the delay (the
@@ -402,7 +418,10 @@ impl Model {
     pub fn measurement_offset(&self, params: &[f64]) -> f64 {
         let k = Kinematics::default();
         let none: Vec<Option<Vec<f64>>> = vec![None; self.effects.len()];
-        (0..self.effects.len()).filter(|&j| self.slots[j].law == Law::Additive).map(|j| self.effect_force(j, params, &k, &none, 0)).sum()
+        (0..self.effects.len())
+            .filter(|&j| self.slots[j].law.kind() == LawKind::Additive)
+            .map(|j| self.effect_force(j, params, &k, &none, 0))
+            .sum()
     }
 
     /// Measured force along one test's displacement history (x, ẋ, ẍ given; uniform or not),
@@ -430,8 +449,8 @@ impl Model {
                     plan.force(&kinematics_between(t, x, v, a, i, s, t[0], test.freq), i)
                 });
             }
-            Some((conn, o)) => {
-                let cp = &params[o..o + conn.info().params.len()];
+            Some((conn, r)) => {
+                let cp = &params[r];
                 simulate_connection(self, params, &states, conn, cp, test, t, x, v, a, out);
                 self.apply_lag(params, t, out);
             }

@@ -1,5 +1,5 @@
 //! `offset`: load-cell zero offset, a constant force (always fitted).
-use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, Kinematics, Law, ParamSpec};
+use super::{CarTerm, Channel, Ctx, DeviceLaw, Effect, EffectInfo, Kinematics, Law, ParamSpec};
 
 pub struct Offset;
 
@@ -22,22 +22,25 @@ impl Effect for Offset {
     fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn law(&self) -> Law {
-        Law::Additive
-    }
-    fn linear(&self) -> &[bool] {
-        &[true]
-    }
     fn prior(&self, _ch: &Channel) -> Vec<f64> {
         vec![0.0]
     }
-    fn force(&self, p: &[f64], _k: &Kinematics, _cx: &Ctx) -> f64 {
-        p[0]
+    fn law(&self) -> Law<'_> {
+        Law::Additive(self)
     }
     fn car_term(&self, _p: &[f64]) -> CarTerm {
         CarTerm::MeasurementOnly
     }
     fn always_fitted(&self) -> bool {
         true
+    }
+}
+
+impl DeviceLaw for Offset {
+    fn linear(&self) -> &[bool] {
+        &[true]
+    }
+    fn force(&self, p: &[f64], _k: &Kinematics, _cx: &Ctx) -> f64 {
+        p[0]
     }
 }

@@ -1,6 +1,6 @@
 //! The `Device` laws of one test looked up once ([`DevicePlan`]), the four laws of eq. 14 evaluated
 //! inline ([`InlineLaw`]), and the smoothed sign of the seal friction (eq. 8).
-use super::{Channel, Ctx, Effect, Kinematics, MAX_READS};
+use super::{Channel, Ctx, DeviceLaw, Kinematics, MAX_READS};
 
 /// The simplest `Device` laws, F = c·φ(ẍ, ẋ), evaluated by [`DevicePlan::force`] without a
 /// dynamic call: in the link integrator, per Newton iteration, the paper's four terms took
@@ -34,7 +34,7 @@ impl InlineLaw {
 pub(super) struct DeviceTerm<'a> {
     /// The law's [`InlineLaw`] and coefficient p[0], if it has one.
     pub(super) inline: Option<(InlineLaw, f64)>,
-    pub(super) effect: &'a dyn Effect,
+    pub(super) law: &'a dyn DeviceLaw,
     pub(super) params: &'a [f64],
     pub(super) dep: [f64; MAX_READS],
     pub(super) nd: usize,
@@ -59,19 +59,19 @@ impl DevicePlan<'_> {
         for t in &self.terms {
             f += match t.inline {
                 Some((law, c)) => law.force(c, k),
-                None => t.effect.force(t.params, k, &self.ctx(t, t.state.map_or(0.0, |s| s[i]))),
+                None => t.law.force(t.params, k, &self.ctx(t, t.state.map_or(0.0, |s| s[i]))),
             };
         }
         f
     }
 
-    /// Adds the `Device` laws' force along a whole test to `out` ([`Effect::add_force_series`]),
+    /// Adds the `Device` laws' force along a whole test to `out` ([`DeviceLaw::add_force_series`]),
     /// effect by effect; per sample the same sum, in the same order, as [`DevicePlan::force`].
     #[allow(clippy::too_many_arguments)]
     pub fn add_force_series(&self, t: &[f64], x: &[f64], v: &[f64], a: &[f64], freq: f64, out: &mut [f64]) {
         let n = out.len();
         for d in &self.terms {
-            d.effect.add_force_series(d.params, &self.ctx(d, 0.0), d.state.map(|s| &s[..n]), t, x, v, a, freq, out);
+            d.law.add_force_series(d.params, &self.ctx(d, 0.0), d.state.map(|s| &s[..n]), t, x, v, a, freq, out);
         }
     }
 }

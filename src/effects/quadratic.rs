@@ -3,7 +3,7 @@
 //! Eq. 14 prints C1·ẋ², which is even in ẋ: it would push the same way on the in- and the
 //! out-stroke and so give the device a non-zero mean force over a cycle. A loss opposes the
 //! motion, so the lab uses C1·ẋ·|ẋ| (see `quadratic_as_printed` for the printed form).
-use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, InlineLaw, Kinematics, ParamSpec};
+use super::{CarTerm, Channel, Ctx, DeviceLaw, Effect, EffectInfo, InlineLaw, Kinematics, Law, ParamSpec};
 
 pub struct Quadratic;
 
@@ -31,19 +31,25 @@ impl Effect for Quadratic {
     fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn linear(&self) -> &[bool] {
-        &[true]
-    }
     fn prior(&self, ch: &Channel) -> Vec<f64> {
         vec![ch.derived.c1]
+    }
+    fn law(&self) -> Law<'_> {
+        Law::Device(self)
+    }
+    fn car_term(&self, p: &[f64]) -> CarTerm {
+        CarTerm::Quadratic(p[0])
+    }
+}
+
+impl DeviceLaw for Quadratic {
+    fn linear(&self) -> &[bool] {
+        &[true]
     }
     fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
         InlineLaw::VelocitySquared.force(p[0], k)
     }
     fn inline_law(&self) -> Option<InlineLaw> {
         Some(InlineLaw::VelocitySquared)
-    }
-    fn car_term(&self, p: &[f64]) -> CarTerm {
-        CarTerm::Quadratic(p[0])
     }
 }

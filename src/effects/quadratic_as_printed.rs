@@ -1,7 +1,7 @@
 //! `quadratic_as_printed`: eq. 14 taken literally, F = C1·ẋ². Not a physical effect: it is
 //! here so the page can show why it is wrong (its mean over a cycle is C1·⟨ẋ²⟩ ≠ 0).
 //! It replaces `quadratic` when chosen and is never suggested by the diagnosis.
-use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, Kinematics};
+use super::{CarTerm, Channel, Ctx, DeviceLaw, Effect, EffectInfo, Kinematics, Law};
 
 pub struct QuadraticAsPrinted;
 
@@ -38,16 +38,22 @@ impl Effect for QuadraticAsPrinted {
     fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn linear(&self) -> &[bool] {
-        &[true]
-    }
     fn prior(&self, ch: &Channel) -> Vec<f64> {
         vec![ch.derived.c1]
     }
-    fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
-        p[0] * k.v * k.v
+    fn law(&self) -> Law<'_> {
+        Law::Device(self)
     }
     fn car_term(&self, _p: &[f64]) -> CarTerm {
         CarTerm::Unsupported("C1·ẏ² pushes the same way on both strokes; the car uses the physical C1·ẏ·|ẏ| (`quadratic`)".into())
+    }
+}
+
+impl DeviceLaw for QuadraticAsPrinted {
+    fn linear(&self) -> &[bool] {
+        &[true]
+    }
+    fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
+        p[0] * k.v * k.v
     }
 }

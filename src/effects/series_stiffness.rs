@@ -5,7 +5,7 @@
 //! F = ks·(x − y) + cs·(ẋ − ẏ); km > 0 a standard linear solid (Zener), whose complex
 //! stiffness is ks + iω·cs + km·iωτ_m/(1 + iωτ_m): an elastomer mount or a hose whose damping
 //! relaxes with frequency.
-use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, EvidenceCtx, Kinematics, Law, ParamSpec, OIL_BULK_MODULUS};
+use super::{CarTerm, Channel, Effect, EffectInfo, EvidenceCtx, Law, LinkLaw, ParamSpec, OIL_BULK_MODULUS};
 
 pub struct SeriesStiffness;
 
@@ -51,26 +51,12 @@ impl Effect for SeriesStiffness {
     fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn law(&self) -> Law {
-        Law::Link
-    }
     fn prior(&self, ch: &Channel) -> Vec<f64> {
         let d = &ch.derived;
         vec![OIL_BULK_MODULUS * d.s1 * d.s1 / (d.s2 * d.channel_length), 0.0, 0.0, 0.01]
     }
-    fn force(&self, _p: &[f64], _k: &Kinematics, _cx: &Ctx) -> f64 {
-        0.0
-    }
-    fn connection(&self, p: &[f64], e: f64, ed: f64, _mass: f64) -> (f64, f64, f64) {
-        (p[0] * e + p[1] * ed, p[0], p[1])
-    }
-    /// The Maxwell arm (km, τ_m); none at km = 0 (the Kelvin–Voigt link, integrated as before
-    /// the arm was added). Older parameter lists [ks, cs] have none.
-    fn maxwell_arm(&self, p: &[f64]) -> Option<(f64, f64)> {
-        match p {
-            [_, _, km, tau, ..] if *km > 0.0 => Some((*km, *tau)),
-            _ => None,
-        }
+    fn law(&self) -> Law<'_> {
+        Law::Link(self)
     }
     fn evidence(&self, p: &[f64], ev: &EvidenceCtx) -> Option<String> {
         let ks = p[0];
@@ -96,6 +82,20 @@ impl Effect for SeriesStiffness {
     }
     fn car_term(&self, _p: &[f64]) -> CarTerm {
         CarTerm::Unsupported("a spring in series with b between strut and device, which eq. 20's inerter node does not have".into())
+    }
+}
+
+impl LinkLaw for SeriesStiffness {
+    fn connection(&self, p: &[f64], e: f64, ed: f64, _mass: f64) -> (f64, f64, f64) {
+        (p[0] * e + p[1] * ed, p[0], p[1])
+    }
+    /// The Maxwell arm (km, τ_m); none at km = 0 (the Kelvin–Voigt link, integrated as before
+    /// the arm was added). Older parameter lists [ks, cs] have none.
+    fn maxwell_arm(&self, p: &[f64]) -> Option<(f64, f64)> {
+        match p {
+            [_, _, km, tau, ..] if *km > 0.0 => Some((*km, *tau)),
+            _ => None,
+        }
     }
 }
 

@@ -1,7 +1,7 @@
 //! `stribeck`: static friction above sliding friction, F = (f0 + (fs − f0)·exp(−|ẋ/vs|^δ))·sign(ẋ),
 //! the Stribeck shape exponent δ fitted (δ = 2 Gaussian, δ = 1 Tustin's exponential).
 //! Replaces `coulomb` (f0 keeps its meaning: the sliding level of eq. 8). sign as in `coulomb`.
-use super::{smooth_sign, Channel, Ctx, Effect, EffectInfo, Kinematics, ParamSpec};
+use super::{smooth_sign, Channel, Ctx, DeviceLaw, Effect, EffectInfo, Kinematics, Law, ParamSpec};
 
 pub struct Stribeck;
 
@@ -57,17 +57,12 @@ impl Effect for Stribeck {
     fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn linear(&self) -> &[bool] {
-        &[true, true, false, false]
-    }
     fn prior(&self, _ch: &Channel) -> Vec<f64> {
         // No geometry prior: start from the paper's f0 with no excess.
         vec![super::coulomb::PAPER_F0, super::coulomb::PAPER_F0, 5e-3, 2.0]
     }
-    fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
-        let r = (k.v / p[2]).abs();
-        let e = if r >= negligible_above(p[3]) { 0.0 } else { (-r.powf(p[3])).exp() };
-        (p[0] * (1.0 - e) + p[1] * e) * smooth_sign(k.v)
+    fn law(&self) -> Law<'_> {
+        Law::Device(self)
     }
     fn evidence(&self, p: &[f64], ev: &super::EvidenceCtx) -> Option<String> {
         let get = |n: &str| super::evidence::own(&INFO, p, n);
@@ -91,6 +86,17 @@ impl Effect for Stribeck {
             exponent: get("d_st"),
             smoothing: super::FRICTION_SMOOTHING_SPEED,
         }
+    }
+}
+
+impl DeviceLaw for Stribeck {
+    fn linear(&self) -> &[bool] {
+        &[true, true, false, false]
+    }
+    fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
+        let r = (k.v / p[2]).abs();
+        let e = if r >= negligible_above(p[3]) { 0.0 } else { (-r.powf(p[3])).exp() };
+        (p[0] * (1.0 - e) + p[1] * e) * smooth_sign(k.v)
     }
 }
 

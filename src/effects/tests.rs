@@ -5,10 +5,11 @@ use crate::inerter::Geometry;
 #[test]
 fn every_inline_law_is_its_effects_force_bit_for_bit() {
     let ch = Channel::default();
-    let inline: Vec<_> = REGISTRY.iter().filter_map(|e| e.inline_law().map(|l| (*e, l))).collect();
+    let inline: Vec<_> = REGISTRY.iter().filter_map(|e| e.law().force_law().and_then(|d| d.inline_law()).map(|l| (*e, l))).collect();
     assert_eq!(inline.len(), 4, "inertance, viscous, quadratic, coulomb");
     for (e, law) in inline {
-        assert!(!e.has_state() && e.reads().is_empty(), "{}", e.info().id);
+        let Law::Device(d) = e.law() else { panic!("{} has an inline law but no device law", e.info().id) };
+        assert!(!d.has_state() && d.reads().is_empty(), "{}", e.info().id);
         let mut p = e.prior(&ch);
         for (j, &c) in [0.0, 1.3, -7.5e3, 4.01e3].iter().enumerate() {
             p[0] = c;
@@ -16,7 +17,7 @@ fn every_inline_law_is_its_effects_force_bit_for_bit() {
                 let s = (i as f64 * 0.37 + j as f64).sin();
                 let k = Kinematics { t: i as f64 * 1e-3, x: 0.02 * s, v: 3e-3 * s * s.abs().powf(3.0 * s.abs()), a: -9.0 * s, f: 2.5 };
                 let cx = Ctx { channel: &ch, dep: &[], state: 0.0 };
-                assert_eq!(e.force(&p, &k, &cx).to_bits(), law.force(c, &k).to_bits(), "{} at {k:?}", e.info().id);
+                assert_eq!(d.force(&p, &k, &cx).to_bits(), law.force(c, &k).to_bits(), "{} at {k:?}", e.info().id);
             }
         }
     }

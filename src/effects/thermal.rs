@@ -9,7 +9,7 @@
 //! - Carried from the test before: a rig runs its tests one after another and the oil keeps
 //!   exp(−pause/τ_th) of its rise over the pause. The pause is not in the files, so the kept
 //!   fraction κ (`carry_th`, 0…1) is fitted: in the order loaded a test starts at
-//!   κ·ΔT_end of the test before ([`Effect::carry`]), the first at 0.
+//!   κ·ΔT_end of the test before ([`DeviceLaw::carry`]), the first at 0.
 //! - The run-in: a rig records a test already running (as the lab assumes for links), and
 //!   the oil heats over that time t_ri (`run_in_th`, fitted, one value for the campaign).
 //!
@@ -19,7 +19,7 @@
 //! bound, and κ says what cooling there was). A fitted start temperature per test was
 //! rejected: one parameter per test, trading with C2 test by test, and nothing to predict a
 //! test it was not fitted to.
-use super::{Channel, Ctx, Effect, EffectInfo, Kinematics, Motion, ParamSpec, TestInfo};
+use super::{Channel, Ctx, DeviceLaw, Effect, EffectInfo, Kinematics, Law, Motion, ParamSpec, TestInfo};
 
 pub struct Thermal;
 
@@ -93,45 +93,11 @@ impl Effect for Thermal {
     fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn reads(&self) -> &'static [&'static str] {
-        &["c2", "c1", "f0"]
-    }
-    fn has_state(&self) -> bool {
-        true
-    }
     fn prior(&self, _ch: &Channel) -> Vec<f64> {
         vec![0.025, 300.0, 0.0, 0.0]
     }
-    /// ΔT along the test (K) from `cx.state` at its start (after the run-in), explicit in time
-    /// (τ_th ≥ 0.1 s ≫ a sample).
-    fn state_series(&self, p: &[f64], cx: &Ctx, t: &[f64], v: &[f64], out: &mut [f64]) {
-        let (beta, tau) = (p[0], p[1]);
-        let (c2, c1, f0) = (cx.dep[0], cx.dep[1], cx.dep[2]);
-        let cth = cx.channel.heat_capacity.max(1e-9);
-        let mut dt = if p[3] > 0.0 { averaged(p, cx, &super::speed_moments(t, v), cx.state, p[3]) } else { cx.state };
-        let (mut h_last, mut decay) = (f64::NAN, 1.0);
-        for i in 0..t.len() {
-            out[i] = dt;
-            if i + 1 < t.len() {
-                // Exact decay over the step with the power held.
-                let h = t[i + 1] - t[i];
-                if h != h_last {
-                    (h_last, decay) = (h, (-h / tau).exp());
-                }
-                let power = c2 * (-beta * dt).exp() * v[i] * v[i] + c1 * v[i].abs().powi(3) + f0 * v[i].abs();
-                dt = dt * decay + power / cth * tau * (1.0 - decay);
-            }
-        }
-    }
-    /// ΔT at the test's end for the next test: run-in and record by the cycle-averaged balance.
-    fn state_after(&self, p: &[f64], cx: &Ctx, m: &Motion) -> f64 {
-        averaged(p, cx, &m.moments, cx.state, p[3] + m.moments[0])
-    }
-    fn carry(&self, p: &[f64]) -> f64 {
-        p[2]
-    }
-    fn force(&self, p: &[f64], k: &Kinematics, cx: &Ctx) -> f64 {
-        cx.dep[0] * k.v * ((-p[0] * cx.state).exp() - 1.0)
+    fn law(&self) -> Law<'_> {
+        Law::Device(self)
     }
     fn evidence(&self, p: &[f64], ev: &super::EvidenceCtx) -> Option<String> {
         let get = |n: &str| super::evidence::own(&INFO, p, n);
@@ -195,6 +161,46 @@ impl Effect for Thermal {
     }
     fn car_term(&self, _p: &[f64]) -> super::CarTerm {
         super::CarTerm::Unsupported("its state (the oil's temperature along a test) is not integrated in the car".into())
+    }
+}
+
+impl DeviceLaw for Thermal {
+    fn reads(&self) -> &'static [&'static str] {
+        &["c2", "c1", "f0"]
+    }
+    fn has_state(&self) -> bool {
+        true
+    }
+    /// ΔT along the test (K) from `cx.state` at its start (after the run-in), explicit in time
+    /// (τ_th ≥ 0.1 s ≫ a sample).
+    fn state_series(&self, p: &[f64], cx: &Ctx, t: &[f64], v: &[f64], out: &mut [f64]) {
+        let (beta, tau) = (p[0], p[1]);
+        let (c2, c1, f0) = (cx.dep[0], cx.dep[1], cx.dep[2]);
+        let cth = cx.channel.heat_capacity.max(1e-9);
+        let mut dt = if p[3] > 0.0 { averaged(p, cx, &super::speed_moments(t, v), cx.state, p[3]) } else { cx.state };
+        let (mut h_last, mut decay) = (f64::NAN, 1.0);
+        for i in 0..t.len() {
+            out[i] = dt;
+            if i + 1 < t.len() {
+                // Exact decay over the step with the power held.
+                let h = t[i + 1] - t[i];
+                if h != h_last {
+                    (h_last, decay) = (h, (-h / tau).exp());
+                }
+                let power = c2 * (-beta * dt).exp() * v[i] * v[i] + c1 * v[i].abs().powi(3) + f0 * v[i].abs();
+                dt = dt * decay + power / cth * tau * (1.0 - decay);
+            }
+        }
+    }
+    /// ΔT at the test's end for the next test: run-in and record by the cycle-averaged balance.
+    fn state_after(&self, p: &[f64], cx: &Ctx, m: &Motion) -> f64 {
+        averaged(p, cx, &m.moments, cx.state, p[3] + m.moments[0])
+    }
+    fn carry(&self, p: &[f64]) -> f64 {
+        p[2]
+    }
+    fn force(&self, p: &[f64], k: &Kinematics, cx: &Ctx) -> f64 {
+        cx.dep[0] * k.v * ((-p[0] * cx.state).exp() - 1.0)
     }
 }
 

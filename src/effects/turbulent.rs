@@ -4,7 +4,7 @@
 //! Re = ρu·2r3/μ. The effect is the change from the *fitted* laminar loss to that:
 //! s(Re)·(k_tu·F_Blasius(ẋ) − C2·ẋ), s a logistic switch at Re_c whose width (a fraction of
 //! Re_c) is fitted too: a real channel's transition is neither a step nor a fixed blend.
-use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, EvidenceCtx, Kinematics, ParamSpec};
+use super::{CarTerm, Channel, Ctx, DeviceLaw, Effect, EffectInfo, EvidenceCtx, Kinematics, Law, ParamSpec};
 use crate::inerter::geometry::REYNOLDS_CRITICAL;
 
 pub struct Turbulent;
@@ -54,23 +54,11 @@ impl Effect for Turbulent {
     fn info(&self) -> &EffectInfo {
         &INFO
     }
-    /// Reads the fitted laminar loss C2, so c2 is fitted by LM with it.
-    fn reads(&self) -> &'static [&'static str] {
-        &["c2"]
-    }
     fn prior(&self, _ch: &Channel) -> Vec<f64> {
         vec![REYNOLDS_CRITICAL, 1.0, 0.05]
     }
-    fn force(&self, p: &[f64], k: &Kinematics, cx: &Ctx) -> f64 {
-        let re = cx.channel.reynolds(k.v);
-        if re <= 1.0 {
-            return 0.0;
-        }
-        let s = transition(re, p[0], p[2]);
-        if s == 0.0 {
-            return 0.0;
-        }
-        s * (p[1] * cx.channel.darcy_force(blasius_friction_factor(re), k.v) - cx.dep[0] * k.v)
+    fn law(&self) -> Law<'_> {
+        Law::Device(self)
     }
     fn evidence(&self, p: &[f64], ev: &EvidenceCtx) -> Option<String> {
         let ch = ev.model.channel();
@@ -85,6 +73,24 @@ impl Effect for Turbulent {
     }
     fn car_term(&self, _p: &[f64]) -> CarTerm {
         CarTerm::Unsupported("a loss set by the channel's Reynolds number, while eq. 20 carries only C2·ẏ + C1·ẏ·|ẏ|".into())
+    }
+}
+
+impl DeviceLaw for Turbulent {
+    /// Reads the fitted laminar loss C2, so c2 is fitted by LM with it.
+    fn reads(&self) -> &'static [&'static str] {
+        &["c2"]
+    }
+    fn force(&self, p: &[f64], k: &Kinematics, cx: &Ctx) -> f64 {
+        let re = cx.channel.reynolds(k.v);
+        if re <= 1.0 {
+            return 0.0;
+        }
+        let s = transition(re, p[0], p[2]);
+        if s == 0.0 {
+            return 0.0;
+        }
+        s * (p[1] * cx.channel.darcy_force(blasius_friction_factor(re), k.v) - cx.dep[0] * k.v)
     }
 }
 

@@ -1,5 +1,5 @@
 //! `viscous`: laminar Hagen–Poiseuille loss in the channel, F = C2·ẋ (eqs. 9–13).
-use super::{CarTerm, Channel, Ctx, Effect, EffectInfo, InlineLaw, Kinematics, ParamSpec};
+use super::{CarTerm, Channel, Ctx, DeviceLaw, Effect, EffectInfo, InlineLaw, Kinematics, Law, ParamSpec};
 
 pub struct Viscous;
 
@@ -23,19 +23,25 @@ impl Effect for Viscous {
     fn info(&self) -> &EffectInfo {
         &INFO
     }
-    fn linear(&self) -> &[bool] {
-        &[true]
-    }
     fn prior(&self, ch: &Channel) -> Vec<f64> {
         vec![ch.derived.c2]
+    }
+    fn law(&self) -> Law<'_> {
+        Law::Device(self)
+    }
+    fn car_term(&self, p: &[f64]) -> CarTerm {
+        CarTerm::Viscous(p[0])
+    }
+}
+
+impl DeviceLaw for Viscous {
+    fn linear(&self) -> &[bool] {
+        &[true]
     }
     fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
         InlineLaw::Velocity.force(p[0], k)
     }
     fn inline_law(&self) -> Option<InlineLaw> {
         Some(InlineLaw::Velocity)
-    }
-    fn car_term(&self, p: &[f64]) -> CarTerm {
-        CarTerm::Viscous(p[0])
     }
 }

@@ -11,7 +11,7 @@
 //!   motion and no longer add up to the force (the link changes what reaches the load cell).
 use super::fit::{model_force, Prepared};
 use super::FitReport;
-use crate::effects::{Kinematics, Law, Model};
+use crate::effects::{Kinematics, Law, LawKind, Model};
 use serde::{Deserialize, Serialize};
 
 /// How a share was computed (said on the page's cards).
@@ -73,14 +73,14 @@ pub fn contributions(model: &Model, params: &[f64], test: &Prepared) -> Contribu
     for (j, e) in model.effects().iter().enumerate() {
         let id = e.info().id;
         let share = match e.law() {
-            Law::Device | Law::Additive => {
+            Law::Device(_) | Law::Additive(_) => {
                 let mut f: Vec<f64> = (0..g.len())
                     .map(|i| {
                         let k = Kinematics { t: g.t[i] - t0, x: g.x[i], v: g.v[i], a: g.a[i], f: test.freq };
                         model.effect_force(j, params, &k, &states, i)
                     })
                     .collect();
-                if e.law() == Law::Device && !linked {
+                if e.law().kind() == LawKind::Device && !linked {
                     // Through the lag as force_series does: resolved where ẋ reverses.
                     model.apply_lag_resolved(params, &g.t, &g.v, &mut f, &mut |i, s| {
                         let k = crate::effects::kinematics_between(&g.t, &g.x, &g.v, &g.a, i, s, t0, test.freq);
@@ -89,7 +89,7 @@ pub fn contributions(model: &Model, params: &[f64], test: &Prepared) -> Contribu
                 }
                 Contribution { effect: id.to_string(), share: Share::Alone, force: interior(f) }
             }
-            Law::Link | Law::Lag => {
+            Law::Link(_) | Law::Lag(_) => {
                 let without = model.without(id);
                 let names = model.param_names();
                 let p: Vec<f64> =

@@ -220,7 +220,8 @@ impl DiagnosisBase {
     /// group in library order.
     pub fn stage2_order(&self) -> Vec<Option<usize>> {
         let ids = self.candidates();
-        let is_link = |id: &str| self.model.with(id).effects().iter().any(|e| e.info().id == id && e.law() == crate::effects::Law::Link);
+        let is_link =
+            |id: &str| self.model.with(id).effects().iter().any(|e| e.info().id == id && e.law().kind() == crate::effects::LawKind::Link);
         let (links, rest): (Vec<usize>, Vec<usize>) = (0..ids.len()).partition(|&i| is_link(ids[i]));
         let signature = self.needs_signature().then_some(None);
         links.into_iter().map(Some).chain(signature).chain(rest.into_iter().map(Some)).collect()

@@ -229,7 +229,7 @@ pub(crate) fn solve_from_prior(model: &Model, tests: &[fit::Prepared]) -> fit::S
     let lin = fit::linear_mask(model);
     let mut core = model.clone();
     for e in model.effects() {
-        if e.has_state() || e.law() == crate::effects::Law::Link {
+        if e.law().has_state() || e.law().kind() == crate::effects::LawKind::Link {
             core = core.without(e.info().id);
         }
     }

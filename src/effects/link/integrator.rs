@@ -1,6 +1,6 @@
 //! The link integrator: the device terminal behind a `Link` effect (series stiffness, backlash),
 //! simulated along the measured displacement.
-use super::super::{kinematics_between, Effect, Kinematics, Model, TestInfo, FRICTION_SMOOTHING_SPEED};
+use super::super::{kinematics_between, Kinematics, LinkLaw, Model, TestInfo, FRICTION_SMOOTHING_SPEED};
 use crate::numerics::{max, min};
 
 /// ω·h below which one BDF2 step resolves the link's resonance; backward Euler above.
@@ -20,7 +20,7 @@ struct LinkState {
 }
 
 /// The deflection at which a link carries force `f` (Newton from `e`, steps ≤ 1 mm), ė = 0.
-fn link_deflection(conn: &dyn Effect, cp: &[f64], f: f64, mass: f64, mut e: f64) -> f64 {
+fn link_deflection(conn: &dyn LinkLaw, cp: &[f64], f: f64, mass: f64, mut e: f64) -> f64 {
     for _ in 0..80 {
         let (fc, fe, _) = conn.connection(cp, e, 0.0, mass);
         let de = (f - fc) / max(fe, 1e-3);
@@ -34,7 +34,7 @@ fn link_deflection(conn: &dyn Effect, cp: &[f64], f: f64, mass: f64, mut e: f64)
 
 /// The device terminal y = x − e behind a connection: M·ÿ + G(ẏ) = F_c(e, ė) + km·q, where M
 /// is the inertance (the law's coefficient of ÿ), G the rest of the device law and q the
-/// deflection of the link's Maxwell arm, if any ([`Effect::maxwell_arm`]: q̇ = ė − q/τ).
+/// deflection of the link's Maxwell arm, if any ([`LinkLaw::maxwell_arm`]: q̇ = ė − q/τ).
 /// Written for the deflection e with the actuator's ẋ, ẍ as input (M·ë = M·ẍ + G(ẋ − ė) − F),
 /// so measured displacement noise enters only through the smoothed derivatives, as in the
 /// memoryless model. Variable-step BDF2 or backward Euler (both L-stable, so stiff friction
@@ -49,7 +49,7 @@ pub(in crate::effects) fn simulate_connection(
     m: &Model,
     params: &[f64],
     states: &[Option<Vec<f64>>],
-    conn: &dyn Effect,
+    conn: &dyn LinkLaw,
     cp: &[f64],
     test: &TestInfo,
     t: &[f64],

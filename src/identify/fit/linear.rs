@@ -1,24 +1,25 @@
 //! The parameters the force is linear in: basis columns on the fit grid and bounded linear
 //! least squares for them (variable projection: the LM in [`super::lm`] sees only the rest).
 use super::prepare::{simulate, Prepared};
-use crate::effects::{Kinematics, Law, Model};
+use crate::effects::{Kinematics, Law, LawKind, Model};
 use nalgebra::{DMatrix, DVector};
 use std::collections::HashMap;
 
 /// Which parameters are solved linearly (see module doc).
 pub fn linear_mask(model: &Model) -> Vec<bool> {
     let conn = model.connection().is_some();
-    let read: Vec<&str> = model.effects().iter().flat_map(|e| e.reads().iter().copied()).collect();
+    let read: Vec<&str> = model.effects().iter().flat_map(|e| e.law().reads().iter().copied()).collect();
     let mut mask = Vec::new();
     for e in model.effects() {
-        let lin = e.linear();
+        let law = e.law();
+        let lin = law.linear();
         for (k, spec) in e.info().params.iter().enumerate() {
             let l = lin.get(k).copied().unwrap_or(false)
                 && !read.contains(&spec.name)
-                && match e.law() {
-                    Law::Additive => true,
-                    Law::Device => !conn,
-                    Law::Link | Law::Lag => false,
+                && match law {
+                    Law::Additive(_) => true,
+                    Law::Device(_) => !conn,
+                    Law::Link(_) | Law::Lag(_) => false,
                 };
             mask.push(l);
         }
@@ -118,9 +119,7 @@ impl<'a> Projector<'a> {
             .enumerate()
             .map(|(ei, e)| {
                 let np = e.info().params.len();
-                matches!(e.law(), Law::Device | Law::Additive)
-                    && !e.has_state()
-                    && e.reads().is_empty()
+                e.law().force_law().is_some_and(|d| !d.has_state() && d.reads().is_empty())
                     && (offs[ei]..offs[ei] + np).all(|j| self.lin[j])
             })
             .collect();
@@ -218,7 +217,7 @@ impl<'a> Projector<'a> {
                     let np = e.info().params.len();
                     let mine: Vec<(usize, usize)> =
                         lin_idx.iter().enumerate().filter(|(_, &j)| j >= offs[ei] && j < offs[ei] + np).map(|(ci, &j)| (ci, j)).collect();
-                    let device = e.law() == Law::Device;
+                    let device = e.law().kind() == LawKind::Device;
                     for &(ci, _) in &mine {
                         delayed_col[ci] = device;
                     }
@@ -253,7 +252,7 @@ impl<'a> Projector<'a> {
                     model.apply_lag_resolved(&q, &g.t, &g.v, &mut dr, &mut |i, u| {
                         let k = kin(i, u);
                         (0..model.effects().len())
-                            .filter(|&ei| model.effects()[ei].law() == Law::Device && !own(ei))
+                            .filter(|&ei| model.effects()[ei].law().kind() == LawKind::Device && !own(ei))
                             .map(|ei| model.effect_force(ei, &q, &k, &states, i))
                             .sum()
                     });

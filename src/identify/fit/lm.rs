@@ -3,7 +3,7 @@
 //! the linear ones re-solved at every step ([`super::linear`]).
 use super::linear::{sq, Projector, Seeds};
 use super::prepare::Prepared;
-use crate::effects::Model;
+use crate::effects::{Law, Model};
 use crate::identify::derivatives::solve_spd;
 use nalgebra::{DMatrix, DVector};
 
@@ -186,7 +186,11 @@ fn multi_start(model: &Model, proj: &Projector, theta: &[f64], search: &[usize])
     if !search.is_empty() {
         for (e, &o) in model.effects().iter().zip(model.offsets()) {
             let np = e.info().params.len();
-            for q in e.joint_trials(&best.0[o..o + np]) {
+            let trials = match e.law() {
+                Law::Lag(l) => l.joint_trials(&best.0[o..o + np]),
+                Law::Device(_) | Law::Link(_) | Law::Additive(_) => Vec::new(),
+            };
+            for q in trials {
                 let mut trial = best.0.clone();
                 for (k, v) in q.into_iter().enumerate() {
                     trial[o + k] = v.clamp(specs[o + k].1.lower, specs[o + k].1.upper);
