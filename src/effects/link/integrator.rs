@@ -1,6 +1,6 @@
 //! The link integrator: the device terminal behind a `Link` effect (series stiffness, backlash),
 //! simulated along the measured displacement.
-use super::super::{kinematics_between, Kinematics, LinkLaw, Model, TestInfo, FRICTION_SMOOTHING_SPEED};
+use super::super::{kinematics_between, DevicePlan, Kinematics, LinkLaw, Model, TestInfo, FRICTION_SMOOTHING_SPEED};
 use crate::numerics::{max, min};
 
 /// ω·h below which one BDF2 step resolves the link's resonance; backward Euler above.
@@ -59,116 +59,13 @@ pub(in crate::effects) fn simulate_connection(
     out: &mut [f64],
 ) {
     let n = t.len();
-    // Device force G (inertia left out) at sample i with link deflection e and rate u.
-    let plan = m.device_plan(params, states);
-    let g = |i: usize, tr: f64, xa: f64, va: f64, e: f64, u: f64| {
-        plan.force(&Kinematics { t: tr, x: xa - e, v: va - u, a: 0.0, f: test.freq }, i)
-    };
-    let gs = |i: usize, e: f64, u: f64| g(i, t[i] - t[0], x[i], v[i], e, u);
-    let unit = Kinematics { t: 0.0, x: x[0], v: v[0], a: 1.0, f: test.freq };
-    let mass = (plan.force(&unit, 0) - gs(0, 0.0, 0.0)).max(0.0);
-    let (km, tau) = conn.maxwell_arm(cp).unwrap_or((0.0, f64::INFINITY));
-    let force = |s: &LinkState| conn.connection(cp, s.e, s.u, mass).0 + km * s.q;
+    let li = LinkIntegrator::new(m.device_plan(params, states), conn, cp, test.freq, [t, x, v, a]);
     // Start: device moves with the actuator; the link carries the device force (quasi-static).
-    let e0 = link_deflection(conn, cp, mass * a[0] + gs(0, 0.0, 0.0), mass, 0.0);
-    // The link's stiffness at the test's force level (the largest rigid-drive force, sampled
-    // along the test), Maxwell arm included: the integrator is chosen from it once per test,
-    // not from the current state, so the force is continuous in the parameters.
-    let stride = (n / 256).max(1);
-    let f_level = (0..n).step_by(stride).fold(0.0f64, |f, i| f.max((mass * a[i] + gs(i, 0.0, 0.0)).abs()));
-    let k_link = [f_level, -f_level]
-        .into_iter()
-        .map(|f| conn.connection(cp, link_deflection(conn, cp, f, mass, e0), 0.0, mass).1)
-        .fold(0.0f64, f64::max)
-        + km;
-    let omega = if mass > 0.0 { (k_link / mass).sqrt() } else { f64::INFINITY };
-    // dG/dẏ (ẏ = ẋ − ė, the device's velocity) by a difference, kept from step to step and
-    // taken again only where ẏ has moved by more than a tenth of the friction smoothing speed
-    // and by more than SLOPE_REUSE of itself since: Newton needs a slope, not an exact one (its
-    // bracket guards it), and away from a reversal the law's slope changes slowly with ẏ.
-    let slope = std::cell::Cell::new((f64::NAN, 0.0));
-    // One implicit solve y⁺ = Y0 + β·ẏ⁺ (for e, ė and q) at the actuator kinematics (tr, xa, va,
-    // aa) of sample i, Newton from `guess`.
-    #[allow(clippy::too_many_arguments)]
-    let solve =
-        |e0: f64, u0: f64, q0: f64, beta: f64, guess: f64, span_u: f64, i: usize, tr: f64, xa: f64, va: f64, aa: f64| -> LinkState {
-            // q⁺ = q0 + β·(u⁺ − q⁺/τ), linear in u⁺.
-            let relax = 1.0 / (1.0 + beta / tau);
-            let resid = |un: f64| -> (f64, f64) {
-                let en = e0 + beta * un;
-                let (fc, fe, fed) = conn.connection(cp, en, un, mass);
-                let qn = (q0 + beta * un) * relax;
-                let gw = g(i, tr, xa, va, en, un);
-                let (at, mut gd) = slope.get();
-                let yd = va - un;
-                if !((yd - at).abs() <= max(0.1 * FRICTION_SMOOTHING_SPEED, SLOPE_REUSE * yd.abs())) {
-                    let du = 1e-7 * (1.0 + va.abs() + un.abs());
-                    gd = (gw - g(i, tr, xa, va, en, un + du)) / du;
-                    slope.set((yd, gd));
-                }
-                let fu = beta * fe + fed + km * beta * relax;
-                (mass * (un - u0) - beta * (mass * aa + gw - fc - km * qn), mass + beta * (gd + fu))
-            };
-            let un = solve_monotone(resid, guess, (va.abs() + span_u.abs()) * 2.0 + 1e-3);
-            LinkState { e: e0 + beta * un, u: un, q: (q0 + beta * un) * relax, ud: (un - u0) / beta }
-        };
-    // The kinematics at fraction s of interval i (s = 1: the sample itself).
-    let kin_at = |i: usize, s: f64| -> (f64, f64, f64, f64) {
-        if s >= 1.0 {
-            (t[i] - t[0], x[i], v[i], a[i])
-        } else {
-            let kn = kinematics_between(t, x, v, a, i, s, t[0], test.freq);
-            (kn.t, kn.x, kn.v, kn.a)
-        }
-    };
-    // One step of length h from `cur` (the step before it from `prev`, of length hp; hp = 0:
-    // none) over fractions (s0, s1] of interval i; `sub`: a sub-step of a cut interval.
-    #[allow(clippy::too_many_arguments)]
-    let step = |cur: &LinkState, prev: &LinkState, hp: f64, h: f64, i: usize, s0: f64, s1: f64, sub: bool| -> LinkState {
-        let (tr, xa, va, aa) = kin_at(i, s1);
-        let resolved = omega * h < LINK_RESOLVED;
-        if sub && resolved {
-            // Sub-steps (impacts, the ringing after them): TR-BDF2 (Bank et al. 1985, γ = 2 − √2),
-            // a trapezoidal stage to t + γh, then BDF2 through t, t + γh, t + h. L-stable and
-            // second order like BDF2, with a quarter of its phase error at the same step
-            // (ω·h = 0.146: frequency 0.9991 against 0.9931 of the true one) for two solves: a
-            // Hertz contact ringing at 100 Hz through 60 ms of contact kept BDF2's phase error
-            // (backlash_hertz at the rig's own law: 287 N rms at 5 Hz with 0.25 ms BDF2
-            // sub-steps, 78 N at 0.125 ms, 40 N with TR-BDF2 at 0.25 ms; measured 2026-12-20).
-            const G: f64 = 2.0 - std::f64::consts::SQRT_2;
-            let b1 = 0.5 * G * h;
-            let (tg, xg, vg, ag) = kin_at(i, s0 + G * (s1 - s0));
-            let qd = cur.u - cur.q / tau;
-            let guess = cur.u + b1 * cur.ud;
-            let mid = solve(cur.e + b1 * cur.u, cur.u + b1 * cur.ud, cur.q + b1 * qd, b1, guess, cur.u, i, tg, xg, vg, ag);
-            let ca = 1.0 / (G * (2.0 - G));
-            let cb = (1.0 - G) * (1.0 - G) * ca;
-            let b2 = (1.0 - G) / (2.0 - G) * h;
-            let guess = cur.u + (mid.u - cur.u) / G;
-            let mut out =
-                solve(ca * mid.e - cb * cur.e, ca * mid.u - cb * cur.u, ca * mid.q - cb * cur.q, b2, guess, cur.u, i, tr, xa, va, aa);
-            // ud from the stage's own relation (exact at convergence).
-            out.ud = (out.u - (ca * mid.u - cb * cur.u)) / b2;
-            return out;
-        }
-        // BDF2 (variable step, ratio w = h/hp) where the step resolves the link's resonance,
-        // backward Euler elsewhere (first step, large step changes, stiff links: it damps what
-        // a step cannot resolve instead of ringing): y⁺ = Y0 + β·ẏ⁺ for e, ė and q.
-        let bdf2 = resolved && hp > 0.0 && h <= BDF2_MAX_RATIO * hp;
-        let (c0, c1, beta) = if bdf2 {
-            let w = h / hp;
-            let d = 1.0 + 2.0 * w;
-            ((1.0 + w) * (1.0 + w) / d, w * w / d, h * (1.0 + w) / d)
-        } else {
-            (1.0, 0.0, h)
-        };
-        // Newton from the linear extrapolation of ė (within a step's change of it).
-        let guess = if hp > 0.0 { cur.u + (cur.u - prev.u) * min(h / hp, 1.0) } else { cur.u };
-        solve(c0 * cur.e - c1 * prev.e, c0 * cur.u - c1 * prev.u, c0 * cur.q - c1 * prev.q, beta, guess, cur.u, i, tr, xa, va, aa)
-    };
+    let e0 = link_deflection(conn, cp, li.mass * a[0] + li.gs(0, 0.0, 0.0), li.mass, 0.0);
+    let omega = li.omega(e0);
     let mut cur = LinkState { e: e0, ..Default::default() };
     let (mut prev, mut hp) = (cur, 0.0);
-    out[0] = force(&cur);
+    out[0] = li.force(&cur);
     // Sub-steps: in every interval when simulating (nothing measured: the truth, resolved);
     // when fitting, in the intervals the measured force marks ([`fine_intervals`]), the same
     // for every parameter vector. None where one step already resolves the link.
@@ -187,10 +84,172 @@ pub(in crate::effects) fn simulate_connection(
         let hs = h / k as f64;
         for j in 1..=k {
             let s1 = if j == k { 1.0 } else { j as f64 / k as f64 };
-            let next = step(&cur, &prev, hp, hs, i, (j - 1) as f64 / k as f64, s1, k > 1);
+            let next = li.step(omega, &cur, &prev, hp, hs, i, (j - 1) as f64 / k as f64, s1, k > 1);
             (prev, cur, hp) = (cur, next, hs);
         }
-        out[i] = force(&cur);
+        out[i] = li.force(&cur);
+    }
+}
+
+/// The actuator's kinematics at one instant: time from the test's start, x, ẋ, ẍ.
+type Actuator = (f64, f64, f64, f64);
+
+/// What [`simulate_connection`] integrates along one test: the device law G (inertia left
+/// out) looked up once, the link's law, and the actuator's samples.
+struct LinkIntegrator<'a> {
+    plan: DevicePlan<'a>,
+    conn: &'a dyn LinkLaw,
+    cp: &'a [f64],
+    freq: f64,
+    /// t, x, ẋ, ẍ of the actuator.
+    txva: [&'a [f64]; 4],
+    /// The inertance M, the law's coefficient of ÿ.
+    mass: f64,
+    /// The Maxwell arm (km, τ); (0, ∞) without one.
+    km: f64,
+    tau: f64,
+    /// dG/dẏ (ẏ = ẋ − ė, the device's velocity) by a difference, kept from step to step and
+    /// taken again only where ẏ has moved by more than a tenth of the friction smoothing speed
+    /// and by more than SLOPE_REUSE of itself since: Newton needs a slope, not an exact one (its
+    /// bracket guards it), and away from a reversal the law's slope changes slowly with ẏ.
+    slope: std::cell::Cell<(f64, f64)>,
+}
+
+impl<'a> LinkIntegrator<'a> {
+    fn new(plan: DevicePlan<'a>, conn: &'a dyn LinkLaw, cp: &'a [f64], freq: f64, txva: [&'a [f64]; 4]) -> LinkIntegrator<'a> {
+        let [_, x, v, _] = txva;
+        let (km, tau) = conn.maxwell_arm(cp).unwrap_or((0.0, f64::INFINITY));
+        let mut li = LinkIntegrator { plan, conn, cp, freq, txva, mass: 0.0, km, tau, slope: std::cell::Cell::new((f64::NAN, 0.0)) };
+        let unit = Kinematics { t: 0.0, x: x[0], v: v[0], a: 1.0, f: freq };
+        li.mass = (li.plan.force(&unit, 0) - li.gs(0, 0.0, 0.0)).max(0.0);
+        li
+    }
+
+    /// Device force G (inertia left out) at sample i with link deflection e and rate u.
+    #[allow(clippy::too_many_arguments)]
+    fn g(&self, i: usize, tr: f64, xa: f64, va: f64, e: f64, u: f64) -> f64 {
+        self.plan.force(&Kinematics { t: tr, x: xa - e, v: va - u, a: 0.0, f: self.freq }, i)
+    }
+
+    /// [`LinkIntegrator::g`] at sample i itself.
+    fn gs(&self, i: usize, e: f64, u: f64) -> f64 {
+        let [t, x, v, _] = self.txva;
+        self.g(i, t[i] - t[0], x[i], v[i], e, u)
+    }
+
+    /// The force through the link (and its Maxwell arm).
+    fn force(&self, s: &LinkState) -> f64 {
+        self.conn.connection(self.cp, s.e, s.u, self.mass).0 + self.km * s.q
+    }
+
+    /// The link's resonance with the inertance at the test's force level (the largest
+    /// rigid-drive force, sampled along the test), Maxwell arm included, from the start
+    /// deflection `e0`: the integrator is chosen from it once per test, not from the current
+    /// state, so the force is continuous in the parameters.
+    fn omega(&self, e0: f64) -> f64 {
+        let [_, _, _, a] = self.txva;
+        let (conn, cp, mass) = (self.conn, self.cp, self.mass);
+        let n = a.len();
+        let stride = (n / 256).max(1);
+        let f_level = (0..n).step_by(stride).fold(0.0f64, |f, i| f.max((mass * a[i] + self.gs(i, 0.0, 0.0)).abs()));
+        let k_link = [f_level, -f_level]
+            .into_iter()
+            .map(|f| conn.connection(cp, link_deflection(conn, cp, f, mass, e0), 0.0, mass).1)
+            .fold(0.0f64, f64::max)
+            + self.km;
+        if mass > 0.0 {
+            (k_link / mass).sqrt()
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// One implicit solve y⁺ = Y0 + β·ẏ⁺ (for e, ė and q, Y0 = (e0, u0, q0)) at the actuator
+    /// kinematics `ak` of sample i, Newton from `guess`.
+    #[allow(clippy::too_many_arguments)]
+    fn solve(&self, e0: f64, u0: f64, q0: f64, beta: f64, guess: f64, span_u: f64, i: usize, ak: Actuator) -> LinkState {
+        let (tr, xa, va, aa) = ak;
+        let (conn, cp, mass, km) = (self.conn, self.cp, self.mass, self.km);
+        // q⁺ = q0 + β·(u⁺ − q⁺/τ), linear in u⁺.
+        let relax = 1.0 / (1.0 + beta / self.tau);
+        let resid = |un: f64| -> (f64, f64) {
+            let en = e0 + beta * un;
+            let (fc, fe, fed) = conn.connection(cp, en, un, mass);
+            let qn = (q0 + beta * un) * relax;
+            let gw = self.g(i, tr, xa, va, en, un);
+            let (at, mut gd) = self.slope.get();
+            let yd = va - un;
+            if !((yd - at).abs() <= max(0.1 * FRICTION_SMOOTHING_SPEED, SLOPE_REUSE * yd.abs())) {
+                let du = 1e-7 * (1.0 + va.abs() + un.abs());
+                gd = (gw - self.g(i, tr, xa, va, en, un + du)) / du;
+                self.slope.set((yd, gd));
+            }
+            let fu = beta * fe + fed + km * beta * relax;
+            (mass * (un - u0) - beta * (mass * aa + gw - fc - km * qn), mass + beta * (gd + fu))
+        };
+        let un = solve_monotone(resid, guess, (va.abs() + span_u.abs()) * 2.0 + 1e-3);
+        LinkState { e: e0 + beta * un, u: un, q: (q0 + beta * un) * relax, ud: (un - u0) / beta }
+    }
+
+    /// The kinematics at fraction s of interval i (s = 1: the sample itself).
+    fn kin_at(&self, i: usize, s: f64) -> Actuator {
+        let [t, x, v, a] = self.txva;
+        if s >= 1.0 {
+            (t[i] - t[0], x[i], v[i], a[i])
+        } else {
+            let kn = kinematics_between(t, x, v, a, i, s, t[0], self.freq);
+            (kn.t, kn.x, kn.v, kn.a)
+        }
+    }
+
+    /// One step of length h from `cur` (the step before it from `prev`, of length hp; hp = 0:
+    /// none) over fractions (s0, s1] of interval i; `sub`: a sub-step of a cut interval.
+    #[allow(clippy::too_many_arguments)]
+    fn step(&self, omega: f64, cur: &LinkState, prev: &LinkState, hp: f64, h: f64, i: usize, s0: f64, s1: f64, sub: bool) -> LinkState {
+        let resolved = omega * h < LINK_RESOLVED;
+        if sub && resolved {
+            return self.tr_bdf2(cur, h, i, s0, s1);
+        }
+        // BDF2 (variable step, ratio w = h/hp) where the step resolves the link's resonance,
+        // backward Euler elsewhere (first step, large step changes, stiff links: it damps what
+        // a step cannot resolve instead of ringing): y⁺ = Y0 + β·ẏ⁺ for e, ė and q.
+        let bdf2 = resolved && hp > 0.0 && h <= BDF2_MAX_RATIO * hp;
+        let (c0, c1, beta) = if bdf2 {
+            let w = h / hp;
+            let d = 1.0 + 2.0 * w;
+            ((1.0 + w) * (1.0 + w) / d, w * w / d, h * (1.0 + w) / d)
+        } else {
+            (1.0, 0.0, h)
+        };
+        // Newton from the linear extrapolation of ė (within a step's change of it).
+        let guess = if hp > 0.0 { cur.u + (cur.u - prev.u) * min(h / hp, 1.0) } else { cur.u };
+        let (e0, u0, q0) = (c0 * cur.e - c1 * prev.e, c0 * cur.u - c1 * prev.u, c0 * cur.q - c1 * prev.q);
+        self.solve(e0, u0, q0, beta, guess, cur.u, i, self.kin_at(i, s1))
+    }
+
+    /// A sub-step (impacts, the ringing after them): TR-BDF2 (Bank et al. 1985, γ = 2 − √2), a
+    /// trapezoidal stage to t + γh, then BDF2 through t, t + γh, t + h. L-stable and second
+    /// order like BDF2, with a quarter of its phase error at the same step (ω·h = 0.146:
+    /// frequency 0.9991 against 0.9931 of the true one) for two solves: a Hertz contact ringing
+    /// at 100 Hz through 60 ms of contact kept BDF2's phase error (backlash_hertz at the rig's
+    /// own law: 287 N rms at 5 Hz with 0.25 ms BDF2 sub-steps, 78 N at 0.125 ms, 40 N with
+    /// TR-BDF2 at 0.25 ms; measured 2026-12-20).
+    fn tr_bdf2(&self, cur: &LinkState, h: f64, i: usize, s0: f64, s1: f64) -> LinkState {
+        const G: f64 = 2.0 - std::f64::consts::SQRT_2;
+        let end = self.kin_at(i, s1);
+        let b1 = 0.5 * G * h;
+        let stage = self.kin_at(i, s0 + G * (s1 - s0));
+        let qd = cur.u - cur.q / self.tau;
+        let guess = cur.u + b1 * cur.ud;
+        let mid = self.solve(cur.e + b1 * cur.u, cur.u + b1 * cur.ud, cur.q + b1 * qd, b1, guess, cur.u, i, stage);
+        let ca = 1.0 / (G * (2.0 - G));
+        let cb = (1.0 - G) * (1.0 - G) * ca;
+        let b2 = (1.0 - G) / (2.0 - G) * h;
+        let guess = cur.u + (mid.u - cur.u) / G;
+        let mut out = self.solve(ca * mid.e - cb * cur.e, ca * mid.u - cb * cur.u, ca * mid.q - cb * cur.q, b2, guess, cur.u, i, end);
+        // ud from the stage's own relation (exact at convergence).
+        out.ud = (out.u - (ca * mid.u - cb * cur.u)) / b2;
+        out
     }
 }
 

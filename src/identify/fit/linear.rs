@@ -188,87 +188,113 @@ impl<'a> Projector<'a> {
         if let Some(b) = self.seeds.and_then(|sd| sd.blocks.get(&(self.tests[ti].index, key(q)))) {
             return b.clone();
         }
+        if self.model.connection().is_some() {
+            self.link_block(ti, q)
+        } else {
+            self.device_block(ti, q)
+        }
+    }
+
+    /// [`Projector::block`] of a model with a link: the simulated force, and constant columns
+    /// (only additive measurement parameters are linear here).
+    fn link_block(&self, ti: usize, q: &[f64]) -> (Vec<f64>, Vec<Vec<f64>>) {
+        let (model, lin_idx) = (self.model, &self.lin_idx);
+        let offs = model.offsets();
+        let s = self.tests[ti];
+        let n = s.fit.len();
+        let mut r = vec![0.0; n];
+        let mut c = vec![vec![0.0; n]; lin_idx.len()];
+        simulate(model, q, s, false, &mut r);
+        for (ci, &j) in lin_idx.iter().enumerate() {
+            let mut e = q.to_vec();
+            e[j] = 1.0;
+            let k = Kinematics::default();
+            let (ei, _) = offs.iter().enumerate().rev().find(|(_, &o)| o <= j).unwrap();
+            let val = model.effect_force(ei, &e, &k, &vec![None; model.effects().len()], 0);
+            c[ci].iter_mut().for_each(|v| *v = val);
+        }
+        (r, c)
+    }
+
+    /// [`Projector::block`] of a model without a link: effect by effect, each linear
+    /// parameter's column its effect's law at coefficient 1 (or the column fixed for the test),
+    /// the rest summed; the device part lagged with the columns of the device laws.
+    fn device_block(&self, ti: usize, q: &[f64]) -> (Vec<f64>, Vec<Vec<f64>>) {
         let (model, lin_idx) = (self.model, &self.lin_idx);
         let mut q = q.to_vec();
-        let offs = model.offsets().to_vec();
-        let conn = model.connection().is_some();
-        {
-            let s = self.tests[ti];
-            let g = &s.fit;
-            let n = g.len();
-            let mut r = vec![0.0; n];
-            let mut c = vec![vec![0.0; n]; lin_idx.len()];
-            if conn {
-                simulate(model, &q, s, false, &mut r);
-                for (ci, &j) in lin_idx.iter().enumerate() {
-                    // Only additive measurement parameters are linear here.
-                    let mut e = q.clone();
-                    e[j] = 1.0;
-                    let k = Kinematics::default();
-                    let (ei, _) = offs.iter().enumerate().rev().find(|(_, &o)| o <= j).unwrap();
-                    let val = model.effect_force(ei, &e, &k, &vec![None; model.effects().len()], 0);
-                    c[ci].iter_mut().for_each(|v| *v = val);
-                }
-            } else {
-                let states = model.states(&q, &s.info(), &g.t, &g.v);
-                let mut dr = vec![0.0; n]; // device part without linear parameters (delayed)
-                let mut delayed_col = vec![false; lin_idx.len()];
-                for (ei, e) in model.effects().iter().enumerate() {
-                    let np = e.info().params.len();
-                    let mine: Vec<(usize, usize)> =
-                        lin_idx.iter().enumerate().filter(|(_, &j)| j >= offs[ei] && j < offs[ei] + np).map(|(ci, &j)| (ci, j)).collect();
-                    let device = e.law().kind() == LawKind::Device;
-                    for &(ci, _) in &mine {
-                        delayed_col[ci] = device;
-                    }
-                    if !mine.is_empty() && mine.iter().all(|&(ci, _)| self.fixed_cols[ti][ci].is_some()) {
-                        for &(ci, _) in &mine {
-                            c[ci].copy_from_slice(self.fixed_cols[ti][ci].as_ref().expect("checked"));
-                        }
-                        continue;
-                    }
-                    for i in 0..n {
-                        let k = Kinematics { t: g.t[i] - g.t[0], x: g.x[i], v: g.v[i], a: g.a[i], f: s.freq };
-                        if mine.is_empty() {
-                            let f = model.effect_force(ei, &q, &k, &states, i);
-                            if device {
-                                dr[i] += f;
-                            } else {
-                                r[i] += f;
-                            }
-                        } else {
-                            for &(ci, j) in &mine {
-                                q[j] = 1.0;
-                                c[ci][i] = model.effect_force(ei, &q, &k, &states, i);
-                                q[j] = 0.0;
-                            }
-                        }
-                    }
-                }
-                if model.delay(&q) != 0.0 || model.lowpass(&q) > 0.0 {
-                    // Between samples where ẋ reverses, each column's own law (as force_series does).
-                    let kin = |i: usize, u: f64| crate::effects::kinematics_between(&g.t, &g.x, &g.v, &g.a, i, u, g.t[0], s.freq);
-                    let own = |ei: usize| lin_idx.iter().any(|&j| j >= offs[ei] && j < offs[ei] + model.effects()[ei].info().params.len());
-                    model.apply_lag_resolved(&q, &g.t, &g.v, &mut dr, &mut |i, u| {
-                        let k = kin(i, u);
-                        (0..model.effects().len())
-                            .filter(|&ei| model.effects()[ei].law().kind() == LawKind::Device && !own(ei))
-                            .map(|ei| model.effect_force(ei, &q, &k, &states, i))
-                            .sum()
-                    });
-                    for (ci, col) in c.iter_mut().enumerate() {
-                        if delayed_col[ci] {
-                            let j = lin_idx[ci];
-                            let (ei, _) = offs.iter().enumerate().rev().find(|(_, &o)| o <= j).unwrap();
-                            let mut qj = q.clone();
-                            qj[j] = 1.0;
-                            model.apply_lag_resolved(&q, &g.t, &g.v, col, &mut |i, u| model.effect_force(ei, &qj, &kin(i, u), &states, i));
-                        }
-                    }
-                }
-                r.iter_mut().zip(&dr).for_each(|(a, b)| *a += b);
+        let offs = model.offsets();
+        let s = self.tests[ti];
+        let g = &s.fit;
+        let n = g.len();
+        let mut r = vec![0.0; n];
+        let mut c = vec![vec![0.0; n]; lin_idx.len()];
+        let states = model.states(&q, &s.info(), &g.t, &g.v);
+        let mut dr = vec![0.0; n]; // device part without linear parameters (delayed)
+        let mut delayed_col = vec![false; lin_idx.len()];
+        for (ei, e) in model.effects().iter().enumerate() {
+            let np = e.info().params.len();
+            let mine: Vec<(usize, usize)> =
+                lin_idx.iter().enumerate().filter(|(_, &j)| j >= offs[ei] && j < offs[ei] + np).map(|(ci, &j)| (ci, j)).collect();
+            let device = e.law().kind() == LawKind::Device;
+            for &(ci, _) in &mine {
+                delayed_col[ci] = device;
             }
-            (r, c)
+            if !mine.is_empty() && mine.iter().all(|&(ci, _)| self.fixed_cols[ti][ci].is_some()) {
+                for &(ci, _) in &mine {
+                    c[ci].copy_from_slice(self.fixed_cols[ti][ci].as_ref().expect("checked"));
+                }
+                continue;
+            }
+            for i in 0..n {
+                let k = Kinematics { t: g.t[i] - g.t[0], x: g.x[i], v: g.v[i], a: g.a[i], f: s.freq };
+                if mine.is_empty() {
+                    let f = model.effect_force(ei, &q, &k, &states, i);
+                    if device {
+                        dr[i] += f;
+                    } else {
+                        r[i] += f;
+                    }
+                } else {
+                    for &(ci, j) in &mine {
+                        q[j] = 1.0;
+                        c[ci][i] = model.effect_force(ei, &q, &k, &states, i);
+                        q[j] = 0.0;
+                    }
+                }
+            }
+        }
+        if model.delay(&q) != 0.0 || model.lowpass(&q) > 0.0 {
+            self.lag_block(ti, &q, &states, &mut dr, &mut c, &delayed_col);
+        }
+        r.iter_mut().zip(&dr).for_each(|(a, b)| *a += b);
+        (r, c)
+    }
+
+    /// The force channel's lag on the device part `dr` and on the device laws' columns (those
+    /// `delayed_col` marks), resolved between samples where ẋ reverses, each with its own law
+    /// (as `Model::force_series` does).
+    fn lag_block(&self, ti: usize, q: &[f64], states: &[Option<Vec<f64>>], dr: &mut [f64], c: &mut [Vec<f64>], delayed_col: &[bool]) {
+        let (model, lin_idx) = (self.model, &self.lin_idx);
+        let offs = model.offsets();
+        let s = self.tests[ti];
+        let g = &s.fit;
+        let kin = |i: usize, u: f64| crate::effects::kinematics_between(&g.t, &g.x, &g.v, &g.a, i, u, g.t[0], s.freq);
+        let own = |ei: usize| lin_idx.iter().any(|&j| j >= offs[ei] && j < offs[ei] + model.effects()[ei].info().params.len());
+        model.apply_lag_resolved(q, &g.t, &g.v, dr, &mut |i, u| {
+            let k = kin(i, u);
+            (0..model.effects().len())
+                .filter(|&ei| model.effects()[ei].law().kind() == LawKind::Device && !own(ei))
+                .map(|ei| model.effect_force(ei, q, &k, states, i))
+                .sum()
+        });
+        for (ci, col) in c.iter_mut().enumerate() {
+            if delayed_col[ci] {
+                let j = lin_idx[ci];
+                let (ei, _) = offs.iter().enumerate().rev().find(|(_, &o)| o <= j).unwrap();
+                let mut qj = q.to_vec();
+                qj[j] = 1.0;
+                model.apply_lag_resolved(q, &g.t, &g.v, col, &mut |i, u| model.effect_force(ei, &qj, &kin(i, u), states, i));
+            }
         }
     }
 
