@@ -59,6 +59,22 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     }
 }
 
+/// The first argument at which [`sin_cos`] is not std's `sin` and `cos` (bit for bit on a grid
+/// of −1000 to 1000 by 0.0137, the bench's 2π·f·t; equal at signed zero, tiny and huge
+/// arguments, Payne–Hanek reduction), None when there is none: the check the native and the
+/// wasm tests both run.
+pub fn sin_cos_mismatch() -> Option<f64> {
+    let mut x = -1e3;
+    while x < 1e3 {
+        let (s, c) = sin_cos(x);
+        if (s.to_bits(), c.to_bits()) != (x.sin().to_bits(), x.cos().to_bits()) {
+            return Some(x);
+        }
+        x += 0.0137;
+    }
+    [0.0, -0.0, 1e-300, 1e9, 1e22, -3.5e300].into_iter().find(|&x| sin_cos(x) != (x.sin(), x.cos()))
+}
+
 /// Whether samples `t` lie on one uniform grid (each within 1e-9 of a step of where the grid
 /// puts it): then [`phasors`] may rotate instead of calling sin/cos per sample.
 pub fn is_uniform(t: &[f64]) -> bool {
@@ -168,16 +184,7 @@ mod tests {
 
     #[test]
     fn sin_cos_is_sin_and_cos_bit_for_bit() {
-        // Small, medium (the bench's 2π·f·t) and huge arguments (Payne–Hanek reduction).
-        let mut x = -1e3;
-        while x < 1e3 {
-            let (s, c) = sin_cos(x);
-            assert_eq!((s.to_bits(), c.to_bits()), (x.sin().to_bits(), x.cos().to_bits()), "x = {x}");
-            x += 0.0137;
-        }
-        for x in [0.0, -0.0, 1e-300, 1e9, 1e22, -3.5e300] {
-            assert_eq!(sin_cos(x), (x.sin(), x.cos()));
-        }
+        assert_eq!(sin_cos_mismatch(), None);
         assert!(sin_cos(f64::NAN).0.is_nan() && sin_cos(f64::INFINITY).1.is_nan());
     }
 

@@ -8,7 +8,7 @@ use inerter_lab::web::protocol::{Request, Response, WorkerState};
 fn handle(req: Request, progress: &mut dyn FnMut(f64, &str)) -> Response {
     inerter_lab::web::protocol::handle(&mut WorkerState::default(), req, progress)
 }
-use inerter_lab::numerics::{sin_cos, tanh, TANH_SATURATION};
+use inerter_lab::numerics::{sin_cos_mismatch, tanh, TANH_SATURATION};
 use wasm_bindgen_test::*;
 
 #[wasm_bindgen_test]
@@ -125,15 +125,7 @@ fn diagnosis_spread_over_the_pool_equals_the_single_thread_one() {
 
 #[wasm_bindgen_test]
 fn sin_cos_is_std_sin_and_cos_bit_for_bit_in_wasm() {
-    let mut x = -1e3;
-    while x < 1e3 {
-        let (s, c) = sin_cos(x);
-        assert_eq!((s.to_bits(), c.to_bits()), (x.sin().to_bits(), x.cos().to_bits()), "x = {x}");
-        x += 0.0137;
-    }
-    for x in [0.0, -0.0, 1e-300, 1e9, 1e22, -3.5e300] {
-        assert_eq!(sin_cos(x), (x.sin(), x.cos()));
-    }
+    assert_eq!(sin_cos_mismatch(), None);
 }
 
 #[wasm_bindgen_test]
