@@ -38,8 +38,9 @@ impl Effect for QuadraticAsPrinted {
     fn info(&self) -> &EffectInfo {
         &INFO
     }
+    /// C1 of eq. 13, as `quadratic` (the same parameter).
     fn prior(&self, ch: &Channel) -> Vec<f64> {
-        vec![ch.derived.c1]
+        super::quadratic::Quadratic.prior(ch)
     }
     fn law(&self) -> Law<'_> {
         Law::Device(self)
