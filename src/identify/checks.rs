@@ -192,3 +192,146 @@ fn independence(tests: &[Prepared], res: &[Vec<f64>], floor: &NoiseFloor, n_eff:
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::test_support::{floor_of, gauss, residual, sine_tests};
+    use super::*;
+
+    #[test]
+    fn acf_by_hand() {
+        // 1, −1, 1, −1: mean 0, c0 = 4, lag 1: 3·(−1)/4, lag 2: 2/4.
+        assert_eq!(acf(&[1.0, -1.0, 1.0, -1.0], 2), vec![-0.75, 0.5]);
+        // Fewer than lags + 2 samples: no estimate.
+        assert_eq!(acf(&[1.0, -1.0, 1.0], 2), vec![0.0, 0.0]);
+        // Mean removed: 0, 2, 0, 2 is the same sequence shifted.
+        assert_eq!(acf(&[0.0, 2.0, 0.0, 2.0], 2), vec![-0.75, 0.5]);
+    }
+
+    /// u at the centre of each of the 24 bins, `c` times, plus −1 once and +1 twice (so the
+    /// outer bins hold c + 1 and c + 2: the odd/even sums take the smaller count of a pair).
+    fn bins_u(c: usize) -> Vec<f64> {
+        let mut u: Vec<f64> = (0..BINS).flat_map(|b| std::iter::repeat_n((b as f64 + 0.5) / 12.0 - 1.0, c)).collect();
+        u.extend([-1.0, 1.0, 1.0]);
+        u
+    }
+
+    #[test]
+    fn binned_step_and_constant_by_hand() {
+        let (c, r) = (10, 2.0);
+        let u = bins_u(c);
+        let n = u.len() as f64;
+        // z = sign(u): every bin mean ±1, explained = n, chance = 24·r; pairs differ by 2.
+        let sign: Vec<f64> = u.iter().map(|u| u.signum()).collect();
+        let odd = 2.0 * (c + 1) as f64 + 11.0 * 2.0 * c as f64;
+        assert_eq!(binned(&u, &sign, r), ((n - 24.0 * r) / n, odd, 0.0));
+        // z = 1: the same energy, even.
+        let one = vec![1.0; u.len()];
+        assert_eq!(binned(&u, &one, r), ((n - 24.0 * r) / n, 0.0, odd));
+        // Chance larger than what the means explain: no share.
+        assert_eq!(binned(&u, &sign, n).0, 0.0);
+        // Nothing to bin on.
+        assert_eq!(binned(&vec![0.0; u.len()], &sign, r), (0.0, 0.0, 0.0));
+        assert_eq!(binned(&u, &[], r), (0.0, 0.0, 0.0));
+    }
+
+    #[test]
+    fn parity_needs_three_times_the_other() {
+        assert_eq!(parity(3.0, 1.0), "odd");
+        assert_eq!(parity(2.9, 1.0), "mixed");
+        assert_eq!(parity(1.0, 3.0), "even");
+        assert_eq!(parity(1.0, 2.9), "mixed");
+        assert_eq!(parity(0.0, 0.0), "odd");
+    }
+
+    #[test]
+    fn per_test_share_counts_what_differs_between_tests() {
+        let tests = sine_tests(&[("a.csv", 2.0, 2.0), ("b.csv", 2.0, 2.0)]);
+        let col = |_: usize, i: usize| ((i % 7) as f64) - 3.0;
+        let share = |gain: [f64; 2]| per_test_share(&residual(&tests, |k, i| gain[k] * col(k, i)), col, &tests);
+        // Opposite coefficients: all of it differs; the same coefficient: none (the model takes it).
+        assert!((share([1.0, -1.0]) - 1.0).abs() < 1e-12);
+        assert!(share([1.0, 1.0]).abs() < 1e-12);
+        // 2 and 0: per test explains 4·cc, common (2cc)²/2cc = 2cc, of 4·cc in all.
+        assert!((share([2.0, 0.0]) - 0.5).abs() < 1e-12);
+        // Unused samples do not count, whatever the residual holds there.
+        let mut res = residual(&tests, |k, i| [1.0, 1.0][k] * col(k, i));
+        let mut t2 = tests.clone();
+        t2[0].full.w[5] = 0.0;
+        res[0][5] = 1e6;
+        assert!(per_test_share(&res, col, &t2) < 1e-9);
+        // No column: nothing explained.
+        assert_eq!(per_test_share(&res, |_, _| 0.0, &tests), 0.0);
+    }
+
+    /// The whiteness statistic written out from its definition (per test: |ρ_r − ρ_d| over
+    /// 3.5 sd, sd² = B/n_r + B/n_d, B = 1 + 2Σρ_d²; the largest over tests and lags).
+    fn whiteness_by_definition(res: &[Vec<f64>], diffs: &[Vec<f64>]) -> f64 {
+        let mut worst = 0.0f64;
+        for (r, d) in res.iter().zip(diffs) {
+            let (ar, ad) = (acf(r, ACF_LAGS), acf(d, ACF_LAGS));
+            let b = 1.0 + 2.0 * ad.iter().map(|p| p * p).sum::<f64>();
+            let sd = (b / r.len() as f64 + b / d.len() as f64).sqrt();
+            worst = ar.iter().zip(&ad).fold(worst, |w, (x, y)| w.max((x - y).abs() / (WHITENESS_SD * sd)));
+        }
+        worst
+    }
+
+    #[test]
+    fn whiteness_against_the_noise_colour() {
+        let tests = sine_tests(&[("a.csv", 2.0, 2.0), ("b.csv", 3.0, 2.0)]);
+        let white: Vec<Vec<f64>> = tests.iter().enumerate().map(|(k, s)| gauss(s.full.len(), 1.0, 10 + k as u64)).collect();
+        let diffs: Vec<Vec<f64>> = tests.iter().enumerate().map(|(k, s)| gauss(s.full.len() / 2, 1.0, 20 + k as u64)).collect();
+        // Residual coloured (AR(1), 0.9) in the second test only.
+        let mut coloured = white.clone();
+        for i in 1..coloured[1].len() {
+            coloured[1][i] += 0.9 * coloured[1][i - 1];
+        }
+        let some: Vec<Option<Vec<f64>>> = diffs.iter().cloned().map(Some).collect();
+        let used = |r: &Vec<Vec<f64>>| -> Vec<Vec<f64>> {
+            r.iter().zip(&tests).map(|(r, s)| r.iter().zip(&s.full.w).filter(|(_, w)| **w > 0.0).map(|(v, _)| *v).collect()).collect()
+        };
+        let w = whiteness(&tests, &white, &some).unwrap();
+        assert!(w.pass && w.statistic <= 1.0, "{w:?}");
+        assert!((w.statistic - whiteness_by_definition(&used(&white), &diffs)).abs() < 1e-12);
+        let c = whiteness(&tests, &coloured, &some).unwrap();
+        assert!(!c.pass && c.statistic > 3.0, "{c:?}");
+        assert!((c.statistic - whiteness_by_definition(&used(&coloured), &diffs)).abs() < 1e-12);
+        assert!(c.what.contains("lag 1, b.csv"), "{}", c.what);
+        assert_eq!((c.name.as_str(), c.limit), ("whiteness", 1.0));
+        // Without cycle differences there is nothing to compare with.
+        assert!(whiteness(&tests, &coloured, &[None, None]).is_none());
+    }
+
+    #[test]
+    fn independence_finds_a_residual_that_follows_x() {
+        let tests = sine_tests(&[("a.csv", 2.0, 2.0), ("b.csv", 3.0, 2.0)]);
+        let floor = floor_of(&tests, 1.0);
+        let noise: Vec<Vec<f64>> = tests.iter().enumerate().map(|(k, s)| gauss(s.full.len(), 1.0, 30 + k as u64)).collect();
+        let n_eff = tests.iter().map(|s| s.full.len() as f64).sum::<f64>();
+        let quiet = independence(&tests, &noise, &floor, n_eff);
+        let names: Vec<&str> = quiet.iter().map(|c| c.name.as_str()).collect();
+        assert_eq!(names, ["independent of x", "independent of v", "independent of a"]);
+        assert!(quiet.iter().all(|c| c.pass && c.statistic < 0.05), "{quiet:?}");
+        assert!(quiet[1].what.contains("on ẋ") && quiet[2].what.contains("on ẍ"), "{}", quiet[1].what);
+        // Add a cubic in x of about one noise sd: x (and ẍ, which is −ω²x on a sine) fail.
+        let res: Vec<Vec<f64>> =
+            noise.iter().zip(&tests).map(|(r, s)| r.iter().zip(&s.full.x).map(|(r, x)| r + 2.0 * (x / 0.01).powi(3)).collect()).collect();
+        let loud = independence(&tests, &res, &floor, n_eff);
+        assert!(!loud[0].pass && loud[0].statistic > 0.5, "{loud:?}");
+        // Its statistic is the binned share in noise-variance units.
+        let (u, z) = pooled(&tests, &res, &floor);
+        let total = z.iter().map(|v| v * v).sum::<f64>() / z.len() as f64;
+        let ratio = (z.len() as f64 / n_eff).max(1.0);
+        assert!((loud[0].statistic - binned(&u[0], &z, ratio).0 * total).abs() < 1e-12);
+        // Fewer independent samples: chance explains more, the share falls.
+        let fewer = independence(&tests, &res, &floor, n_eff / 50.0);
+        assert!(fewer[0].statistic < loud[0].statistic);
+        // The whole list: the level, whiteness (when there are cycle differences), x, ẋ, ẍ.
+        let all = checks(&tests, &res, &floor, &[None, None], 0.011, n_eff);
+        let names: Vec<&str> = all.iter().map(|c| c.name.as_str()).collect();
+        assert_eq!(names, ["level", "independent of x", "independent of v", "independent of a"]);
+        let diffs = vec![Some(gauss(900, 1.0, 1)), Some(gauss(900, 1.0, 2))];
+        assert_eq!(checks(&tests, &res, &floor, &diffs, 0.011, n_eff)[1].name, "whiteness");
+    }
+}

@@ -47,6 +47,8 @@ pub mod samples;
 pub mod session;
 pub mod signature;
 pub mod sparse;
+#[cfg(test)]
+mod test_support;
 pub mod verdict;
 
 pub use diagnose::{assemble, diagnose, diagnose_checked, Candidate, Diagnosis, DiagnosisBase, Status, Suggestion};

@@ -183,3 +183,114 @@ pub fn noise_floor(tests: &[Prepared], res: &[Vec<f64>], highpass: &[f64]) -> (N
     };
     (NoiseFloor { nrmse, cycles, highpass, tests: per_test, note }, diffs)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::test_support::{gauss, residual, sine_tests};
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn median_and_cubic_weights() {
+        assert_eq!(median(vec![3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(vec![4.0, 1.0, 3.0, 2.0]), 3.0);
+        assert!(median(vec![]).is_nan());
+        assert_eq!(lagrange4(0.0), [0.0, 1.0, 0.0, 0.0]);
+        // Exact on a cubic through the nodes −1, 0, 1, 2.
+        for u in [0.3, 0.5, 0.9] {
+            let w = lagrange4(u);
+            let p = |q: f64| q * q * q - 2.0 * q + 1.0;
+            let at: f64 = (0..4).map(|q| w[q] * p(q as f64 - 1.0)).sum();
+            assert!((at - p(u)).abs() < 1e-12, "{u}: {at}");
+        }
+    }
+
+    /// A residual that repeats every period (amplitude 5 N) plus white noise of 0.5 N.
+    fn periodic_plus_noise(s: &Prepared, seed: u64) -> Vec<f64> {
+        let e = gauss(s.full.len(), 0.5, seed);
+        (0..s.full.len()).map(|i| 5.0 * (2.0 * PI * s.freq * s.full.t[i]).sin().powi(3) + e[i]).collect()
+    }
+
+    #[test]
+    fn cycle_differences_hold_the_noise_only() {
+        // 3 Hz at 1 kHz: 3 periods are 1000 samples exactly.
+        let tests = sine_tests(&[("a.csv", 3.0, 3.0), ("b.csv", 2.3, 3.0)]);
+        let (sigma, nearest, k, u) = cycle_differences(&tests[0], &periodic_plus_noise(&tests[0], 1)).unwrap();
+        assert!(k == 3 && u < 1e-6, "{k} {u}"); // the estimated frequency is 3 Hz within 1e-8
+        assert!((sigma - 0.5).abs() < 0.03, "{sigma}");
+        let sd = (nearest.iter().map(|d| d * d).sum::<f64>() / nearest.len() as f64).sqrt();
+        assert!((sd - 0.5).abs() < 0.03, "{sd}");
+        // 2.3 Hz: 5 periods are 2173.9 samples, the later value interpolated.
+        let per = tests[1].rate / tests[1].freq;
+        let (sigma, nearest, k, u) = cycle_differences(&tests[1], &periodic_plus_noise(&tests[1], 2)).unwrap();
+        assert_eq!(k, 5);
+        assert!((u - (5.0 * per).fract()).abs() < 1e-9 && u > 0.5, "{u}");
+        assert!((sigma - 0.5).abs() < 0.03, "{sigma}");
+        let sd = (nearest.iter().map(|d| d * d).sum::<f64>() / nearest.len() as f64).sqrt();
+        assert!((sd - 0.5).abs() < 0.05, "{sd}");
+    }
+
+    #[test]
+    fn no_cycle_differences_without_two_cycles_or_samples() {
+        let short = sine_tests(&[("a.csv", 1.0, 1.5)]);
+        assert!(cycle_differences(&short[0], &periodic_plus_noise(&short[0], 3)).is_none());
+        let mut fast = sine_tests(&[("a.csv", 3.0, 3.0)]).remove(0);
+        let r = periodic_plus_noise(&fast, 4);
+        fast.freq = 300.0; // 3.3 samples a period
+        assert!(cycle_differences(&fast, &r).is_none());
+        let mut sparse = sine_tests(&[("a.csv", 3.0, 3.0)]).remove(0);
+        let r = periodic_plus_noise(&sparse, 5);
+        sparse.full.w.iter_mut().skip(1019).for_each(|w| *w = 0.0);
+        assert!(cycle_differences(&sparse, &r).is_none());
+    }
+
+    #[test]
+    fn residuals_and_used_samples() {
+        let mut tests = sine_tests(&[("a.csv", 3.0, 1.0)]);
+        tests[0].full.w[3] = 0.0;
+        let force = vec![tests[0].full.f.iter().map(|f| f - 1.0).collect::<Vec<f64>>()];
+        let r = &residuals(&tests, &force)[0];
+        assert_eq!((r[3], r[4]), (0.0, if tests[0].full.w[4] > 0.0 { 1.0 } else { 0.0 }));
+        assert_eq!(used(&tests[0]), tests[0].full.w.iter().map(|w| w * w).sum::<f64>());
+        tests[0].full.w.iter_mut().for_each(|w| *w = 0.0);
+        assert_eq!(used(&tests[0]), 1.0);
+        let t = TestNoise { file: "a".into(), sigma_cycles: Some(2.0), sigma_highpass: 1.0, periods: 1, offset: 0.0 };
+        assert_eq!(t.sigma(), 1.0);
+        assert_eq!(TestNoise { sigma_cycles: Some(0.5), ..t.clone() }.sigma(), 0.5);
+        assert_eq!(TestNoise { sigma_cycles: None, ..t }.sigma(), 1.0);
+    }
+
+    #[test]
+    fn the_floor_takes_the_smaller_estimate_and_says_how_they_compare() {
+        let tests = sine_tests(&[("a.csv", 3.0, 3.0), ("b.csv", 2.0, 3.0)]);
+        let res = residual(&tests, |k, i| periodic_plus_noise(&tests[k], 6 + k as u64)[i]);
+        let ff: f64 = tests.iter().map(|s| (0..s.full.len()).map(|i| (s.full.w[i] * s.full.f[i]).powi(2)).sum::<f64>()).sum();
+        let by_hand = |floor: &NoiseFloor, pick: &dyn Fn(&TestNoise) -> f64| {
+            (tests.iter().zip(&floor.tests).map(|(s, t)| used(s) * pick(t).powi(2)).sum::<f64>() / ff).sqrt()
+        };
+        // High-pass 4× the cycles' 0.5 N: the floor takes the cycles, the note the impacts.
+        let (f, diffs) = noise_floor(&tests, &res, &[2.0, 2.0]);
+        assert_eq!(diffs.iter().filter(|d| d.is_some()).count(), 2);
+        assert!((f.nrmse - by_hand(&f, &|t| t.sigma())).abs() < 1e-15);
+        assert!((f.cycles - by_hand(&f, &|t| t.sigma_cycles.unwrap())).abs() < 1e-15);
+        assert!((f.highpass - by_hand(&f, &|_| 2.0)).abs() < 1e-15);
+        assert!(f.tests.iter().all(|t| (t.sigma() - 0.5).abs() < 0.05 && t.periods > 0), "{:?}", f.tests);
+        assert_eq!((f.tests[0].periods, f.tests[0].file.as_str()), (3, "a.csv"));
+        let ratio = |f: &NoiseFloor| {
+            let c2: f64 = f.tests.iter().map(|t| t.sigma_cycles.unwrap().powi(2)).sum();
+            (c2 / f.tests.iter().map(|t| t.sigma_highpass.powi(2)).sum::<f64>()).sqrt()
+        };
+        assert!(f.note.starts_with(&format!("the high-pass noise is {:.2}× the cycle-to-cycle", 1.0 / ratio(&f))), "{}", f.note);
+        // High-pass below the cycles: the floor takes the high-pass, the note the drift.
+        let (f, _) = noise_floor(&tests, &res, &[0.25, 0.25]);
+        assert!((f.nrmse - f.highpass).abs() < 1e-15 && f.cycles > 1.9 * f.highpass);
+        assert!(f.note.starts_with(&format!("the residual varies from cycle to cycle {:.2}× more", ratio(&f))), "{}", f.note);
+        let (f, _) = noise_floor(&tests, &res, &[0.5, 0.5]);
+        assert!(f.note.contains("agree"), "{}", f.note);
+        // Under two cycles: the high-pass alone.
+        let short = sine_tests(&[("a.csv", 1.0, 1.5)]);
+        let (f, diffs) = noise_floor(&short, &residual(&short, |_, _| 1.0), &[0.3]);
+        assert!(f.cycles.is_nan() && diffs[0].is_none() && f.tests[0].periods == 0 && f.tests[0].offset == 0.0);
+        assert!(f.note.contains("no test has two whole cycles") && (f.nrmse - f.highpass).abs() < 1e-15);
+    }
+}

@@ -38,7 +38,13 @@ struct Recipe {
 }
 
 const RECIPES: &[Recipe] = &[
-    Recipe { name: "mystery-a", hidden: Some(effects::stribeck::ID), params: &[("fs", 650.0), ("vs", 0.004)], note: "seals that stick", seed: 11 },
+    Recipe {
+        name: "mystery-a",
+        hidden: Some(effects::stribeck::ID),
+        params: &[("fs", 650.0), ("vs", 0.004)],
+        note: "seals that stick",
+        seed: 11,
+    },
     Recipe { name: "mystery-b", hidden: None, params: &[], note: "exactly the paper's model (eq. 14, Table 1, f0 = 400 N)", seed: 12 },
     Recipe {
         name: "mystery-c",
@@ -69,7 +75,13 @@ const RECIPES: &[Recipe] = &[
         note: "a loose rod end",
         seed: 17,
     },
-    Recipe { name: "mystery-h", hidden: Some(effects::dean::ID), params: &[("k_de", 0.5)], note: "curved-channel secondary flow", seed: 18 },
+    Recipe {
+        name: "mystery-h",
+        hidden: Some(effects::dean::ID),
+        params: &[("k_de", 0.5)],
+        note: "curved-channel secondary flow",
+        seed: 18,
+    },
 ];
 
 /// Device model and parameters of a recipe (Table 1 prior + the hidden effect).

@@ -276,3 +276,168 @@ fn describe(follows: &[Follows], line: Option<f64>, tf: f64, ts: f64) -> (String
     };
     (words, kind)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::test_support::{floor_of, gauss, residual, sine_tests};
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn pearson_by_hand() {
+        assert!((pearson(&[1.0, 2.0, 3.0], &[2.0, 4.0, 6.0]) - 1.0).abs() < 1e-15);
+        assert!((pearson(&[1.0, 2.0, 3.0], &[3.0, 2.0, 1.0]) + 1.0).abs() < 1e-15);
+        assert!((pearson(&[1.0, 2.0, 3.0, 4.0], &[1.0, 3.0, 2.0, 4.0]) - 0.8).abs() < 1e-15);
+        assert_eq!(pearson(&[1.0, 2.0], &[2.0, 1.0]), 0.0);
+        assert_eq!(pearson(&[1.0, 1.0, 1.0], &[2.0, 1.0, 3.0]), 0.0);
+        assert_eq!(pearson(&[2.0, 1.0, 3.0], &[1.0, 1.0, 1.0]), 0.0);
+    }
+
+    #[test]
+    fn line_power_is_the_squared_amplitude() {
+        let tests = sine_tests(&[("a.csv", 2.0, 3.0)]);
+        let s = &tests[0];
+        let r: Vec<f64> = s.full.t.iter().map(|t| 3.0 * (2.0 * PI * 40.0 * t + 0.3).sin()).collect();
+        for uniform in [true, false] {
+            let p = line_power(s, &r, 40.0, uniform);
+            // 1.9 s hold 75.96 cycles: within 1 % (leakage), nothing 7 Hz away.
+            assert!((p - 9.0).abs() < 0.09, "{p}");
+            assert!(line_power(s, &r, 47.0, uniform) < 0.05);
+        }
+        let mut none = s.clone();
+        none.full.w.iter_mut().for_each(|w| *w = 0.0);
+        assert_eq!(line_power(&none, &r, 40.0, true), 0.0);
+    }
+
+    #[test]
+    fn a_hum_at_a_harmonic_of_one_test_is_found_in_the_others() {
+        // 50 Hz is the 10th harmonic of the 5 Hz test: only the 3 Hz test sees it.
+        let tests = sine_tests(&[("a.csv", 5.0, 2.5), ("b.csv", 3.0, 2.5)]);
+        let noise: Vec<Vec<f64>> = tests.iter().enumerate().map(|(k, s)| gauss(s.full.len(), 1.0, 40 + k as u64)).collect();
+        let hum = |k: usize, i: usize| noise[k][i] + 2.0 * (2.0 * PI * 50.0 * tests[k].full.t[i] + k as f64).sin();
+        let uniform = [true, true];
+        let (f, share) = fixed_line(&tests, &residual(&tests, hum), &uniform).unwrap();
+        assert!((f - 50.0).abs() < 0.02, "{f}");
+        assert!((share - 2.0 / 3.0).abs() < 0.05, "{share}");
+        assert!(fixed_line(&tests, &noise, &uniform).is_none());
+        // A line in one test of two that see it is no common line.
+        let tests = sine_tests(&[("a.csv", 2.0, 2.5), ("b.csv", 3.0, 2.5)]);
+        let one = |k: usize, i: usize| noise[k][i] + if k == 0 { 2.0 * (2.0 * PI * 50.0 * tests[k].full.t[i]).sin() } else { 0.0 };
+        assert!(fixed_line(&tests, &residual(&tests, one), &uniform).is_none());
+    }
+
+    #[test]
+    fn pooled_in_noise_units_on_a_log_speed() {
+        let mut tests = sine_tests(&[("a.csv", 2.0, 2.0)]);
+        tests[0].full.w.iter_mut().for_each(|w| *w = 1.0);
+        tests[0].full.w[0] = 0.0;
+        let res = residual(&tests, |_, i| i as f64);
+        let (u, z) = pooled(&tests, &res, &floor_of(&tests, 2.0));
+        let n = tests[0].full.len();
+        assert_eq!((u[0].len(), z.len()), (n - 1, n - 1));
+        let (x, v, a) = (tests[0].full.x[1], tests[0].full.v[1], tests[0].full.a[1]);
+        assert_eq!((u[0][0], u[2][0], z[0], z[1]), (x, a, 0.5, 1.0));
+        assert!((u[1][0] - v.signum() * (1.0 + v.abs() / 1e-3).ln()).abs() < 1e-15);
+    }
+
+    fn signature_of(law: impl Fn(&Prepared, usize, usize) -> f64) -> Signature {
+        let tests = sine_tests(&[("a.csv", 2.0, 2.0), ("b.csv", 3.0, 2.0)]);
+        let noise: Vec<Vec<f64>> = tests.iter().enumerate().map(|(k, s)| gauss(s.full.len(), 1.0, 50 + k as u64)).collect();
+        let res = residual(&tests, |k, i| noise[k][i] + law(&tests[k], k, i));
+        let force: Vec<Vec<f64>> = tests.iter().map(|s| s.full.x.iter().map(|x| 1e4 * x).collect()).collect();
+        let n_eff = tests.iter().map(|s| s.full.len() as f64).sum::<f64>();
+        signature(&tests, &res, &floor_of(&tests, 1.0), &force, n_eff)
+    }
+
+    fn top(s: &Signature) -> (&str, Option<&str>) {
+        (s.follows[0].variable.as_str(), s.follows[0].parity.as_deref())
+    }
+
+    #[test]
+    fn what_the_residual_follows_and_its_parity() {
+        let sign = |k: usize| if k == 0 { 1.0 } else { -1.0 };
+        let x3 = signature_of(|s, _, i| 2.0 * (s.full.x[i] / 0.01).powi(3));
+        assert_eq!(top(&x3), ("x", Some("odd")));
+        assert!(x3.term_kind.contains("spring-like") && x3.words.contains("the displacement x ("), "{x3:?}");
+        let x2 = signature_of(|s, _, i| 2.0 * (s.full.x[i] / 0.01).powi(2) - 1.0);
+        assert_eq!(top(&x2), ("x", Some("even")));
+        assert!(x2.term_kind.contains("even in x"));
+        let friction = signature_of(|s, _, i| 2.0 * s.full.v[i].signum());
+        assert_eq!(top(&friction).0, "v");
+        assert_eq!(friction.follows.iter().find(|f| f.variable == "v").unwrap().parity.as_deref(), Some("odd"));
+        let zero = signature_of(|_, k, _| 2.0 * sign(k));
+        assert_eq!(top(&zero), ("test", None));
+        assert!(zero.term_kind.contains("load-cell zero") && zero.words.contains("differs from test to test"));
+        let drift = signature_of(|s, k, i| 2.0 * sign(k) * (s.full.t[i] - 1.0));
+        assert_eq!(top(&drift).0, "t");
+        assert!(drift.term_kind.contains("drift"));
+        let gain = signature_of(|s, k, i| 0.05 * sign(k) * 1e4 * s.full.x[i]);
+        assert_eq!(top(&gain).0, "force");
+        assert!(gain.term_kind.contains("gain"));
+        // Shares in (0, 1], largest first.
+        for s in [&x3, &x2, &friction, &zero, &drift, &gain] {
+            assert!(s.follows.windows(2).all(|w| w[0].share >= w[1].share));
+            assert!(s.follows[0].share > 0.3 && s.follows[0].share <= 1.0, "{:?}", s.follows);
+        }
+    }
+
+    #[test]
+    fn noise_alone_follows_nothing() {
+        let s = signature_of(|_, _, _| 0.0);
+        assert!(s.follows.iter().all(|f| f.share < 0.05), "{:?}", s.follows);
+        assert!(s.words.contains("follows none") && s.term_kind.contains("memory"), "{}", s.words);
+        assert_eq!(s.fixed_frequency, None);
+    }
+
+    #[test]
+    fn harmonics_relative_to_the_first() {
+        let s = signature_of(|s, _, i| {
+            let w = 2.0 * PI * s.freq * s.full.t[i];
+            20.0 * w.sin() + 10.0 * (3.0 * w).cos()
+        });
+        assert_eq!(s.harmonics.len(), 7);
+        // Within leakage (the records are not whole cycles long).
+        assert!((s.harmonics[0] - 1.0).abs() < 1e-12 && (s.harmonics[2] - 0.5).abs() < 0.03, "{:?}", s.harmonics);
+        assert!(s.harmonics[1] < 0.06 && s.harmonics[3] < 0.06, "{:?}", s.harmonics);
+    }
+
+    #[test]
+    fn the_excess_error_grows_with_frequency() {
+        let tests = sine_tests(&[("a.csv", 1.0, 3.0), ("b.csv", 2.0, 3.0), ("c.csv", 4.0, 3.0), ("d.csv", 6.0, 3.0)]);
+        let res: Vec<Vec<f64>> = tests.iter().enumerate().map(|(k, s)| gauss(s.full.len(), s.freq, 60 + k as u64)).collect();
+        let force: Vec<Vec<f64>> = tests.iter().map(|s| vec![0.0; s.full.len()]).collect();
+        let s = signature(&tests, &res, &floor_of(&tests, 1.0), &force, 1e9);
+        assert!(s.trend_with_frequency > 0.9 && s.trend_with_speed > 0.9, "{} {}", s.trend_with_frequency, s.trend_with_speed);
+        // The words name the frequency trend (the first of the two past 0.7).
+        let follows = [Follows { variable: "x".into(), share: 0.5, parity: Some("odd".into()) }];
+        let (words, _) = describe(&follows, None, s.trend_with_frequency, s.trend_with_speed);
+        assert!(words.contains("grows with the test frequency"), "{words}");
+        assert!(describe(&follows, None, -0.8, 0.0).0.contains("falls with the test frequency"));
+        assert!(describe(&follows, None, 0.7, 0.8).0.contains("grows with the peak speed"));
+        assert!(describe(&follows, None, 0.0, -0.71).0.contains("falls with the peak speed"));
+        assert!(!describe(&follows, None, 0.7, -0.7).0.contains("excess"));
+    }
+
+    #[test]
+    fn describe_names_the_top_three_above_five_percent() {
+        let f = |v: &str, share: f64, p: Option<&str>| Follows { variable: v.into(), share, parity: p.map(Into::into) };
+        let follows = [f("fixed_frequency", 0.6, None), f("v", 0.2, Some("mixed")), f("a", 0.1, Some("even")), f("t", 0.06, None)];
+        let (words, kind) = describe(&follows, Some(49.5), 0.0, 0.0);
+        assert_eq!(
+            words,
+            "the residual follows a fixed frequency, 49.50 Hz, in every test that is not at a harmonic of it (60 %); the velocity ẋ (20 %, mixed); the acceleration ẍ (10 %, even)"
+        );
+        assert!(kind.contains("at 49.50 Hz"), "{kind}");
+        let (words, _) = describe(&[f("x", 0.05, Some("odd")), f("t", 0.049, None)], None, 0.0, 0.0);
+        assert_eq!(words, "the residual follows the displacement x (5 %, odd)");
+        assert!(describe(&[f("x", 0.049, Some("odd"))], None, 0.0, 0.0).0.contains("follows none"));
+        for (v, p, says) in [
+            ("x", Some("mixed"), "position-dependent"),
+            ("v", Some("even"), "even in ẋ"),
+            ("v", Some("odd"), "another shape in ẋ"),
+            ("a", None, "inertia-like"),
+        ] {
+            assert!(describe(&[f(v, 0.5, p)], None, 0.0, 0.0).1.contains(says), "{v} {p:?}");
+        }
+    }
+}
