@@ -98,9 +98,22 @@ fn campaign_lists_and_writes_samples() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let n = std::fs::read_dir(&dir).unwrap().count();
     assert_eq!(n, inerter_lab::bench::paper_protocol().len());
+    // The list's and the written campaign's keys are the contract's, no more and no fewer.
+    let written: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(keys(&j).into_iter().chain(keys(&written)).collect::<std::collections::BTreeSet<_>>(), contract_fields("campaign"));
     let out = bin().args(["campaign", "no-such"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bench_json_has_the_contracts_fields() {
+    let out = bin().args(["bench", "--freq", "3", "--amp", "0.01", "--duration", "1", "--json"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(keys(&j), contract_fields("bench"));
+    assert_eq!((j["samples"].as_u64(), j["out"].is_null()), (Some(1001), true)); // 0 to 1 s inclusive
+    assert!(j["params"]["b"].as_f64().unwrap() > 0.0 && j["effects"][0].is_string());
 }
 
 /// The backticked words of the "JSON fields" cell of `subcommand`'s row in docs/contract.md.

@@ -12,6 +12,22 @@ use std::io::Write;
 pub mod protocol;
 pub use protocol::{paper_protocol, ProtocolTest};
 
+/// `inerter-lab bench --json` (the contract's "Command line" table): what was simulated.
+#[derive(Clone, Debug, Serialize)]
+pub struct BenchOutput {
+    pub samples: usize,
+    /// s, and Hz.
+    pub duration: f64,
+    pub rate: f64,
+    /// Half the peak-to-peak force of the last period, N; the peak speed, m/s.
+    pub force_amplitude: f64,
+    pub peak_speed: f64,
+    pub effects: Vec<String>,
+    pub params: std::collections::BTreeMap<String, f64>,
+    /// Where the CSV was written (None: standard output).
+    pub out: Option<String>,
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Wave {

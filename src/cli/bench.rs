@@ -86,13 +86,15 @@ pub fn run(a: Args, as_json: bool) -> Result<Report, CliError> {
         }
         None => {}
     }
-    let params_json: serde_json::Map<String, serde_json::Value> =
-        names.iter().zip(&params).map(|(n, v)| (n.to_string(), json!(v))).collect();
-    let json = json!({
-        "samples": rec.t.len(), "duration": test.effective_duration(), "rate": test.rate,
-        "force_amplitude": amplitude, "peak_speed": test.peak_speed(),
-        "effects": model.ids(), "params": params_json,
-        "out": a.out.as_ref().map(|p| p.display().to_string()),
+    let json = inerter_lab::identify::output::to_json(&bench::BenchOutput {
+        samples: rec.t.len(),
+        duration: test.effective_duration(),
+        rate: test.rate,
+        force_amplitude: amplitude,
+        peak_speed: test.peak_speed(),
+        effects: model.ids().iter().map(|s| s.to_string()).collect(),
+        params: names.iter().zip(&params).map(|(n, v)| (n.to_string(), *v)).collect(),
+        out: a.out.as_ref().map(|p| p.display().to_string()),
     });
     let rows = vec![
         ("test".to_string(), test.label(), String::new()),

@@ -1,10 +1,9 @@
 //! `inerter-lab fit`, `diagnose` and `campaign` (SPEC "Command line").
 use super::{table, CliError, Report};
 use inerter_lab::effects::Model;
-use inerter_lab::identify::output::{self, DiagnoseOutput, FitOutput};
+use inerter_lab::identify::output::{self, CampaignOutput, DiagnoseOutput, FitOutput};
 use inerter_lab::identify::{self, samples, Campaign, FitReport};
 use inerter_lab::InputError;
-use serde_json::json;
 
 #[derive(clap::Args)]
 pub struct FitArgs {
@@ -160,7 +159,7 @@ pub fn run_campaign(a: CampaignArgs) -> Result<Report, CliError> {
     let list = samples::list();
     let Some(name) = a.name else {
         let rows = list.iter().map(|s| (s.name.clone(), format!("{} tests", s.tests), s.how_made.clone())).collect::<Vec<_>>();
-        return Ok(Report { json: json!({"campaigns": list}), table: table(&rows) });
+        return Ok(Report { json: output::to_json(&CampaignOutput::List { campaigns: list }), table: table(&rows) });
     };
     let files = samples::files(&name).ok_or_else(|| {
         InputError::new(
@@ -178,5 +177,5 @@ pub fn run_campaign(a: CampaignArgs) -> Result<Report, CliError> {
     }
     let info = list.into_iter().find(|s| s.name == name);
     let rows = written.iter().map(|w| ("wrote".to_string(), w.clone(), String::new())).collect::<Vec<_>>();
-    Ok(Report { json: json!({"campaign": info, "files": written}), table: table(&rows) })
+    Ok(Report { json: output::to_json(&CampaignOutput::Written { campaign: info, files: written }), table: table(&rows) })
 }

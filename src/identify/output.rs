@@ -1,4 +1,4 @@
-//! The identification's JSON, one schema for `inerter-lab fit --json`, `diagnose --json` and the
+//! The identification's JSON, one schema for `inerter-lab fit --json`, `diagnose --json`, `campaign --json` and the
 //! page's "Export JSON" (the contract's "Command line" table): plain serde structs built from a
 //! [`FitReport`] and a [`Diagnosis`]. A number that is not finite is `null`.
 use super::checks::Check;
@@ -157,6 +157,14 @@ impl From<&Diagnosis> for DiagnoseOutput {
 
 /// An output as a JSON value, its keys sorted at every level (as `serde_json::Value` keeps
 /// them): what the CLI prints and the page exports, so one diagnosis prints the same bytes.
+/// `campaign --json`: the list of sample campaigns, or the one written and its files.
+#[derive(Clone, Debug, Serialize)]
+#[serde(untagged)]
+pub enum CampaignOutput {
+    List { campaigns: Vec<super::samples::SampleInfo> },
+    Written { campaign: Option<super::samples::SampleInfo>, files: Vec<String> },
+}
+
 pub fn to_json<T: Serialize>(v: &T) -> serde_json::Value {
     serde_json::to_value(v).expect("outputs are plain data")
 }
