@@ -202,8 +202,12 @@ mod tests {
     fn acf_by_hand() {
         // 1, −1, 1, −1: mean 0, c0 = 4, lag 1: 3·(−1)/4, lag 2: 2/4.
         assert_eq!(acf(&[1.0, -1.0, 1.0, -1.0], 2), vec![-0.75, 0.5]);
-        // Fewer than lags + 2 samples: no estimate.
+        // Fewer than lags + 2 samples: no estimate; lags + 2 are enough.
         assert_eq!(acf(&[1.0, -1.0, 1.0], 2), vec![0.0, 0.0]);
+        assert_eq!(acf(&[1.0, -1.0, 1.0, -1.0], 3), vec![0.0; 3]);
+        // 1, −1, 1, −1, 1: mean 0.2, c0 = 4.8; lags 1–3: −3.84, 2.72, −1.92 over c0.
+        let r = acf(&[1.0, -1.0, 1.0, -1.0, 1.0], 3);
+        assert!(r.iter().zip([-0.8, 2.72 / 4.8, -0.4]).all(|(a, b)| (a - b).abs() < 1e-12), "{r:?}");
         // Mean removed: 0, 2, 0, 2 is the same sequence shifted.
         assert_eq!(acf(&[0.0, 2.0, 0.0, 2.0], 2), vec![-0.75, 0.5]);
     }
