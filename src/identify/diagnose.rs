@@ -466,19 +466,24 @@ fn suggestions(cands: &[Candidate], status: Status) -> Vec<Suggestion> {
 }
 
 /// The probe regression's custom effect for the current model's residual, with the NRMSE of
-/// the model refitted with it.
+/// the model refitted with it; None unless that refit lowers the held-out error.
 fn proposal(model: &Model, tests: &[Prepared], base: &FitReport, base_f: &[Vec<f64>], line: Option<f64>) -> Option<Proposal> {
     let res = residuals(tests, base_f);
     let taken: Vec<&str> = model.ids().into_iter().chain(model.customs().iter().map(|e| e.info().id)).collect();
-    sparse::propose(tests, &res, line, &taken).map(|mut p| {
-        if let Ok(pm) = model.with_custom(&p.definition) {
-            // From the current fit with the proposal's own start values (a link model
-            // refitted from its prior took most of a diagnosis that ends here).
-            let sol = fit::solve(&pm, tests, &merge_start(&pm, &base.named()), &[], 30);
-            p.nrmse = Some(fit::report(&pm, tests, &sol).nrmse);
-        }
-        p
-    })
+    let mut p = sparse::propose(tests, &res, line, &taken)?;
+    let pm = model.with_custom(&p.definition).ok()?;
+    // From the current fit with the proposal's own start values (a link model refitted from
+    // its prior took most of a diagnosis that ends here). Shown only when the error on the
+    // held-out cycles falls (in-sample where nothing is held out).
+    let sol = fit::solve(&pm, tests, &merge_start(&pm, &base.named()), &[], 30);
+    let with = fit::report(&pm, tests, &sol);
+    let falls = if with.heldout_nrmse.is_finite() && base.heldout_nrmse.is_finite() {
+        with.heldout_nrmse < base.heldout_nrmse
+    } else {
+        with.nrmse < base.nrmse
+    };
+    p.nrmse = Some(with.nrmse);
+    falls.then_some(p)
 }
 
 /// The verdict in words.

@@ -4,7 +4,8 @@
 //!
 //! - [`library`]: the probe terms ([`ProbeTerm`], each named and evaluated in one place) and
 //!   the paper's own terms kept in every regression.
-//! - [`stlsq`]: sequentially thresholded least squares on one set of rows.
+//! - [`stlsq`]: the columns freed of collinear ones, sequentially thresholded least squares on
+//!   one set of rows, and the plain least squares of the terms kept.
 //! - [`propose`](mod@propose): the bootstrap over tests and the [`Proposal`].
 pub mod library;
 pub mod propose;
@@ -18,3 +19,10 @@ pub const PROBE_THRESHOLD: f64 = 0.08;
 /// Bootstrap resamples of the tests for the probe regression, and the share a term must survive.
 pub const PROBE_BOOTSTRAP: usize = 16;
 pub const PROBE_STABILITY: f64 = 0.75;
+/// A proposal has at most this many terms (what a person would write and a fit can pin down).
+pub const MAX_TERMS: usize = 4;
+/// A scaled column with less than this fraction of its norm outside the span of the columns
+/// before it is collinear with them and left out (a condition number of about 1/this).
+pub const COLLINEAR: f64 = 0.01;
+/// A proposed term's coefficient must be at least this many standard errors from zero.
+pub const SIGNIFICANCE: f64 = 3.0;

@@ -1,8 +1,8 @@
 //! The proposal: STLSQ on all rows, kept where it is stable over bootstrap resamples of the
 //! tests, written as a ready custom effect.
 use super::library::{kept_value, probe_terms, KEPT};
-use super::stlsq::stlsq;
-use super::{PROBE_BOOTSTRAP, PROBE_STABILITY};
+use super::stlsq::{independent, least_squares, stlsq};
+use super::{MAX_TERMS, PROBE_BOOTSTRAP, PROBE_STABILITY, SIGNIFICANCE};
 use crate::identify::fit::Prepared;
 use serde::{Deserialize, Serialize};
 
@@ -14,18 +14,26 @@ pub struct Proposal {
     pub terms: Vec<String>,
     /// Share of bootstrap resamples of the tests in which each term survived.
     pub stability: Vec<f64>,
+    /// Each term's coefficient (its start value in `definition`), standard error, and RMS
+    /// over the measured force's RMS.
+    pub coefficients: Vec<f64>,
+    pub std_errors: Vec<f64>,
+    pub force_shares: Vec<f64>,
     /// NRMSE of the model with the proposal fitted jointly (filled by the diagnosis).
     pub nrmse: Option<f64>,
 }
 
 /// Sparse regression of the residual on probe terms, stable over bootstrap resamples of the
-/// tests: the proposed custom effect, or None when no term survives.
+/// tests: the proposed custom effect, or None when no term survives. Collinear probe columns
+/// are left out first; of the stable terms the [`MAX_TERMS`] largest (by RMS) are refitted
+/// by least squares beside the kept paper terms.
 pub fn propose(tests: &[Prepared], res: &[Vec<f64>], line: Option<f64>, taken: &[&str]) -> Option<Proposal> {
     let terms = probe_terms(line);
     // Rows: used samples, at most ~4000 per test (evenly thinned). Columns: the kept paper
     // terms, then the probes.
     let mut cols: Vec<Vec<f64>> = vec![Vec::new(); KEPT + terms.len()];
     let mut y = Vec::new();
+    let mut force = Vec::new();
     let mut test_rows: Vec<Vec<usize>> = Vec::new();
     for (s, r) in tests.iter().zip(res) {
         let stride = (s.full.len() / 4000).max(1);
@@ -40,6 +48,7 @@ pub fn propose(tests: &[Prepared], res: &[Vec<f64>], line: Option<f64>, taken: &
             }
             rows.push(y.len());
             y.push(r[i]);
+            force.push(s.full.f[i]);
         }
         test_rows.push(rows);
     }
@@ -47,7 +56,8 @@ pub fn propose(tests: &[Prepared], res: &[Vec<f64>], line: Option<f64>, taken: &
         return None;
     }
     let all: Vec<usize> = (0..y.len()).collect();
-    let full = stlsq(&cols, &y, &all);
+    let usable = independent(&cols, &all);
+    let full = stlsq(&cols, &y, &all, &usable);
     if full.is_empty() {
         return None;
     }
@@ -62,27 +72,53 @@ pub fn propose(tests: &[Prepared], res: &[Vec<f64>], line: Option<f64>, taken: &
             let k = ((seed >> 33) as usize) % nt;
             rows.extend(&test_rows[k]);
         }
-        for (j, _) in stlsq(&cols, &y, &rows) {
+        for (j, _) in stlsq(&cols, &y, &rows, &usable) {
             counts[j] += 1;
         }
     }
-    let stable: Vec<(usize, f64)> =
+    let rms = |c: &[f64]| (c.iter().map(|v| v * v).sum::<f64>() / c.len() as f64).sqrt();
+    let mut stable: Vec<(usize, f64)> =
         full.into_iter().filter(|(j, _)| counts[*j] as f64 >= PROBE_STABILITY * PROBE_BOOTSTRAP as f64).collect();
-    if stable.is_empty() {
+    stable.sort_by(|a, b| (b.1.abs() * rms(&cols[KEPT + b.0])).total_cmp(&(a.1.abs() * rms(&cols[KEPT + a.0]))));
+    stable.truncate(MAX_TERMS);
+    stable.sort_by_key(|s| s.0);
+    // Refit the terms kept, beside the paper's: coefficients and standard errors; a term
+    // within SIGNIFICANCE standard errors of zero goes (the noise alone proposes such terms).
+    let kept: Vec<usize> = (0..KEPT).filter(|j| usable.contains(j)).collect();
+    let mut terms_kept: Vec<usize> = stable.iter().map(|s| s.0).collect();
+    if terms_kept.is_empty() {
         return None;
     }
+    let stable: Vec<(usize, f64, f64)> = loop {
+        let active: Vec<usize> = kept.iter().copied().chain(terms_kept.iter().map(|j| KEPT + j)).collect();
+        let (coef, se) = least_squares(&cols, &y, &all, &active)?;
+        let fitted: Vec<(usize, f64, f64)> =
+            terms_kept.iter().enumerate().map(|(i, &j)| (j, coef[kept.len() + i], se[kept.len() + i])).collect();
+        let significant: Vec<usize> = fitted.iter().filter(|(_, c, e)| c.abs() >= SIGNIFICANCE * e).map(|f| f.0).collect();
+        if significant.len() == terms_kept.len() {
+            break fitted;
+        }
+        if significant.is_empty() {
+            return None;
+        }
+        terms_kept = significant;
+    };
+    let force_rms = rms(&force).max(1e-300);
     let mut name = "probe".to_string();
     let mut k = 2;
     while taken.contains(&name.as_str()) {
         name = format!("probe{k}");
         k += 1;
     }
-    let expr: Vec<String> = stable.iter().enumerate().map(|(i, (j, _))| format!("p{}*{}", i + 1, terms[*j].name())).collect();
-    let starts: Vec<String> = stable.iter().enumerate().map(|(i, (_, c))| format!("p{}~{:.4e}", i + 1, c)).collect();
+    let expr: Vec<String> = stable.iter().enumerate().map(|(i, (j, _, _))| format!("p{}*{}", i + 1, terms[*j].name())).collect();
+    let starts: Vec<String> = stable.iter().enumerate().map(|(i, (_, c, _))| format!("p{}~{:.4e}", i + 1, c)).collect();
     Some(Proposal {
         definition: format!("{name}={}, {}", expr.join("+"), starts.join(", ")),
-        terms: stable.iter().map(|(j, _)| terms[*j].name()).collect(),
-        stability: stable.iter().map(|(j, _)| counts[*j] as f64 / PROBE_BOOTSTRAP as f64).collect(),
+        terms: stable.iter().map(|(j, _, _)| terms[*j].name()).collect(),
+        stability: stable.iter().map(|(j, _, _)| counts[*j] as f64 / PROBE_BOOTSTRAP as f64).collect(),
+        coefficients: stable.iter().map(|s| s.1).collect(),
+        std_errors: stable.iter().map(|s| s.2).collect(),
+        force_shares: stable.iter().map(|(j, c, _)| c.abs() * rms(&cols[KEPT + j]) / force_rms).collect(),
         nrmse: None,
     })
 }
