@@ -46,10 +46,11 @@ if [ "${1:-}" != build ]; then
 fi
 
 # npm tools for tests and the release build: playwright-core (drives chromium), puppeteer-core
-# (drives firefox-esr) and binaryen (wasm-opt; Debian's binaryen 108 produces broken .wasm).
+# (drives firefox-esr), axe-core (the accessibility checks) and binaryen (wasm-opt; Debian's
+# binaryen 108 produces broken .wasm).
 if [ ! -x tests/e2e/node_modules/.bin/wasm-opt ] || [ ! -d tests/e2e/node_modules/playwright-core ] \
-   || [ ! -d tests/e2e/node_modules/puppeteer-core ] \
+   || [ ! -d tests/e2e/node_modules/puppeteer-core ] || [ ! -d tests/e2e/node_modules/axe-core ] \
    || [ tests/e2e/package-lock.json -nt tests/e2e/node_modules/.package-lock.json ]; then
-  say "installing npm packages (playwright-core, puppeteer-core, binaryen)"
+  say "installing npm packages (playwright-core, puppeteer-core, axe-core, binaryen)"
   (cd tests/e2e && npm ci --no-audit --no-fund --loglevel=error)
 fi
