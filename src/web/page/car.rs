@@ -186,15 +186,24 @@ pub fn show(r: CarResult) {
         dom::set_class(&format!("car-ok-{j}"), "bad", !m.constraints_ok);
         dom::set_text(&format!("car-head-{j}"), &c.label);
     }
-    let labels = ["your car", "ideal inerter", "Table 3"];
+    // Your car is drawn last, on top: where it coincides with another column (your design is
+    // Table 3's, or the inerter is ideal) its line hides the other's, and the legend says so.
+    let same = |j: usize| cols.get(j).is_some_and(|c| c.heave == cols[0].heave && c.pitch == cols[0].pitch && c.roll == cols[0].roll);
+    let mut labels = ["your car".to_string(), "ideal inerter".to_string(), "Table 3".to_string()];
+    let hidden: Vec<&str> = [(1, "ideal inerter"), (2, "Table 3")].into_iter().filter(|(j, _)| same(*j)).map(|(_, l)| l).collect();
+    if !hidden.is_empty() {
+        labels[0] = format!("your car (= {}: drawn on top)", hidden.join(", "));
+    }
     let colors = [plot::BLUE, plot::ORANGE, plot::GREEN];
+    let order: Vec<usize> = (1..cols.len()).chain(std::iter::once(0)).filter(|j| *j < cols.len()).collect();
     for (q, title, unit) in [
         ("heave", "Vertical body acceleration (Fig. 9)", "body acceleration / (m/s²)"),
         ("pitch", "Pitch angular acceleration (Fig. 10)", "pitch acceleration / (rad/s²)"),
         ("roll", "Roll angular acceleration (Fig. 11)", "roll acceleration / (rad/s²)"),
     ] {
         let mut chart = Chart::new(title, "time t / s (first 5 s; drag to zoom)", unit);
-        for (j, c) in cols.iter().enumerate() {
+        for &j in &order {
+            let c = &cols[j];
             // The first 5 s: three overlaid 25-s records are unreadable (the table has the RMS).
             let n = c.t.iter().position(|t| *t > 5.0).unwrap_or(c.t.len());
             let y: &[f64] = match q {
@@ -202,16 +211,17 @@ pub fn show(r: CarResult) {
                 "pitch" => &c.pitch,
                 _ => &c.roll,
             };
-            chart.series.push(Series::line(labels[j], &c.t[..n], &y[..n.min(y.len())], colors[j]));
+            chart.series.push(Series::line(&labels[j], &c.t[..n], &y[..n.min(y.len())], colors[j]));
         }
         plot::show(&format!("car-plot-{q}"), chart, true);
     }
     // PSD of body vertical acceleration on a log axis (it spans decades).
     let mut psd = Chart::new("PSD of vertical body acceleration", "frequency / Hz", "PSD / ((m/s²)²/Hz)").log_y();
-    for (j, c) in cols.iter().enumerate() {
+    for &j in &order {
+        let c = &cols[j];
         let (f, p): (Vec<f64>, Vec<f64>) =
             c.psd.freq.iter().zip(&c.psd.heave).filter(|(f, p)| **f > 0.0 && **f <= 30.0 && **p > 0.0).map(|(f, p)| (*f, *p)).unzip();
-        psd.series.push(Series::line(labels[j], &f, &p, colors[j]));
+        psd.series.push(Series::line(&labels[j], &f, &p, colors[j]));
     }
     plot::show("car-plot-psd", psd, false);
     with_app(|app| app.car = Some(r));
@@ -221,6 +231,8 @@ pub fn show_audit(a: Audit) {
     dom::set_hidden("car-progress", true);
     dom::set_hidden("car-cancel", true);
     dom::set_text("car-status", "");
+    dom::set_hidden("car-audit-empty", true);
+    dom::set_hidden("car-audit-box", false);
     dom::clear("car-audit-rows");
     if let Some(tb) = dom::by_id("car-audit-rows") {
         for row in &a.rows {
@@ -228,7 +240,7 @@ pub fn show_audit(a: Audit) {
             let _ = tr.append_child(&dom::element("td", &format!("{} ({})", row.quantity, row.unit)));
             for c in &row.cells {
                 let _ = tr.append_child(&dom::element("td", &format!("{:.4}", c.paper)));
-                let _ = tr.append_child(&dom::element("td", &format!("{:.4} ± {:.4}", c.lab.mean, c.lab.std)));
+                let _ = tr.append_child(&dom::element("td", &format!("{:.4}\u{a0}±\u{a0}{:.4}", c.lab.mean, c.lab.std)));
                 let _ = tr.append_child(&dom::element("td", &format!("{:+.1} %", c.deviation_pct)));
             }
             let _ = tb.append_child(&tr);

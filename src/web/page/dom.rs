@@ -75,6 +75,31 @@ pub fn element(tag: &str, text: &str) -> Element {
     e
 }
 
+/// A table cell holding a file name: whole on one line when short; a long name may break
+/// only after a separator (`-`, `_`, `.`, a space), never inside a word.
+pub fn file_cell(name: &str) -> Element {
+    let td = element("td", "");
+    let long = name.chars().count() > 24;
+    td.set_class_name(if long { "file long" } else { "file" });
+    if !long {
+        td.set_text_content(Some(name));
+        return td;
+    }
+    let mut part = String::new();
+    for c in name.chars() {
+        part.push(c);
+        if matches!(c, '-' | '_' | '.' | ' ') {
+            let _ = td.append_with_str_1(&part);
+            let _ = td.append_child(&element("wbr", ""));
+            part.clear();
+        }
+    }
+    if !part.is_empty() {
+        let _ = td.append_with_str_1(&part);
+    }
+    td
+}
+
 pub fn clear(id: &str) {
     if let Some(e) = by_id(id) {
         e.set_text_content(None);

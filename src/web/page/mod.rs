@@ -126,10 +126,29 @@ fn show_section() {
         dom::set_hidden(&format!("section-{name}"), !on);
         dom::set_attr(&format!("tab-{name}"), "aria-selected", if on { "true" } else { "false" });
         dom::set_attr(&format!("tab-{name}"), "tabindex", if on { "0" } else { "-1" });
+        if on {
+            tab_into_view(&format!("tab-{name}"));
+        }
     }
     // The car takes well under a second: show its numbers as soon as the section opens.
     if current == Section::Car && with_app(|app| app.car.is_none()) {
         car::run();
+    }
+}
+
+/// On a narrow screen the tabs are one row that scrolls sideways: keep the open tab in view
+/// (the row only, never the page).
+fn tab_into_view(id: &str) {
+    let (Some(nav), Some(tab)) = (dom::by_id("tabs"), dom::by_id(id).and_then(|t| t.dyn_into::<web_sys::HtmlElement>().ok())) else {
+        return;
+    };
+    // The row is `position: relative`, so a tab's offsetLeft is measured from the row.
+    let (left, right) = (tab.offset_left(), tab.offset_left() + tab.offset_width());
+    let (shown, width) = (nav.scroll_left(), nav.client_width());
+    if left < shown {
+        nav.set_scroll_left(left);
+    } else if right > shown + width {
+        nav.set_scroll_left(right - width);
     }
 }
 
@@ -174,10 +193,35 @@ pub fn device_changed() {
     bench::run();
 }
 
+/// What the URL carries: the open section and the settings it needs (the page keeps the rest
+/// for the other tabs). The Designer and the bench test show the geometry and the bench test
+/// (the Reynolds number follows the test); Measurements, the geometry (the fit's prior) and its
+/// tests and model; Suspension, the car; Optimise, the car and the optimiser. A car with the
+/// identified inerter needs the Measurements part too.
+fn for_url(s: &Scenario) -> Scenario {
+    let d = Scenario::default();
+    let identified = s.car.inerter == crate::scenario::InerterChoice::Identified;
+    let (geometry, bench, measure, car, optimize) = match s.section {
+        Section::Designer | Section::Bench => (true, true, false, false, false),
+        Section::Measure => (true, false, true, false, false),
+        Section::Car => (identified, false, identified, true, false),
+        Section::Optimize => (identified, false, identified, true, true),
+    };
+    Scenario {
+        v: s.v,
+        section: s.section,
+        geometry: if geometry { s.geometry } else { d.geometry },
+        bench: if bench { s.bench.clone() } else { d.bench },
+        measure: if measure { s.measure.clone() } else { d.measure },
+        car: if car { s.car.clone() } else { d.car },
+        optimize: if optimize { s.optimize.clone() } else { d.optimize },
+    }
+}
+
 /// Writes the scenario to the URL fragment and the share link.
 pub fn scenario_changed() {
     let frag = with_app(|app| {
-        let f = app.scenario.to_fragment();
+        let f = for_url(&app.scenario).to_fragment();
         app.written_fragment = f.clone();
         f
     });

@@ -110,6 +110,8 @@ fn figure(card: &web_sys::Element, canvas_id: &str) -> Option<(web_sys::Element,
     c.set_class_name("card-plot");
     let _ = c.set_attribute("role", "img");
     let _ = c.set_attribute("data-testid", "effect-card-plot");
+    // Its name is its caption (what is drawn, or why nothing is).
+    let _ = c.set_attribute("aria-labelledby", &format!("{canvas_id}-caption"));
     let cap = dom::element("figcaption", "");
     cap.set_id(&format!("{canvas_id}-caption"));
     let _ = fig.append_child(&c);

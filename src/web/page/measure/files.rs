@@ -145,7 +145,8 @@ pub fn show_campaign(tests: Vec<TestSummary>, mut errors: Vec<InputError>, sampl
     if let Some(tb) = dom::by_id("measure-tests") {
         for t in &tests {
             let tr = dom::element("tr", "");
-            for cell in [t.file.clone(), t.samples.to_string(), format!("{:.0}", t.rate), format!("{:.2}", t.duration)] {
+            let _ = tr.append_child(&dom::file_cell(&t.file));
+            for cell in [t.samples.to_string(), format!("{:.0}", t.rate), format!("{:.2}", t.duration)] {
                 let _ = tr.append_child(&dom::element("td", &cell));
             }
             let td = dom::element("td", "");
@@ -188,7 +189,11 @@ pub fn show_campaign(tests: Vec<TestSummary>, mut errors: Vec<InputError>, sampl
         app.measure.sample = sample;
         app.measure.report = None;
         app.measure.plots = None;
+        app.measure.diagnosis = None;
+        app.measure.waterfall.clear();
     });
+    dom::set_text("diagnose-empty", DIAGNOSE_EMPTY);
+    refresh_boxes();
     scenario_changed();
     if has {
         // A fresh campaign: fit the current model straight away (the first waterfall step).

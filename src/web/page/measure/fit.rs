@@ -24,6 +24,12 @@ pub(super) fn diagnose() {
     dom::set_text("diagnose-verdict", "");
     dom::set_attr("diagnose-status", "data-status", "");
     dom::set_text("diagnose-status", "");
+    with_app(|app| app.measure.diagnosis = None);
+    dom::set_text(
+        "diagnose-empty",
+        "Diagnosing: the model is fitted again with each missing effect in turn; the verdict and the suggestions appear here.",
+    );
+    refresh_boxes();
     send(Job::Fit, |id| Request::Diagnose { id, effects, customs, geometry });
 }
 
@@ -72,6 +78,7 @@ pub fn show_fit(report: FitReport, plots: DiagnosticPlots) {
         app.measure.report = Some(report);
         app.measure.plots = Some(plots);
     });
+    refresh_boxes();
     draw_waterfall();
     draw_plots();
 }
@@ -184,6 +191,7 @@ pub fn show_diagnosis(diagnosis: Diagnosis, plots: DiagnosticPlots) {
         app.measure.diagnosis = Some(diagnosis);
         app.measure.plots = Some(plots);
     });
+    refresh_boxes();
     draw_plots();
 }
 
@@ -295,7 +303,8 @@ pub(super) fn show_report(r: &FitReport) {
         for p in &r.params {
             let tr = dom::element("tr", "");
             let ratio = if p.prior.abs() > 0.0 { format!("{:.2}×", p.value / p.prior) } else { String::new() };
-            let se = if p.std_error.is_finite() { format!("± {}", sig(p.std_error)) } else { "—".into() };
+            // A no-break space: "±" never ends a line apart from its value.
+            let se = if p.std_error.is_finite() { format!("±\u{a0}{}", sig(p.std_error)) } else { "—".into() };
             let flag = if p.at_bound { "at bound" } else { "" };
             for cell in [p.name.clone(), sig(p.value), se, sig(p.prior), ratio, p.unit.clone(), p.effect.clone(), flag.to_string()] {
                 let _ = tr.append_child(&dom::element("td", &cell));
@@ -307,8 +316,8 @@ pub(super) fn show_report(r: &FitReport) {
     if let Some(tb) = dom::by_id("fit-tests") {
         for t in &r.tests {
             let tr = dom::element("tr", "");
+            let _ = tr.append_child(&dom::file_cell(&t.file));
             for cell in [
-                t.file.clone(),
                 format!("{:.2}", t.freq),
                 format!("{:.4}", t.nrmse),
                 format!("{:.2} %", 100.0 * t.amplitude_error),

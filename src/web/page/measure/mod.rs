@@ -75,6 +75,25 @@ fn model_ids(effects: &str) -> Vec<&'static str> {
     Model::parse_with(effects, &current_customs()).map(|m| m.ids()).unwrap_or_default()
 }
 
+/// What the diagnosis box says before the first diagnosis of the loaded tests.
+pub(super) const DIAGNOSE_EMPTY: &str = "The diagnosis appears here: press “Diagnose: what is missing?” to test what the residual still holds and try every missing effect; the verdict and the suggestions, best first, come with one-click “add and refit”.";
+
+/// Shows only what has content: the loaded tests' table once there are tests, the fit's results
+/// once there is a fit (else the empty state's one line), the diagnosis and its table of
+/// candidates once there is a diagnosis (else one line saying what to press).
+pub(super) fn refresh_boxes() {
+    let (tests, fit, diagnosis) = with_app(|app| {
+        let m = &app.measure;
+        (!m.tests.is_empty(), m.report.is_some() || !m.waterfall.is_empty(), m.diagnosis.is_some())
+    });
+    dom::set_hidden("measure-tests-box", !tests);
+    dom::set_hidden("measure-empty", fit || diagnosis);
+    dom::set_hidden("measure-fit-box", !(fit || diagnosis));
+    dom::set_hidden("diagnose-box", !diagnosis);
+    dom::set_hidden("diagnose-candidates-box", !diagnosis);
+    dom::set_hidden("diagnose-empty", diagnosis);
+}
+
 pub fn bind() {
     // The file size limit as the library enforces it (the message of `files.rs` gives the same).
     dom::set_text("measure-limit", &format!("{:.0} MB", MAX_FILE_BYTES as f64 / 1e6));
@@ -243,7 +262,9 @@ fn set_model(effects: String, delta_bic: Option<f64>) {
     });
     dom::clear("diagnose-suggestions");
     dom::clear("diagnose-indistinguishable");
-    dom::set_text("diagnose-verdict", "The model changed: run the diagnosis again to see what is still missing.");
+    dom::set_text("diagnose-verdict", "");
+    dom::set_text("diagnose-empty", "The model changed: press “Diagnose: what is missing?” again to see what is still missing.");
+    refresh_boxes();
     load();
     scenario_changed();
     fit();

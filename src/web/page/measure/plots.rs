@@ -134,8 +134,20 @@ pub(super) fn draw_plots() {
     );
     let tc: Vec<f64> = tp.cycles.iter().map(|c| c.t_mid).collect();
     let rc: Vec<f64> = tp.cycles.iter().map(|c| c.rms_residual).collect();
-    if tc.is_empty() {
-        plot::clear("measure-plot-drift"); // too short a test for whole cycles
+    // A drift needs cycles to drift over: below five, say so instead of drawing a few dots.
+    const DRIFT_MIN_CYCLES: usize = 5;
+    let drift_note = (tc.len() < DRIFT_MIN_CYCLES).then(|| {
+        format!(
+            "Drift over the cycles: {} holds {} whole cycle{}; a drift plot needs at least {DRIFT_MIN_CYCLES}. Choose a test with more cycles under “Test shown”.",
+            tp.file,
+            tc.len(),
+            if tc.len() == 1 { "" } else { "s" }
+        )
+    });
+    dom::set_text("measure-drift-note", drift_note.as_deref().unwrap_or(""));
+    dom::set_hidden("measure-drift-note", drift_note.is_none());
+    if drift_note.is_some() {
+        plot::clear("measure-plot-drift");
     } else {
         plot::show(
             "measure-plot-drift",
@@ -148,7 +160,6 @@ pub(super) fn draw_plots() {
             false,
         );
     }
-    dom::set_hidden("measure-empty", true);
     super::cards::draw_cards();
 }
 
@@ -157,7 +168,7 @@ pub(super) fn clear_plots() {
     for id in PLOT_IDS {
         plot::clear(id);
     }
-    dom::set_hidden("measure-empty", false);
+    dom::set_hidden("measure-drift-note", true);
 }
 
 pub(super) fn export_csv() {
