@@ -1,7 +1,8 @@
 // The end-to-end checks in a second engine: Debian's firefox-esr, driven by puppeteer-core
 // over WebDriver BiDi (no browser download). A subset of tests.mjs that touches every section
 // (run unchanged through pw-compat.mjs), the hosting checks of offline.mjs, and the layout
-// walk of layout.mjs (every section by its tab at 390/820/1400 px, DPR 1–3).
+// walk of layout.mjs (every section by its tab at 390/820/1400 px, DPR 1–3), the contract's test
+// ids (contract.mjs) and axe-core's WCAG 2 A/AA rules on every section (a11y.mjs).
 // Usage: node tests/e2e/firefox.mjs DIST_DIR [filter]. Same output as run.mjs: one line per
 // test and a closing "e2e: N passed, N failed" line; exit status 1 if any failed.
 import puppeteer from 'puppeteer-core';
@@ -11,6 +12,8 @@ import { offlineTests } from './offline.mjs';
 import { wrapBrowser } from './pw-compat.mjs';
 import { runSuite } from './harness.mjs';
 import { layoutWalk } from './layout.mjs';
+import { contractTests } from './contract.mjs';
+import { a11yWalk } from './a11y.mjs';
 
 // By name; a missing one fails (a renamed test must not silently drop out of Firefox).
 const WANTED = [
@@ -48,8 +51,10 @@ async function launchAt(width, dpr) {
 
 const chosen = [
   ...WANTED.map((name) => tests.find((t) => t.name === name) || { name, run: () => { throw new Error('not in tests.mjs any more'); } }),
+  ...contractTests,
   ...offlineTests,
   layoutWalk(launchAt),
+  a11yWalk(launchAt),
 ].filter((t) => t.name.includes(filter));
 
 const failed = await runSuite({ tests: chosen, freshContext, base, dist, label: 'firefox: ' });

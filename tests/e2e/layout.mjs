@@ -1,7 +1,10 @@
 // The page as people see it: every section opened by clicking its tab, at a phone's, a
 // tablet's and a desktop's width and at device pixel ratios 1–3. Checked on each: every shown
 // canvas has a backing store of its box × DPR (plots drawn while hidden are redrawn when
-// shown), nothing scrolls sideways, no control or plot overlaps another, no page errors.
+// shown), nothing scrolls sideways, no control or plot overlaps another, no page errors, and
+// what a user sees is whole: no element (table, cell, input, text) whose content is wider than
+// its box unless that box scrolls it (scrollWidth > clientWidth without overflow-x: auto), no
+// select that cuts its chosen option, no table without rows, no heading with nothing under it.
 // The Measurements sample is loaded by the URL while the Designer is shown, so its plots are
 // computed while their section is hidden — the case that used to come out stretched.
 import { chromium } from 'playwright-core';
@@ -98,6 +101,44 @@ async function problems(page, name) {
         if (ix > 1 && iy > 1) out.push(`${a.e.tagName}#${a.e.id || a.e.className} overlaps ${b.e.tagName}#${b.e.id || b.e.className} by ${ix.toFixed(0)}×${iy.toFixed(0)} px`);
       }
     }
+    // What a user sees, in the section and in the page's frame (header, tabs, presets, footer):
+    const desc = (e) => `${e.tagName}#${e.id || (typeof e.className === 'string' ? e.className.split(' ')[0] : '') || ''}`
+      + (e.id ? '' : ` "${(e.textContent || '').trim().slice(0, 30)}"`);
+    const scope = [sec, ...document.querySelectorAll('header, #presets, footer')];
+    const all = scope.flatMap((r) => [r, ...r.querySelectorAll('*')]).filter((e) => shown(e) && !e.closest('.sr-only'));
+    // 1. Clipped or spilling: content wider than the box of an element that does not scroll it
+    //    itself (a wide table must sit in a box with overflow-x: auto).
+    for (const e of all) {
+      if (e.tagName === 'CANVAS' || e.matches('input[readonly], .sr-only')) continue;
+      const st = getComputedStyle(e);
+      if (st.display === 'inline' || st.display === 'contents') continue;
+      if (st.overflowX === 'auto' || st.overflowX === 'scroll') continue;
+      if (e.scrollWidth > e.clientWidth + 1) out.push(`${desc(e)} clipped: content ${e.scrollWidth} px wide in a ${e.clientWidth} px box`);
+    }
+    // 2. A select whose chosen option's text does not fit its box ("…C2 4((" cut off).
+    const ctx2d = document.createElement('canvas').getContext('2d');
+    for (const e of all.filter((e) => e.tagName === 'SELECT' && e.selectedIndex >= 0)) {
+      const st = getComputedStyle(e);
+      ctx2d.font = `${st.fontStyle} ${st.fontWeight} ${st.fontSize} ${st.fontFamily}`;
+      const text = ctx2d.measureText(e.options[e.selectedIndex].text).width;
+      const room = e.clientWidth - parseFloat(st.paddingLeft) - parseFloat(st.paddingRight) - 18; // the arrow
+      if (text > room + 1) out.push(`${desc(e)} cuts its option "${e.options[e.selectedIndex].text}": ${text.toFixed(0)} px of text in ${room.toFixed(0)} px`);
+    }
+    // 3. Empty scaffolding: a table without rows, a heading with nothing shown under it.
+    for (const t of all.filter((e) => e.tagName === 'TABLE')) {
+      const rows = t.tBodies.length ? [...t.tBodies].reduce((n, b) => n + b.rows.length, 0) : t.rows.length;
+      if (rows === 0) {
+        let h = (t.parentElement.classList.contains('scroll') ? t.parentElement : t).previousElementSibling;
+        out.push(`${desc(t)} has no rows${h && /^H[1-6]$/.test(h.tagName) ? ` under the heading "${h.textContent.trim()}"` : ''}`);
+      }
+    }
+    for (const h of all.filter((e) => /^H[34]$/.test(e.tagName))) {
+      let any = false;
+      for (let n = h.nextElementSibling; n && !/^H[1-4]$/.test(n.tagName); n = n.nextElementSibling) {
+        if (shown(n) && ((n.innerText || '').trim() || n.querySelector('canvas[data-drawn], input, select, button') || n.matches('canvas[data-drawn]'))) { any = true; break; }
+      }
+      if (!any) out.push(`heading "${h.textContent.trim()}" has nothing shown under it`);
+    }
     // Anything wider than the viewport inside the section (a table must scroll in its box).
     for (const e of sec.querySelectorAll('*')) {
       if (!shown(e)) continue;
@@ -116,7 +157,7 @@ async function problems(page, name) {
 /// viewport (Chromium: launch above; Firefox: firefox.mjs through pw-compat.mjs).
 export function layoutWalk(launch, label = '') {
   return {
-    name: `layout${label}: every section by its tab at 390/820/1400 px, DPR 1–3: canvases box × DPR, no sideways scroll, no overlap`,
+    name: `layout${label}: every section by its tab at 390/820/1400 px, DPR 1–3: canvases box × DPR, no sideways scroll, no overlap, nothing clipped, no empty table or heading`,
     async run({ base }) {
       const found = [];
       for (const dpr of [1, 2, 3]) {

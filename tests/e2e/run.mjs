@@ -8,7 +8,9 @@ import path from 'node:path';
 import { serve } from './serve.mjs';
 import { tests } from './tests.mjs';
 import { offlineTests } from './offline.mjs';
-import { layoutTests } from './layout.mjs';
+import { layoutTests, launch } from './layout.mjs';
+import { contractTests } from './contract.mjs';
+import { a11yWalk } from './a11y.mjs';
 import { runSuite } from './harness.mjs';
 
 const dist = process.argv[2] || 'dist';
@@ -27,6 +29,6 @@ async function freshContext() {
   return { ctx, dir };
 }
 
-const failed = await runSuite({ tests: [...tests, ...layoutTests, ...offlineTests].filter((t) => t.name.includes(filter)), freshContext, base, dist });
+const failed = await runSuite({ tests: [...tests, ...contractTests, ...layoutTests, a11yWalk(launch), ...offlineTests].filter((t) => t.name.includes(filter)), freshContext, base, dist });
 server.close();
 process.exit(failed ? 1 : 0);
