@@ -27,6 +27,7 @@ const WANTED = [
   'optimise: progress advances and the optimum equals the native one for the seed',
   'presets and keyboard: a preset link opens its section, arrow keys move between tabs',
   'measurements: a force outside the library is unexplained; a custom effect brings it to the floor, is in the link',
+  'the URL says what is open: a sample campaign is in the link only while Measurements (or a car using its fit) is open, changed settings always',
 ];
 
 const dist = process.argv[2] || 'dist';

@@ -109,6 +109,25 @@ export const tests = [
     },
   },
   {
+    name: 'the URL says what is open: a sample campaign is in the link only while Measurements (or a car using its fit) is open, changed settings always',
+    async run({ open, freshContext }) {
+      const page = await open('v=1&section=designer&measure.sample=mystery-a&car.k1=20000');
+      await page.waitForFunction(() => !location.hash.includes('measure.sample'), null, { timeout: 10000 });
+      assert(page.url().includes('car.k1=20000'), 'a changed setting stays: ' + page.url());
+      await page.click('#tab-measure');
+      await page.waitForFunction(() => location.hash.includes('measure.sample=mystery-a'));
+      assert(page.url().includes('section=measure'), 'section in the URL: ' + page.url());
+      await waitNum(page, 'fit-nrmse', (v) => v > 0, 'the sample fitted', 60000);
+      await page.click('#tab-bench');
+      await page.waitForFunction(() => !location.hash.includes('measure.sample'));
+      await page.click('#tab-measure');
+      await reopen(freshContext, page.url(), async (p2) => {
+        await waitNum(p2, 'fit-nrmse', (v) => v > 0, 'the link from Measurements loads the sample', 60000);
+        assert(p2.url().includes('car.k1=20000'), 'and keeps the changed setting: ' + p2.url());
+      });
+    },
+  },
+  {
     name: 'hostile fragment opens defaults with a notice and runs no script',
     async run({ open }) {
       const page = await open('v=1&geometry.r3=%3Cimg%20src%3Dx%20onerror%3Dwindow.__pwned%3D1%3E&section=%3Cscript%3Ewindow.__pwned%3D2%3C%2Fscript%3E');

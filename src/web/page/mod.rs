@@ -193,29 +193,23 @@ pub fn device_changed() {
     bench::run();
 }
 
-/// What the URL carries: the open section and the settings it needs (the page keeps the rest
-/// for the other tabs). The Designer and the bench test show the geometry and the bench test
-/// (the Reynolds number follows the test); Measurements, the geometry (the fit's prior) and its
-/// tests and model; Suspension, the car; Optimise, the car and the optimiser. A car with the
-/// identified inerter needs the Measurements part too.
+/// What the URL carries: every setting the user changed (the fragment lists only values off
+/// their defaults), but the loaded measurements (a sample campaign's name, the names of the
+/// user's files) only where they are used: while Measurements is open, or when the car runs
+/// the inerter identified there. A link copied on the Designer does not load a campaign.
 fn for_url(s: &Scenario) -> Scenario {
-    let d = Scenario::default();
     let identified = s.car.inerter == crate::scenario::InerterChoice::Identified;
-    let (geometry, bench, measure, car, optimize) = match s.section {
-        Section::Designer | Section::Bench => (true, true, false, false, false),
-        Section::Measure => (true, false, true, false, false),
-        Section::Car => (identified, false, identified, true, false),
-        Section::Optimize => (identified, false, identified, true, true),
+    let uses_measurements = match s.section {
+        Section::Measure => true,
+        Section::Car | Section::Optimize => identified,
+        Section::Designer | Section::Bench => false,
     };
-    Scenario {
-        v: s.v,
-        section: s.section,
-        geometry: if geometry { s.geometry } else { d.geometry },
-        bench: if bench { s.bench.clone() } else { d.bench },
-        measure: if measure { s.measure.clone() } else { d.measure },
-        car: if car { s.car.clone() } else { d.car },
-        optimize: if optimize { s.optimize.clone() } else { d.optimize },
+    let mut out = s.clone();
+    if !uses_measurements {
+        out.measure.sample.clear();
+        out.measure.files.clear();
     }
+    out
 }
 
 /// Writes the scenario to the URL fragment and the share link.
