@@ -4,7 +4,8 @@
 // shown), nothing scrolls sideways, no control or plot overlaps another, no page errors, and
 // what a user sees is whole: no element (table, cell, input, text) whose content is wider than
 // its box unless that box scrolls it (scrollWidth > clientWidth without overflow-x: auto), no
-// select that cuts its chosen option, no table without rows, no heading with nothing under it.
+// select that cuts its chosen option, no "±" apart from its number, no short file name split,
+// the tabs in one row, no table without rows, no heading with nothing under it.
 // The Measurements sample is loaded by the URL while the Designer is shown, so its plots are
 // computed while their section is hidden — the case that used to come out stretched.
 import { chromium } from 'playwright-core';
@@ -124,7 +125,19 @@ async function problems(page, name) {
       const room = e.clientWidth - parseFloat(st.paddingLeft) - parseFloat(st.paddingRight) - 18; // the arrow
       if (text > room + 1) out.push(`${desc(e)} cuts its option "${e.options[e.selectedIndex].text}": ${text.toFixed(0)} px of text in ${room.toFixed(0)} px`);
     }
-    // 3. Empty scaffolding: a table without rows, a heading with nothing shown under it.
+    // 3. Broken where it must not break: a number and its "±" on two lines, a short file name
+    //    split, the section tabs in more than one row.
+    const lines = (e) => {
+      const r = document.createRange();
+      r.selectNodeContents(e);
+      return new Set([...r.getClientRects()].filter((q) => q.width > 0).map((q) => Math.round(q.top))).size;
+    };
+    for (const td of all.filter((e) => (e.tagName === 'TD' || e.tagName === 'TH') && (e.textContent.includes('±') || e.matches('.file:not(.long)')))) {
+      if (lines(td) > 1) out.push(`${desc(td)} breaks over ${lines(td)} lines: "${td.textContent.trim()}"`);
+    }
+    const tabTops = new Set([...document.querySelectorAll('[role="tab"]')].filter(shown).map((t) => Math.round(t.offsetTop)));
+    if (tabTops.size > 1) out.push(`the section tabs stand in ${tabTops.size} rows`);
+    // 4. Empty scaffolding: a table without rows, a heading with nothing shown under it.
     for (const t of all.filter((e) => e.tagName === 'TABLE')) {
       const rows = t.tBodies.length ? [...t.tBodies].reduce((n, b) => n + b.rows.length, 0) : t.rows.length;
       if (rows === 0) {
