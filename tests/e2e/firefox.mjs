@@ -24,6 +24,7 @@ const WANTED = [
   'measurements: load a campaign file by file, diagnose, add the top suggestion, NRMSE falls',
   'measurements: effect cards plot the effect\'s share on your test, in the model list and on each suggestion',
   'suspension: the car run fills the table with the CLI numbers',
+  'suspension: a link to the section (a preset) runs the car at once, with the link\'s design',
   'optimise: progress advances and the optimum equals the native one for the seed',
   'presets and keyboard: a preset link opens its section, arrow keys move between tabs',
   'measurements: a force outside the library is unexplained; a custom effect brings it to the floor, is in the link',

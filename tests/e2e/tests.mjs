@@ -228,6 +228,15 @@ export const tests = [
     },
   },
   {
+    name: 'suspension: a link to the section (a preset) runs the car at once, with the link\'s design',
+    async run({ open }) {
+      const page = await open('v=1&section=car&car.duration=10&car.k1=20100&car.k2=10200&car.c=607');
+      const want = cliJson('car', '--config', 'optimized', '--duration', '10');
+      await waitNum(page, 'car-rms-heave', (v) => close(v, want.rms.heave, 2e-3), `heave ≈ ${want.rms.heave} without a click`, 60000);
+      assert((await page.textContent('#car-input-error')) === '', 'no input error: ' + await page.textContent('#car-input-error'));
+    },
+  },
+  {
     name: 'optimise: progress advances and the optimum equals the native one for the seed',
     async run({ open }) {
       const page = await open('v=1&section=optimize&optimize.pop=8&optimize.gens=4&optimize.recheck=1&car.duration=4');

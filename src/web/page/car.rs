@@ -138,6 +138,7 @@ pub fn run() {
         Err(e) => return dom::set_text("car-input-error", &format!("Not accepted: {e}")),
     };
     with_app(|app| app.scenario.car = settings.clone());
+    dom::set_text("car-input-error", "");
     scenario_changed();
     let identified = identified();
     dom::set_hidden("car-progress", false);

@@ -108,12 +108,14 @@ pub fn start() {
 
 /// Puts the scenario into every control and recomputes.
 fn load_scenario_into_page() {
-    show_section();
     designer::load();
     bench::load();
     measure::load();
     car::load();
     optimize::load();
+    // After the controls hold the scenario: opening the Suspension section runs the car from
+    // its inputs (before, a link to it read empty fields: "k1: '' is not a number").
+    show_section();
     designer::recompute();
     bench::run();
     scenario_changed();
