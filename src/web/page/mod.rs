@@ -108,12 +108,14 @@ pub fn start() {
 
 /// Puts the scenario into every control and recomputes.
 fn load_scenario_into_page() {
-    show_section();
     designer::load();
     bench::load();
     measure::load();
     car::load();
     optimize::load();
+    // After the controls hold the scenario: opening the Suspension section runs the car from
+    // its inputs (before, a link to it read empty fields: "k1: '' is not a number").
+    show_section();
     designer::recompute();
     bench::run();
     scenario_changed();
@@ -126,10 +128,29 @@ fn show_section() {
         dom::set_hidden(&format!("section-{name}"), !on);
         dom::set_attr(&format!("tab-{name}"), "aria-selected", if on { "true" } else { "false" });
         dom::set_attr(&format!("tab-{name}"), "tabindex", if on { "0" } else { "-1" });
+        if on {
+            tab_into_view(&format!("tab-{name}"));
+        }
     }
     // The car takes well under a second: show its numbers as soon as the section opens.
     if current == Section::Car && with_app(|app| app.car.is_none()) {
         car::run();
+    }
+}
+
+/// On a narrow screen the tabs are one row that scrolls sideways: keep the open tab in view
+/// (the row only, never the page).
+fn tab_into_view(id: &str) {
+    let (Some(nav), Some(tab)) = (dom::by_id("tabs"), dom::by_id(id).and_then(|t| t.dyn_into::<web_sys::HtmlElement>().ok())) else {
+        return;
+    };
+    // The row is `position: relative`, so a tab's offsetLeft is measured from the row.
+    let (left, right) = (tab.offset_left(), tab.offset_left() + tab.offset_width());
+    let (shown, width) = (nav.scroll_left(), nav.client_width());
+    if left < shown {
+        nav.set_scroll_left(left);
+    } else if right > shown + width {
+        nav.set_scroll_left(right - width);
     }
 }
 
@@ -174,10 +195,29 @@ pub fn device_changed() {
     bench::run();
 }
 
+/// What the URL carries: every setting the user changed (the fragment lists only values off
+/// their defaults), but the loaded measurements (a sample campaign's name, the names of the
+/// user's files) only where they are used: while Measurements is open, or when the car runs
+/// the inerter identified there. A link copied on the Designer does not load a campaign.
+fn for_url(s: &Scenario) -> Scenario {
+    let identified = s.car.inerter == crate::scenario::InerterChoice::Identified;
+    let uses_measurements = match s.section {
+        Section::Measure => true,
+        Section::Car | Section::Optimize => identified,
+        Section::Designer | Section::Bench => false,
+    };
+    let mut out = s.clone();
+    if !uses_measurements {
+        out.measure.sample.clear();
+        out.measure.files.clear();
+    }
+    out
+}
+
 /// Writes the scenario to the URL fragment and the share link.
 pub fn scenario_changed() {
     let frag = with_app(|app| {
-        let f = app.scenario.to_fragment();
+        let f = for_url(&app.scenario).to_fragment();
         app.written_fragment = f.clone();
         f
     });
