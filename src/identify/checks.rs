@@ -235,7 +235,7 @@ mod tests {
         // Chance larger than what the means explain: no share.
         assert_eq!(binned(&u, &sign, n).0, 0.0);
         // Nothing to bin on.
-        assert_eq!(binned(&vec![0.0; u.len()], &sign, r), (0.0, 0.0, 0.0));
+        assert_eq!(binned(&vec![0.0; u.len()], &one, r), (0.0, 0.0, 0.0));
         assert_eq!(binned(&u, &[], r), (0.0, 0.0, 0.0));
     }
 

@@ -317,13 +317,52 @@ mod tests {
         let hum = |k: usize, i: usize| noise[k][i] + 2.0 * (2.0 * PI * 50.0 * tests[k].full.t[i] + k as f64).sin();
         let uniform = [true, true];
         let (f, share) = fixed_line(&tests, &residual(&tests, hum), &uniform).unwrap();
-        assert!((f - 50.0).abs() < 0.02, "{f}");
+        // Refined to a twentieth of the scan's half-cell step.
+        assert!((f - 50.0).abs() < 0.006, "{f}");
+        assert!((share - 2.0 / 3.0).abs() < 0.05, "{share}");
+        // Half the samples unused: the share is of the used ones.
+        let mut half = tests.clone();
+        half.iter_mut().for_each(|s| {
+            let n = s.full.len();
+            s.full.w[n / 2..].iter_mut().for_each(|w| *w = 0.0)
+        });
+        let (_, share) = fixed_line(&half, &residual(&half, hum), &uniform).unwrap();
         assert!((share - 2.0 / 3.0).abs() < 0.05, "{share}");
         assert!(fixed_line(&tests, &noise, &uniform).is_none());
         // A line in one test of two that see it is no common line.
         let tests = sine_tests(&[("a.csv", 2.0, 2.5), ("b.csv", 3.0, 2.5)]);
         let one = |k: usize, i: usize| noise[k][i] + if k == 0 { 2.0 * (2.0 * PI * 50.0 * tests[k].full.t[i]).sin() } else { 0.0 };
         assert!(fixed_line(&tests, &residual(&tests, one), &uniform).is_none());
+    }
+
+    /// Sine tests of (file, Hz) for 2.5 s at `rate`, their clock starting at `t0` s.
+    fn tests_at(specs: &[(&str, f64)], rate: f64, t0: f64) -> Vec<Prepared> {
+        let tests = specs
+            .iter()
+            .map(|&(file, freq)| {
+                let t: Vec<f64> = (0..(2.5 * rate) as usize).map(|i| t0 + i as f64 / rate).collect();
+                let x: Vec<f64> = t.iter().map(|t| 0.01 * (2.0 * PI * freq * t).sin()).collect();
+                crate::identify::Measurement::from_arrays(file, t, x.clone(), x.iter().map(|x| 1e4 * x).collect()).unwrap()
+            })
+            .collect();
+        crate::identify::fit::prepare(&crate::identify::Campaign { tests })
+    }
+
+    #[test]
+    fn a_line_is_sought_below_a_fifth_of_the_rate_and_clear_of_harmonics() {
+        // 800 Hz sampling: lines up to 320 Hz; one at 330 Hz is not sought.
+        let tests = tests_at(&[("a.csv", 3.0), ("b.csv", 2.0)], 800.0, 0.0);
+        let hum = |f0: f64| residual(&tests, |k, i| 2.0 * (2.0 * PI * f0 * tests[k].full.t[i]).sin() + 0.1 * ((i * 7 + k) % 5) as f64);
+        assert!((fixed_line(&tests, &hum(300.0), &[true, true]).unwrap().0 - 300.0).abs() < 0.01);
+        assert!(fixed_line(&tests, &hum(330.0), &[true, true]).is_none());
+        // A clock that starts at 10 s: the resolution is that of the 2.4 s records. 50.5 Hz is
+        // 0.5 Hz from the 5 Hz test's 10th harmonic, within 1.5 cells: that test does not see
+        // it, so a line in the 3 Hz test alone is the common line.
+        let tests = tests_at(&[("a.csv", 5.0), ("b.csv", 3.0)], 1000.0, 10.0);
+        let noise: Vec<Vec<f64>> = tests.iter().enumerate().map(|(k, s)| gauss(s.full.len(), 1.0, 70 + k as u64)).collect();
+        let one = residual(&tests, |k, i| noise[k][i] + if k == 1 { 2.0 * (2.0 * PI * 50.5 * tests[k].full.t[i]).sin() } else { 0.0 });
+        let (f, _) = fixed_line(&tests, &one, &[true, true]).unwrap();
+        assert!((f - 50.5).abs() < 0.01, "{f}");
     }
 
     #[test]
