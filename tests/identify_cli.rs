@@ -134,13 +134,25 @@ fn keys(v: &serde_json::Value) -> std::collections::BTreeSet<String> {
 fn same_fields_as_the_contract(fit: &serde_json::Value, diagnose: &serde_json::Value) {
     let printed_fit: std::collections::BTreeSet<String> = keys(fit).into_iter().chain(keys(&fit["tests"][0])).collect();
     assert_eq!(printed_fit, contract_fields("fit"), "fit --json against the contract");
-    // The contract also names the status values and the signature's `proposal` (null here when
+    // The contract also names the status values and the signature's `proposal` and its fields
+    // (checked against `Proposal` in tests/proposals.rs; null here when
     // the residual is explained), which are not keys of this output.
     let mut named = contract_fields("diagnose");
-    named.extend(contract_fields("fit"));
-    for value in ["adequate", "missing_effect", "unexplained", "proposal"] {
+    for value in [
+        "adequate",
+        "missing_effect",
+        "unexplained",
+        "proposal",
+        "definition",
+        "terms",
+        "stability",
+        "coefficients",
+        "std_errors",
+        "force_shares",
+    ] {
         named.remove(value);
     }
+    named.extend(contract_fields("fit"));
     named.insert("adequate".into());
     let printed: std::collections::BTreeSet<String> = keys(diagnose)
         .into_iter()

@@ -73,6 +73,22 @@ fn an_uncentred_stroke_gets_no_collinear_pair() {
     assert!(p.terms.iter().any(|t| t == "x^2" || t == "x*abs(x)"), "{:?}", p.terms);
 }
 
+/// The backticked words inside `proposal` {…} in docs/contract.md.
+fn contract_proposal_fields() -> std::collections::BTreeSet<String> {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/contract.md")).unwrap();
+    let from = text.find("`proposal` {").expect("the contract lists the proposal's fields") + "`proposal` {".len();
+    let inner = &text[from..from + text[from..].find('}').unwrap()];
+    inner.split('`').skip(1).step_by(2).map(str::to_string).collect()
+}
+
+#[test]
+fn a_proposal_has_the_contracts_fields() {
+    let p = proposal_for("asym=c*(v+abs(v))", &[("asym.c", 1500.0)], 0.0).expect("a proposal");
+    let v = serde_json::to_value(&p).unwrap();
+    let keys: std::collections::BTreeSet<String> = v.as_object().unwrap().keys().cloned().collect();
+    assert_eq!(keys, contract_proposal_fields());
+}
+
 #[test]
 fn nothing_to_propose_in_noise() {
     assert!(proposal_for("none=z*x", &[("none.z", 0.0)], 0.0).is_none());
