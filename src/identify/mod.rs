@@ -116,7 +116,8 @@ pub struct TestFit {
     /// Noise of this test, N: the residual's cycle-to-cycle σ where there are two cycles, else
     /// the high-pass estimate (force-sensor noise plus displacement noise through b·ẍ, C2·ẋ).
     pub noise_floor: f64,
-    /// This test predicted by a fit to the other tests (NaN with one test).
+    /// This test predicted by a fit to the other tests (with one test, its contiguous blocks each
+    /// predicted by a fit to the rest: [`fit::report::add_heldout`]).
     pub heldout_nrmse: f64,
     /// Main frequency of the displacement, Hz.
     pub freq: f64,

@@ -60,8 +60,8 @@ pub enum Folds {
 pub const HELDOUT_SECANT_TOLERANCE: f64 = 0.02;
 
 /// Leave one test out: each test predicted by the model refitted to the others, started from
-/// `sol` (no multi-start). Fills `heldout_nrmse` of the report and of each test; NaN with one
-/// test. (A one-step linearisation was tried and rejected: for links and transitions it was
+/// `sol` (no multi-start). Fills `heldout_nrmse` of the report and of each test; with one
+/// test, contiguous blocks of it are held out instead ([`add_heldout_blocks`]). (A one-step linearisation was tried and rejected: for links and transitions it was
 /// off by 10–600×; the secant refits simulate every step.)
 pub fn add_heldout(model: &Model, tests: &[Prepared], sol: &Solution, rep: &mut FitReport) {
     add_heldout_with(model, tests, sol, rep, Folds::Secant)
@@ -69,6 +69,9 @@ pub fn add_heldout(model: &Model, tests: &[Prepared], sol: &Solution, rep: &mut 
 
 /// [`add_heldout`] with the refits solved as `folds` says.
 pub fn add_heldout_with(model: &Model, tests: &[Prepared], sol: &Solution, rep: &mut FitReport, folds: Folds) {
+    if tests.len() == 1 {
+        return add_heldout_blocks(model, &tests[0], sol, rep, folds);
+    }
     if tests.len() < 2 {
         return;
     }
@@ -100,6 +103,51 @@ pub fn add_heldout_with(model: &Model, tests: &[Prepared], sol: &Solution, rep: 
         t.heldout_nrmse = (r / ff.max(1e-300)).sqrt();
     }
     rep.heldout_nrmse = (held.iter().map(|h| h.0).sum::<f64>() / held.iter().map(|h| h.1).sum::<f64>().max(1e-300)).sqrt();
+}
+
+/// Contiguous blocks of a single record held out in turn ([`add_heldout_blocks`]).
+pub const HELDOUT_BLOCKS: usize = 4;
+/// Samples either side of a held-out block left out of its refit too, as a share of the
+/// record (at least one period): neighbouring samples share noise colour and a link's state.
+pub const HELDOUT_GAP: f64 = 0.02;
+
+/// One record: each of [`HELDOUT_BLOCKS`] contiguous time blocks predicted by the model
+/// refitted to the rest, a gap either side left out (Bergmeir & Benítez, "On the use of
+/// cross-validation for time series predictor evaluation", 2012). The whole record is still
+/// simulated (a link keeps its state); only the weights change.
+fn add_heldout_blocks(model: &Model, t: &Prepared, sol: &Solution, rep: &mut FitReport, folds: Folds) {
+    let (Some(&t0), Some(&t1)) = (t.full.t.first(), t.full.t.last()) else { return };
+    let span = t1 - t0;
+    if span <= 0.0 {
+        return;
+    }
+    let gap = (HELDOUT_GAP * span).max(1.0 / t.freq.max(1e-6)).min(0.1 * span);
+    let block = |k: usize| (t0 + k as f64 * span / HELDOUT_BLOCKS as f64, t0 + (k + 1) as f64 * span / HELDOUT_BLOCKS as f64);
+    let fold = |k: usize| -> (f64, f64) {
+        let (a, b) = block(k);
+        let mut train = t.clone();
+        for (w, &ti) in train.fit.w.iter_mut().zip(&t.fit.t) {
+            if ti >= a - gap && ti <= b + gap {
+                *w = 0.0;
+            }
+        }
+        let s = match folds {
+            Folds::Differences => solve_seeded(model, &[&train], &sol.params, &[], HELDOUT_ITERATIONS, Jacobian::Differences, None),
+            Folds::Secant => solve_seeded(model, &[&train], &sol.params, &[], HELDOUT_SECANT_ITERATIONS, Jacobian::Secant, None),
+        };
+        let f = &model_force(model, &s.params, std::slice::from_ref(t), true)[0];
+        let g = &t.full;
+        let inside = |i: usize| g.t[i] >= a && (g.t[i] < b || k + 1 == HELDOUT_BLOCKS);
+        let r: f64 = (0..g.len()).filter(|&i| inside(i)).map(|i| (g.w[i] * (g.f[i] - f[i])).powi(2)).sum();
+        let ff: f64 = (0..g.len()).filter(|&i| inside(i)).map(|i| (g.w[i] * g.f[i]).powi(2)).sum();
+        (if r.is_finite() { r } else { f64::INFINITY }, ff)
+    };
+    let held: Vec<(f64, f64)> = (0..HELDOUT_BLOCKS).map(fold).collect();
+    let (r, ff) = held.iter().fold((0.0, 0.0), |acc, h| (acc.0 + h.0, acc.1 + h.1));
+    rep.heldout_nrmse = (r / ff.max(1e-300)).sqrt();
+    if let Some(test) = rep.tests.first_mut() {
+        test.heldout_nrmse = rep.heldout_nrmse;
+    }
 }
 
 /// Full report of a solved model: all-sample errors, per test, standard errors, warnings,
