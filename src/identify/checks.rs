@@ -232,6 +232,9 @@ mod tests {
         // z = 1: the same energy, even.
         let one = vec![1.0; u.len()];
         assert_eq!(binned(&u, &one, r), ((n - 24.0 * r) / n, 0.0, odd));
+        // Chance counts the bins that hold samples: u = ±1 fills two.
+        let two: Vec<f64> = (0..100).map(|i| if i % 2 == 0 { -1.0 } else { 1.0 }).collect();
+        assert_eq!(binned(&two, &two, r).0, (100.0 - 2.0 * r) / 100.0);
         // Chance larger than what the means explain: no share.
         assert_eq!(binned(&u, &sign, n).0, 0.0);
         // Nothing to bin on.

@@ -314,25 +314,30 @@ mod tests {
         // 50 Hz is the 10th harmonic of the 5 Hz test: only the 3 Hz test sees it.
         let tests = sine_tests(&[("a.csv", 5.0, 2.5), ("b.csv", 3.0, 2.5)]);
         let noise: Vec<Vec<f64>> = tests.iter().enumerate().map(|(k, s)| gauss(s.full.len(), 1.0, 40 + k as u64)).collect();
-        let hum = |k: usize, i: usize| noise[k][i] + 2.0 * (2.0 * PI * 50.0 * tests[k].full.t[i] + k as f64).sin();
+        let hum = |k: usize, i: usize| noise[k][i] + 3.0 * (2.0 * PI * 50.0 * tests[k].full.t[i] + k as f64).sin();
         let uniform = [true, true];
         let (f, share) = fixed_line(&tests, &residual(&tests, hum), &uniform).unwrap();
         // Refined to a twentieth of the scan's half-cell step.
         assert!((f - 50.0).abs() < 0.006, "{f}");
-        assert!((share - 2.0 / 3.0).abs() < 0.05, "{share}");
-        // Half the samples unused: the share is of the used ones.
+        assert!((share - 4.5 / 5.5).abs() < 0.05, "{share}"); // amplitude 3: 4.5 of 1 + 4.5
+                                                              // Half the samples unused: the share is of the used ones.
         let mut half = tests.clone();
         half.iter_mut().for_each(|s| {
             let n = s.full.len();
             s.full.w[n / 2..].iter_mut().for_each(|w| *w = 0.0)
         });
         let (_, share) = fixed_line(&half, &residual(&half, hum), &uniform).unwrap();
-        assert!((share - 2.0 / 3.0).abs() < 0.05, "{share}");
+        assert!((share - 4.5 / 5.5).abs() < 0.05, "{share}"); // amplitude 3: 4.5 of 1 + 4.5
         assert!(fixed_line(&tests, &noise, &uniform).is_none());
         // A line in one test of two that see it is no common line.
         let tests = sine_tests(&[("a.csv", 2.0, 2.5), ("b.csv", 3.0, 2.5)]);
         let one = |k: usize, i: usize| noise[k][i] + if k == 0 { 2.0 * (2.0 * PI * 50.0 * tests[k].full.t[i]).sin() } else { 0.0 };
         assert!(fixed_line(&tests, &residual(&tests, one), &uniform).is_none());
+        // Nor is one whose variance in a test is under 5 % of that test's (noise sd 3: 9).
+        let weak = |k: usize, i: usize| 3.0 * noise[k][i] + [3.0, 0.6][k] * (2.0 * PI * 50.0 * tests[k].full.t[i]).sin();
+        assert!(fixed_line(&tests, &residual(&tests, weak), &uniform).is_none());
+        let strong = |k: usize, i: usize| 3.0 * noise[k][i] + 3.0 * (2.0 * PI * 50.0 * tests[k].full.t[i]).sin();
+        assert!(fixed_line(&tests, &residual(&tests, strong), &uniform).is_some());
     }
 
     /// Sine tests of (file, Hz) for 2.5 s at `rate`, their clock starting at `t0` s.
