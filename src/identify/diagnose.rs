@@ -19,7 +19,6 @@ use super::evidence::evidence;
 use super::fit::{self, model_force, Prepared};
 use super::noise::{noise_floor, residuals};
 use super::plots::{equivalent, Equivalent};
-use super::session::{Executor, Session};
 use super::signature::{self, Signature};
 use super::sparse::{self, Proposal};
 use super::{check_prepared, merge_start, solve_from_prior, Campaign, FitReport};
@@ -127,7 +126,7 @@ pub fn candidates_for(model: &Model) -> Vec<&'static str> {
 /// forces and b_eq, c_eq per test). Stage 2 is [`DiagnosisBase::evaluate`], one candidate at
 /// a time, pure: it can run anywhere that holds the campaign and this fit (the page spreads the
 /// candidates over its workers, rebuilding the base there with [`DiagnosisBase::from_fit`]).
-/// Stage 3 is [`assemble`]. [`diagnose`] runs the three in one place.
+/// Stage 3 is [`assemble`]. [`super::diagnose`] runs the three in one place.
 pub struct DiagnosisBase {
     /// The model with the geometry applied.
     pub model: Model,
@@ -285,32 +284,6 @@ fn with_geometry(model: &Model, geometry: Option<&Geometry>) -> Model {
         Some(g) => model.with_geometry(g),
         None => model.clone(),
     }
-}
-
-/// Fits the model, then each candidate on top, and says what is missing. The callback gets
-/// progress in 0..1 and what is being fitted.
-pub fn diagnose(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>, progress: &mut dyn FnMut(f64, &str)) -> Diagnosis {
-    let base = DiagnosisBase::new(campaign, model, geometry, progress);
-    run(base, progress)
-}
-
-/// [`diagnose`], refusing first a model whose force is not finite along a test
-/// ([`super::check_model`]), on the same prepared tests.
-pub fn diagnose_checked(
-    campaign: &Campaign,
-    model: &Model,
-    geometry: Option<&Geometry>,
-    progress: &mut dyn FnMut(f64, &str),
-) -> Result<Diagnosis, InputError> {
-    let base = DiagnosisBase::checked(campaign, model, geometry, progress)?;
-    Ok(run(base, progress))
-}
-
-/// Stages 2 and 3 where this build runs them by default: over rayon's threads natively, one
-/// candidate after the other in the browser's worker (the page spreads them over its pool
-/// instead, driving a [`Session`] itself).
-fn run(base: DiagnosisBase, progress: &mut dyn FnMut(f64, &str)) -> Diagnosis {
-    Session::new(base).run(Executor::default(), progress)
 }
 
 /// Stage 3: ranks the evaluated candidates (in [`DiagnosisBase::candidates`] order), finds the

@@ -51,7 +51,8 @@ pub mod sparse;
 mod test_support;
 pub mod verdict;
 
-pub use diagnose::{assemble, diagnose, diagnose_checked, Candidate, Diagnosis, DiagnosisBase, Status, Suggestion};
+pub use diagnose::{assemble, Candidate, Diagnosis, DiagnosisBase, Status, Suggestion};
+pub use session::{diagnose, diagnose_checked};
 pub use measurement::{parse_measurement, parse_measurement_bytes, Measurement, MAX_FILE_BYTES, MIN_SAMPLES, SAMPLING_TOLERANCE};
 pub use plots::{diagnostics, DiagnosticPlots, PLOT_MAX_POINTS};
 

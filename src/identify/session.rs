@@ -8,6 +8,10 @@
 //! so every executor gives the same diagnosis.
 use super::diagnose::{assemble, Candidate, Diagnosis, DiagnosisBase};
 use super::signature::Signature;
+use super::Campaign;
+use crate::effects::Model;
+use crate::inerter::Geometry;
+use crate::InputError;
 
 /// One task of stage 2.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -182,4 +186,30 @@ impl Session {
         }
         self.finish(progress)
     }
+}
+
+/// Fits the model, then each candidate on top, and says what is missing. The callback gets
+/// progress in 0..1 and what is being fitted.
+pub fn diagnose(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>, progress: &mut dyn FnMut(f64, &str)) -> Diagnosis {
+    let base = DiagnosisBase::new(campaign, model, geometry, progress);
+    run(base, progress)
+}
+
+/// [`diagnose`], refusing first a model whose force is not finite along a test
+/// ([`super::check_model`]), on the same prepared tests.
+pub fn diagnose_checked(
+    campaign: &Campaign,
+    model: &Model,
+    geometry: Option<&Geometry>,
+    progress: &mut dyn FnMut(f64, &str),
+) -> Result<Diagnosis, InputError> {
+    let base = DiagnosisBase::checked(campaign, model, geometry, progress)?;
+    Ok(run(base, progress))
+}
+
+/// Stages 2 and 3 where this build runs them by default: over rayon's threads natively, one
+/// candidate after the other in the browser's worker (the page spreads them over its pool
+/// instead, driving a [`Session`] itself).
+fn run(base: DiagnosisBase, progress: &mut dyn FnMut(f64, &str)) -> Diagnosis {
+    Session::new(base).run(Executor::default(), progress)
 }
