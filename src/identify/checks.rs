@@ -5,7 +5,6 @@
 //! needs all of them.
 use super::fit::Prepared;
 use super::noise::NoiseFloor;
-use super::signature::pooled;
 use serde::{Deserialize, Serialize};
 
 /// NRMSE within this factor of the floor passes the level check (error variance ≤ 1.44× noise).
@@ -67,6 +66,28 @@ pub(super) fn binned(u: &[f64], z: &[f64], n_over_neff: f64) -> (f64, f64, f64) 
         even += c * (mean[p] + mean[q]).powi(2) / 2.0;
     }
     (((explained - chance) / total).max(0.0), odd, even)
+}
+
+/// x, v, a and the residual in noise units, pooled over the used samples of every test.
+pub(super) fn pooled(tests: &[Prepared], res: &[Vec<f64>], floor: &NoiseFloor) -> ([Vec<f64>; 3], Vec<f64>) {
+    let mut u: [Vec<f64>; 3] = [Vec::new(), Vec::new(), Vec::new()];
+    let mut z = Vec::new();
+    for ((s, r), tn) in tests.iter().zip(res).zip(&floor.tests) {
+        let sigma = tn.sigma().max(1e-12);
+        for i in 0..r.len() {
+            if s.full.w[i] == 0.0 {
+                continue;
+            }
+            u[0].push(s.full.x[i]);
+            // Velocity on a signed log scale (1 mm/s knee): what happens at low speed (friction
+            // near reversals) gets bins of its own instead of sharing the central one.
+            let v = s.full.v[i];
+            u[1].push(v.signum() * (1.0 + v.abs() / 1e-3).ln());
+            u[2].push(s.full.a[i]);
+            z.push(r[i] / sigma);
+        }
+    }
+    (u, z)
 }
 
 pub(super) fn parity(odd: f64, even: f64) -> String {

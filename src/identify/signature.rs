@@ -1,7 +1,7 @@
 //! What the residual follows: which of x, ẋ, ẍ, t, the test, a fixed frequency, the force
 //! itself, odd or even, in words with the kind of term that would fit it. The sparse
 //! regression over probe terms ([`super::sparse`]) proposes that term as a custom effect.
-use super::checks::{binned, parity, per_test_share};
+use super::checks::{binned, parity, per_test_share, pooled};
 use super::fit::Prepared;
 use super::noise::{used, NoiseFloor};
 use super::sparse::Proposal;
@@ -143,28 +143,6 @@ fn fixed_line(tests: &[Prepared], res: &[Vec<f64>], uniform: &[bool]) -> Option<
         g += step / 20.0;
     }
     (refined.1 >= 0.2).then_some(refined)
-}
-
-/// x, v, a and the residual in noise units, pooled over the used samples of every test.
-pub(super) fn pooled(tests: &[Prepared], res: &[Vec<f64>], floor: &NoiseFloor) -> ([Vec<f64>; 3], Vec<f64>) {
-    let mut u: [Vec<f64>; 3] = [Vec::new(), Vec::new(), Vec::new()];
-    let mut z = Vec::new();
-    for ((s, r), tn) in tests.iter().zip(res).zip(&floor.tests) {
-        let sigma = tn.sigma().max(1e-12);
-        for i in 0..r.len() {
-            if s.full.w[i] == 0.0 {
-                continue;
-            }
-            u[0].push(s.full.x[i]);
-            // Velocity on a signed log scale (1 mm/s knee): what happens at low speed (friction
-            // near reversals) gets bins of its own instead of sharing the central one.
-            let v = s.full.v[i];
-            u[1].push(v.signum() * (1.0 + v.abs() / 1e-3).ln());
-            u[2].push(s.full.a[i]);
-            z.push(r[i] / sigma);
-        }
-    }
-    (u, z)
 }
 
 /// What the residual follows (see the module doc). `model_force` per test on `full`.
