@@ -237,3 +237,55 @@ fn a_legend_in_a_corner_covers_few_data_points() {
     // A time plot's sine fills its corners: there the legend keeps its band.
     assert!(!in_corner.contains(&"time"), "time plot legend over the data");
 }
+
+/// A log axis over one to two decades (the waterfall's NRMSE, a short PSD) keeps its tick
+/// labels apart: each y label clears the one below it by at least half a label height, and at
+/// least two are drawn. (Before, below two decades every 1-2-5 tick was returned whatever the
+/// plot's height, and a label needed to clear its neighbour by only 2 px: "0.02" sat on "0.01".)
+#[test]
+fn log_axis_tick_labels_stay_apart_over_one_to_two_decades() {
+    let mut checked = 0;
+    for (lo, hi) in [(0.0013f64, 0.08), (0.0095, 0.081), (0.004, 0.06), (0.0021, 0.09), (0.012, 0.2)] {
+        let steps: Vec<(String, f64, Option<f64>)> = [hi, hi * 0.5, (hi * lo).sqrt(), lo * 1.3, lo]
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (format!("step {i}"), *v, Some(v * 1.1)))
+            .collect();
+        let waterfall = Chart::waterfall(&steps, lo * 0.95);
+        let f: Vec<f64> = (1..200).map(|i| i as f64 * 0.1).collect();
+        let y: Vec<f64> = f.iter().map(|f| lo + (hi - lo) * (f / 20.0).powi(2)).collect();
+        let line = Chart::new("PSD", "frequency / Hz", "PSD").log_y().with(Series::line("", &f, &y, plot::BLUE));
+        for chart in [&waterfall, &line] {
+            for css_w in [360u32, 800, 1400] {
+                for css_h in (150..=320).step_by(10) {
+                    for dpr in [1.0, 2.0, 3.0] {
+                        let (w, h) = ((css_w as f64 * dpr) as u32, (css_h as f64 * dpr) as u32);
+                        let mut svg = String::new();
+                        let rec = TextRecorder::new(SVGBackend::with_string(&mut svg, (w, h)));
+                        let texts = rec.texts.clone();
+                        let root = rec.into_drawing_area();
+                        let frame = plot::draw(&root, dpr, chart).unwrap();
+                        drop(root);
+                        let mut ticks: Vec<_> =
+                            texts.borrow().iter().filter(|t| t.x1 <= frame.left && t.y0 + t.y1 >= 2 * frame.top - 2).cloned().collect();
+                        ticks.sort_by_key(|t| t.y0);
+                        let at = format!("{} [{lo}, {hi}] at {css_w}×{css_h} px, DPR {dpr}", chart.title);
+                        assert!(ticks.len() >= 2, "{at}: y ticks {ticks:?} in {:?} of {frame:?}", texts.borrow());
+                        for p in ticks.windows(2) {
+                            let half = (p[1].y1 - p[1].y0) / 2;
+                            assert!(
+                                p[1].y0 - p[0].y1 >= half,
+                                "{at}: {:?} and {:?} {} px apart, under half a label ({half} px)",
+                                p[0].text,
+                                p[1].text,
+                                p[1].y0 - p[0].y1
+                            );
+                        }
+                        checked += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!(checked, 5 * 2 * 3 * 18 * 3);
+}

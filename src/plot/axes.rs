@@ -43,18 +43,31 @@ pub(super) fn axis_ticks(lo: f64, hi: f64, log: bool, count: usize) -> (Vec<(f64
             let every = decades.div_ceil(count.max(1)).max(1);
             return ((k0..=k1).filter(|k| (k - k0) as usize % every == 0).map(|k| (k as f64, format::decade_label(k))).collect(), 0);
         }
-        // Less than two decades shown: 1, 2, 5 × 10^k.
-        let mut t = Vec::new();
-        for k in (lo.floor() as i32)..=(hi.ceil() as i32) {
-            for m in [1.0, 2.0, 5.0] {
-                let v = m * 10f64.powi(k);
-                let a = v.log10();
-                if a >= lo && a <= hi {
-                    t.push((a, format::readout(v)));
+        // Less than two decades shown: m × 10^k, the densest of 1-2-5, 1-3 and 1 that gives
+        // at most `count` ticks (but at least two); a narrow range with fewer than two 1-2-5
+        // ticks takes every integer mantissa.
+        let ticks_of = |mantissas: &[f64]| {
+            let mut t = Vec::new();
+            for k in (lo.floor() as i32)..=(hi.ceil() as i32) {
+                for &m in mantissas {
+                    let v = m * 10f64.powi(k);
+                    let a = v.log10();
+                    if a >= lo && a <= hi {
+                        t.push((a, format::readout(v)));
+                    }
                 }
             }
+            t
+        };
+        let sets: [&[f64]; 3] = [&[1.0, 2.0, 5.0], &[1.0, 3.0], &[1.0]];
+        let all: Vec<_> = sets.iter().map(|m| ticks_of(m)).collect();
+        if all[0].len() < 2 {
+            let dense = ticks_of(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]);
+            return (if dense.len() >= 2 { dense } else { all.into_iter().next().unwrap() }, 0);
         }
-        return (t, 0);
+        let fit = all.iter().position(|t| t.len() >= 2 && t.len() <= count.max(2));
+        let pick = fit.unwrap_or_else(|| all.iter().rposition(|t| t.len() >= 2).unwrap_or(0));
+        return (all.into_iter().nth(pick).unwrap(), 0);
     }
     let e = format::axis_exponent(lo, hi);
     // At least two ticks: one alone gives no scale (a short plot asks for few).

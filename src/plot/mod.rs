@@ -212,13 +212,14 @@ pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, scale: f64, chart
     let map_x = |a: f64| left + ((a - x0) / (x1 - x0) * (right - left) as f64).round() as i32;
     let map_y = |a: f64| bottom - ((a - y0) / (y1 - y0) * (bottom - top) as f64).round() as i32;
 
-    // Grid and y ticks: a label is drawn only if it clears the one below it.
+    // Grid and y ticks: a label is drawn only if it clears the one below it by half a label
+    // height (2 px let "0.02" sit on "0.01").
     let grid = GRID.stroke_width(px(1.0).max(1) as u32);
     let mut last_y = i32::MAX;
     for (a, label) in &yt {
         let py = map_y(*a);
         root.draw(&PathElement::new(vec![(left, py), (right, py)], grid)).map_err(|e| e.to_string())?;
-        if py + tick_h / 2 <= last_y - px(2.0) && py - tick_h / 2 >= 0 && py + tick_h / 2 <= h {
+        if py + tick_h / 2 <= last_y.saturating_sub((tick_h + 1) / 2) && py - tick_h / 2 >= 0 && py + tick_h / 2 <= h {
             tx.draw(label, &tick_style, (left - px(5.0), py))?;
             last_y = py - tick_h / 2;
         }
