@@ -18,11 +18,19 @@ pub struct Series {
     pub y: Vec<f64>,
     pub color: RGBColor,
     pub mark: Mark,
+    /// A line drawn in dashes (legend too): tells apart a line that can lie on another, whose
+    /// colour then shows through the gaps.
+    pub dashed: bool,
 }
 
 impl Series {
     pub fn line(label: &str, x: &[f64], y: &[f64], color: RGBColor) -> Self {
-        Self { label: label.into(), x: x.to_vec(), y: y.to_vec(), color, mark: Mark::Line }
+        Self { label: label.into(), x: x.to_vec(), y: y.to_vec(), color, mark: Mark::Line, dashed: false }
+    }
+    /// The same series drawn dashed (lines only).
+    pub fn dashed(mut self) -> Self {
+        self.dashed = true;
+        self
     }
     pub fn dots(label: &str, x: &[f64], y: &[f64], color: RGBColor) -> Self {
         Self { mark: Mark::Dots, ..Self::line(label, x, y, color) }
@@ -30,7 +38,7 @@ impl Series {
     /// Bars, one per category; `None` leaves the slot empty (e.g. no held-out figure yet).
     pub fn bars(label: &str, y: &[Option<f64>], color: RGBColor) -> Self {
         let x = (0..y.len()).map(|i| i as f64).collect();
-        Self { label: label.into(), x, y: y.iter().map(|v| v.unwrap_or(f64::NAN)).collect(), color, mark: Mark::Bars }
+        Self { label: label.into(), x, y: y.iter().map(|v| v.unwrap_or(f64::NAN)).collect(), color, mark: Mark::Bars, dashed: false }
     }
 }
 

@@ -16,14 +16,14 @@ pub enum LegendAt {
 /// samples every few pixels) falls under the legend there or within a few pixels of it.
 pub const CROWDED: f64 = 0.002;
 
-/// The legend's entries: label, colour, mark.
-pub(super) fn legend_entries(chart: &Chart) -> Vec<(String, RGBColor, Mark)> {
+/// The legend's entries: label, colour, mark, dashed.
+pub(super) fn legend_entries(chart: &Chart) -> Vec<(String, RGBColor, Mark, bool)> {
     chart
         .series
         .iter()
         .filter(|s| !s.label.is_empty())
-        .map(|s| (s.label.clone(), s.color, s.mark))
-        .chain(chart.rules.iter().filter(|r| !r.label.is_empty()).map(|r| (r.label.clone(), r.color, Mark::Line)))
+        .map(|s| (s.label.clone(), s.color, s.mark, s.dashed && s.mark == Mark::Line))
+        .chain(chart.rules.iter().filter(|r| !r.label.is_empty()).map(|r| (r.label.clone(), r.color, Mark::Line, false)))
         .collect()
 }
 
@@ -31,7 +31,7 @@ pub(super) fn legend_entries(chart: &Chart) -> Vec<(String, RGBColor, Mark)> {
 /// and its offset from the legend's top left, and the legend's size.
 pub(super) fn legend_layout<DB: DrawingBackend>(
     tx: &Texts<DB>,
-    entries: &[(String, RGBColor, Mark)],
+    entries: &[(String, RGBColor, Mark, bool)],
     max_w: i32,
 ) -> (Vec<(String, i32, i32)>, i32, i32) {
     let px = |v: f64| (v * tx.scale).round() as i32;
@@ -39,7 +39,7 @@ pub(super) fn legend_layout<DB: DrawingBackend>(
     let (sw, gap, lh) = (px(16.0), px(12.0), tx.size("Ag", &style).1);
     let (mut x, mut y, mut width) = (0, 0, 0);
     let mut out = Vec::new();
-    for (label, _, _) in entries {
+    for (label, _, _, _) in entries {
         let label = tx.fit(label, max_w - sw - px(4.0), &style);
         let ew = sw + px(4.0) + tx.size(&label, &style).0;
         if x > 0 && x + ew > max_w {
@@ -56,17 +56,24 @@ pub(super) fn legend_layout<DB: DrawingBackend>(
 pub(super) fn draw_legend<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     tx: &Texts<DB>,
-    entries: &[(String, RGBColor, Mark)],
+    entries: &[(String, RGBColor, Mark, bool)],
     placed: &[(String, i32, i32)],
     at: (i32, i32),
 ) -> Result<(), String> {
     let px = |v: f64| (v * tx.scale).round() as i32;
     let style = tx.style(11.0, &INK, HPos::Left, VPos::Top);
     let (sw, lh) = (px(16.0), tx.size("Ag", &style).1);
-    for ((_, color, mark), (label, dx, dy)) in entries.iter().zip(placed) {
+    for ((_, color, mark, dashed), (label, dx, dy)) in entries.iter().zip(placed) {
         let (x, y) = (at.0 + dx, at.1 + dy);
         let cy = y + lh / 2;
         match mark {
+            Mark::Line if *dashed => {
+                // The dash as the plot draws it, shorter so two dashes show in the swatch.
+                let style = color.stroke_width(px(2.5).max(1) as u32);
+                dashes(&[(x, cy), (x + sw, cy)], px(5.0).max(2) as f64, px(3.0).max(1) as f64)
+                    .into_iter()
+                    .try_for_each(|d| root.draw(&PathElement::new(d, style)))
+            }
             Mark::Line => root.draw(&PathElement::new(vec![(x, cy), (x + sw, cy)], color.stroke_width(px(2.5).max(1) as u32))),
             Mark::Dots => root.draw(&Circle::new((x + sw / 2, cy), px(3.0).max(1), color.filled())),
             Mark::Bars => root.draw(&Rectangle::new([(x + px(3.0), y + 1), (x + sw - px(3.0), y + lh - 1)], color.filled())),

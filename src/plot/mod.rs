@@ -306,7 +306,11 @@ fn draw_rest<DB: DrawingBackend>(
                     match p.filter(|p| inside(*p)) {
                         Some(p) => run.push(p),
                         None => {
-                            if run.len() > 1 {
+                            if run.len() > 1 && series.dashed {
+                                for d in dashes(&run, px(7.0).max(2) as f64, px(5.0).max(2) as f64) {
+                                    root.draw(&PathElement::new(d, style)).map_err(|e| e.to_string())?;
+                                }
+                            } else if run.len() > 1 {
                                 root.draw(&PathElement::new(std::mem::take(&mut run), style)).map_err(|e| e.to_string())?;
                             }
                             run.clear();
@@ -348,4 +352,57 @@ fn draw_rest<DB: DrawingBackend>(
     }
     root.present().map_err(|e| e.to_string())?;
     Ok(f.clone())
+}
+
+/// A polyline cut into dashes `on` px long with `off` px gaps, measured along the line (the
+/// pattern runs on across the line's vertices).
+pub(super) fn dashes(line: &[(i32, i32)], on: f64, off: f64) -> Vec<Vec<(i32, i32)>> {
+    let mut out: Vec<Vec<(i32, i32)>> = Vec::new();
+    let (mut drawing, mut left) = (true, on);
+    let mut cur: Vec<(i32, i32)> = line.first().map(|p| vec![*p]).unwrap_or_default();
+    for w in line.windows(2) {
+        let (a, b) = ((w[0].0 as f64, w[0].1 as f64), (w[1].0 as f64, w[1].1 as f64));
+        let len = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
+        let mut at = 0.0;
+        while len - at > left {
+            at += left;
+            let q = ((a.0 + (b.0 - a.0) * at / len).round() as i32, (a.1 + (b.1 - a.1) * at / len).round() as i32);
+            if drawing {
+                cur.push(q);
+                out.push(std::mem::take(&mut cur));
+            } else {
+                cur = vec![q];
+            }
+            drawing = !drawing;
+            left = if drawing { on } else { off };
+        }
+        left -= len - at;
+        if drawing {
+            cur.push(w[1]);
+        }
+    }
+    if drawing && cur.len() > 1 {
+        out.push(cur);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::dashes;
+
+    #[test]
+    fn a_dashed_line_alternates_dashes_and_gaps_along_its_length() {
+        // 100 px across a vertex at 30 px: dashes of 7 with gaps of 5 → starts 0, 12, 24, …
+        let d = dashes(&[(0, 0), (30, 0), (30, 70)], 7.0, 5.0);
+        assert_eq!(d.len(), 9, "{d:?}");
+        assert_eq!(d[0], vec![(0, 0), (7, 0)]);
+        assert_eq!(d[1], vec![(12, 0), (19, 0)]);
+        // The third dash turns the corner: 24..30 then 30,0..30,1.
+        assert_eq!(d[2], vec![(24, 0), (30, 0), (30, 1)]);
+        let drawn: f64 =
+            d.iter().flat_map(|s| s.windows(2)).map(|w| (((w[1].0 - w[0].0).pow(2) + (w[1].1 - w[0].1).pow(2)) as f64).sqrt()).sum();
+        assert!((drawn - 9.0 * 7.0 + 5.0).abs() <= 6.0, "{drawn} px inked of 100");
+        assert!(dashes(&[(0, 0)], 7.0, 5.0).is_empty());
+    }
 }

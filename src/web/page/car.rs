@@ -187,14 +187,24 @@ pub fn show(r: CarResult) {
         dom::set_class(&format!("car-ok-{j}"), "bad", !m.constraints_ok);
         dom::set_text(&format!("car-head-{j}"), &c.label);
     }
-    // Your car is drawn last, on top: where it coincides with another column (your design is
-    // Table 3's, or the inerter is ideal) its line hides the other's, and the legend says so.
+    // Your car is drawn last, on top. Where it coincides with another column (your design is
+    // Table 3's, or the inerter is ideal) it is drawn dashed, so the line under it shows
+    // through the gaps, and the legend says which.
     let same = |j: usize| cols.get(j).is_some_and(|c| c.heave == cols[0].heave && c.pitch == cols[0].pitch && c.roll == cols[0].roll);
     let mut labels = ["your car".to_string(), "ideal inerter".to_string(), "Table 3".to_string()];
     let hidden: Vec<&str> = [(1, "ideal inerter"), (2, "Table 3")].into_iter().filter(|(j, _)| same(*j)).map(|(_, l)| l).collect();
-    if !hidden.is_empty() {
-        labels[0] = format!("your car (= {}: drawn on top)", hidden.join(", "));
+    let coincide = !hidden.is_empty();
+    if coincide {
+        labels[0] = format!("your car (dashed: = {})", hidden.join(", "));
     }
+    let line = |j: usize, x: &[f64], y: &[f64], color| {
+        let s = Series::line(&labels[j], x, y, color);
+        if j == 0 && coincide {
+            s.dashed()
+        } else {
+            s
+        }
+    };
     let colors = [plot::BLUE, plot::ORANGE, plot::GREEN];
     let order: Vec<usize> = (1..cols.len()).chain(std::iter::once(0)).filter(|j| *j < cols.len()).collect();
     for (q, title, unit) in [
@@ -212,7 +222,7 @@ pub fn show(r: CarResult) {
                 "pitch" => &c.pitch,
                 _ => &c.roll,
             };
-            chart.series.push(Series::line(&labels[j], &c.t[..n], &y[..n.min(y.len())], colors[j]));
+            chart.series.push(line(j, &c.t[..n], &y[..n.min(y.len())], colors[j]));
         }
         plot::show(&format!("car-plot-{q}"), chart, true);
     }
@@ -222,7 +232,7 @@ pub fn show(r: CarResult) {
         let c = &cols[j];
         let (f, p): (Vec<f64>, Vec<f64>) =
             c.psd.freq.iter().zip(&c.psd.heave).filter(|(f, p)| **f > 0.0 && **f <= 30.0 && **p > 0.0).map(|(f, p)| (*f, *p)).unzip();
-        psd.series.push(Series::line(&labels[j], &f, &p, colors[j]));
+        psd.series.push(line(j, &f, &p, colors[j]));
     }
     plot::show("car-plot-psd", psd, false);
     with_app(|app| app.car = Some(r));
