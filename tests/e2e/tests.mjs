@@ -160,6 +160,51 @@ export const tests = [
     },
   },
   {
+    // Real measurements shipped beside the page (dist/data/brfd-ds3/), fetched and loaded as a
+    // user's files are; the page's verdict must be the CLI's on the same files. A diagnosis of
+    // these 10 tests takes ~25 s native debug, longer in the page beside other work: generous
+    // timeouts.
+    name: 'measurements: the measured friction damper loads with its source and licence, fits and diagnoses as the CLI does',
+    async run({ open, freshContext }) {
+      const dir = 'tests/data/brfd-ds3/steady';
+      const files = fs.readdirSync(dir).filter((f) => f.endsWith('.csv')).sort().map((f) => path.join(dir, f));
+      assert(files.length === 10, `10 measured files, found ${files.length}`);
+      const page = await open('v=1&section=measure');
+      await page.selectOption('#measure-sample', 'measured:brfd-ds3');
+      assert((await page.locator('#measure-sample option:checked').textContent()).includes('(measured)'), 'labelled measured');
+      await page.click('#measure-sample-load');
+      const fitNrmse = await waitNum(page, 'fit-nrmse', (v) => v > 0, 'a first fit of the measured tests', 180000);
+      assert((await page.locator('#measure-tests tr').count()) === 10, 'ten tests listed');
+      const source = page.getByTestId('measure-source');
+      assert(await source.isVisible(), 'the measured sample shows its source');
+      const text = await source.textContent();
+      for (const w of ['Real measurements', 'not synthetic', 'Coble', 'Downey', 'CC BY-SA 4.0', 'Dataset-Friction-Damper-with-Backlash']) {
+        assert(text.includes(w), `attribution says "${w}": ${text}`);
+      }
+      assert(page.url().includes('measure.files='), 'the link carries the measured files');
+      const cli = cliJson('diagnose', ...files);
+      const cliFit = cliJson('fit', ...files);
+      assert(close(fitNrmse, cliFit.nrmse, 2e-3), `page fit NRMSE ${fitNrmse} vs CLI ${cliFit.nrmse}`);
+      const t0 = Date.now();
+      await page.getByTestId('diagnose-run').click();
+      await page.waitForSelector('[data-testid="diagnose-suggestion"], #diagnose-status[data-status="adequate"], #diagnose-status[data-status="unexplained"]', { timeout: 600000 });
+      const seconds = (Date.now() - t0) / 1000;
+      const status = await page.getAttribute('#diagnose-status', 'data-status');
+      assert(status === cli.status, `page status ${status}, CLI ${cli.status}`);
+      if (cli.suggestions.length) {
+        const top = await page.getAttribute('[data-testid="diagnose-suggestion"]', 'data-effect');
+        assert(top === cli.suggestions[0].effect, `page top ${top}, CLI ${cli.suggestions[0].effect}`);
+      }
+      console.log(`    measured sample: page ${status}, top ${cli.suggestions[0]?.effect}, fit NRMSE ${fitNrmse} (CLI ${cliFit.nrmse}), diagnosis ${seconds.toFixed(1)} s in the page`);
+      // The link, opened in a fresh profile, fetches the same files again, with the attribution.
+      await reopen(freshContext, page.url(), async (p2) => {
+        await waitNum(p2, 'fit-nrmse', (v) => close(v, fitNrmse, 1e-9), `the link's fit ${fitNrmse}`, 180000);
+        assert((await p2.locator('#measure-tests tr').count()) === 10, 'ten tests from the link');
+        assert(await p2.getByTestId('measure-source').isVisible(), 'attribution after the link');
+      });
+    },
+  },
+  {
     name: 'measurements: effect cards plot the effect\'s share on your test, in the model list and on each suggestion',
     async run({ open }) {
       const page = await open('v=1&section=measure&measure.sample=mystery-a');

@@ -174,6 +174,13 @@ pub fn show_campaign(tests: Vec<TestSummary>, mut errors: Vec<InputError>, sampl
     let samples: usize = tests.iter().map(|t| t.samples).sum();
     dom::set_text("measure-status", &format!("{} test(s), {samples} samples loaded.", tests.len()));
     dom::set_text("measure-sample-how", sample.as_ref().map(|s| s.how_made.as_str()).unwrap_or(""));
+    // Real measurements: say so, with their source, authors and licence (CC BY-SA 4.0).
+    let files: Vec<String> = tests.iter().map(|t| t.file.clone()).collect();
+    let measured = sample.is_none() && is_measured(&files);
+    dom::set_hidden("measure-source", !measured);
+    if measured {
+        dom::set_value("measure-sample", MEASURED);
+    }
     dom::set_hidden("measure-reveal", sample.as_ref().map(|s| s.hidden_effect.is_some() || s.answer.contains("no hidden")).unwrap_or(true));
     if let Some(sel) = dom::select("measure-test") {
         sel.set_text_content(None);

@@ -18,9 +18,11 @@ use web_sys::{File, FileList, FileReader, HtmlElement};
 mod cards;
 mod files;
 mod fit;
+mod measured;
 mod plots;
 pub use files::*;
 pub use fit::*;
+use measured::*;
 use plots::*;
 
 /// One step of the error waterfall.
@@ -124,6 +126,10 @@ pub fn bind() {
             let _ = o.set_attribute("value", &s.name);
             let _ = sel.append_child(&o);
         }
+        // Real measurements, after the synthetic campaigns (loaded as a user's files are).
+        let o = dom::element("option", MEASURED_TITLE);
+        let _ = o.set_attribute("value", MEASURED);
+        let _ = sel.append_child(&o);
     }
     dom::on("measure-sample-load", "click", |_| {
         let name = dom::input_value("measure-sample");
@@ -201,7 +207,11 @@ pub fn load() {
             load_sample(&sample);
         }
     }
-    if !files.is_empty() && with_app(|app| app.measure.tests.is_empty()) {
+    if !files.is_empty() && with_app(|app| app.measure.tests.is_empty()) && is_measured(&files) {
+        // A link to the measured sample (its file names): fetch them again.
+        dom::set_value("measure-sample", MEASURED);
+        load_measured(&files);
+    } else if !files.is_empty() && with_app(|app| app.measure.tests.is_empty()) {
         dom::set_text(
             "measure-files-note",
             &format!("This link was made with your own files, which links do not carry. Load them again: {}.", files.join(", ")),
@@ -210,6 +220,10 @@ pub fn load() {
 }
 
 fn load_sample(name: &str) {
+    if name == MEASURED {
+        load_measured(&[]);
+        return;
+    }
     let name = name.to_string();
     with_app(|app| {
         app.scenario.measure.sample = name.clone();
