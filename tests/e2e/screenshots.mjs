@@ -33,6 +33,29 @@ for (const width of WIDTHS) {
       await page.locator(sel).first().screenshot({ path: path.join(out, `measure-${what}-${width}.png`) });
       n++;
     }
+    // Suspension with Table 3's design: "your car" then lies on the Table 3 line in Figs. 9-11
+    // and is drawn dashed over it (car-table3-*).
+    await openSection(page, 'car');
+    await page.click('#car-design-table3');
+    await page.click('#car-run');
+    await page.waitForFunction(() => {
+      const t = (id) => document.getElementById(id)?.textContent.trim();
+      return t('car-rms-heave') && t('car-rms-heave') === t('car-rms-heave-2');
+    }, null, { timeout: 120000 });
+    await page.evaluate(() => new Promise((r) => setTimeout(() => requestAnimationFrame(r), 500)));
+    await page.screenshot({ path: path.join(out, `car-table3-${width}.png`), fullPage: true });
+    n++;
+    // The measured sample (real data, with its attribution), fitted (measure-measured-*).
+    await openSection(page, 'measure');
+    await page.selectOption('#measure-sample', 'measured:brfd-ds3');
+    await page.click('#measure-sample-load');
+    await page.waitForFunction(() => {
+      const f = document.querySelector('[data-testid="fit-nrmse"]')?.textContent.trim();
+      return !document.getElementById('measure-source').hidden && document.querySelectorAll('#measure-tests tr').length === 10 && Number(f) > 0.5;
+    }, null, { timeout: 180000 });
+    await page.evaluate(() => new Promise((r) => setTimeout(() => requestAnimationFrame(r), 500)));
+    await page.screenshot({ path: path.join(out, `measure-measured-${width}.png`), fullPage: true });
+    n++;
     if (errors.length) console.log(`page errors at ${width} px: ${errors.join(' | ')}`);
   } finally {
     await close();

@@ -169,12 +169,15 @@ export const tests = [
       const dir = 'tests/data/brfd-ds3/steady';
       const files = fs.readdirSync(dir).filter((f) => f.endsWith('.csv')).sort().map((f) => path.join(dir, f));
       assert(files.length === 10, `10 measured files, found ${files.length}`);
-      const page = await open('v=1&section=measure');
+      // A synthetic sample loaded first: the measured tests replace it (not added to it).
+      const page = await open('v=1&section=measure&measure.sample=mystery-a');
+      const synthetic = await waitNum(page, 'fit-nrmse', (v) => v > 0, 'the synthetic sample fitted', 60000);
       await page.selectOption('#measure-sample', 'measured:brfd-ds3');
       assert((await page.locator('#measure-sample option:checked').textContent()).includes('(measured)'), 'labelled measured');
       await page.click('#measure-sample-load');
-      const fitNrmse = await waitNum(page, 'fit-nrmse', (v) => v > 0, 'a first fit of the measured tests', 180000);
-      assert((await page.locator('#measure-tests tr').count()) === 10, 'ten tests listed');
+      const fitNrmse = await waitNum(page, 'fit-nrmse', (v) => v > 0 && v !== synthetic, 'a first fit of the measured tests', 180000);
+      const rows = await page.locator('#measure-tests tr').count();
+      assert(rows === 10, `ten tests listed, not ${rows}`);
       const source = page.getByTestId('measure-source');
       assert(await source.isVisible(), 'the measured sample shows its source');
       const text = await source.textContent();

@@ -41,6 +41,9 @@ pub(super) fn load_measured(names: &[String]) {
         app.measure.files.clear();
         app.measure.diagnosis = None;
     });
+    // The measured tests replace what is loaded (a user's files are added to it): empty the
+    // worker's campaign first.
+    send(Job::Measure, |id| Request::MeasureClear { id });
     dom::set_text("measure-answer", "");
     dom::set_text("measure-files-note", "");
     dom::set_text("measure-status", &format!("Fetching the measured campaign ({} files)…", names.len()));
