@@ -346,6 +346,10 @@ mod tests {
         let one = residual(&tests, |k, i| noise[k][i] + if k == 1 { 2.0 * (2.0 * PI * 50.5 * tests[k].full.t[i]).sin() } else { 0.0 });
         let (f, _) = fixed_line(&tests, &one, &[true, true]).unwrap();
         assert!((f - 50.5).abs() < 0.01, "{f}");
+        // 51.2 Hz is 1.2 Hz (about 3 cells of 0.42 Hz) from that harmonic: the 5 Hz test sees
+        // it and lacks it, so it is no common line.
+        let near = residual(&tests, |k, i| noise[k][i] + if k == 1 { 2.0 * (2.0 * PI * 51.2 * tests[k].full.t[i]).sin() } else { 0.0 });
+        assert!(fixed_line(&tests, &near, &[true, true]).is_none());
     }
 
     #[test]
