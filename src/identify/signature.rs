@@ -396,10 +396,10 @@ mod tests {
         assert!(zero.term_kind.contains("load-cell zero") && zero.words.contains("differs from test to test"));
         let drift = signature_of(|s, k, i| 2.0 * sign(k) * (s.full.t[i] - 1.0));
         assert_eq!(top(&drift).0, "t");
-        assert!(drift.term_kind.contains("drift"));
+        assert!(drift.term_kind.contains("drift") && drift.words.contains("time within each test"), "{}", drift.words);
         let gain = signature_of(|s, k, i| 0.05 * sign(k) * 1e4 * s.full.x[i]);
         assert_eq!(top(&gain).0, "force");
-        assert!(gain.term_kind.contains("gain"));
+        assert!(gain.term_kind.contains("gain") && gain.words.contains("the force itself"), "{}", gain.words);
         // Shares in (0, 1], largest first.
         for s in [&x3, &x2, &friction, &zero, &drift, &gain] {
             assert!(s.follows.windows(2).all(|w| w[0].share >= w[1].share));
@@ -434,6 +434,27 @@ mod tests {
         let force: Vec<Vec<f64>> = tests.iter().map(|s| vec![0.0; s.full.len()]).collect();
         let s = signature(&tests, &res, &floor_of(&tests, 1.0), &force, 1e9);
         assert!(s.trend_with_frequency > 0.9 && s.trend_with_speed > 0.9, "{} {}", s.trend_with_frequency, s.trend_with_speed);
+        // A floor above each test's residual variance by 1, 2, 3, 4 N²: the excess falls with frequency.
+        let floor = crate::identify::noise::NoiseFloor {
+            tests: tests
+                .iter()
+                .zip(&res)
+                .enumerate()
+                .map(|(k, (s, r))| {
+                    let sd = (r.iter().map(|v| v * v).sum::<f64>() / used(s) + (k + 1) as f64).sqrt();
+                    crate::identify::noise::TestNoise {
+                        file: s.file.clone(),
+                        sigma_cycles: Some(sd),
+                        sigma_highpass: sd,
+                        periods: 1,
+                        offset: 0.0,
+                    }
+                })
+                .collect(),
+            ..floor_of(&tests, 1.0)
+        };
+        let above = signature(&tests, &res, &floor, &force, 1e9);
+        assert!(above.trend_with_frequency < -0.9, "{}", above.trend_with_frequency);
         // The words name the frequency trend (the first of the two past 0.7).
         let follows = [Follows { variable: "x".into(), share: 0.5, parity: Some("odd".into()) }];
         let (words, _) = describe(&follows, None, s.trend_with_frequency, s.trend_with_speed);
