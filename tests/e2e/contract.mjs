@@ -2,14 +2,13 @@
 // is in the page. The list is read from docs/contract.md itself (the repository's copy of the
 // contract), so the page and the document cannot drift apart; where SPEC.md sits beside the
 // clone (../shared, as on the developers' machines and CI) its list must be inside ours.
-import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
+import { writeGasCampaign } from './tests.mjs';
 
 const here = path.dirname(new URL(import.meta.url).pathname);
 const repo = path.resolve(here, '../..');
-const cli = process.env.INERTER_CLI || 'target/debug/inerter-lab';
 
 // Backticked names with at least one hyphen, not attribute names (`data-status`) or markup.
 const names = (text) => [...text.matchAll(/`([a-z][a-z0-9]*(?:-[a-z0-9]+)+)`/g)].map((m) => m[1]).filter((n) => !n.startsWith('data-'));
@@ -69,13 +68,7 @@ export const contractTests = [
       // A force outside the library: unexplained, with a proposed term (diagnose-proposal-add).
       const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'inerter-contract-'));
       try {
-        const files = [];
-        for (const [f, a] of [['0.5', '0.02'], ['3', '0.01'], ['5', '0.01'], ['8', '0.01']]) {
-          const out = path.join(dir, `sine-${f}hz.csv`);
-          execFileSync(cli, ['bench', '--freq', f, '--amp', a, '--duration', '2', '--rate', '500', '--effects', 'paper,gas',
-            '--custom', 'gas=k*x+k3*x^3', '--set', 'gas.k=30000', '--set', 'gas.k3=5e7', '--noise', '5', '--x-noise', '1e-6', '--out', out]);
-          files.push(out);
-        }
+        const files = writeGasCampaign(dir);
         await page.click('#measure-clear');
         await page.waitForFunction(() => document.querySelectorAll('#measure-tests tr').length === 0);
         await page.getByTestId('measurements-input').setInputFiles(files);

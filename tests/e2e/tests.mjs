@@ -7,6 +7,17 @@ import os from 'node:os';
 import path from 'node:path';
 
 const cli = process.env.INERTER_CLI || 'target/debug/inerter-lab';
+// SYNTHETIC campaign: the lab's bench simulator on the paper's device plus a gas spring
+// k·x + k3·x³ (a custom effect the library does not hold), with sensor noise; four CSVs
+// written into `dir`, their paths returned.
+export function writeGasCampaign(dir) {
+  return [['0.5', '0.02'], ['3', '0.01'], ['5', '0.01'], ['8', '0.01']].map(([f, a]) => {
+    const out = path.join(dir, `sine-${f}hz.csv`);
+    execFileSync(cli, ['bench', '--freq', f, '--amp', a, '--duration', '2', '--rate', '500', '--effects', 'paper,gas',
+      '--custom', 'gas=k*x+k3*x^3', '--set', 'gas.k=30000', '--set', 'gas.k3=5e7', '--noise', '5', '--x-noise', '1e-6', '--out', out]);
+    return out;
+  });
+}
 const cliJson = (...args) => JSON.parse(execFileSync(cli, [...args, '--json'], { encoding: 'utf8' }));
 
 function assert(cond, msg) { if (!cond) throw new Error(msg); }
@@ -335,13 +346,7 @@ export const tests = [
       // SYNTHETIC tests: the lab's bench simulator on the paper's device plus a gas spring
       // k·x + k3·x³ (a custom effect the library does not hold), with sensor noise.
       const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'inerter-gas-'));
-      const files = [];
-      for (const [f, a] of [['0.5', '0.02'], ['3', '0.01'], ['5', '0.01'], ['8', '0.01']]) {
-        const out = path.join(dir, `sine-${f}hz.csv`);
-        execFileSync(cli, ['bench', '--freq', f, '--amp', a, '--duration', '2', '--rate', '500', '--effects', 'paper,gas',
-          '--custom', 'gas=k*x+k3*x^3', '--set', 'gas.k=30000', '--set', 'gas.k3=5e7', '--noise', '5', '--x-noise', '1e-6', '--out', out]);
-        files.push(out);
-      }
+      const files = writeGasCampaign(dir);
       const page = await open('v=1&section=measure');
       await page.getByTestId('measurements-input').setInputFiles(files);
       const before = await waitNum(page, 'fit-nrmse', (v) => v > 0, 'a first fit', 60000);
