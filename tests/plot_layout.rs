@@ -157,8 +157,9 @@ fn the_device_drawing_keeps_its_labels_apart() {
     g.r4 = 0.05;
     g.turns = 3.0;
     geometries.push(g);
-    for g in geometries {
-        for css_w in [360u32, 800, 1400] {
+    for (gi, g) in geometries.into_iter().enumerate() {
+        // 300–340: the drawing's width inside its card on 360–390 px phones.
+        for css_w in [300u32, 320, 340, 360, 800, 1400] {
             for dpr in [1.0, 2.0] {
                 let (w, h) = ((css_w as f64 * dpr) as u32, (320.0 * dpr) as u32);
                 let mut svg = String::new();
@@ -173,6 +174,15 @@ fn the_device_drawing_keeps_its_labels_apart() {
                 // Every dimension is named in the key.
                 for k in ["r1 ", "r2 ", "r3 ", "r4 ", "h ", "n ", "l0 "] {
                     assert!(texts.iter().any(|t| t.text.starts_with(k)), "{k} missing at {css_w} px");
+                }
+                // Table 1's drawing tags every radius bar it draws. This backend's font metrics
+                // are smaller than a browser's, where r2's tag lost its place above the bar to
+                // r1's at 390 px (now it goes beside the bar): that case is seen only in
+                // ./lab screenshots (designer-390.png), not here.
+                if gi == 0 {
+                    for tag in ["r1", "r2", "r3", "r4"] {
+                        assert!(texts.iter().any(|t| t.text == tag), "the {tag} bar has no tag at {css_w} px, DPR {dpr}");
+                    }
                 }
                 assert!(svg.contains("<circle"), "channel sections drawn");
                 if let (Ok(dir), true) = (std::env::var("PLOT_SVG_DIR"), dpr == 1.0) {

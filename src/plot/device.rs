@@ -100,16 +100,18 @@ pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, scale: f64, g: &G
     e(root.draw(&PathElement::new(vec![p(wx0 * 0.95, 0.0), p(wx1 * 0.99, 0.0)], GREY.mix(0.7).stroke_width(1))))?;
     let tag = tx.style(12.0, &INK, HPos::Center, VPos::Bottom);
     let mut placed: Vec<(i32, i32, i32, i32)> = Vec::new();
-    // Draws a tag where it fits; says whether it did, so a mark that belongs to the tag (the
-    // pitch bar) is drawn only with it.
-    let mut put = |text: &str, at: (i32, i32)| -> Result<bool, String> {
+    // Draws a tag at the first of `ats` (bottom centres) where it fits; says whether it did, so
+    // a mark that belongs to the tag (the pitch bar) is drawn only with it.
+    let mut put = |text: &str, ats: &[(i32, i32)]| -> Result<bool, String> {
         let (tw, th) = tx.size(text, &tag);
-        let bx = (at.0 - tw / 2, at.1 - th, at.0 + tw / 2 + 1, at.1);
-        let clear = bx.0 >= 0 && bx.1 >= top && bx.2 <= w && bx.3 <= bottom + px(6.0);
-        if clear && placed.iter().all(|o| bx.2 <= o.0 || o.2 <= bx.0 || bx.3 <= o.1 || o.3 <= bx.1) {
-            placed.push(bx);
-            tx.draw(text, &tag, at)?;
-            return Ok(true);
+        for &at in ats {
+            let bx = (at.0 - tw / 2, at.1 - th, at.0 + tw / 2 + 1, at.1);
+            let clear = bx.0 >= 0 && bx.1 >= top && bx.2 <= w && bx.3 <= bottom + px(6.0);
+            if clear && placed.iter().all(|o| bx.2 <= o.0 || o.2 <= bx.0 || bx.3 <= o.1 || o.3 <= bx.1) {
+                placed.push(bx);
+                tx.draw(text, &tag, at)?;
+                return Ok(true);
+            }
         }
         Ok(false)
     };
@@ -117,22 +119,25 @@ pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, scale: f64, g: &G
         let x = xf * lc;
         e(root.draw(&PathElement::new(vec![p(x, 0.0), p(x, r)], dim)))?;
         e(root.draw(&PathElement::new(vec![(p(x, r).0 - px(3.0), p(x, r).1), (p(x, r).0 + px(3.0), p(x, r).1)], dim)))?;
+        // Above the bar's end, else beside it (on a phone r1's tag takes r2's place above).
         let at = p(x, r);
-        put(name, (at.0, at.1 - px(2.0)))?;
+        let (tw, th) = tx.size(name, &tag);
+        let side = (tw / 2 + px(5.0), at.1 + th / 2);
+        put(name, &[(at.0, at.1 - px(2.0)), (at.0 - side.0, side.1), (at.0 + side.0, side.1)])?;
     }
     let c3 = p(first + g.pitch * (coils / 2) as f64, g.r4 + g.r3);
-    put("r3", (c3.0, c3.1 - px(2.0)))?;
+    put("r3", &[(c3.0, c3.1 - px(2.0))])?;
     if coils >= 2 {
         let (a, b) = (p(first, g.r4 + g.r3), p(first + g.pitch, g.r4 + g.r3));
         let yb = a.1 - px(14.0);
         // The bar only with its tag: a bar the tag was refused for reads as a stray "—".
-        if put("h", ((a.0 + b.0) / 2, yb - px(2.0)))? {
+        if put("h", &[((a.0 + b.0) / 2, yb - px(2.0))])? {
             e(root.draw(&PathElement::new(vec![(a.0, yb), (b.0, yb)], dim)))?;
         }
     }
     let l0 = p(-0.08 * lc, g.r2 + 0.5 * (g.r4 - g.r2));
-    put("l0", (l0.0 - px(10.0), l0.1))?;
+    put("l0", &[(l0.0 - px(10.0), l0.1)])?;
     let nn = p(lc / 2.0, -g.r4 - g.r3);
-    put(&format!("n = {}", super::format::readout(g.turns)), (nn.0, nn.1 + px(16.0)))?;
+    put(&format!("n = {}", super::format::readout(g.turns)), &[(nn.0, nn.1 + px(16.0))])?;
     root.present().map_err(|e| e.to_string())
 }

@@ -108,17 +108,22 @@ const diagSeconds = (Date.now() - t0) / 1000;
 out.page.diagnosis = { sample: 'mystery-a', seconds: diagSeconds, verdict: await page.textContent('#diagnose-verdict') };
 console.log(`diagnosis of mystery-a (10 tests, ${await page.evaluate(() => document.getElementById('measure-status').textContent || '')}) in the worker: ${out.page.diagnosis.seconds.toFixed(2)} s`);
 
-const size = quick ? 'optimize.pop=20&optimize.gens=10' : 'optimize.pop=100&optimize.gens=200';
-await open(`v=1&section=optimize&${size}&optimize.recheck=0`);
-t0 = Date.now();
-await page.click('[data-testid="optimize-run"]');
-await page.waitForSelector('#optimize-result:not([hidden])', { timeout: 900000 });
-const optSeconds = (Date.now() - t0) / 1000;
-const status = await page.textContent('#optimize-status');
+// A paper-size run (or 20 x 10 with --quick), then a short 60 x 60 one (issue 24: short runs
+// pay the worker and pool start whole, if the page paid it per run).
+const optimise = async (key, pop, gens) => {
+  await open(`v=1&section=optimize&optimize.pop=${pop}&optimize.gens=${gens}&optimize.recheck=0`);
+  const t0 = Date.now();
+  await page.click('[data-testid="optimize-run"]');
+  await page.waitForSelector('#optimize-result:not([hidden])', { timeout: 900000 });
+  const seconds = (Date.now() - t0) / 1000;
+  const status = await page.textContent('#optimize-status');
+  out.page[key] = { pop, gens, seconds, workers: Number(await page.textContent('#optimize-workers')), j: await page.textContent('#optimize-j') };
+  console.log(`optimisation ${pop}x${gens} (25-s road, ${await page.textContent('#optimize-workers')} pool workers): ${seconds.toFixed(1)} s wall; ${status}`);
+  console.log(`  best k1 ${await page.textContent('#optimize-k1')}, k2 ${await page.textContent('#optimize-k2')}, c ${await page.textContent('#optimize-c')}, J ${await page.textContent('#optimize-j')}`);
+};
 const [pop, gens] = quick ? [20, 10] : [100, 200];
-out.page.optimisation = { pop, gens, seconds: optSeconds, workers: Number(await page.textContent('#optimize-workers')), j: await page.textContent('#optimize-j') };
-console.log(`optimisation ${size.replaceAll('optimize.', '')} (25-s road, ${await page.textContent('#optimize-workers')} pool workers): ${optSeconds.toFixed(1)} s wall; ${status}`);
-console.log(`  best k1 ${await page.textContent('#optimize-k1')}, k2 ${await page.textContent('#optimize-k2')}, c ${await page.textContent('#optimize-c')}, J ${await page.textContent('#optimize-j')}`);
+await optimise('optimisation', pop, gens);
+await optimise('optimisation_short', 60, 60);
 await browser.close();
 server.close();
 save();

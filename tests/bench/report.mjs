@@ -62,13 +62,13 @@ const wall = (what) => {
   const n = fastest(e2eRounds, what);
   return p || n ? { page_s: p?.seconds ?? null, native_s: n?.seconds ?? null, ratio: p && n ? p.seconds / n.seconds : null,
     page_rounds_s: pageRounds.map((r) => r[what]?.seconds ?? null), native_rounds_s: e2eRounds.map((r) => r[what]?.seconds ?? null),
-    ...(what === 'optimisation' ? { pop: n?.pop ?? p?.pop, gens: n?.gens ?? p?.gens, page_workers: p?.workers ?? null } : { sample: 'mystery-a' }) } : null;
+    ...(what.startsWith('optimisation') ? { pop: n?.pop ?? p?.pop, gens: n?.gens ?? p?.gens, page_workers: p?.workers ?? null } : { sample: 'mystery-a' }) } : null;
 };
 const mismatches = workloads.flatMap((w) => ['node', 'chromium'].filter((h) => w[h] && !w[h].checksum_agrees).map((h) => `${w.name} (${h})`));
 const out = {
   checksum_tolerance: TOL,
   workloads,
-  page: { diagnosis: wall('diagnosis'), optimisation: wall('optimisation') },
+  page: { diagnosis: wall('diagnosis'), optimisation: wall('optimisation'), optimisation_short: wall('optimisation_short') },
   first_b: browser?.first_b ?? null,
   wasm: sizes,
   checksum_mismatches: mismatches,
@@ -88,7 +88,7 @@ if (process.argv.includes('--json')) {
   }
   for (const [k, v] of Object.entries(out.page)) {
     const list = (xs) => xs.map((x) => x?.toFixed(2) ?? '—').join(', ');
-    if (v) console.log(`${('page ' + k + (k === 'optimisation' ? ` ${v.pop}x${v.gens}` : ' of mystery-a') + ' (wall, s)').padEnd(54)} ${(v.native_s?.toFixed(2) ?? '—').padStart(9)} ${''.padStart(9)} ${(v.page_s?.toFixed(2) ?? '—').padStart(9)} ${''.padStart(7)} ${r(v.ratio).padStart(7)}  (page/native, fastest of rounds: CLI ${list(v.native_rounds_s)}; page ${list(v.page_rounds_s)})`);
+    if (v) console.log(`${('page ' + k + (k.startsWith('optimisation') ? ` ${v.pop}x${v.gens}` : ' of mystery-a') + ' (wall, s)').padEnd(54)} ${(v.native_s?.toFixed(2) ?? '—').padStart(9)} ${''.padStart(9)} ${(v.page_s?.toFixed(2) ?? '—').padStart(9)} ${''.padStart(7)} ${r(v.ratio).padStart(7)}  (page/native, fastest of rounds: CLI ${list(v.native_rounds_s)}; page ${list(v.page_rounds_s)})`);
   }
   if (sizes) console.log(`dist .wasm: ${sizes.raw_bytes} bytes, ${sizes.gzip_bytes} gzipped (wasm-opt -O${sizes.wasm_opt})`);
   console.log(mismatches.length ? `CHECKSUMS DIFFER from native beyond ${TOL} (relative): ${mismatches.join('; ')}` : `checksums: every wasm result agrees with native within ${TOL} (relative)`);
