@@ -5,6 +5,8 @@ use crate::effects::Model;
 use crate::inerter::Geometry;
 use serde::Serialize;
 
+pub mod profile;
+
 #[derive(Clone, Debug, Serialize)]
 pub struct BenchResult {
     pub name: String,
@@ -43,6 +45,14 @@ pub trait Clock {
 
 #[cfg(not(target_arch = "wasm32"))]
 pub struct NativeClock(std::time::Instant);
+
+#[cfg(not(target_arch = "wasm32"))]
+impl NativeClock {
+    /// A clock reading 0 now.
+    pub fn start() -> Self {
+        NativeClock(std::time::Instant::now())
+    }
+}
 
 #[cfg(not(target_arch = "wasm32"))]
 impl Clock for NativeClock {
@@ -153,7 +163,8 @@ pub fn bench_car_evaluation(scale: f64) -> Outcome {
 pub fn bench_diagnosis(scale: f64) -> Outcome {
     use crate::identify::samples::{custom, DISPLACEMENT_NOISE, FORCE_NOISE};
     let reps = scale.ceil().max(1.0) as usize;
-    let c = custom(Some(crate::effects::stribeck::ID), &[("fs", 650.0), ("vs", 0.004)], 1000.0, 1.85, (FORCE_NOISE, DISPLACEMENT_NOISE), 21);
+    let c =
+        custom(Some(crate::effects::stribeck::ID), &[("fs", 650.0), ("vs", 0.004)], 1000.0, 1.85, (FORCE_NOISE, DISPLACEMENT_NOISE), 21);
     let model = Model::parse("paper").expect("paper model");
     let mut sum = 0.0;
     for _ in 0..reps {
@@ -230,7 +241,7 @@ pub fn run_with(clock: &dyn Clock, scale: f64, only: &str) -> Vec<BenchResult> {
 
 #[cfg(not(target_arch = "wasm32"))]
 pub fn run_all(scale: f64, only: &str) -> Vec<BenchResult> {
-    run_with(&NativeClock(std::time::Instant::now()), scale, only)
+    run_with(&NativeClock::start(), scale, only)
 }
 
 #[cfg(test)]

@@ -1,7 +1,11 @@
 //! `inerter-lab bench-suite`: native benchmark figures (the wasm side is measured by
-//! `./lab bench` in Node with the same workloads, see `inerter_lab::benchmarks`).
+//! `./lab bench` in Node with the same workloads, see `inerter_lab::benchmarks`), or with
+//! `--profile` the diagnosis stage by stage (`inerter_lab::benchmarks::profile`).
 use super::{table, CliError, Report};
-use inerter_lab::benchmarks;
+use inerter_lab::benchmarks::{self, profile};
+use inerter_lab::effects::Model;
+use inerter_lab::identify::samples;
+use inerter_lab::InputError;
 use serde_json::json;
 
 #[derive(clap::Args)]
@@ -12,9 +16,24 @@ pub struct Args {
     /// Run only the workloads whose name contains this text (for profiling one of them)
     #[arg(long, default_value = "")]
     only: String,
+    /// Instead of the workloads: the paper model's diagnosis stage by stage, on one thread, of
+    /// each --sample and of the campaign in FILES (every sample campaign when neither is given)
+    #[arg(long)]
+    profile: bool,
+    /// A sample campaign to profile (with --profile); repeatable
+    #[arg(long = "sample", value_name = "NAME")]
+    samples: Vec<String>,
+    /// Measurement CSV files profiled as one campaign (with --profile)
+    files: Vec<std::path::PathBuf>,
 }
 
 pub fn run(a: Args) -> Result<Report, CliError> {
+    if a.profile {
+        return run_profile(a);
+    }
+    if !a.files.is_empty() || !a.samples.is_empty() {
+        return Err(InputError::new("bench-suite", "FILES and --sample are for --profile").into());
+    }
     let results = benchmarks::run_all(a.scale, &a.only);
     let rows: Vec<(String, String, String)> = results
         .iter()
@@ -30,4 +49,40 @@ pub fn run(a: Args) -> Result<Report, CliError> {
         json: json!({ "target": "native", "checksum_tolerance": benchmarks::CHECKSUM_TOLERANCE, "results": results }),
         table: table(&rows),
     })
+}
+
+fn run_profile(a: Args) -> Result<Report, CliError> {
+    let mut campaigns = Vec::new();
+    let names: Vec<String> = if a.samples.is_empty() && a.files.is_empty() {
+        samples::list().into_iter().map(|s| s.name.to_string()).collect()
+    } else {
+        a.samples
+    };
+    for n in names {
+        let c = samples::campaign(&n).ok_or_else(|| InputError::new("--sample", format!("no sample campaign '{n}'")))?;
+        campaigns.push((n, c));
+    }
+    if !a.files.is_empty() {
+        let name = a.files[0].parent().map(|p| p.display().to_string()).unwrap_or_default();
+        campaigns.push((name, super::identify::load(&a.files)?));
+    }
+    let model = Model::parse("paper")?;
+    let clock = benchmarks::NativeClock::start();
+    let mut rows = Vec::new();
+    let mut profiles = Vec::new();
+    for (name, c) in campaigns {
+        let p = profile::profile_diagnosis(&name, &c, &model, &clock);
+        rows.push((name.clone(), format!("{:.2} s", p.total_s), format!("{} tests, {} samples: {}", p.tests, p.samples, p.status)));
+        for k in p.by_kind.iter().take(4) {
+            rows.push((
+                format!("  {}", k.stage),
+                format!("{:.2} s", k.seconds),
+                format!("{:.0} %", 100.0 * k.seconds / p.total_s.max(1e-12)),
+            ));
+        }
+        let slow: Vec<String> = p.candidates.iter().take(3).map(|c| format!("{} {:.2} s", c.stage, c.seconds)).collect();
+        rows.push(("  slowest candidates".into(), String::new(), slow.join(", ")));
+        profiles.push(p);
+    }
+    Ok(Report { json: json!({ "target": "native", "threads": rayon::current_num_threads(), "profiles": profiles }), table: table(&rows) })
 }

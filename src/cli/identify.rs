@@ -31,7 +31,7 @@ pub struct DiagnoseArgs {
     fit: FitArgs,
 }
 
-fn load(files: &[std::path::PathBuf]) -> Result<Campaign, CliError> {
+pub(super) fn load(files: &[std::path::PathBuf]) -> Result<Campaign, CliError> {
     let mut c = Campaign::default();
     for path in files {
         let name = path.display().to_string();

@@ -166,12 +166,28 @@ impl DiagnosisBase {
         geometry: Option<&Geometry>,
         progress: &mut dyn FnMut(f64, &str),
     ) -> DiagnosisBase {
-        let model = with_geometry(model, geometry);
         progress(0.05, "fitting the current model");
+        DiagnosisBase::from_prepared_laps(tests, model, geometry, &mut |_| {})
+    }
+
+    /// [`DiagnosisBase::from_prepared`], calling `lap(stage)` as each stage ends (`fit`, then
+    /// [`fit::report_forces_laps`]'s, `held-out`, `checks`): the profile's stopwatch
+    /// ([`crate::benchmarks::profile`]).
+    pub fn from_prepared_laps(
+        tests: Vec<Prepared>,
+        model: &Model,
+        geometry: Option<&Geometry>,
+        lap: &mut dyn FnMut(&'static str),
+    ) -> DiagnosisBase {
+        let model = with_geometry(model, geometry);
         let sol = solve_from_prior(&model, &tests);
-        let mut base = fit::report(&model, &tests, &sol);
+        lap("fit");
+        let mut base = fit::report_forces_laps(&model, &tests, &sol, lap).0;
         fit::add_heldout(&model, &tests, &sol, &mut base);
-        DiagnosisBase::with_tests(model, tests, base)
+        lap("held-out");
+        let b = DiagnosisBase::with_tests(model, tests, base);
+        lap("checks");
+        b
     }
 
     /// The base of a fit made elsewhere (`fit` from [`DiagnosisBase::new`] on the same campaign
@@ -229,6 +245,12 @@ impl DiagnosisBase {
 
     /// Stage 2: the model plus candidate `id` fitted and judged against the base.
     pub fn evaluate(&self, id: &str) -> Candidate {
+        self.evaluate_laps(id, &mut |_| {})
+    }
+
+    /// [`DiagnosisBase::evaluate`], calling `lap(stage)` as each stage ends (`fit`, then
+    /// [`fit::report_forces_laps`]'s, `loops`, `held-out`, `checks`, `evidence`).
+    pub fn evaluate_laps(&self, id: &str, lap: &mut dyn FnMut(&'static str)) -> Candidate {
         let (model, tests, base) = (&self.model, &self.tests[..], &self.fit);
         let named = base.named();
         let k0 = base.params.len() as f64;
@@ -238,8 +260,10 @@ impl DiagnosisBase {
         let names = cm.param_names();
         let search: Vec<usize> = (0..names.len()).filter(|&j| !lin[j] && !named.iter().any(|(n, _)| n == names[j])).collect();
         let sol = fit::solve(&cm, tests, &start, &search, 30);
-        let (mut rep, forces) = fit::report_forces(&cm, tests, &sol);
+        lap("fit");
+        let (mut rep, forces) = fit::report_forces_laps(&cm, tests, &sol, lap);
         let eq: Vec<Equivalent> = tests.iter().zip(&forces).map(|(s, f)| equivalent(s, f)).collect();
+        lap("loops");
         // On all samples: BIC with the candidate's effective sample count.
         let n_eff = rep.effective_samples;
         let dk = rep.params.len() as f64 - k0;
@@ -254,13 +278,16 @@ impl DiagnosisBase {
         if in_sample {
             fit::add_heldout(&cm, tests, &sol, &mut rep);
         }
+        lap("held-out");
         // Lower held out in most tests: one test that alone carries an effect's evidence (the
         // fastest, for a link) can make its own fold explode without the effect being wrong.
         let better = rep.tests.iter().zip(&base.tests).filter(|(c, b)| c.heldout_nrmse < b.heldout_nrmse).count();
         let heldout_better = base.heldout_nrmse.is_nan() || 2 * better > rep.tests.len();
         let earns = in_sample && heldout_better;
         let adequate_after = checks_of(tests, &rep, &forces).iter().all(|c| c.pass);
+        lap("checks");
         let evidence = evidence(id, tests, base, &rep, &self.forces, &forces, &self.equivalent, &cm, &sol.params);
+        lap("evidence");
         Candidate {
             effect: id.to_string(),
             title: cm.effects().iter().find(|e| e.info().id == id).map(|e| e.info().title.to_string()).unwrap_or_default(),

@@ -3,6 +3,7 @@
 //! worker, anything else — Node tests — does nothing). The worker protocol is one serde
 //! enum pair ([`protocol::Request`], [`protocol::Response`]); the page only draws.
 use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
 
 pub mod page;
 pub mod plot;
@@ -59,4 +60,33 @@ pub fn benchmark_names() -> Vec<String> {
 #[wasm_bindgen]
 pub fn benchmark_timed_enough(runs: usize, total: f64) -> bool {
     crate::benchmarks::timed_enough(runs, total)
+}
+
+/// `performance.now()` of the global scope (page, worker or Node), in seconds.
+struct PerformanceClock(js_sys::Function, JsValue);
+
+impl PerformanceClock {
+    fn new() -> Option<Self> {
+        let perf = js_sys::Reflect::get(&js_sys::global(), &"performance".into()).ok()?;
+        let now = js_sys::Reflect::get(&perf, &"now".into()).ok()?.dyn_into::<js_sys::Function>().ok()?;
+        Some(PerformanceClock(now, perf))
+    }
+}
+
+impl crate::benchmarks::Clock for PerformanceClock {
+    fn now(&self) -> f64 {
+        self.0.call0(&self.1).ok().and_then(|v| v.as_f64()).unwrap_or(f64::NAN) / 1000.0
+    }
+}
+
+/// The paper model's diagnosis of sample campaign `sample`, stage by stage on this thread
+/// ([`crate::benchmarks::profile`]), as JSON: `./lab bench` compares it with
+/// `inerter-lab bench-suite --profile` on the same campaign.
+#[wasm_bindgen]
+pub fn benchmark_profile(sample: &str) -> Result<String, JsValue> {
+    let c = crate::identify::samples::campaign(sample).ok_or_else(|| JsValue::from_str(&format!("no sample campaign '{sample}'")))?;
+    let model = crate::effects::Model::parse("paper").map_err(|e| JsValue::from_str(&e.to_string()))?;
+    let clock = PerformanceClock::new().ok_or_else(|| JsValue::from_str("no performance.now() here"))?;
+    let p = crate::benchmarks::profile::profile_diagnosis(sample, &c, &model, &clock);
+    serde_json::to_string(&p).map_err(|e| JsValue::from_str(&e.to_string()))
 }

@@ -2,7 +2,7 @@
 // first computed inertance) in Chromium and Firefox; then, in Chromium, the library's
 // workloads in wasm on the page thread, the full diagnosis of a 10-test campaign in the
 // worker, and a paper-size optimisation on the worker pool.
-// Usage: node tests/bench/browser-bench.mjs DIST [--quick] [--first-b-only] [--workloads-only [--only NAME-REGEX]] [--page-only] [--out FILE]
+// Usage: node tests/bench/browser-bench.mjs DIST [--quick] [--first-b-only] [--workloads-only [--only NAME-REGEX]] [--page-only] [--profile] [--out FILE]
 // --page-only: only the page's diagnosis and optimisation; --skip-first-b: all but first b (./lab bench's later rounds).
 // --out FILE: also writes the figures as one JSON object (first_b, chromium workloads with
 // their checksums, page diagnosis and optimisation wall times).
@@ -97,6 +97,13 @@ const rows = pageOnly ? [] : await page.evaluate(async ([only, noWarm]) => {
 out.chromium.results = rows.map((r) => ({ name: r.name, unit: r.unit, count: r.count, seconds: r.s, per_second: r.count / r.s, checksum: r.checksum }));
 if (!pageOnly) console.log('== wasm in Chromium (page thread), same workloads as bench-suite ==');
 for (const r of rows) console.log(`${r.name.padEnd(48)} ${(r.count / r.s).toExponential(3).padStart(10)}  ${r.unit}/s  (${r.count} in ${r.s.toFixed(3)} s)`);
+// --profile: the paper model's diagnosis of mystery-a stage by stage on the page thread
+// (benchmarks::profile, as `inerter-lab bench-suite --profile` natively).
+if (process.argv.includes('--profile')) {
+  out.chromium.profile = JSON.parse(await page.evaluate(async () => (await import('./inerter-lab.js')).benchmark_profile('mystery-a')));
+  const p = out.chromium.profile;
+  console.log(`profile of mystery-a's diagnosis on the page thread: ${p.total_s.toFixed(2)} s; ${p.by_kind.slice(0, 3).map((k) => `${k.stage} ${k.seconds.toFixed(2)} s`).join(', ')}`);
+}
 if (workloadsOnly) { await browser.close(); save(); server.close(); process.exit(0); }
 
 await open('v=1&section=measure&measure.sample=mystery-a');

@@ -22,8 +22,8 @@ pub use prepare::{
     model_force, prepare, prepare_one, prepare_one_with, prepare_with, Prepared, Series, REVERSAL_BAND, RUN_IN, RUN_IN_HARMONICS,
 };
 pub use report::{
-    add_heldout, add_heldout_with, effective_samples, force_amplitude, report, report_forces, Folds, HELDOUT_ITERATIONS,
-    HELDOUT_SECANT_ITERATIONS, HELDOUT_SECANT_TOLERANCE,
+    add_heldout, add_heldout_with, effective_samples, force_amplitude, report, report_forces, report_forces_laps, Folds,
+    HELDOUT_ITERATIONS, HELDOUT_SECANT_ITERATIONS, HELDOUT_SECANT_TOLERANCE,
 };
 
 pub const FIT_MAX_SAMPLES: usize = 4000;

@@ -158,9 +158,21 @@ pub fn report(model: &Model, tests: &[Prepared], sol: &Solution) -> FitReport {
 
 /// [`report`] and the model force over all samples of each test it was computed from.
 pub fn report_forces(model: &Model, tests: &[Prepared], sol: &Solution) -> (FitReport, Vec<Vec<f64>>) {
+    report_forces_laps(model, tests, sol, &mut |_| {})
+}
+
+/// [`report_forces`], calling `lap(stage)` as each stage ends (`forces`, `standard errors`,
+/// `noise floor`): the profile's stopwatch.
+pub fn report_forces_laps(
+    model: &Model,
+    tests: &[Prepared],
+    sol: &Solution,
+    lap: &mut dyn FnMut(&'static str),
+) -> (FitReport, Vec<Vec<f64>>) {
     let p = &sol.params;
     let full = model_force(model, p, tests, true);
     let (mut test_fits, ss_res, ss_f) = test_fits(model, tests, p, &full);
+    lap("forces");
     let full_res: Vec<Vec<f64>> =
         full.iter().zip(tests).map(|(fm, s)| (0..fm.len()).map(|i| s.full.w[i] * (s.full.f[i] - fm[i])).collect()).collect();
     let n_all: usize = test_fits.iter().map(|t| t.samples).sum();
@@ -178,6 +190,7 @@ pub fn report_forces(model: &Model, tests: &[Prepared], sol: &Solution) -> (FitR
         }
     }
     let samples = n_all;
+    lap("standard errors");
     // Noise floor: cycle-to-cycle variation of this fit's residual, high-pass as cross-check.
     let highpass: Vec<f64> = test_fits.iter().map(|t| t.noise_floor).collect();
     let res = noise::residuals(tests, &full);
@@ -185,6 +198,7 @@ pub fn report_forces(model: &Model, tests: &[Prepared], sol: &Solution) -> (FitR
     for (t, tn) in test_fits.iter_mut().zip(&noise.tests) {
         t.noise_floor = tn.sigma();
     }
+    lap("noise floor");
     let heldout_nrmse = f64::NAN; // filled by `add_heldout` where it is wanted
     let rep = FitReport {
         effects: model.ids().iter().map(|s| s.to_string()).collect(),
