@@ -1,6 +1,9 @@
 //! Power spectral densities by Welch's method (Hann window, 50 % overlap); the transform of
-//! each segment is `realfft`'s real-to-complex FFT.
-use realfft::RealFftPlanner;
+//! each segment is rustfft's radix-4 FFT (segments are powers of two). Built directly, not by
+//! rustfft's planner (nor realfft's, which calls it): the planner links every algorithm it
+//! might choose, 0.2 MB of the page's wasm, for one it does not need.
+use rustfft::num_complex::Complex;
+use rustfft::{algorithm::Radix4, Fft, FftDirection};
 use std::f64::consts::PI;
 
 /// A Welch segment length for a record of `n` samples at `fs`: ≈ 4 s (0.25 Hz resolution),
@@ -25,20 +28,19 @@ pub fn welch_psd(x: &[f64], fs: f64, seg: usize) -> (Vec<f64>, Vec<f64>) {
     let wss: f64 = w.iter().map(|v| v * v).sum();
     let half = seg / 2;
     let mut acc = vec![0.0; half + 1];
-    let fft = RealFftPlanner::<f64>::new().plan_fft_forward(seg);
-    let (mut input, mut spectrum) = (fft.make_input_vec(), fft.make_output_vec());
-    let mut scratch = fft.make_scratch_vec();
+    let fft = Radix4::new(seg, FftDirection::Forward);
+    let mut buf = vec![Complex::new(0.0, 0.0); seg];
+    let mut scratch = vec![Complex::new(0.0, 0.0); fft.get_inplace_scratch_len()];
     let mut count = 0usize;
     let mut start = 0;
     while start + seg <= x.len() {
         let s = &x[start..start + seg];
         let mean = s.iter().sum::<f64>() / seg as f64;
         for i in 0..seg {
-            input[i] = (s[i] - mean) * w[i];
+            buf[i] = Complex::new((s[i] - mean) * w[i], 0.0);
         }
-        // Lengths come from the plan itself, so this cannot fail.
-        fft.process_with_scratch(&mut input, &mut spectrum, &mut scratch).expect("buffers made by the plan");
-        for (a, c) in acc.iter_mut().zip(&spectrum) {
+        fft.process_with_scratch(&mut buf, &mut scratch);
+        for (a, c) in acc.iter_mut().zip(&buf[..=half]) {
             *a += c.norm_sqr();
         }
         count += 1;
@@ -108,7 +110,7 @@ mod tests {
     /// a fixed pseudo-random record (a linear congruential sequence, the same on every platform)
     /// plus a tone, at the segment lengths Welch uses.
     #[test]
-    fn realfft_equals_the_former_radix2_transform() {
+    fn the_crates_fft_equals_the_former_radix2_transform() {
         let mut state: u64 = 12345;
         let x: Vec<f64> = (0..1024)
             .map(|i| {
@@ -116,14 +118,12 @@ mod tests {
                 (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5 + (2.0 * PI * 0.037 * i as f64).sin()
             })
             .collect();
-        let mut planner = RealFftPlanner::<f64>::new();
         for n in [16, 256, 1024] {
-            let fft = planner.plan_fft_forward(n);
-            let (mut input, mut spectrum) = (x[..n].to_vec(), fft.make_output_vec());
-            fft.process(&mut input, &mut spectrum).unwrap();
+            let fft = Radix4::new(n, FftDirection::Forward);
+            let mut spectrum: Vec<Complex<f64>> = x[..n].iter().map(|&v| Complex::new(v, 0.0)).collect();
+            fft.process(&mut spectrum);
             let (mut re, mut im) = (x[..n].to_vec(), vec![0.0; n]);
             radix2_fft(&mut re, &mut im);
-            assert_eq!(spectrum.len(), n / 2 + 1);
             let scale = re.iter().zip(&im).map(|(a, b)| a.hypot(*b)).fold(0.0, f64::max);
             for (k, c) in spectrum.iter().enumerate() {
                 assert!(

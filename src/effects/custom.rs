@@ -2,17 +2,17 @@
 //! N of `x` (m), `v` (m/s), `a` (m/s²), `t` (s from the test's start), `f` (the test's main
 //! frequency, Hz); every other identifier is a parameter to fit, reported as `NAME.PARAM`.
 //!
-//! The expression is parsed and evaluated by the `exmex` crate with exactly SPEC's operators
-//! (`+ - * / ^`, `abs sign tanh exp ln sqrt sin cos min max`). Before exmex sees it, a scan of the
+//! The expression is parsed and evaluated by [`super::expression`] with exactly SPEC's operators
+//! (`+ - * / ^`, `abs sign tanh exp ln sqrt sin cos min max`). Before it is parsed, a scan of the
 //! text enforces the limits (length, nesting, parameter count), the character set and the names,
 //! so every refusal names a position. Parameters in which the force is linear (jointly, with no
 //! constant term; checked numerically) are solved by least squares, the others by LM.
 //!
 //! A custom effect is an [`Effect`] like the library's: it is interned (one leaked copy per
 //! distinct text), so a [`Model`](super::Model) can hold it as `&'static dyn Effect`.
+use super::expression::Expression;
 use super::{lookup, Channel, Ctx, DeviceLaw, Effect, EffectInfo, Kinematics, Law, ParamSpec};
 use crate::InputError;
-use exmex::{BinOp, Express, FlatEx, MakeOperators, Operator};
 use std::collections::HashMap;
 use std::sync::Mutex;
 
@@ -30,40 +30,7 @@ pub const FUNCTIONS: [&str; 10] = ["abs", "sign", "tanh", "exp", "ln", "sqrt", "
 /// The inputs an expression may read.
 pub const INPUTS: [&str; 5] = ["x", "v", "a", "t", "f"];
 
-#[derive(Clone, Debug)]
-pub struct SpecOps;
-
-impl MakeOperators<f64> for SpecOps {
-    fn make<'a>() -> Vec<Operator<'a, f64>> {
-        vec![
-            Operator::make_bin("^", BinOp { apply: |a: f64, b: f64| a.powf(b), prio: 4, is_commutative: false }),
-            Operator::make_bin("*", BinOp { apply: |a, b| a * b, prio: 2, is_commutative: true }),
-            Operator::make_bin("/", BinOp { apply: |a, b| a / b, prio: 3, is_commutative: false }),
-            Operator::make_bin_unary("+", BinOp { apply: |a, b| a + b, prio: 0, is_commutative: true }, |a| a),
-            Operator::make_bin_unary("-", BinOp { apply: |a, b| a - b, prio: 1, is_commutative: false }, |a| -a),
-            Operator::make_bin("min", BinOp { apply: |a: f64, b: f64| a.min(b), prio: 0, is_commutative: false }),
-            Operator::make_bin("max", BinOp { apply: |a: f64, b: f64| a.max(b), prio: 0, is_commutative: false }),
-            Operator::make_unary("abs", |a: f64| a.abs()),
-            Operator::make_unary("sign", |a: f64| {
-                if a > 0.0 {
-                    1.0
-                } else if a < 0.0 {
-                    -1.0
-                } else {
-                    0.0
-                }
-            }),
-            Operator::make_unary("tanh", |a: f64| a.tanh()),
-            Operator::make_unary("exp", |a: f64| a.exp()),
-            Operator::make_unary("ln", |a: f64| a.ln()),
-            Operator::make_unary("sqrt", |a: f64| a.sqrt()),
-            Operator::make_unary("sin", |a: f64| a.sin()),
-            Operator::make_unary("cos", |a: f64| a.cos()),
-        ]
-    }
-}
-
-/// Where each of exmex's variables (alphabetical) comes from.
+/// Where each of the expression's variables (alphabetical) comes from.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Source {
     X,
@@ -84,7 +51,7 @@ pub struct CustomEffect {
     linear: &'static [bool],
     start: Vec<f64>,
     sources: Vec<Source>,
-    expr: FlatEx<f64, SpecOps>,
+    expr: Expression,
 }
 
 impl std::fmt::Debug for CustomEffect {
@@ -285,7 +252,7 @@ fn parse(text: &str) -> Result<CustomEffect, InputError> {
         }
         start[k] = Some(v);
     }
-    let expr = FlatEx::<f64, SpecOps>::parse(expr_text).map_err(|e| err(expr_at, format!("cannot read the expression: {e}")))?;
+    let expr = Expression::parse(expr_text).map_err(|e| err(expr_at + e.at, format!("cannot read the expression: {}", e.reason)))?;
     let sources: Vec<Source> = expr
         .var_names()
         .iter()
@@ -361,8 +328,8 @@ impl CustomEffect {
                 Source::Param(j) => p[*j],
             };
         }
-        match self.expr.eval_relaxed(&vals[..self.sources.len()]) {
-            Ok(v) if v.is_finite() => v,
+        match self.expr.eval(&vals[..self.sources.len()]) {
+            v if v.is_finite() => v,
             _ => f64::NAN,
         }
     }

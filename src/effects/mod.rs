@@ -29,6 +29,7 @@ pub mod dean;
 pub mod delay;
 pub mod effect;
 pub mod evidence;
+pub mod expression;
 pub mod friction_transition;
 pub mod inertance;
 pub mod kinematics;

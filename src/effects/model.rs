@@ -462,7 +462,8 @@ impl Model {
     }
 
     /// The first sample of a test where the force at `params` is not finite (a custom
-    /// expression dividing by zero, ln of a negative number, …): (time, x, v, a).
+    /// expression dividing by zero, ln of a negative number, …) or beyond [`MAX_FORCE`]:
+    /// (time, x, v, a).
     pub fn first_non_finite(
         &self,
         params: &[f64],
@@ -474,6 +475,11 @@ impl Model {
     ) -> Option<(f64, f64, f64, f64)> {
         let mut out = vec![0.0; t.len()];
         self.force_series(params, test, t, x, v, a, &mut out);
-        out.iter().position(|f| !f.is_finite()).map(|i| (t[i] - t[0], x[i], v[i], a[i]))
+        out.iter().position(|f| !(f.abs() <= MAX_FORCE)).map(|i| (t[i] - t[0], x[i], v[i], a[i]))
     }
 }
+
+/// Largest force a fit can use, N: beyond it the squares of the residuals overflow f64
+/// (1.8e308), so a custom expression reaching it at its start values (`-1 - min(a, k)/1e-300`)
+/// is refused like one that is not finite.
+pub const MAX_FORCE: f64 = 1e150;

@@ -210,7 +210,7 @@ pub fn check_prepared(tests: &[fit::Prepared], model: &Model) -> Result<(), crat
             return Err(crate::InputError::new(
                 s.file.clone(),
                 format!(
-                    "the model's force is not finite at t = {t:.4} s (x = {x:.3e} m, ẋ = {v:.3e} m/s, ẍ = {a:.3e} m/s²) with the start values: check the custom expression there (division by zero, ln or sqrt of a negative number) or give start values with ~"
+                    "the model's force is not finite (or beyond 1e150 N, where its square overflows) at t = {t:.4} s (x = {x:.3e} m, ẋ = {v:.3e} m/s, ẍ = {a:.3e} m/s²) with the start values: check the custom expression there (division by zero, ln or sqrt of a negative number) or give start values with ~"
                 ),
             ));
         }

@@ -8,7 +8,7 @@
 //! ([`crate::web::page::workers::DiagnosisPool`]): this worker starts no worker itself.
 use super::page::workers::{field, relay, wrap};
 use super::protocol::{handle, handle_pool, to_js, PoolAnswer, PoolRequest, Request, Response, SpreadDiagnosis, WorkerState};
-use serde::Deserialize;
+use serde::de::DeserializeOwned;
 use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
 use web_sys::{DedicatedWorkerGlobalScope, MessageEvent};
@@ -24,19 +24,25 @@ fn post(resp: &Response) {
 }
 
 /// What reaches a worker: a page request, or (in a pool worker) a diagnosing worker's.
-#[derive(Deserialize)]
-#[serde(untagged)]
 enum Incoming {
     Page(Request),
     Pool(PoolRequest),
 }
 
 /// What a pool worker posts back: `Ready` once, then answers.
-#[derive(Deserialize)]
-#[serde(untagged)]
 enum FromPool {
     Answer(PoolAnswer),
     Page(Response),
+}
+
+/// `data` read as an `A`, else as a `B` (both externally tagged, with no variant name in
+/// common, so the first fails at once on the other's messages). Not `#[serde(untagged)]`:
+/// that buffers the message in serde's `Content` and deserializes every type a second way.
+fn either<A: DeserializeOwned, B: DeserializeOwned>(data: JsValue) -> Result<Result<A, B>, String> {
+    match serde_wasm_bindgen::from_value::<A>(data.clone()) {
+        Ok(a) => Ok(Ok(a)),
+        Err(ea) => serde_wasm_bindgen::from_value::<B>(data).map(Err).map_err(|eb| format!("{ea}; {eb}")),
+    }
 }
 
 /// A pool worker, known by its index at the page.
@@ -106,8 +112,9 @@ fn on_pool_error() {
 }
 
 fn on_pool_message(member: usize, data: JsValue) {
-    let msg: FromPool = match serde_wasm_bindgen::from_value(data) {
-        Ok(m) => m,
+    let msg = match either::<PoolAnswer, Response>(data) {
+        Ok(Ok(a)) => FromPool::Answer(a),
+        Ok(Err(r)) => FromPool::Page(r),
         Err(e) => {
             web_sys::console::error_1(&format!("worker: bad pool answer: {e}").into());
             return;
@@ -263,7 +270,12 @@ pub fn start() {
             on_pool_error();
             return;
         }
-        let req = match serde_wasm_bindgen::from_value::<Incoming>(data) {
+        let incoming = match either::<Request, PoolRequest>(data) {
+            Ok(Ok(r)) => Ok(Incoming::Page(r)),
+            Ok(Err(r)) => Ok(Incoming::Pool(r)),
+            Err(e) => Err(e),
+        };
+        let req = match incoming {
             Ok(Incoming::Page(r)) => r,
             Ok(Incoming::Pool(r)) => {
                 let answer = STATE.with(|s| handle_pool(&mut s.borrow_mut(), r));

@@ -18,7 +18,9 @@ mod pool;
 pub use pool::{handle_pool, PoolAnswer, PoolRequest, SpreadDiagnosis};
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
-#[serde(tag = "type", rename_all = "snake_case")]
+// Externally tagged (`{"diagnose": {…}}`): an internally tagged enum buffers every message
+// in serde's `Content` first, whose deserializers were 0.48 MB of the page's 2.48 MB of code.
+#[serde(rename_all = "snake_case")]
 pub enum Request {
     /// Designer: b, C1, C2 and the flow numbers at the bench test's peak speed.
     Geometry {
@@ -159,7 +161,9 @@ pub struct TestSummary {
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
-#[serde(tag = "type", rename_all = "snake_case")]
+// Externally tagged (`{"diagnose": {…}}`): an internally tagged enum buffers every message
+// in serde's `Content` first, whose deserializers were 0.48 MB of the page's 2.48 MB of code.
+#[serde(rename_all = "snake_case")]
 pub enum Response {
     /// The worker's wasm is initialised; messages sent before this are lost.
     Ready,

@@ -12,7 +12,9 @@ use serde::{Deserialize, Serialize};
 /// time (a candidate, [`DiagnosisBase::evaluate`], or the residual's signature,
 /// [`DiagnosisBase::signature`], when `candidate` is None).
 #[derive(Clone, Debug, Serialize, Deserialize)]
-#[serde(tag = "type", rename_all = "snake_case")]
+// Externally tagged (`{"diagnose": {…}}`): an internally tagged enum buffers every message
+// in serde's `Content` first, whose deserializers were 0.48 MB of the page's 2.48 MB of code.
+#[serde(rename_all = "snake_case")]
 pub enum PoolRequest {
     /// The campaign of `version`, sent to every pool worker when it is loaded: the worker
     /// prepares it at once (no answer), so a diagnosis finds its derivatives ready.
@@ -34,7 +36,9 @@ pub enum PoolRequest {
 
 /// A pool worker's answer.
 #[derive(Clone, Debug, Serialize, Deserialize)]
-#[serde(tag = "type", rename_all = "snake_case")]
+// Externally tagged (`{"diagnose": {…}}`): an internally tagged enum buffers every message
+// in serde's `Content` first, whose deserializers were 0.48 MB of the page's 2.48 MB of code.
+#[serde(rename_all = "snake_case")]
 pub enum PoolAnswer {
     Candidate { job: u32, index: usize, candidate: Box<Candidate> },
     Signature { job: u32, signature: Option<Box<Signature>> },
