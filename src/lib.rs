@@ -17,6 +17,7 @@ pub mod optimize;
 pub mod plot;
 pub mod run;
 pub mod scenario;
+pub mod sorting;
 
 #[cfg(target_arch = "wasm32")]
 pub mod web;

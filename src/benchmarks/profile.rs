@@ -103,7 +103,7 @@ pub fn profile_diagnosis(name: &str, campaign: &Campaign, model: &Model, clock: 
                 None => out.push(StageTime { stage: k, seconds: s.seconds }),
             }
         }
-        out.sort_by(|a, b| b.seconds.total_cmp(&a.seconds));
+        crate::sorting::sort_by_f64_desc(&mut out, |s| s.seconds);
         out
     };
     let candidates = summed(&|s| s.strip_prefix("candidate ").and_then(|r| r.split_once(": ")).map(|(id, _)| id.to_string()));

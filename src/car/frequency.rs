@@ -100,7 +100,7 @@ impl LinearCar {
                 Mode { frequency_hz: w / (2.0 * PI), damping_ratio: if w > 0.0 { -l.re / w } else { 1.0 }, rate: w }
             })
             .collect();
-        out.sort_by(|x, y| x.rate.total_cmp(&y.rate));
+        crate::sorting::sort_by_f64(&mut out, |m| m.rate);
         out
     }
 

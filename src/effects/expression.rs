@@ -260,7 +260,7 @@ impl Expression {
         }
         // Variables renumbered in alphabetical order.
         let mut order: Vec<usize> = (0..p.names.len()).collect();
-        order.sort_by_key(|&k| p.names[k]);
+        order.sort_unstable_by_key(|&k| p.names[k]); // names are distinct
         let mut rank = vec![0; order.len()];
         for (r, &k) in order.iter().enumerate() {
             rank[k] = r;

@@ -384,7 +384,7 @@ fn rank(cands: &mut [Candidate], same_law: &[(String, String, &'static str)]) {
             }
         }
     }
-    cands.sort_by(|a, b| a.delta_bic.total_cmp(&b.delta_bic));
+    crate::sorting::sort_by_f64(cands, |c| c.delta_bic);
     // Equally good: earning candidates within EQUAL_NRMSE of each other.
     let snapshot: Vec<(String, f64, bool)> = cands.iter().map(|c| (c.effect.clone(), c.nrmse, c.earns)).collect();
     for c in cands.iter_mut() {

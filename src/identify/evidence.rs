@@ -42,7 +42,7 @@ pub(super) fn evidence(
             (s.file.clone(), rms(s.full.f.iter().zip(b).map(|(m, v)| m - v)), rms(s.full.f.iter().zip(c).map(|(m, v)| m - v)))
         })
         .collect();
-    gains.sort_by(|a, b| (b.1 - b.2).total_cmp(&(a.1 - a.2)));
+    crate::sorting::sort_by_f64_desc(&mut gains, |g| g.1 - g.2);
     let top: Vec<String> = gains.iter().take(2).map(|(f, a, b)| format!("{f} ({a:.1} → {b:.1} N RMS)")).collect();
     let general = format!(
         "Adding it lowers the NRMSE from {:.4} to {:.4} (noise floor {:.4}); the misfit it removes is mostly in {}.",
@@ -98,7 +98,7 @@ fn evidence_ctx<T>(
         .collect();
     // Sine tests sorted by frequency for b_eq/c_eq trends.
     let mut order: Vec<usize> = (0..tests.len()).filter(|&i| base_eq[i].b_measured.is_finite()).collect();
-    order.sort_by(|&a, &b| tests[a].freq.total_cmp(&tests[b].freq));
+    crate::sorting::sort_by_f64(&mut order, |&i| tests[i].freq);
     let reading = |i: usize| Reading {
         freq: tests[i].freq,
         b_measured: base_eq[i].b_measured,

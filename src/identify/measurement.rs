@@ -505,7 +505,7 @@ fn finish(file: &str, comments: Vec<String>, t: Vec<f64>, x: Vec<f64>, force: Ve
     }
     let mut steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
     let mut sorted = steps.clone();
-    sorted.sort_by(|a, b| a.total_cmp(b));
+    crate::sorting::sort_floats(&mut sorted);
     let median = sorted[sorted.len() / 2];
     for (i, s) in steps.iter_mut().enumerate() {
         if (*s - median).abs() > SAMPLING_TOLERANCE * median {

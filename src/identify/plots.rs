@@ -210,6 +210,6 @@ pub(crate) fn plots_for(model: &Model, tests: &[Prepared], forces: &[Vec<f64>]) 
             cycles: diagnostics_cycles(s, fm),
         });
     }
-    eqs.sort_by(|a, b| a.freq.total_cmp(&b.freq));
+    crate::sorting::sort_by_f64(&mut eqs, |e| e.freq);
     DiagnosticPlots { effects: model.ids().iter().map(|s| s.to_string()).collect(), tests: out, equivalent: eqs }
 }

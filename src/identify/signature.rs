@@ -167,7 +167,7 @@ pub fn signature(tests: &[Prepared], res: &[Vec<f64>], floor: &NoiseFloor, model
     if let Some((_, share)) = line {
         follows.push(Follows { variable: "fixed_frequency".into(), share, parity: None });
     }
-    follows.sort_by(|a, b| b.share.total_cmp(&a.share));
+    crate::sorting::sort_by_f64_desc(&mut follows, |f| f.share);
     // Harmonics of the test frequency, pooled (relative to the first).
     let mut harmonics = vec![0.0; 7];
     for ((s, r), &u) in tests.iter().zip(res).zip(&uniform) {

@@ -38,6 +38,10 @@ const browser = { first_b: browsers[0]?.first_b ?? null, chromium: merge(browser
 const e2eRounds = each('native-e2e');
 const pageRounds = browsers.map((b) => b.page).filter(Boolean);
 const sizes = read('sizes.json');
+// Where a diagnosis spends its time (benchmarks::profile, one run): natively on one thread
+// (profile-native.json) and on Chromium's page thread (round 1's browser file).
+const profileNative = read('profile-native.json');
+const profileChromium = browsers.map((b) => b.chromium?.profile).find(Boolean) ?? null;
 // Same as benchmarks::CHECKSUM_TOLERANCE (relative).
 const TOL = native?.checksum_tolerance ?? 1e-9;
 const agree = (a, b) => a === b || Math.abs(a - b) <= TOL * Math.max(Math.abs(a), Math.abs(b), 1e-300);
@@ -71,6 +75,7 @@ const out = {
   page: { diagnosis: wall('diagnosis'), optimisation: wall('optimisation'), optimisation_short: wall('optimisation_short') },
   first_b: browser?.first_b ?? null,
   wasm: sizes,
+  profile: profileNative || profileChromium ? { native: profileNative?.profiles ?? null, chromium: profileChromium } : null,
   checksum_mismatches: mismatches,
 };
 if (process.argv.includes('--json')) {
@@ -89,6 +94,13 @@ if (process.argv.includes('--json')) {
   for (const [k, v] of Object.entries(out.page)) {
     const list = (xs) => xs.map((x) => x?.toFixed(2) ?? '—').join(', ');
     if (v) console.log(`${('page ' + k + (k.startsWith('optimisation') ? ` ${v.pop}x${v.gens}` : ' of mystery-a') + ' (wall, s)').padEnd(54)} ${(v.native_s?.toFixed(2) ?? '—').padStart(9)} ${''.padStart(9)} ${(v.page_s?.toFixed(2) ?? '—').padStart(9)} ${''.padStart(7)} ${r(v.ratio).padStart(7)}  (page/native, fastest of rounds: CLI ${list(v.native_rounds_s)}; page ${list(v.page_rounds_s)})`);
+  }
+  if (out.profile) {
+    console.log('\n== where a diagnosis spends its time (paper model, one thread, one run; s) ==');
+    const kinds = (p) => p.by_kind.slice(0, 5).map((k) => `${k.stage} ${k.seconds.toFixed(2)}`).join('; ');
+    for (const p of out.profile.native ?? []) console.log(`native   ${p.campaign.slice(-24).padEnd(24)} ${p.total_s.toFixed(2).padStart(7)}  ${kinds(p)}; slowest candidates ${p.candidates.slice(0, 2).map((c) => `${c.stage} ${c.seconds.toFixed(2)}`).join(', ')}`);
+    const c = out.profile.chromium;
+    if (c) console.log(`chromium ${c.campaign.padEnd(24)} ${c.total_s.toFixed(2).padStart(7)}  ${kinds(c)}`);
   }
   if (sizes) console.log(`dist .wasm: ${sizes.raw_bytes} bytes, ${sizes.gzip_bytes} gzipped (wasm-opt -O${sizes.wasm_opt})`);
   console.log(mismatches.length ? `CHECKSUMS DIFFER from native beyond ${TOL} (relative): ${mismatches.join('; ')}` : `checksums: every wasm result agrees with native within ${TOL} (relative)`);

@@ -31,7 +31,7 @@ pub fn force_amplitude(f: &[f64], rate: f64, freq: f64) -> f64 {
     let per = (rate / freq).round().max(2.0) as usize;
     let n = if f.len() >= per { (f.len() / per) * per } else { f.len() };
     let mut s: Vec<f64> = f[..n].to_vec();
-    s.sort_by(|a, b| a.total_cmp(b));
+    crate::sorting::sort_floats(&mut s);
     let q = |p: f64| s[((n - 1) as f64 * p).round() as usize];
     0.5 * (q(0.995) - q(0.005))
 }

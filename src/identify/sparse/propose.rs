@@ -79,9 +79,9 @@ pub fn propose(tests: &[Prepared], res: &[Vec<f64>], line: Option<f64>, taken: &
     let rms = |c: &[f64]| (c.iter().map(|v| v * v).sum::<f64>() / c.len() as f64).sqrt();
     let mut stable: Vec<(usize, f64)> =
         full.into_iter().filter(|(j, _)| counts[*j] as f64 >= PROBE_STABILITY * PROBE_BOOTSTRAP as f64).collect();
-    stable.sort_by(|a, b| (b.1.abs() * rms(&cols[KEPT + b.0])).total_cmp(&(a.1.abs() * rms(&cols[KEPT + a.0]))));
+    crate::sorting::sort_by_f64_desc(&mut stable, |s| s.1.abs() * rms(&cols[KEPT + s.0]));
     stable.truncate(MAX_TERMS);
-    stable.sort_by_key(|s| s.0);
+    crate::sorting::sort_by_f64(&mut stable, |s| s.0 as f64);
     // Refit the terms kept, beside the paper's: coefficients and standard errors; a term
     // within SIGNIFICANCE standard errors of zero goes (the noise alone proposes such terms).
     let kept: Vec<usize> = (0..KEPT).filter(|j| usable.contains(j)).collect();
