@@ -104,22 +104,7 @@ fn tokens(s: &str, base: usize) -> Result<Vec<Token<'_>>, InputError> {
             out.push(Token { at: base + i, text: &s[i..j], ident: true });
             i = j;
         } else if c.is_ascii_digit() || c == '.' {
-            let mut j = i;
-            while j < b.len() && (b[j].is_ascii_digit() || b[j] == b'.') {
-                j += 1;
-            }
-            if j < b.len() && (b[j] == b'e' || b[j] == b'E') {
-                let mut k = j + 1;
-                if k < b.len() && (b[k] == b'+' || b[k] == b'-') {
-                    k += 1;
-                }
-                if k < b.len() && b[k].is_ascii_digit() {
-                    while k < b.len() && b[k].is_ascii_digit() {
-                        k += 1;
-                    }
-                    j = k;
-                }
-            }
+            let j = super::expression::number_end(b, i);
             let num = &s[i..j];
             match num.parse::<f64>() {
                 Ok(v) if v.is_finite() => {}

@@ -78,6 +78,28 @@ struct Parser<'a> {
     names: Vec<&'a str>,
 }
 
+/// Where the number literal starting at `i` ends: digits and points, then an exponent
+/// (`e`, `E`, an optional sign, digits) if one follows.
+pub fn number_end(b: &[u8], i: usize) -> usize {
+    let mut j = i;
+    while j < b.len() && (b[j].is_ascii_digit() || b[j] == b'.') {
+        j += 1;
+    }
+    if j < b.len() && (b[j] == b'e' || b[j] == b'E') {
+        let mut k = j + 1;
+        if k < b.len() && (b[k] == b'+' || b[k] == b'-') {
+            k += 1;
+        }
+        if k < b.len() && b[k].is_ascii_digit() {
+            while k < b.len() && b[k].is_ascii_digit() {
+                k += 1;
+            }
+            j = k;
+        }
+    }
+    j
+}
+
 fn lex(s: &str) -> Result<Vec<(usize, Tok<'_>)>, ParseError> {
     let b = s.as_bytes();
     let mut out = Vec::new();
@@ -91,22 +113,7 @@ fn lex(s: &str) -> Result<Vec<(usize, Tok<'_>)>, ParseError> {
             out.push((i, Tok::Name(&s[i..j])));
             i = j;
         } else if c.is_ascii_digit() || c == b'.' {
-            let mut j = i;
-            while j < b.len() && (b[j].is_ascii_digit() || b[j] == b'.') {
-                j += 1;
-            }
-            if j < b.len() && (b[j] == b'e' || b[j] == b'E') {
-                let mut k = j + 1;
-                if k < b.len() && (b[k] == b'+' || b[k] == b'-') {
-                    k += 1;
-                }
-                if k < b.len() && b[k].is_ascii_digit() {
-                    while k < b.len() && b[k].is_ascii_digit() {
-                        k += 1;
-                    }
-                    j = k;
-                }
-            }
+            let j = number_end(b, i);
             let v = s[i..j].parse::<f64>().map_err(|_| ParseError { at: i, reason: format!("'{}' is not a number", &s[i..j]) })?;
             out.push((i, Tok::Num(v)));
             i = j;
@@ -152,35 +159,27 @@ impl<'a> Parser<'a> {
             self.fail(&format!("'{}'", sym as char))
         }
     }
+    /// One left-grouping level: `operand (op operand)*` for the two operators of `ops`.
+    fn left_grouping(&mut self, ops: [(u8, Op); 2], operand: fn(&mut Self) -> Result<(), ParseError>) -> Result<(), ParseError> {
+        operand(self)?;
+        'next: loop {
+            for (sym, op) in ops {
+                if self.eat(sym) {
+                    operand(self)?;
+                    self.code.push(op);
+                    continue 'next;
+                }
+            }
+            return Ok(());
+        }
+    }
     /// expr := term (('+' | '-') term)*
     fn expr(&mut self) -> Result<(), ParseError> {
-        self.term()?;
-        loop {
-            if self.eat(b'+') {
-                self.term()?;
-                self.code.push(Op::Add);
-            } else if self.eat(b'-') {
-                self.term()?;
-                self.code.push(Op::Sub);
-            } else {
-                return Ok(());
-            }
-        }
+        self.left_grouping([(b'+', Op::Add), (b'-', Op::Sub)], Self::term)
     }
     /// term := unary (('*' | '/') unary)*
     fn term(&mut self) -> Result<(), ParseError> {
-        self.unary()?;
-        loop {
-            if self.eat(b'*') {
-                self.unary()?;
-                self.code.push(Op::Mul);
-            } else if self.eat(b'/') {
-                self.unary()?;
-                self.code.push(Op::Div);
-            } else {
-                return Ok(());
-            }
-        }
+        self.left_grouping([(b'*', Op::Mul), (b'/', Op::Div)], Self::unary)
     }
     /// unary := ('-' | '+') unary | power
     fn unary(&mut self) -> Result<(), ParseError> {
