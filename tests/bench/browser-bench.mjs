@@ -2,7 +2,7 @@
 // first computed inertance) in Chromium and Firefox; then, in Chromium, the library's
 // workloads in wasm on the page thread, the full diagnosis of a 10-test campaign in the
 // worker, and a paper-size optimisation on the worker pool.
-// Usage: node tests/bench/browser-bench.mjs DIST [--quick] [--first-b-only] [--workloads-only [--only NAME-REGEX]] [--page-only] [--profile] [--out FILE]
+// Usage: node tests/bench/browser-bench.mjs DIST [--quick] [--first-b-only] [--workloads-only [--only NAME-REGEX]] [--page-only] [--profile] [--firefox-page] [--out FILE]
 // --page-only: only the page's diagnosis and optimisation; --skip-first-b: all but first b (./lab bench's later rounds).
 // --out FILE: also writes the figures as one JSON object (first_b, chromium workloads with
 // their checksums, page diagnosis and optimisation wall times).
@@ -132,5 +132,28 @@ const [pop, gens] = quick ? [20, 10] : [100, 200];
 await optimise('optimisation', pop, gens);
 await optimise('optimisation_short', 60, 60);
 await browser.close();
+
+// --firefox-page: the same diagnosis and 60 x 60 run in Firefox ESR's page (puppeteer-core).
+if (process.argv.includes('--firefox-page')) {
+  const ff = await puppeteer.launch({ browser: 'firefox', executablePath: '/usr/bin/firefox-esr', headless: true });
+  const fp = await ff.newPage();
+  const fopen = async (hash) => { await fp.goto(base + '#' + hash); await fp.waitForSelector('#app[data-ready="1"]', { timeout: 60000 }); };
+  const text = (sel) => fp.$eval(sel, (e) => e.textContent);
+  out.firefox_page = {};
+  await fopen('v=1&section=measure&measure.sample=mystery-a');
+  await fp.waitForFunction(() => document.getElementById('fit-nrmse').textContent !== '—', { timeout: 120000 });
+  let t = Date.now();
+  await fp.click('[data-testid="diagnose-run"]');
+  await fp.waitForFunction(() => document.getElementById('diagnose-verdict').textContent.length > 0 && !document.getElementById('diagnose-run').disabled, { timeout: 300000 });
+  out.firefox_page.diagnosis = { sample: 'mystery-a', seconds: (Date.now() - t) / 1000, verdict: await text('#diagnose-verdict') };
+  console.log(`Firefox: diagnosis of mystery-a in the worker: ${out.firefox_page.diagnosis.seconds.toFixed(2)} s`);
+  await fopen('v=1&section=optimize&optimize.pop=60&optimize.gens=60&optimize.recheck=0');
+  t = Date.now();
+  await fp.click('[data-testid="optimize-run"]');
+  await fp.waitForSelector('#optimize-result:not([hidden])', { timeout: 900000 });
+  out.firefox_page.optimisation_short = { pop: 60, gens: 60, seconds: (Date.now() - t) / 1000, workers: Number(await text('#optimize-workers')), j: await text('#optimize-j') };
+  console.log(`Firefox: optimisation 60x60: ${out.firefox_page.optimisation_short.seconds.toFixed(1)} s wall`);
+  await ff.close();
+}
 server.close();
 save();

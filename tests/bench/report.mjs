@@ -61,11 +61,12 @@ const workloads = (native?.results ?? []).map((n) => {
 });
 // Each side's fastest round, and every round's time.
 const fastest = (rounds, what) => rounds.map((r) => r[what]).filter(Boolean).reduce((b, x) => (!b || x.seconds < b.seconds ? x : b), null);
-const wall = (what) => {
-  const p = fastest(pageRounds, what);
+const firefoxRounds = browsers.map((b) => b.firefox_page).filter(Boolean);
+const wall = (what, rounds = pageRounds) => {
+  const p = fastest(rounds, what);
   const n = fastest(e2eRounds, what);
   return p || n ? { page_s: p?.seconds ?? null, native_s: n?.seconds ?? null, ratio: p && n ? p.seconds / n.seconds : null,
-    page_rounds_s: pageRounds.map((r) => r[what]?.seconds ?? null), native_rounds_s: e2eRounds.map((r) => r[what]?.seconds ?? null),
+    page_rounds_s: rounds.map((r) => r[what]?.seconds ?? null), native_rounds_s: e2eRounds.map((r) => r[what]?.seconds ?? null),
     ...(what.startsWith('optimisation') ? { pop: n?.pop ?? p?.pop, gens: n?.gens ?? p?.gens, page_workers: p?.workers ?? null } : { sample: 'mystery-a' }) } : null;
 };
 const mismatches = workloads.flatMap((w) => ['node', 'chromium'].filter((h) => w[h] && !w[h].checksum_agrees).map((h) => `${w.name} (${h})`));
@@ -73,6 +74,7 @@ const out = {
   checksum_tolerance: TOL,
   workloads,
   page: { diagnosis: wall('diagnosis'), optimisation: wall('optimisation'), optimisation_short: wall('optimisation_short') },
+  firefox_page: firefoxRounds.length ? { diagnosis: wall('diagnosis', firefoxRounds), optimisation_short: wall('optimisation_short', firefoxRounds) } : null,
   first_b: browser?.first_b ?? null,
   wasm: sizes,
   profile: profileNative || profileChromium ? { native: profileNative?.profiles ?? null, chromium: profileChromium } : null,
@@ -91,7 +93,7 @@ if (process.argv.includes('--json')) {
     const o = w.native_one_thread;
     if (o) console.log(`${'  the same, native on one thread'.padEnd(54)} ${e(o.per_second).padStart(9)} ${''.padStart(9)} ${''.padStart(9)} ${(r(o.ratio_node) + (o.checksum_agrees ? '' : ' ≠')).padStart(7)} ${r(o.ratio_chromium).padStart(7)}`);
   }
-  for (const [k, v] of Object.entries(out.page)) {
+  for (const [k, v] of [...Object.entries(out.page), ...Object.entries(out.firefox_page ?? {}).map(([k, v]) => [`${k} (Firefox)`, v])]) {
     const list = (xs) => xs.map((x) => x?.toFixed(2) ?? '—').join(', ');
     if (v) console.log(`${('page ' + k + (k.startsWith('optimisation') ? ` ${v.pop}x${v.gens}` : ' of mystery-a') + ' (wall, s)').padEnd(54)} ${(v.native_s?.toFixed(2) ?? '—').padStart(9)} ${''.padStart(9)} ${(v.page_s?.toFixed(2) ?? '—').padStart(9)} ${''.padStart(7)} ${r(v.ratio).padStart(7)}  (page/native, fastest of rounds: CLI ${list(v.native_rounds_s)}; page ${list(v.page_rounds_s)})`);
   }
