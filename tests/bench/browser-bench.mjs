@@ -113,7 +113,7 @@ await page.click('[data-testid="diagnose-run"]');
 await page.waitForFunction(() => document.getElementById('diagnose-verdict').textContent.length > 0 && !document.getElementById('diagnose-run').disabled, null, { timeout: 300000 });
 const diagSeconds = (Date.now() - t0) / 1000;
 out.page.diagnosis = { sample: 'mystery-a', seconds: diagSeconds, verdict: await page.textContent('#diagnose-verdict') };
-console.log(`diagnosis of mystery-a (10 tests, ${await page.evaluate(() => document.getElementById('measure-status').textContent || '')}) in the worker: ${out.page.diagnosis.seconds.toFixed(2)} s`);
+console.log(`diagnosis of mystery-a (${await page.locator('#measure-tests tr').count()} tests) in the worker: ${out.page.diagnosis.seconds.toFixed(2)} s`);
 
 // A paper-size run (or 20 x 10 with --quick), then a short 60 x 60 one (issue 24: short runs
 // pay the worker and pool start whole, if the page paid it per run).
