@@ -358,6 +358,17 @@ export const tests = [
       const first = await status();
       assert(first === 'unexplained', `status ${first}, expected unexplained (a force the library lacks)`);
       assert((await page.locator('[data-testid="diagnose-suggestion"]').count()) === 0, 'no library suggestion when unexplained');
+      // The proposed terms, each with its coefficient, standard error and share: the CLI's.
+      const proposal = cliJson('diagnose', ...files).signature?.proposal;
+      assert(proposal && proposal.terms.length > 0, 'the CLI proposes a term on these data');
+      const rows = await page.locator('[data-testid="diagnose-proposal-terms"] tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent)));
+      assert(rows.length === proposal.terms.length, `${rows.length} proposed terms shown, the CLI has ${proposal.terms.length}`);
+      rows.forEach((r, k) => {
+        assert(r[0] === proposal.terms[k], `term ${k}: ${r[0]} against the CLI's ${proposal.terms[k]}`);
+        assert(close(Number(r[1]), proposal.coefficients[k], 1e-3), `${r[0]}: coefficient ${r[1]} against ${proposal.coefficients[k]}`);
+        assert(r[2].startsWith('±\u00a0') && close(Number(r[2].slice(2)), proposal.std_errors[k], 1e-3), `${r[0]}: std. error ${r[2]} against ${proposal.std_errors[k]}`);
+        assert(Math.abs(parseFloat(r[3]) / 100 - proposal.force_shares[k]) <= 6e-4, `${r[0]}: share ${r[3]} (shown to 0.1 %) against ${proposal.force_shares[k]}`);
+      });
       // A bad expression is refused with its position; the loaded tests stay.
       await page.getByTestId('custom-effect-input').fill('gas=k*x)');
       await page.getByTestId('custom-effect-add').click();

@@ -127,6 +127,7 @@ pub fn show_diagnosis(diagnosis: Diagnosis, plots: DiagnosticPlots) {
                 });
                 let _ = line.append_child(&b);
                 let _ = box_.append_child(&line);
+                let _ = box_.append_child(&proposal_terms(p));
             }
         }
     }
@@ -335,6 +336,42 @@ pub(super) fn show_report(r: &FitReport) {
             let _ = ul.append_child(&dom::element("li", w));
         }
     }
+}
+
+/// The proposed terms, each with its coefficient ± standard error, its share of the measured
+/// force (RMS over RMS) and how often it survived the bootstrap resamples (a table in its own
+/// scroll box, as the page's other wide tables).
+fn proposal_terms(p: &crate::identify::sparse::Proposal) -> web_sys::Element {
+    let scroll = dom::element("div", "");
+    scroll.set_class_name("scroll");
+    let _ = scroll.set_attribute("tabindex", "0");
+    let _ = scroll.set_attribute("role", "region");
+    let _ = scroll.set_attribute("aria-label", "Proposed terms");
+    let table = dom::element("table", "");
+    table.set_class_name("list");
+    let _ = table.set_attribute("data-testid", "diagnose-proposal-terms");
+    let head = dom::element("tr", "");
+    for h in ["term", "coefficient", "std. error", "share of the force", "kept in resamples"] {
+        let _ = head.append_child(&dom::element("th", h));
+    }
+    let thead = dom::element("thead", "");
+    let _ = thead.append_child(&head);
+    let _ = table.append_child(&thead);
+    let body = dom::element("tbody", "");
+    let pct = |v: Option<&f64>| v.filter(|v| v.is_finite()).map_or("—".to_string(), |v| format!("{:.1}\u{a0}%", 100.0 * v));
+    for (k, term) in p.terms.iter().enumerate() {
+        let tr = dom::element("tr", "");
+        let _ = tr.append_child(&dom::element("td", term));
+        let coef = p.coefficients.get(k).map_or("—".to_string(), |c| sig(*c));
+        let se = p.std_errors.get(k).filter(|e| e.is_finite()).map_or("—".to_string(), |e| format!("±\u{a0}{}", sig(*e)));
+        for text in [coef, se, pct(p.force_shares.get(k)), pct(p.stability.get(k))] {
+            let _ = tr.append_child(&dom::element("td", &text));
+        }
+        let _ = body.append_child(&tr);
+    }
+    let _ = table.append_child(&body);
+    let _ = scroll.append_child(&table);
+    scroll
 }
 
 pub(super) fn sig(v: f64) -> String {
