@@ -361,7 +361,7 @@ export const tests = [
       // The proposed terms, each with its coefficient, standard error and share: the CLI's.
       const proposal = cliJson('diagnose', ...files).signature?.proposal;
       assert(proposal && proposal.terms.length > 0, 'the CLI proposes a term on these data');
-      const rows = await page.locator('[data-testid="diagnose-proposal-terms"] tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent)));
+      const rows = await page.evaluate(() => [...document.querySelectorAll('[data-testid="diagnose-proposal-terms"] tbody tr')].map((tr) => [...tr.cells].map((c) => c.textContent)));
       assert(rows.length === proposal.terms.length, `${rows.length} proposed terms shown, the CLI has ${proposal.terms.length}`);
       rows.forEach((r, k) => {
         assert(r[0] === proposal.terms[k], `term ${k}: ${r[0]} against the CLI's ${proposal.terms[k]}`);
