@@ -43,6 +43,19 @@ pub fn min(a: f64, b: f64) -> f64 {
     }
 }
 
+/// sign(u): 1, −1, or 0 at 0 (and at NaN). One definition for the custom effects' `sign(…)`
+/// and the sparse proposal's probe terms, which the proposal writes as custom expressions: the
+/// term evaluated and the term regressed on are the same function.
+pub fn sign(u: f64) -> f64 {
+    if u > 0.0 {
+        1.0
+    } else if u < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
 /// (sin x, cos x), the same bits as `(x.sin(), x.cos())` on each platform, in one argument
 /// reduction: natively LLVM already fuses the pair into glibc's `sincos`; in wasm32 the two libm
 /// calls stay separate, so this calls `libm::sincos`, the same FreeBSD/musl kernels (`k_sin`,

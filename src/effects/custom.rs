@@ -25,8 +25,8 @@ pub const MAX_PARAMS: usize = 8;
 /// Bound of a parameter without a start value; one with start s is bounded by s ± 1e4·|s|.
 pub const FREE_BOUND: f64 = 1.0e12;
 
-/// SPEC's functions; each is followed by `(`.
-pub const FUNCTIONS: [&str; 10] = ["abs", "sign", "tanh", "exp", "ln", "sqrt", "sin", "cos", "min", "max"];
+/// SPEC's functions; each is followed by `(` (the parser's list, [`super::expression`]).
+pub use super::expression::FUNCTIONS;
 /// The inputs an expression may read.
 pub const INPUTS: [&str; 5] = ["x", "v", "a", "t", "f"];
 

@@ -40,20 +40,13 @@ pub struct ParseError {
     pub reason: String,
 }
 
-fn sign(a: f64) -> f64 {
-    if a > 0.0 {
-        1.0
-    } else if a < 0.0 {
-        -1.0
-    } else {
-        0.0
-    }
-}
+/// SPEC's functions: the eight of [`UNARY`], then `min` and `max` of two arguments.
+pub const FUNCTIONS: [&str; 10] = ["abs", "sign", "tanh", "exp", "ln", "sqrt", "sin", "cos", "min", "max"];
 
 /// SPEC's one-argument functions.
 const UNARY: [(&str, fn(f64) -> f64); 8] = [
     ("abs", f64::abs),
-    ("sign", sign),
+    ("sign", crate::numerics::sign),
     ("tanh", f64::tanh),
     ("exp", f64::exp),
     ("ln", f64::ln),
@@ -350,6 +343,18 @@ mod tests {
         assert_eq!(ev("sign(-0.5)*abs(-3) + sign(0)", &[]), -3.0);
         assert!((ev("ln(exp(2.5)) + sqrt(16) + tanh(0) + sin(0) + cos(0)", &[]) - 7.5).abs() < 1e-12);
         assert_eq!(ev("1.5e3 + 2E-3", &[]), 1500.002);
+    }
+
+    #[test]
+    fn every_listed_function_is_parsed_and_nothing_else() {
+        for f in FUNCTIONS {
+            let args = if f == "min" || f == "max" { "(x, 1)" } else { "(x)" };
+            let e = Expression::parse(&format!("{f}{args}")).unwrap_or_else(|e| panic!("{f}: {e:?}"));
+            assert!(e.var_names() == ["x"], "{f} is a function, not a variable");
+        }
+        assert_eq!(UNARY.len() + 2, FUNCTIONS.len());
+        assert!(UNARY.iter().all(|(n, _)| FUNCTIONS.contains(n)));
+        assert!(Expression::parse("atan(x)").unwrap_err().reason.contains("unknown function"));
     }
 
     #[test]

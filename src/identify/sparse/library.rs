@@ -1,5 +1,6 @@
 //! The probe terms of the sparse regression (SPEC expression syntax), and the paper's own
 //! terms kept beside them.
+use crate::numerics::sign;
 
 /// A generic probe term: its name ([`ProbeTerm::name`], SPEC expression syntax, what the
 /// proposal writes) and its value at a sample ([`ProbeTerm::value`]).
@@ -52,17 +53,6 @@ fn omega(f: f64) -> f64 {
 /// term the proposal writes (and the custom effect then evaluates), to the bit.
 fn written_omega(f: f64) -> f64 {
     format!("{:.7}", omega(f)).parse().unwrap_or(0.0)
-}
-
-/// sign(u), 0 at 0.
-fn sign(u: f64) -> f64 {
-    if u > 0.0 {
-        1.0
-    } else if u < 0.0 {
-        -1.0
-    } else {
-        0.0
-    }
 }
 
 impl ProbeTerm {
