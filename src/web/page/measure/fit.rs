@@ -351,8 +351,18 @@ fn proposal_terms(p: &crate::identify::sparse::Proposal) -> web_sys::Element {
     table.set_class_name("list");
     let _ = table.set_attribute("data-testid", "diagnose-proposal-terms");
     let head = dom::element("tr", "");
-    for h in ["term", "coefficient", "std. error", "share of the force", "kept in resamples"] {
-        let _ = head.append_child(&dom::element("th", h));
+    for (h, what) in [
+        ("term", ""),
+        ("coefficient", ""),
+        ("std. error", ""),
+        ("force share", "the term's RMS over the measured force's RMS"),
+        ("stability", "the share of bootstrap resamples of the tests that kept the term"),
+    ] {
+        let th = dom::element("th", h);
+        if !what.is_empty() {
+            let _ = th.set_attribute("title", what);
+        }
+        let _ = head.append_child(&th);
     }
     let thead = dom::element("thead", "");
     let _ = thead.append_child(&head);
