@@ -30,7 +30,7 @@ fn proposal_for(custom: &str, set: &[(&str, f64)], offset: f64) -> Option<Propos
             Measurement::from_arrays(&format!("sine-{freq}hz.csv"), r.t, r.x.iter().map(|x| x + offset).collect(), r.force).unwrap()
         })
         .collect();
-    let tests = prepare(&Campaign { tests });
+    let tests = prepare(&Campaign { tests, ..Default::default() });
     let paper = Model::parse("paper").unwrap();
     let res = residuals(&tests, &model_force(&paper, &paper.prior(&derived), &tests, true));
     let force_rms = {

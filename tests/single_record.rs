@@ -13,7 +13,7 @@ fn one_record() -> Campaign {
     truth.set_param(&mut p, "asym.c", 1500.0).unwrap();
     let test = BenchTest { wave: Wave::Sine, freq: 0.5, amp: 0.01, duration: 12.0, rate: 1000.0 };
     let r = bench::simulate(&test, &truth, &p, &Noise { force: 5.0, displacement: 0.0, seed: 3 }).unwrap();
-    Campaign { tests: vec![Measurement::from_arrays("sine-0.5hz.csv", r.t, r.x, r.force).unwrap()] }
+    Campaign { tests: vec![Measurement::from_arrays("sine-0.5hz.csv", r.t, r.x, r.force).unwrap()], ..Default::default() }
 }
 
 #[test]

@@ -2,7 +2,7 @@
 use super::{table, CliError, Report};
 use inerter_lab::effects::Model;
 use inerter_lab::identify::output::{self, CampaignOutput, DiagnoseOutput, FitOutput};
-use inerter_lab::identify::{self, samples, Campaign, FitReport};
+use inerter_lab::identify::{self, samples, Campaign, DerivativeMethod, FitReport};
 use inerter_lab::InputError;
 
 #[derive(clap::Args)]
@@ -17,6 +17,11 @@ pub struct FitArgs {
     /// fitted when --effects names it, a candidate of `diagnose` otherwise. Repeatable.
     #[arg(long = "custom", value_name = "NAME=EXPR")]
     custom: Vec<String>,
+    /// How velocity and acceleration are read from the displacement: `auto` (a tuned
+    /// Savitzky–Golay window on sines, a zero-phase Butterworth on other waveforms),
+    /// `savitzky-golay[:WINDOW]` or `butterworth:CUTOFF_HZ`
+    #[arg(long, default_value = "auto", value_name = "METHOD")]
+    derivatives: DerivativeMethod,
 }
 
 impl FitArgs {
@@ -69,7 +74,7 @@ fn fit_rows(r: &FitReport) -> Vec<(String, String, String)> {
         rows.push((
             format!("  {}", t.file),
             format!("{:.5}", t.nrmse),
-            format!("NRMSE, amplitude error {:.2} %, {:.2} Hz", 100.0 * t.amplitude_error, t.freq),
+            format!("NRMSE, amplitude error {:.2} %, {:.2} Hz; {}", 100.0 * t.amplitude_error, t.freq, t.derivatives_note),
         ));
     }
     for w in &r.warnings {
@@ -91,7 +96,7 @@ fn reading_rows(c: &Campaign) -> Vec<(String, String, String)> {
 
 pub fn run_fit(a: FitArgs) -> Result<Report, CliError> {
     let model = a.model()?;
-    let c = load(&a.files)?;
+    let c = Campaign { derivatives: a.derivatives, ..load(&a.files)? };
     check_finite(&c, &model)?;
     let r = identify::fit(&c, &model, None);
     let mut rows = reading_rows(&c);
@@ -102,7 +107,7 @@ pub fn run_fit(a: FitArgs) -> Result<Report, CliError> {
 /// `json`: the global `--json` flag (then no progress on stderr).
 pub fn run_diagnose(a: DiagnoseArgs, json: bool) -> Result<Report, CliError> {
     let model = a.fit.model()?;
-    let c = load(&a.fit.files)?;
+    let c = Campaign { derivatives: a.fit.derivatives, ..load(&a.fit.files)? };
     let quiet = json;
     // The finiteness check runs on the diagnosis's own prepared tests.
     let d = identify::diagnose_checked(&c, &model, None, &mut |f, what| {

@@ -23,7 +23,21 @@ pub struct Derivatives {
     /// Noise gain of the ẍ estimate: sd(ẍ) = gain_a · sd(x).
     pub gain_a: f64,
     pub gain_v: f64,
+    /// [`SAVITZKY_GOLAY`] or [`BUTTERWORTH`].
+    #[serde(default)]
+    pub method: String,
+    /// The Butterworth cutoff, Hz.
+    #[serde(default)]
+    pub cutoff_hz: Option<f64>,
+    /// What was used and why, in a sentence (the fit report's per-test `derivatives`).
+    #[serde(default)]
+    pub note: String,
 }
+
+/// Names of the differentiation methods (`--derivatives`).
+pub const SAVITZKY_GOLAY: &str = "savitzky-golay";
+pub const BUTTERWORTH: &str = "butterworth";
+pub const AUTO: &str = "auto";
 
 /// How x, ẋ, ẍ are read from a sampled displacement (PySINDy's `differentiation_method`):
 /// the fit takes any ([`crate::identify::fit::prepare_with`]); [`SavitzkyGolay`] is the lab's.
@@ -41,7 +55,7 @@ pub struct SavitzkyGolay;
 
 impl Differentiator for SavitzkyGolay {
     fn name(&self) -> &'static str {
-        "savitzky-golay"
+        SAVITZKY_GOLAY
     }
     fn derivatives(&self, x: &[f64], rate: f64, freq: f64) -> Derivatives {
         derivatives(x, rate, freq)
@@ -166,7 +180,14 @@ pub fn savitzky_golay(x: &[f64], h: f64, m: usize) -> Derivatives {
     let m = m.min(n.saturating_sub(1) / 2).max(1);
     let w = 2 * m + 1;
     let p = SG_ORDER.min(w - 1);
-    let mut out = Derivatives { x: vec![0.0; n], v: vec![0.0; n], a: vec![0.0; n], half_width: m, gain_a: 0.0, gain_v: 0.0 };
+    let mut out = Derivatives {
+        x: vec![0.0; n],
+        v: vec![0.0; n],
+        a: vec![0.0; n],
+        half_width: m,
+        method: SAVITZKY_GOLAY.to_string(),
+        ..Derivatives::default()
+    };
     if n < w {
         return out;
     }
@@ -195,6 +216,26 @@ pub fn savitzky_golay(x: &[f64], h: f64, m: usize) -> Derivatives {
         apply(&c, n - w, n - 1 - q, &mut out);
     }
     out
+}
+
+/// (rms of what the least-squares sine at `freq` with a constant leaves of `x`, rms of that
+/// sine) on a uniform grid at `rate`.
+pub fn sine_residual(x: &[f64], rate: f64, freq: f64) -> (f64, f64) {
+    let n = x.len();
+    if n < 4 {
+        return (0.0, 0.0);
+    }
+    let w = 2.0 * std::f64::consts::PI * freq / rate;
+    let a = DMatrix::from_fn(n, 3, |i, k| match k {
+        0 => 1.0,
+        1 => (w * i as f64).cos(),
+        _ => (w * i as f64).sin(),
+    });
+    let b = DVector::from_column_slice(x);
+    let Some(c) = solve_spd(&(a.transpose() * &a), &(a.transpose() * &b)) else { return (0.0, 0.0) };
+    let fitted = &a * &c;
+    let rest = ((&b - &fitted).norm_squared() / n as f64).sqrt();
+    (rest, 0.5f64.sqrt() * c[1].hypot(c[2]))
 }
 
 /// Main frequency of a record, Hz: the frequency of the least-squares sine (with a constant)

@@ -523,7 +523,21 @@ fn verdict_text(status: Status, base: &FitReport, checks: &[Check], suggestions:
                 Some(p) => format!(
                     " A sparse regression on probe terms proposes `{}`{}.",
                     p.definition,
-                    p.nrmse.map(|n| format!(" (NRMSE {n:.4} with it)")).unwrap_or_default()
+                    p.nrmse
+                        .map(|n| {
+                            // What share of the error above the floor the proposal takes away.
+                            let excess = base.nrmse.powi(2) - base.noise_floor.powi(2);
+                            let share = (base.nrmse.powi(2) - n * n) / excess.max(1e-300);
+                            if share < EXPLAINED_EXCESS {
+                                format!(
+                                    " (NRMSE {n:.4} with it: only {:.0} % of the error above the floor; the rest is left unnamed)",
+                                    100.0 * share.max(0.0)
+                                )
+                            } else {
+                                format!(" (NRMSE {n:.4} with it)")
+                            }
+                        })
+                        .unwrap_or_default()
                 ),
                 None => " No probe term explains it stably across the tests.".to_string(),
             };

@@ -31,10 +31,13 @@
 //! ```
 use crate::effects::Model;
 use crate::inerter::Geometry;
+pub use derivative_method::DerivativeMethod;
 use serde::{Deserialize, Serialize};
 
 pub mod checks;
 pub mod contribution;
+pub mod butterworth;
+pub mod derivative_method;
 pub mod derivatives;
 pub mod diagnose;
 mod evidence;
@@ -60,6 +63,9 @@ pub use plots::{diagnostics, DiagnosticPlots, PLOT_MAX_POINTS};
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Campaign {
     pub tests: Vec<Measurement>,
+    /// How every test's ẋ, ẍ are read (`--derivatives`; `auto` by default).
+    #[serde(default)]
+    pub derivatives: DerivativeMethod,
 }
 
 impl Campaign {
@@ -123,8 +129,15 @@ pub struct TestFit {
     /// Main frequency of the displacement, Hz.
     pub freq: f64,
     pub samples: usize,
-    /// Savitzky–Golay window, samples.
+    /// Savitzky–Golay window, samples (for a Butterworth: the samples left out at each end,
+    /// doubled, plus one).
     pub window: usize,
+    /// How ẋ, ẍ were read: `savitzky-golay` or `butterworth` (`--derivatives`).
+    #[serde(default)]
+    pub derivatives: String,
+    /// The method's settings and why it was chosen, in a sentence.
+    #[serde(default)]
+    pub derivatives_note: String,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -25,6 +25,9 @@ pub struct TestOutput {
     /// The test's noise, N ([`super::TestFit::noise_floor`]).
     pub noise_sd: f64,
     pub samples: usize,
+    /// How ẋ, ẍ were read (`savitzky-golay` or `butterworth`), and with what and why.
+    pub derivatives: String,
+    pub derivatives_note: String,
 }
 
 /// `fit --json`.
@@ -42,6 +45,8 @@ pub struct FitOutput {
     pub tests: Vec<TestOutput>,
     pub warnings: Vec<String>,
     pub samples: usize,
+    /// The methods the tests' derivatives were read by, each once, in test order.
+    pub derivatives: Vec<String>,
 }
 
 impl From<&FitReport> for FitOutput {
@@ -68,10 +73,18 @@ impl From<&FitReport> for FitOutput {
                     rms_residual: t.rms_residual,
                     noise_sd: t.noise_floor,
                     samples: t.samples,
+                    derivatives: t.derivatives.clone(),
+                    derivatives_note: t.derivatives_note.clone(),
                 })
                 .collect(),
             warnings: r.warnings.clone(),
             samples: r.samples,
+            derivatives: r.tests.iter().fold(Vec::new(), |mut all, t| {
+                if !all.contains(&t.derivatives) {
+                    all.push(t.derivatives.clone());
+                }
+                all
+            }),
         }
     }
 }

@@ -328,7 +328,7 @@ mod tests {
                 crate::identify::Measurement::from_arrays(file, t, x.clone(), x.iter().map(|x| 1e4 * x).collect()).unwrap()
             })
             .collect();
-        crate::identify::fit::prepare(&crate::identify::Campaign { tests })
+        crate::identify::fit::prepare(&crate::identify::Campaign { tests, ..Default::default() })
     }
 
     #[test]

@@ -18,7 +18,7 @@ pub fn sine_tests(specs: &[(&str, f64, f64)]) -> Vec<Prepared> {
             Measurement::from_arrays(file, t, x.clone(), x.iter().map(|x| 1e4 * x).collect()).unwrap()
         })
         .collect();
-    prepare(&Campaign { tests })
+    prepare(&Campaign { tests, ..Default::default() })
 }
 
 /// Seeded Gaussian noise of sd `sd`.

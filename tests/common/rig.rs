@@ -164,8 +164,8 @@ impl Laws {
     /// not enough for the Hertz gap: the ringing after the first impacts (≈ 100 Hz, ζ ≈ 0.01)
     /// left the first period of the 3 Hz test 42 N rms off its periodic state (2.6 N the
     /// second, 0.2 N the third; measured 2026-12-20).
-    pub fn run_in_seconds(&self, test: &SineTest) -> f64 {
-        let period = 1.0 / test.freq;
+    pub fn run_in_seconds(&self, test: &dyn Prescribed) -> f64 {
+        let period = 1.0 / test.main_freq();
         match self.connection {
             Connection::Rigid => period.max(0.25),
             Connection::Zener { .. } | Connection::HertzGap { .. } => (3.0 * period).max(0.5),
@@ -312,6 +312,152 @@ pub struct SineTest {
     pub duration: f64,
 }
 
+/// What the actuator prescribes in one test: x, ẋ, ẍ at time t, how long the test is recorded
+/// and at what rate, and its main frequency (for the run-in).
+pub trait Prescribed {
+    fn at(&self, t: f64) -> (f64, f64, f64);
+    fn rate(&self) -> f64;
+    fn duration(&self) -> f64;
+    fn main_freq(&self) -> f64;
+    /// A few words for the CSV comment and the file name.
+    fn describe(&self) -> String;
+    fn slug(&self) -> String;
+}
+
+impl Prescribed for SineTest {
+    fn at(&self, t: f64) -> (f64, f64, f64) {
+        let om = 2.0 * PI * self.freq;
+        let (s, c) = (om * t).sin_cos();
+        (self.amp * s, self.amp * om * c, -self.amp * om * om * s)
+    }
+    fn rate(&self) -> f64 {
+        RATE
+    }
+    fn duration(&self) -> f64 {
+        self.duration
+    }
+    fn main_freq(&self) -> f64 {
+        self.freq
+    }
+    fn describe(&self) -> String {
+        format!("sine {} mm at {} Hz", self.amp * 1e3, self.freq)
+    }
+    fn slug(&self) -> String {
+        format!("{}hz", self.freq)
+    }
+}
+
+/// How a non-sine stroke moves about its centre.
+#[derive(Clone, Copy, Debug)]
+pub enum StrokeWave {
+    /// Back and forth over `stroke` m: bang-bang acceleration ±`a_max` up to `v_max`, a coast,
+    /// bang-bang down to rest, a `dwell` s at each end (a positioning axis or a rig's
+    /// trapezoidal velocity profile). Acceleration steps at every phase change.
+    Trapezoid { stroke: f64, v_max: f64, a_max: f64, dwell: f64 },
+    /// Band-limited random motion: `components` sines at frequencies drawn uniformly in
+    /// [lo, hi] Hz with random phases, scaled to `rms` m (smooth, exact derivatives).
+    Random { rms: f64, lo: f64, hi: f64, components: usize, seed: u64 },
+}
+
+/// A test that is not a sine: `wave` about the centre `offset` (a rig rarely centres its stroke
+/// at 0), sampled at `rate` Hz for `duration` s.
+#[derive(Clone, Debug)]
+pub struct Stroke {
+    pub wave: StrokeWave,
+    pub offset: f64,
+    pub rate: f64,
+    pub duration: f64,
+    /// (amplitude, ω, phase) of the random wave's sines, drawn once from its seed.
+    components: Vec<(f64, f64, f64)>,
+}
+
+impl Stroke {
+    pub fn new(wave: StrokeWave, offset: f64, rate: f64, duration: f64) -> Stroke {
+        let mut components = Vec::new();
+        if let StrokeWave::Random { rms, lo, hi, components: k, seed } = wave {
+            use rand::RngExt;
+            let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+            let raw: Vec<(f64, f64)> = (0..k).map(|_| (2.0 * PI * rng.random_range(lo..hi), rng.random_range(0.0..2.0 * PI))).collect();
+            // Each sine of amplitude A has mean square A²/2: equal amplitudes giving `rms`.
+            let a = rms * (2.0 / k as f64).sqrt();
+            components = raw.into_iter().map(|(w, ph)| (a, w, ph)).collect();
+        }
+        Stroke { wave, offset, rate, duration, components }
+    }
+    /// (position from the start, velocity, acceleration) at `tau` s into one move of length
+    /// `stroke` under the trapezoidal velocity profile; and the move's duration.
+    fn trapezoid_move(stroke: f64, v_max: f64, a_max: f64, tau: f64) -> ((f64, f64, f64), f64) {
+        // Peak speed: v_max, or the triangle profile's √(a·stroke) when the stroke is short.
+        let v = v_max.min((a_max * stroke).sqrt());
+        let ta = v / a_max;
+        let tc = (stroke - v * ta) / v;
+        let total = 2.0 * ta + tc;
+        let tau = tau.clamp(0.0, total);
+        let r = if tau < ta {
+            (0.5 * a_max * tau * tau, a_max * tau, a_max)
+        } else if tau < ta + tc {
+            (0.5 * v * ta + v * (tau - ta), v, 0.0)
+        } else {
+            let u = total - tau;
+            (stroke - 0.5 * a_max * u * u, a_max * u, -a_max)
+        };
+        (r, total)
+    }
+}
+
+impl Prescribed for Stroke {
+    fn at(&self, t: f64) -> (f64, f64, f64) {
+        match self.wave {
+            StrokeWave::Trapezoid { stroke, v_max, a_max, dwell } => {
+                let (_, mv) = Stroke::trapezoid_move(stroke, v_max, a_max, 0.0);
+                let cycle = 2.0 * (mv + dwell);
+                let ph = t.rem_euclid(cycle);
+                let half = 0.5 * stroke;
+                if ph < mv + dwell {
+                    let ((p, v, a), _) = Stroke::trapezoid_move(stroke, v_max, a_max, ph);
+                    (self.offset - half + p, v, a)
+                } else {
+                    let ((p, v, a), _) = Stroke::trapezoid_move(stroke, v_max, a_max, ph - mv - dwell);
+                    (self.offset + half - p, -v, -a)
+                }
+            }
+            StrokeWave::Random { .. } => self.components.iter().fold((self.offset, 0.0, 0.0), |(x, v, a), &(amp, w, ph)| {
+                let (s, c) = (w * t + ph).sin_cos();
+                (x + amp * s, v + amp * w * c, a - amp * w * w * s)
+            }),
+        }
+    }
+    fn rate(&self) -> f64 {
+        self.rate
+    }
+    fn duration(&self) -> f64 {
+        self.duration
+    }
+    fn main_freq(&self) -> f64 {
+        match self.wave {
+            StrokeWave::Trapezoid { stroke, v_max, a_max, dwell } => 0.5 / (Stroke::trapezoid_move(stroke, v_max, a_max, 0.0).1 + dwell),
+            StrokeWave::Random { lo, hi, .. } => 0.5 * (lo + hi),
+        }
+    }
+    fn describe(&self) -> String {
+        let what = match self.wave {
+            StrokeWave::Trapezoid { stroke, v_max, a_max, dwell } => {
+                format!("trapezoidal velocity strokes of {} mm, {} m/s, bang-bang ±{} m/s², {} s dwell", stroke * 1e3, v_max, a_max, dwell)
+            }
+            StrokeWave::Random { rms, lo, hi, components, .. } => {
+                format!("band-limited random motion, {} mm rms, {components} sines in {lo}-{hi} Hz", rms * 1e3)
+            }
+        };
+        format!("{what}, centred at {} mm", self.offset * 1e3)
+    }
+    fn slug(&self) -> String {
+        match self.wave {
+            StrokeWave::Trapezoid { .. } => "trapezoid".into(),
+            StrokeWave::Random { .. } => "random".into(),
+        }
+    }
+}
+
 /// A short version of the paper's protocol (Section 2.3: 20 mm at 0.1/0.3/0.5 Hz, 10 mm at
 /// 3/5/8 Hz, 5 mm at 10/12/15 Hz): a subset of 7 frequencies, about 2-6 periods each (the slow
 /// tests 1.7-2 s), 6.7 s in all, in ascending frequency as a rig would run them.
@@ -331,9 +477,13 @@ pub fn short_protocol() -> Vec<SineTest> {
 pub const RATE: f64 = 1000.0;
 pub const SUBSTEPS: usize = 40;
 
+/// RK4 steps per sample at `rate` Hz: the step of RATE·SUBSTEPS Hz, or finer.
+pub fn substeps(rate: f64) -> usize {
+    ((RATE * SUBSTEPS as f64) / rate).ceil().max(1.0) as usize
+}
+
 /// One simulated test, noise-free and measured.
 pub struct TestRecord {
-    pub test: SineTest,
     pub t: Vec<f64>,
     pub x_true: Vec<f64>,
     pub f_true: Vec<f64>,
@@ -347,15 +497,13 @@ pub struct TestRecord {
 // low-pass output ff.
 type State = [f64; 5];
 
-fn actuator(test: &SineTest, t: f64) -> (f64, f64, f64) {
-    let om = 2.0 * PI * test.freq;
-    let (s, c) = (om * t).sin_cos();
-    (test.amp * s, test.amp * om * c, -test.amp * om * om * s)
+fn actuator(test: &dyn Prescribed, t: f64) -> (f64, f64, f64) {
+    test.at(t)
 }
 
 /// Force through the connection (what the load cell carries before its channel) and the state
 /// derivative.
-fn rhs(laws: &Laws, test: &SineTest, t: f64, s: &State) -> (f64, State) {
+fn rhs(laws: &Laws, test: &dyn Prescribed, t: f64, s: &State) -> (f64, State) {
     let (x, xd, xdd) = actuator(test, t);
     let b = laws.device.b;
     let (f, y, w, dy, dw, dq) = match laws.connection {
@@ -389,7 +537,7 @@ fn rhs(laws: &Laws, test: &SineTest, t: f64, s: &State) -> (f64, State) {
     (f, [dy, dw, ddt, dq, dff])
 }
 
-fn rk4(laws: &Laws, test: &SineTest, t: f64, s: &State, h: f64) -> State {
+fn rk4(laws: &Laws, test: &dyn Prescribed, t: f64, s: &State, h: f64) -> State {
     let add = |a: &State, k: &State, c: f64| -> State {
         let mut r = *a;
         for i in 0..5 {
@@ -409,19 +557,21 @@ fn rk4(laws: &Laws, test: &SineTest, t: f64, s: &State, h: f64) -> State {
 }
 
 /// Simulates one test, recording from t = 0 (after a run-in when `laws.run_in`); `dt0` is the
-/// temperature rise carried in; `gain` the load-cell gain. The sensors sample at `RATE`.
-pub fn simulate_test(laws: &Laws, test: &SineTest, dt0: f64, gain: f64, rng: &mut rand::rngs::StdRng) -> TestRecord {
-    let h = 1.0 / (RATE * SUBSTEPS as f64);
-    let lead_samples = if laws.run_in { (laws.run_in_seconds(test) * RATE).ceil() as usize } else { 0 };
-    let n = (test.duration * RATE).round() as usize;
-    let t0 = -(lead_samples as f64) / RATE;
+/// temperature rise carried in; `gain` the load-cell gain. The sensors sample at the test's
+/// rate; the RK4 step is 1/(RATE·SUBSTEPS) s whatever the rate (a whole number per sample).
+pub fn simulate_test(laws: &Laws, test: &dyn Prescribed, dt0: f64, gain: f64, rng: &mut rand::rngs::StdRng) -> TestRecord {
+    let rate = test.rate();
+    let substeps = substeps(rate);
+    let h = 1.0 / (rate * substeps as f64);
+    let lead_samples = if laws.run_in { (laws.run_in_seconds(test) * rate).ceil() as usize } else { 0 };
+    let n = (test.duration() * rate).round() as usize;
+    let t0 = -(lead_samples as f64) / rate;
     let (x0, xd0, _) = actuator(test, t0);
     let mut s: State = [x0, xd0, dt0, 0.0, 0.0];
     s[4] = rhs(laws, test, t0, &s).0;
     let nf = Normal::new(0.0, laws.force_noise.max(1e-300)).unwrap();
     let nx = Normal::new(0.0, laws.disp_noise.max(1e-300)).unwrap();
     let mut rec = TestRecord {
-        test: *test,
         t: Vec::with_capacity(n),
         x_true: Vec::with_capacity(n),
         f_true: Vec::with_capacity(n),
@@ -430,9 +580,9 @@ pub fn simulate_test(laws: &Laws, test: &SineTest, dt0: f64, gain: f64, rng: &mu
         dt_end: 0.0,
     };
     for k in 0..(lead_samples + n) {
-        let t = t0 + k as f64 / RATE;
+        let t = t0 + k as f64 / rate;
         if k >= lead_samples {
-            let tk = (k - lead_samples) as f64 / RATE;
+            let tk = (k - lead_samples) as f64 / rate;
             let (f, _) = rhs(laws, test, t, &s);
             let f_ch = if laws.lowpass.is_some() { s[4] } else { f };
             let hum = laws.hum.map_or(0.0, |(a, hz)| a * (2.0 * PI * hz * tk + 0.7).sin());
@@ -446,7 +596,7 @@ pub fn simulate_test(laws: &Laws, test: &SineTest, dt0: f64, gain: f64, rng: &mu
             rec.f_meas.push(f_clean + ef);
         }
         if k + 1 < lead_samples + n {
-            for j in 0..SUBSTEPS {
+            for j in 0..substeps {
                 s = rk4(laws, test, t + j as f64 * h, &s, h);
             }
         }
@@ -469,7 +619,7 @@ pub struct Campaign {
 
 /// Simulates `tests` in order on `laws` and writes one measurement CSV per test (SPEC
 /// "Measurement files") into a fresh temp directory named after `name`.
-pub fn write_campaign(name: &str, laws: &Laws, tests: &[SineTest]) -> Campaign {
+pub fn write_campaign<T: Prescribed>(name: &str, laws: &Laws, tests: &[T]) -> Campaign {
     let dir = std::env::temp_dir().join(format!("inerter-lab-rig2-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).expect("temp dir");
@@ -492,14 +642,13 @@ pub fn write_campaign(name: &str, laws: &Laws, tests: &[SineTest]) -> Campaign {
         );
         let _ = writeln!(
             text,
-            "# campaign {name}, test {} of {}: sine {} mm at {} Hz, {} s recorded, {} Hz sampling, RK4 step {:.1} us",
+            "# campaign {name}, test {} of {}: {}, {} s recorded, {} Hz sampling, RK4 step {:.1} us",
             i + 1,
             tests.len(),
-            test.amp * 1e3,
-            test.freq,
-            test.duration,
-            RATE,
-            1e6 / (RATE * SUBSTEPS as f64)
+            test.describe(),
+            test.duration(),
+            test.rate(),
+            1e6 / (test.rate() * substeps(test.rate()) as f64)
         );
         for line in laws.describe() {
             let _ = writeln!(text, "# {line}");
@@ -513,7 +662,7 @@ pub fn write_campaign(name: &str, laws: &Laws, tests: &[SineTest]) -> Campaign {
             ss += rec.f_meas[k] * rec.f_meas[k];
             count += 1;
         }
-        let path: PathBuf = dir.join(format!("{name}-{:02}-{}hz.csv", i + 1, test.freq));
+        let path: PathBuf = dir.join(format!("{name}-{:02}-{}.csv", i + 1, test.slug()));
         std::fs::write(&path, text).expect("write csv");
         files.push(path.display().to_string());
         records.push(rec);

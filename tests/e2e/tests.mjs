@@ -199,6 +199,11 @@ export const tests = [
       const cli = cliJson('diagnose', ...files);
       const cliFit = cliJson('fit', ...files);
       assert(close(fitNrmse, cliFit.nrmse, 2e-3), `page fit NRMSE ${fitNrmse} vs CLI ${cliFit.nrmse}`);
+      // How ẋ, ẍ were read: the page names each method the CLI used, with the CLI's reason.
+      const how = await page.getByTestId('fit-derivatives').textContent();
+      for (const m of cliFit.derivatives) assert(how.includes(m), `the page names ${m}: ${how}`);
+      const odd = cliFit.tests.filter((t) => t.derivatives !== cliFit.tests[0].derivatives);
+      if (odd.length === 1) assert(how.includes(odd[0].derivatives_note), `the page gives the CLI's reason for ${odd[0].file}: ${how}`);
       const t0 = Date.now();
       await page.getByTestId('diagnose-run').click();
       await page.waitForSelector('[data-testid="diagnose-suggestion"], #diagnose-status[data-status="adequate"], #diagnose-status[data-status="unexplained"]', { timeout: 600000 });

@@ -1,8 +1,8 @@
-//! A test ready to fit: x, ẋ, ẍ by a swappable [`Differentiator`] (Savitzky–Golay by
-//! default), noise measured, a thinned copy for the fit, and the run-in for models with a link.
+//! A test ready to fit: x, ẋ, ẍ by a swappable [`Differentiator`] (the campaign's
+//! [`crate::identify::DerivativeMethod`], `auto` by default), noise measured, a thinned copy for the fit, and the run-in for models with a link.
 use super::{FIT_MAX_SAMPLES, FIT_MIN_PER_PERIOD};
 use crate::effects::{Model, Motion, TestInfo};
-use crate::identify::derivatives::{self, Differentiator, SavitzkyGolay};
+use crate::identify::derivatives::{self, Differentiator};
 use crate::identify::measurement::Measurement;
 use crate::identify::Campaign;
 use nalgebra::{DMatrix, DVector};
@@ -76,6 +76,10 @@ pub struct Prepared {
     /// Main frequency of the displacement, Hz.
     pub freq: f64,
     pub half_width: usize,
+    /// How ẋ, ẍ were read ([`derivatives::SAVITZKY_GOLAY`] or [`derivatives::BUTTERWORTH`]) and
+    /// why, in a sentence.
+    pub derivative_method: String,
+    pub derivative_note: String,
     /// Force-sensor noise sd, N (from the record).
     pub noise_force: f64,
     /// Displacement-sensor noise sd, m.
@@ -203,9 +207,9 @@ impl Prepared {
     }
 }
 
-/// Every test of the campaign, derivatives by Savitzky–Golay.
+/// Every test of the campaign, derivatives by the campaign's method (`auto` by default).
 pub fn prepare(c: &Campaign) -> Vec<Prepared> {
-    prepare_with(c, &SavitzkyGolay)
+    prepare_with(c, &c.derivatives)
 }
 
 /// Every test of the campaign, derivatives by `diff`; each knows the tests before it.
@@ -220,15 +224,16 @@ pub fn prepare_with(c: &Campaign, diff: &dyn Differentiator) -> Vec<Prepared> {
 }
 
 pub fn prepare_one(m: &Measurement) -> Prepared {
-    prepare_one_with(m, &SavitzkyGolay)
+    prepare_one_with(m, &crate::identify::DerivativeMethod::Auto)
 }
 
 pub fn prepare_one_with(m: &Measurement, diff: &dyn Differentiator) -> Prepared {
     let n = m.t.len();
     let h = 1.0 / m.rate;
     let freq = derivatives::main_frequency(&m.t, &m.x).max(1e-6);
-    let d = diff.derivatives(&m.x, m.rate, freq);
+    let mut d = diff.derivatives(&m.x, m.rate, freq);
     let hw = d.half_width;
+    let (derivative_method, derivative_note) = (std::mem::take(&mut d.method), std::mem::take(&mut d.note));
     // The first and last m samples have one-sided windows: left out of fit and errors.
     let (lo, hi) = if n > 4 * hw + 8 { (hw, n - hw) } else { (0, n) };
     // At a velocity reversal the sign of the friction cannot be read from noisy displacement
@@ -270,6 +275,8 @@ pub fn prepare_one_with(m: &Measurement, diff: &dyn Differentiator) -> Prepared 
         rate: m.rate,
         freq,
         half_width: hw,
+        derivative_method,
+        derivative_note,
         noise_force: derivatives::noise_sd(&m.force),
         noise_x,
         gain_a: d.gain_a,

@@ -250,6 +250,8 @@ fn test_fits(model: &Model, tests: &[Prepared], p: &[f64], full: &[Vec<f64>]) ->
             freq: s.freq,
             samples: n as usize,
             window: 2 * s.half_width + 1,
+            derivatives: s.derivative_method.clone(),
+            derivatives_note: s.derivative_note.clone(),
         });
     }
     (test_fits, ss_res, ss_f)

@@ -26,3 +26,8 @@ pub const MAX_TERMS: usize = 4;
 pub const COLLINEAR: f64 = 0.01;
 /// A proposed term's coefficient must be at least this many standard errors from zero.
 pub const SIGNIFICANCE: f64 = 3.0;
+/// The terms of a proposal may cancel each other at most this much: the sum of their RMS over
+/// the RMS of their sum. Terms that each carry a large force but together a small one (x·|x|
+/// against x² on a stroke off centre) are not what a person would write; independent terms
+/// give at most √(terms), 2 for 4.
+pub const MAX_CANCELLATION: f64 = 3.0;

@@ -1,8 +1,8 @@
 //! The proposal: STLSQ on all rows, kept where it is stable over bootstrap resamples of the
 //! tests, written as a ready custom effect.
-use super::library::{kept_value, probe_terms, KEPT};
+use super::library::{kept_value, probe_terms, stroke_centre, KEPT};
 use super::stlsq::{independent, least_squares, stlsq};
-use super::{MAX_TERMS, PROBE_BOOTSTRAP, PROBE_STABILITY, SIGNIFICANCE};
+use super::{MAX_CANCELLATION, MAX_TERMS, PROBE_BOOTSTRAP, PROBE_STABILITY, SIGNIFICANCE};
 use crate::identify::fit::Prepared;
 use serde::{Deserialize, Serialize};
 
@@ -27,7 +27,31 @@ pub struct Proposal {
 /// tests: the proposed custom effect, or None when no term survives. Collinear probe columns
 /// are left out first; of the stable terms the [`MAX_TERMS`] largest (by RMS) are refitted
 /// by least squares beside the kept paper terms.
+///
+/// x is measured from the sensor's zero and, on a stroke off centre, from the stroke's middle
+/// too ([`stroke_centre`]): a law may act about either (a one-sided spring about the device's
+/// zero; a seal or a gas spring about the middle of the stroke). Of the two proposals the one
+/// with fewer terms is kept, on a tie the one whose terms cancel less (smaller sum of force
+/// shares): from the wrong origin the same force takes more terms, in cancelling pairs.
 pub fn propose(tests: &[Prepared], res: &[Vec<f64>], line: Option<f64>, taken: &[&str]) -> Option<Proposal> {
+    let centre = stroke_centre(tests.iter().flat_map(|s| s.full.x.iter().zip(&s.full.w).filter(|(_, w)| **w > 0.0).map(|(x, _)| *x)));
+    let at_zero = propose_about(tests, res, line, taken, 0.0);
+    if centre == 0.0 {
+        return at_zero;
+    }
+    let at_centre = propose_about(tests, res, line, taken, centre);
+    let size = |p: &Proposal| (p.terms.len(), p.force_shares.iter().sum::<f64>());
+    match (at_zero, at_centre) {
+        (Some(z), Some(c)) => {
+            let (sz, sc) = (size(&z), size(&c));
+            Some(if sc.0 < sz.0 || (sc.0 == sz.0 && sc.1 < sz.1) { c } else { z })
+        }
+        (z, c) => z.or(c),
+    }
+}
+
+/// [`propose`] with x measured from `centre` (m).
+fn propose_about(tests: &[Prepared], res: &[Vec<f64>], line: Option<f64>, taken: &[&str], centre: f64) -> Option<Proposal> {
     let terms = probe_terms(line);
     // Rows: used samples, at most ~4000 per test (evenly thinned). Columns: the kept paper
     // terms, then the probes.
@@ -42,7 +66,7 @@ pub fn propose(tests: &[Prepared], res: &[Vec<f64>], line: Option<f64>, taken: &
             if s.full.w[i] == 0.0 {
                 continue;
             }
-            let (x, v, a, t) = (s.full.x[i], s.full.v[i], s.full.a[i], s.full.t[i] - s.full.t[0]);
+            let (x, v, a, t) = (s.full.x[i] - centre, s.full.v[i], s.full.a[i], s.full.t[i] - s.full.t[0]);
             for (j, c) in cols.iter_mut().enumerate() {
                 c.push(if j < KEPT { kept_value(j, v, a) } else { terms[j - KEPT].value(x, v, a, t) });
             }
@@ -103,6 +127,12 @@ pub fn propose(tests: &[Prepared], res: &[Vec<f64>], line: Option<f64>, taken: &
         }
         terms_kept = significant;
     };
+    // Terms that cancel each other (module docs of MAX_CANCELLATION): no proposal.
+    let sum: Vec<f64> = (0..y.len()).map(|r| stable.iter().map(|(j, c, _)| c * cols[KEPT + j][r]).sum()).collect();
+    let separate: f64 = stable.iter().map(|(j, c, _)| c.abs() * rms(&cols[KEPT + j])).sum();
+    if separate > MAX_CANCELLATION * rms(&sum) {
+        return None;
+    }
     let force_rms = rms(&force).max(1e-300);
     let mut name = "probe".to_string();
     let mut k = 2;
@@ -110,11 +140,12 @@ pub fn propose(tests: &[Prepared], res: &[Vec<f64>], line: Option<f64>, taken: &
         name = format!("probe{k}");
         k += 1;
     }
-    let expr: Vec<String> = stable.iter().enumerate().map(|(i, (j, _, _))| format!("p{}*{}", i + 1, terms[*j].name())).collect();
+    let expr: Vec<String> =
+        stable.iter().enumerate().map(|(i, (j, _, _))| format!("p{}*{}", i + 1, terms[*j].name_about(centre))).collect();
     let starts: Vec<String> = stable.iter().enumerate().map(|(i, (_, c, _))| format!("p{}~{:.4e}", i + 1, c)).collect();
     Some(Proposal {
         definition: format!("{name}={}, {}", expr.join("+"), starts.join(", ")),
-        terms: stable.iter().map(|(j, _, _)| terms[*j].name()).collect(),
+        terms: stable.iter().map(|(j, _, _)| terms[*j].name_about(centre)).collect(),
         stability: stable.iter().map(|(j, _, _)| counts[*j] as f64 / PROBE_BOOTSTRAP as f64).collect(),
         coefficients: stable.iter().map(|s| s.1).collect(),
         std_errors: stable.iter().map(|s| s.2).collect(),

@@ -330,12 +330,33 @@ pub(super) fn show_report(r: &FitReport) {
             let _ = tb.append_child(&tr);
         }
     }
+    dom::set_text("fit-derivatives", &derivatives_line(&r.tests));
     dom::clear("fit-warnings");
     if let Some(ul) = dom::by_id("fit-warnings") {
         for w in &r.warnings {
             let _ = ul.append_child(&dom::element("li", w));
         }
     }
+}
+
+/// How ẋ and ẍ were read, per method: how many tests and, for the first of them, with what
+/// and why (the CLI's per-test `derivatives_note`).
+fn derivatives_line(tests: &[crate::identify::TestFit]) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    let mut seen: Vec<&str> = Vec::new();
+    for t in tests {
+        if seen.contains(&t.derivatives.as_str()) {
+            continue;
+        }
+        seen.push(&t.derivatives);
+        let n = tests.iter().filter(|u| u.derivatives == t.derivatives).count();
+        let which = if n == 1 { t.file.clone() } else { format!("{n} tests, e.g. {}", t.file) };
+        parts.push(format!("{which}: {}", t.derivatives_note));
+    }
+    if parts.is_empty() {
+        return String::new();
+    }
+    format!("Velocity and acceleration from the displacement — {}.", parts.join("; "))
 }
 
 /// The proposed terms, each with its coefficient ± standard error, its share of the measured
