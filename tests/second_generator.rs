@@ -161,13 +161,21 @@ fn cases() -> Vec<Case> {
             expect: Expect::Two("stribeck", "delay"),
             truth: [tustin(600.0, 0.01).as_slice(), &[("tau", 0.0), ("tau_f", 3e-4)]].concat(),
         },
-        // A gas-charged accumulator: 600 N + 400 N at 20 mm stroke.
+        // A gas-charged accumulator: 600 N + 400 N at 20 mm stroke; the library's `spring`
+        // (k_sp·x + k2_sp·x² + k3_sp·x³) holds it since issue 23.
         Case {
             name: "gas_spring",
             laws: with(20, &|l| l.gas = Some((3e4, 5e7))),
-            // k·x + k3·x³: a force of x, odd.
-            expect: Expect::Custom { name: "gas", expr: "gas=k*x+k3*x^3", signature_follows: Some(("x", "odd")), signature_line: None },
-            truth: vec![("gas.k", 3e4), ("gas.k3", 5e7)],
+            expect: Expect::Missing("spring"),
+            truth: vec![("k_sp", 3e4), ("k2_sp", 0.0), ("k3_sp", 5e7)],
+        },
+        // Valving that damps compression 30 % more than rebound (C2 ± 600 N·s/m) and the minor
+        // losses 20 % more (C1 ± 80): the library's `asymmetry` writes it as d_c·|ẋ| + d_c1·ẋ².
+        Case {
+            name: "asymmetric_valving",
+            laws: with(24, &|l| l.asymmetric = Some((600.0, 80.0))),
+            expect: Expect::Missing("asymmetry"),
+            truth: vec![("d_c", 600.0), ("d_c1", 80.0)],
         },
         // 25 N of 50 Hz mains pick-up on the force channel, 25·sin(2π·50·t + 0.7).
         Case {

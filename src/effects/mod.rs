@@ -21,6 +21,7 @@
 //! [`Model::force_series`] gives the measured force along a displacement history.
 pub use evidence::EvidenceCtx;
 
+pub mod asymmetry;
 pub mod backlash;
 pub mod channel;
 pub mod coulomb;
@@ -41,6 +42,7 @@ pub mod plan;
 pub mod quadratic;
 pub mod quadratic_as_printed;
 pub mod series_stiffness;
+pub mod spring;
 pub mod stribeck;
 pub mod thermal;
 pub mod turbulent;
@@ -69,6 +71,8 @@ pub static REGISTRY: &[&dyn Effect] = &[
     &thermal::Thermal,
     &dean::Dean,
     &delay::Delay,
+    &asymmetry::Asymmetry,
+    &spring::Spring,
     &quadratic_as_printed::QuadraticAsPrinted,
 ];
 

@@ -115,6 +115,9 @@ pub struct Laws {
     pub lowpass: Option<f64>,
     /// Gas spring (accumulator) on the piston: (k N/m, k3 N/m³).
     pub gas: Option<(f64, f64)>,
+    /// Valving that damps one direction more: viscous c₊ = C2 + dc, c₋ = C2 − dc and quadratic
+    /// C1 ± dc1 for ẋ ≷ 0, each written as the mean plus a step at ẋ = 0 (dc N·s/m, dc1 N·s²/m²).
+    pub asymmetric: Option<(f64, f64)>,
     /// Mains hum on the force channel: (amplitude N, frequency Hz).
     pub hum: Option<(f64, f64)>,
     /// Position-dependent seal friction: the friction amplitude times (1 + kx·y²), kx 1/m²
@@ -148,6 +151,7 @@ impl Laws {
             thermal: None,
             lowpass: None,
             gas: None,
+            asymmetric: None,
             hum: None,
             friction_position: None,
             gain_per_test: None,
@@ -207,6 +211,9 @@ impl Laws {
         }
         if let Some(tau) = self.lowpass {
             v.push(format!("force channel: first-order low-pass, time constant {tau:e} s"));
+        }
+        if let Some((dc, dc1)) = self.asymmetric {
+            v.push(format!("damping differs by direction: C2 ± {dc} N·s/m, C1 ± {dc1} N·s²/m² for ẋ ≷ 0"));
         }
         if let Some((k, k3)) = self.gas {
             v.push(format!("gas spring (not a library effect): {k:e}*x + {k3:e}*x^3"));
@@ -278,7 +285,12 @@ impl Laws {
 
     /// Dissipative force of the device (everything but inertia and the gas spring).
     fn loss(&self, v: f64, y: f64, dt: f64, smooth: bool) -> f64 {
-        self.channel(v, dt) + self.device.c1 * v * v.abs() + self.friction(v, y, smooth)
+        let one_way = self.asymmetric.map_or(0.0, |(dc, dc1)| {
+            // c₊·v for v > 0 and c₋·v for v < 0 written per direction, not as |v| terms.
+            let (c, c1) = if v > 0.0 { (dc, dc1) } else { (-dc, -dc1) };
+            c * v + c1 * v * v.abs()
+        });
+        self.channel(v, dt) + self.device.c1 * v * v.abs() + self.friction(v, y, smooth) + one_way
     }
 
     fn gas_force(&self, y: f64) -> f64 {
