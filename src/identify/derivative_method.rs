@@ -117,7 +117,7 @@ impl Differentiator for DerivativeMethod {
 fn butterworth_or_refusal(x: &[f64], rate: f64, freq: f64, hz: f64, why: String) -> Derivatives {
     match butterworth::derivatives(x, rate, hz) {
         Some(mut d) => {
-            d.note = format!("{BUTTERWORTH} at {hz:.4} Hz, zero phase ({why})");
+            d.note = format!("{BUTTERWORTH} at {} Hz, zero phase ({why})", hz3(hz));
             d
         }
         None => {
@@ -153,10 +153,18 @@ fn auto(x: &[f64], rate: f64, freq: f64) -> Derivatives {
         freq,
         cutoff,
         format!(
-            "auto: the displacement is not a sine ({:.1} % off the {freq:.3} Hz one); its acceleration stands above the noise up to {knee:.4} Hz",
-            100.0 * distortion
+            "auto: the displacement is {:.1} % off a {} Hz sine; its acceleration stands above the noise up to {} Hz",
+            100.0 * distortion,
+            hz3(freq),
+            hz3(knee)
         ),
     )
+}
+
+/// A frequency to three significant digits (19.5, 254, 0.101).
+fn hz3(f: f64) -> String {
+    let digits = if f >= 100.0 { 0 } else if f >= 10.0 { 1 } else if f >= 1.0 { 2 } else { 3 };
+    format!("{f:.digits$}")
 }
 
 /// rms of what the least-squares sine at `freq` (with a constant) leaves of `x`, the noise

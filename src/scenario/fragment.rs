@@ -197,6 +197,21 @@ mod tests {
     }
 
     #[test]
+    fn the_derivative_method_round_trips_and_a_bad_one_is_a_notice() {
+        let mut s = Scenario::default();
+        s.measure.derivatives = crate::identify::DerivativeMethod::Butterworth(40.0);
+        let f = s.to_fragment();
+        assert!(f.contains("measure.derivatives=butterworth%3A40"), "{f}");
+        let (back, notices) = Scenario::from_fragment(&f);
+        assert!(notices.is_empty(), "{notices:?} for {f}");
+        assert_eq!(back.measure.derivatives, s.measure.derivatives);
+        assert!(!Scenario::default().to_fragment().contains("derivatives"), "auto is the default: not in the link");
+        let (bad, notices) = Scenario::from_fragment("v=1&measure.derivatives=butterworth%3A-3");
+        assert_eq!(bad.measure.derivatives, crate::identify::DerivativeMethod::Auto);
+        assert!(!notices.is_empty(), "a bad method is said");
+    }
+
+    #[test]
     fn edited_scenario_round_trips_and_is_human_readable() {
         let mut s = Scenario::default();
         s.section = Section::Bench;

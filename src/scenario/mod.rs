@@ -92,6 +92,8 @@ pub struct MeasureScenario {
     pub files: Vec<String>,
     /// User-written effects, `NAME=EXPR[, p~start]` (SPEC "Custom effects"); `effects` may name them.
     pub customs: Vec<String>,
+    /// How ẋ, ẍ are read from the displacement (`--derivatives`; `auto` by default).
+    pub derivatives: crate::identify::DerivativeMethod,
 }
 
 /// The car's inerter (in links and JSON: `paper`, `ideal`, `identified`).

@@ -5,7 +5,7 @@
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
-import { writeGasCampaign } from './tests.mjs';
+import { writeOutsideCampaign } from './tests.mjs';
 
 const here = path.dirname(new URL(import.meta.url).pathname);
 const repo = path.resolve(here, '../..');
@@ -68,7 +68,7 @@ export const contractTests = [
       // A force outside the library: unexplained, with a proposed term (diagnose-proposal-add).
       const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'inerter-contract-'));
       try {
-        const files = writeGasCampaign(dir);
+        const files = writeOutsideCampaign(dir);
         await page.click('#measure-clear');
         await page.waitForFunction(() => document.querySelectorAll('#measure-tests tr').length === 0);
         await page.getByTestId('measurements-input').setInputFiles(files);

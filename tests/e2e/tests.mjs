@@ -7,14 +7,16 @@ import os from 'node:os';
 import path from 'node:path';
 
 const cli = process.env.INERTER_CLI || 'target/debug/inerter-lab';
-// SYNTHETIC campaign: the lab's bench simulator on the paper's device plus a gas spring
-// k·x + k3·x³ (a custom effect the library does not hold), with sensor noise; four CSVs
-// written into `dir`, their paths returned.
-export function writeGasCampaign(dir) {
+// SYNTHETIC campaign with a force no library effect holds: the lab's bench simulator on the
+// paper's device plus a seal that binds towards the stroke ends, k·x²·sign(ẋ) (800 N more
+// friction at 20 mm), with sensor noise; four CSVs written into `dir`, their paths returned.
+// (A gas spring served here until the library gained `spring`.)
+export const OUTSIDE_EFFECT = 'seal=k*x^2*sign(v)';
+export function writeOutsideCampaign(dir) {
   return [['0.5', '0.02'], ['3', '0.01'], ['5', '0.01'], ['8', '0.01']].map(([f, a]) => {
     const out = path.join(dir, `sine-${f}hz.csv`);
-    execFileSync(cli, ['bench', '--freq', f, '--amp', a, '--duration', '2', '--rate', '500', '--effects', 'paper,gas',
-      '--custom', 'gas=k*x+k3*x^3', '--set', 'gas.k=30000', '--set', 'gas.k3=5e7', '--noise', '5', '--x-noise', '1e-6', '--out', out]);
+    execFileSync(cli, ['bench', '--freq', f, '--amp', a, '--duration', '2', '--rate', '500', '--effects', 'paper,seal',
+      '--custom', OUTSIDE_EFFECT, '--set', 'seal.k=2e6', '--noise', '5', '--x-noise', '1e-6', '--out', out]);
     return out;
   });
 }
@@ -348,10 +350,8 @@ export const tests = [
   {
     name: 'measurements: a force outside the library is unexplained; a custom effect brings it to the floor, is in the link',
     async run({ open, freshContext }) {
-      // SYNTHETIC tests: the lab's bench simulator on the paper's device plus a gas spring
-      // k·x + k3·x³ (a custom effect the library does not hold), with sensor noise.
-      const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'inerter-gas-'));
-      const files = writeGasCampaign(dir);
+      const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'inerter-seal-'));
+      const files = writeOutsideCampaign(dir);
       const page = await open('v=1&section=measure');
       await page.getByTestId('measurements-input').setInputFiles(files);
       const before = await waitNum(page, 'fit-nrmse', (v) => v > 0, 'a first fit', 60000);
@@ -381,7 +381,7 @@ export const tests = [
       assert(/position 8/.test(err) && /without a matching/.test(err), 'error names position and reason: ' + err);
       assert((await page.locator('#measure-tests tr').count()) === 4, 'tests kept');
       // The right term: the error falls to the noise floor and the verdict is adequate.
-      await page.getByTestId('custom-effect-input').fill('gas=k*x+k3*x^3');
+      await page.getByTestId('custom-effect-input').fill(OUTSIDE_EFFECT);
       await page.getByTestId('custom-effect-add').click();
       const after = await waitNum(page, 'fit-nrmse', (v) => v < 0.1 * before, `NRMSE below a tenth of ${before}`, 60000);
       const floor = Number((await page.textContent('#fit-noise')).trim());
@@ -393,8 +393,42 @@ export const tests = [
       await reopen(freshContext, page.url(), async (p2) => {
         await p2.click('#tab-measure');
         const listed = await p2.textContent('#custom-effects');
-        assert(listed.includes('gas=k*x+k3*x^3'), 'the custom effect comes back from the link: ' + listed);
-        assert(await p2.evaluate(() => document.getElementById('measure-eff-gas')?.checked === true), 'and is in the model');
+        assert(listed.includes(OUTSIDE_EFFECT), 'the custom effect comes back from the link: ' + listed);
+        assert(await p2.evaluate(() => document.getElementById('measure-eff-seal')?.checked === true), 'and is in the model');
+      });
+      fs.rmSync(dir, { recursive: true, force: true });
+    },
+  },
+  {
+    name: 'measurements: the derivative method is chosen in the page, kept in the link and gives the CLI\'s fit',
+    async run({ open, freshContext }) {
+      const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'inerter-deriv-'));
+      execFileSync(cli, ['campaign', 'mystery-a', '--out', dir]);
+      const files = fs.readdirSync(dir).filter((f) => f.endsWith('.csv')).map((f) => path.join(dir, f));
+      const auto = cliJson('fit', ...files);
+      const bw = cliJson('fit', ...files, '--derivatives', 'butterworth:40');
+      assert(Math.abs(auto.nrmse - bw.nrmse) > 1e-3 * auto.nrmse, `the two methods give different fits (${auto.nrmse}, ${bw.nrmse})`);
+      // From a link: Butterworth at 40 Hz on every test.
+      const page = await open('v=1&section=measure&measure.sample=mystery-a&measure.derivatives=butterworth%3A40');
+      await waitNum(page, 'fit-nrmse', (v) => close(v, bw.nrmse, 2e-3), `the CLI's Butterworth 40 Hz fit ${bw.nrmse}`, 60000);
+      assert((await page.inputValue('[data-testid="measure-derivatives"]')) === 'butterworth', 'the select says butterworth');
+      assert(Number(await page.inputValue('[data-testid="measure-cutoff"]')) === 40, 'the cutoff says 40');
+      const how = await page.getByTestId('fit-derivatives').textContent();
+      assert(how.includes('butterworth at 40.0 Hz') && !how.includes('savitzky-golay'), `every test by the Butterworth: ${how}`);
+      // Back to auto with the select: the CLI's default fit, and the link drops the setting.
+      await page.selectOption('[data-testid="measure-derivatives"]', 'auto');
+      await waitNum(page, 'fit-nrmse', (v) => close(v, auto.nrmse, 2e-3), `the CLI's auto fit ${auto.nrmse}`, 60000);
+      await page.waitForFunction(() => !location.hash.includes('measure.derivatives'));
+      assert(await page.locator('#measure-cutoff-box').isHidden(), 'no cutoff for auto');
+      // A cutoff that is not a number > 0 is refused with the reason; the fit stays.
+      await page.selectOption('[data-testid="measure-derivatives"]', 'butterworth');
+      await waitNum(page, 'fit-nrmse', (v) => !close(v, auto.nrmse, 1e-6), 'a Butterworth refit', 60000);
+      await page.fill('[data-testid="measure-cutoff"]', '-5');
+      await page.dispatchEvent('[data-testid="measure-cutoff"]', 'change');
+      await page.waitForFunction(() => document.getElementById('measure-status').textContent.includes('Not changed'));
+      assert(page.url().includes('measure.derivatives=butterworth%3A40') || page.url().includes('measure.derivatives=butterworth:40'), 'the link keeps 40 Hz: ' + page.url());
+      await reopen(freshContext, page.url(), async (p2) => {
+        await waitNum(p2, 'fit-nrmse', (v) => close(v, bw.nrmse, 2e-3), `the link reopens the 40 Hz fit ${bw.nrmse}`, 60000);
       });
       fs.rmSync(dir, { recursive: true, force: true });
     },

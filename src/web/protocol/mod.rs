@@ -3,7 +3,7 @@
 use crate::bench::BenchTest;
 use crate::car::{self, audit::Audit, CarMetrics, InerterLaw, Limits, Psd, SuspensionDesign};
 use crate::effects::Model;
-use crate::identify::{self, diagnose::DiagnosisBase, fit::Prepared, samples::SampleInfo, Campaign, Diagnosis, DiagnosticPlots, FitReport};
+use crate::identify::{self, diagnose::DiagnosisBase, fit::Prepared, samples::SampleInfo, Campaign, DerivativeMethod, Diagnosis, DiagnosticPlots, FitReport};
 use crate::inerter::{ChannelFlow, Derived, Geometry};
 use crate::optimize::car_problem::{self, CarOptimization, CarProblem};
 use crate::optimize::{Evaluation, OptResult, Problem};
@@ -59,6 +59,9 @@ pub enum Request {
         #[serde(default)]
         customs: Vec<String>,
         geometry: Geometry,
+        /// How ẋ, ẍ are read (`--derivatives`); a change re-prepares the campaign.
+        #[serde(default)]
+        derivatives: DerivativeMethod,
     },
     /// Fit, then try each missing effect (the customs not in the model are candidates too).
     Diagnose {
@@ -67,6 +70,9 @@ pub enum Request {
         #[serde(default)]
         customs: Vec<String>,
         geometry: Geometry,
+        /// How ẋ, ẍ are read (`--derivatives`); a change re-prepares the campaign.
+        #[serde(default)]
+        derivatives: DerivativeMethod,
     },
     /// Suspension: the car with the chosen inerter and design, beside the ideal inerter with
     /// the same design and the nonlinear inerter with Table 3's design (Table 4's columns).
@@ -318,7 +324,7 @@ pub fn handle(state: &mut WorkerState, req: Request, progress: &mut dyn FnMut(f6
             *state = WorkerState { campaign_version: version, ..WorkerState::default() };
             campaign_response(id, state, Vec::new())
         }
-        Request::Fit { id, effects, customs, geometry } => match fit_inputs(state, &effects, &customs, &geometry) {
+        Request::Fit { id, effects, customs, geometry, derivatives } => match fit_inputs(set_derivatives(state, derivatives), &effects, &customs, &geometry) {
             Ok(model) => {
                 progress(0.1, "fitting");
                 let report = identify::fit(&state.campaign, &model, Some(&geometry));
@@ -361,7 +367,8 @@ pub fn handle(state: &mut WorkerState, req: Request, progress: &mut dyn FnMut(f6
                 Err(error) => Response::Error { id, error },
             }
         }
-        Request::Diagnose { id, effects, customs, geometry } => {
+        Request::Diagnose { id, effects, customs, geometry, derivatives } => {
+            set_derivatives(state, derivatives);
             let diagnosis = model_inputs(state, &effects, &customs, &geometry).and_then(|model| {
                 identify::diagnose_checked(&state.campaign, &model, Some(&geometry), &mut |f, m| progress(0.95 * f, m)).map(|d| (model, d))
             });
@@ -375,6 +382,16 @@ pub fn handle(state: &mut WorkerState, req: Request, progress: &mut dyn FnMut(f6
             }
         }
     }
+}
+
+/// The campaign read with `derivatives` from now on: a new version when that changes (its
+/// prepared tests and the pool workers' copies are then made again).
+fn set_derivatives(state: &mut WorkerState, derivatives: DerivativeMethod) -> &mut WorkerState {
+    if state.campaign.derivatives != derivatives {
+        state.campaign.derivatives = derivatives;
+        state.campaign_version += 1;
+    }
+    state
 }
 
 fn fit_inputs(state: &WorkerState, effects: &str, customs: &[String], geometry: &Geometry) -> Result<Model, InputError> {

@@ -108,9 +108,10 @@ impl SpreadDiagnosis {
         job: u32,
         progress: &mut dyn FnMut(f64, &str),
     ) -> Result<SpreadDiagnosis, Response> {
-        let Request::Diagnose { id, effects, customs, geometry } = req else {
+        let Request::Diagnose { id, effects, customs, geometry, derivatives } = req else {
             return Err(Response::Error { id: req.id(), error: InputError::new("diagnose", "not a diagnosis request") });
         };
+        super::set_derivatives(state, derivatives);
         let err = |error| Response::Error { id, error };
         let model = model_inputs(state, &effects, &customs, &geometry).map_err(err)?;
         progress(0.0, "deriving velocity and acceleration");

@@ -14,7 +14,8 @@ pub(super) fn fit_inputs() -> Option<(String, Vec<String>, crate::inerter::Geome
 pub(super) fn fit() {
     let Some((effects, customs, geometry)) = fit_inputs() else { return };
     busy(true, "Fitting…");
-    send(Job::Fit, |id| Request::Fit { id, effects, customs, geometry });
+    let derivatives = with_app(|app| app.scenario.measure.derivatives);
+    send(Job::Fit, |id| Request::Fit { id, effects, customs, geometry, derivatives });
 }
 
 pub(super) fn diagnose() {
@@ -30,7 +31,8 @@ pub(super) fn diagnose() {
         "Diagnosing: the model is fitted again with each missing effect in turn; the verdict and the suggestions appear here.",
     );
     refresh_boxes();
-    send(Job::Fit, |id| Request::Diagnose { id, effects, customs, geometry });
+    let derivatives = with_app(|app| app.scenario.measure.derivatives);
+    send(Job::Fit, |id| Request::Diagnose { id, effects, customs, geometry, derivatives });
 }
 
 pub(super) fn busy(on: bool, message: &str) {

@@ -4,7 +4,7 @@
 use super::{dom, export, scenario_changed, send, with_app, Job};
 use crate::effects::{Effect, Model, REGISTRY};
 use crate::identify::samples::SampleInfo;
-use crate::identify::{Diagnosis, DiagnosticPlots, FitReport, MAX_FILE_BYTES};
+use crate::identify::{DerivativeMethod, Diagnosis, DiagnosticPlots, FitReport, MAX_FILE_BYTES};
 use crate::plot::Chart;
 use crate::web::plot::{self, Series};
 use crate::web::protocol::{Request, TestSummary};
@@ -156,6 +156,8 @@ pub fn bind() {
         scenario_changed();
     });
     dom::on("fit-run", "click", |_| fit());
+    dom::on("measure-derivatives", "change", |_| on_derivatives_changed());
+    dom::on("measure-cutoff", "change", |_| on_derivatives_changed());
     let add = || {
         let text = dom::input_value("custom-effect-input");
         match add_custom(&text) {
@@ -192,7 +194,48 @@ pub fn bind() {
     dom::on("measure-export-json", "click", |_| export_json());
 }
 
+/// The method the two controls name; Err with the reason for a cutoff that is not a number > 0.
+fn chosen_derivatives() -> Result<DerivativeMethod, String> {
+    let method = dom::input_value("measure-derivatives");
+    let text = if method == crate::identify::derivatives::BUTTERWORTH {
+        format!("{method}:{}", dom::input_value("measure-cutoff").trim())
+    } else {
+        method
+    };
+    text.parse()
+}
+
+fn on_derivatives_changed() {
+    let butterworth = dom::input_value("measure-derivatives") == crate::identify::derivatives::BUTTERWORTH;
+    dom::set_hidden("measure-cutoff-box", !butterworth);
+    match chosen_derivatives() {
+        Ok(m) => {
+            with_app(|app| app.scenario.measure.derivatives = m);
+            scenario_changed();
+            if !with_app(|app| app.measure.tests.is_empty()) {
+                fit();
+            }
+        }
+        Err(e) => dom::set_text("measure-status", &format!("Not changed: {e}.")),
+    }
+}
+
+/// The controls showing `m`.
+fn show_derivatives(m: DerivativeMethod) {
+    let (method, cutoff) = match m {
+        DerivativeMethod::Auto => (crate::identify::derivatives::AUTO, None),
+        DerivativeMethod::SavitzkyGolay(_) => (crate::identify::derivatives::SAVITZKY_GOLAY, None),
+        DerivativeMethod::Butterworth(hz) => (crate::identify::derivatives::BUTTERWORTH, Some(hz)),
+    };
+    dom::set_value("measure-derivatives", method);
+    if let Some(hz) = cutoff {
+        dom::set_value("measure-cutoff", &hz.to_string());
+    }
+    dom::set_hidden("measure-cutoff-box", cutoff.is_none());
+}
+
 pub fn load() {
+    show_derivatives(with_app(|app| app.scenario.measure.derivatives));
     let effects = current_effects();
     let (sample, files) = with_app(|app| (app.scenario.measure.sample.clone(), app.scenario.measure.files.clone()));
     let ids = model_ids(&effects);
