@@ -159,8 +159,8 @@ fn every_effect_the_car_does_not_take_is_refused_with_its_id_and_a_reason() {
         assert!(err.contains("supported: inertance, viscous, quadratic, coulomb, stribeck"), "{err}");
         refused += 1;
     }
-    // series_stiffness, backlash, turbulent, thermal, dean, quadratic_as_printed.
-    assert_eq!(refused, 6);
+    // series_stiffness, backlash, turbulent, thermal, dean, asymmetry, spring, quadratic_as_printed.
+    assert_eq!(refused, 8);
     let m = Model::parse_with("paper,gas", &["gas=k*x".to_string()]).unwrap();
     let err = InerterLaw::from_model(&m, &m.prior(&m.channel().derived)).unwrap_err().to_string();
     assert!(err.contains("'gas'") && err.contains("custom expression"), "{err}");
@@ -221,8 +221,8 @@ fn every_effect_s_evidence_reads_its_own_parameters() {
         }
     }
     // stribeck, friction_transition, series_stiffness, backlash, turbulent, thermal, dean, delay,
-    // with and without a trend.
-    assert_eq!(spoke, 16);
+    // asymmetry, spring, with and without a trend.
+    assert_eq!(spoke, 20);
 }
 
 #[path = "common/complex.rs"]

@@ -99,6 +99,7 @@ fn diagnosis_spread_over_the_pool_equals_the_single_thread_one() {
         effects: "paper".into(),
         customs: vec!["gas=k*x+k3*x^3, k3~1e7".into()],
         geometry: inerter_lab::inerter::Geometry::default(),
+        derivatives: Default::default(),
     };
     let mut state = WorkerState { campaign: campaign.clone(), ..WorkerState::default() };
     let single = inerter_lab::web::protocol::handle(&mut state, req(1), &mut |_, _| {});
