@@ -130,6 +130,19 @@ fn check(case: &Case) {
     if status == "adequate" {
         assert!(num(&dg, "nrmse") <= 1.5 * num(&dg, "noise_floor"), "{}: adequate above its floor", case.name);
     }
+    // The device has every effect of the paper's model and no other: no effect may be named
+    // as missing. (The counter-case: read by the sine-tuned window, the 1 kHz record is said to
+    // miss a `spring`, which the acceleration smeared by that window imitates.)
+    assert_ne!(
+        status, "missing_effect",
+        "{}: names {} as missing from the device that made the data",
+        case.name, dg["suggestions"][0]["effect"]
+    );
+    if case.name == "trapezoid-1khz" {
+        let wrong = lab(&["diagnose", file, "--derivatives", "savitzky-golay", "--json"]);
+        println!("  diagnose with the sine-tuned window: {}, {}", wrong["status"], wrong["suggestions"][0]["effect"]);
+        assert_eq!(wrong["status"], "missing_effect", "{}: the counter-case no longer shows what the check catches", case.name);
+    }
     if let Some(p) = dg["signature"].get("proposal").filter(|p| !p.is_null()) {
         println!("  proposal: {}", p["definition"]);
         let shares: Vec<f64> = p["force_shares"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();

@@ -4,7 +4,7 @@
 use super::{table, CliError, Report};
 use inerter_lab::benchmarks::{self, profile};
 use inerter_lab::effects::Model;
-use inerter_lab::identify::samples;
+use inerter_lab::identify::{samples, Campaign, DerivativeMethod};
 use inerter_lab::InputError;
 use serde_json::json;
 
@@ -25,14 +25,17 @@ pub struct Args {
     samples: Vec<String>,
     /// Measurement CSV files profiled as one campaign (with --profile)
     files: Vec<std::path::PathBuf>,
+    /// How the profiled campaigns' velocity and acceleration are read (as `fit --derivatives`)
+    #[arg(long, default_value = "auto", value_name = "METHOD")]
+    derivatives: DerivativeMethod,
 }
 
 pub fn run(a: Args) -> Result<Report, CliError> {
     if a.profile {
         return run_profile(a);
     }
-    if !a.files.is_empty() || !a.samples.is_empty() {
-        return Err(InputError::new("bench-suite", "FILES and --sample are for --profile").into());
+    if !a.files.is_empty() || !a.samples.is_empty() || a.derivatives != DerivativeMethod::Auto {
+        return Err(InputError::new("bench-suite", "FILES, --sample and --derivatives are for --profile").into());
     }
     let results = benchmarks::run_all(a.scale, &a.only);
     let rows: Vec<(String, String, String)> = results
@@ -71,6 +74,7 @@ fn run_profile(a: Args) -> Result<Report, CliError> {
     let mut rows = Vec::new();
     let mut profiles = Vec::new();
     for (name, c) in campaigns {
+        let c = Campaign { derivatives: a.derivatives, ..c };
         let p = profile::profile_diagnosis(&name, &c, &model, &clock);
         rows.push((name.clone(), format!("{:.2} s", p.total_s), format!("{} tests, {} samples: {}", p.tests, p.samples, p.status)));
         for k in p.by_kind.iter().take(4) {
