@@ -163,7 +163,15 @@ fn auto(x: &[f64], rate: f64, freq: f64) -> Derivatives {
 
 /// A frequency to three significant digits (19.5, 254, 0.101).
 fn hz3(f: f64) -> String {
-    let digits = if f >= 100.0 { 0 } else if f >= 10.0 { 1 } else if f >= 1.0 { 2 } else { 3 };
+    let digits = if f >= 100.0 {
+        0
+    } else if f >= 10.0 {
+        1
+    } else if f >= 1.0 {
+        2
+    } else {
+        3
+    };
     format!("{f:.digits$}")
 }
 
