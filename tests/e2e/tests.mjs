@@ -425,7 +425,7 @@ export const tests = [
       await waitNum(page, 'fit-nrmse', (v) => !close(v, auto.nrmse, 1e-6), 'a Butterworth refit', 60000);
       await page.fill('[data-testid="measure-cutoff"]', '-5');
       await page.dispatchEvent('[data-testid="measure-cutoff"]', 'change');
-      await page.waitForFunction(() => document.getElementById('measure-status').textContent.includes('Not changed'));
+      await page.waitForFunction(() => document.getElementById('measure-derivatives-error').textContent.includes('Not changed'));
       assert(page.url().includes('measure.derivatives=butterworth%3A40') || page.url().includes('measure.derivatives=butterworth:40'), 'the link keeps 40 Hz: ' + page.url());
       await reopen(freshContext, page.url(), async (p2) => {
         await waitNum(p2, 'fit-nrmse', (v) => close(v, bw.nrmse, 2e-3), `the link reopens the 40 Hz fit ${bw.nrmse}`, 60000);

@@ -1,5 +1,6 @@
 //! A test ready to fit: x, ẋ, ẍ by a swappable [`Differentiator`] (the campaign's
-//! [`crate::identify::DerivativeMethod`], `auto` by default), noise measured, a thinned copy for the fit, and the run-in for models with a link.
+//! [`crate::identify::DerivativeMethod`], `auto` by default), noise measured, a thinned copy
+//! for the fit, and the run-in for models with a link.
 use super::{FIT_MAX_SAMPLES, FIT_MIN_PER_PERIOD};
 use crate::effects::{Model, Motion, TestInfo};
 use crate::identify::derivatives::{self, Differentiator};

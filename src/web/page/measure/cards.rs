@@ -50,9 +50,11 @@ fn prepared(file: &str) -> Option<Rc<Prepared>> {
         Some((k, app.measure.files[..=k].iter().map(|(_, t)| t.len()).sum::<usize>()))
     });
     let sample = with_app(|app| app.measure.sample.as_ref().map(|s| s.name.clone()));
+    // Read as the section reads them (`--derivatives`).
+    let derivatives = with_app(|app| app.scenario.measure.derivatives);
     let key = match (own, &sample) {
-        (Some((k, size)), _) => format!("file:{file}:{k}:{size}"),
-        (None, Some(s)) => format!("sample:{s}:{file}"),
+        (Some((k, size)), _) => format!("file:{file}:{k}:{size}:{derivatives}"),
+        (None, Some(s)) => format!("sample:{s}:{file}:{derivatives}"),
         (None, None) => return None,
     };
     if let Some(p) = PREPARED.with(|c| c.borrow().as_ref().filter(|(k, _)| *k == key).map(|(_, p)| p.clone())) {
@@ -68,7 +70,8 @@ fn prepared(file: &str) -> Option<Rc<Prepared>> {
             read(&all[..=all.iter().position(|(f, _)| f == file)?])
         }
     };
-    let p = Rc::new(prepare(&crate::identify::Campaign::new(tests)).pop().filter(|p| p.file == file)?);
+    let campaign = crate::identify::Campaign { derivatives, ..crate::identify::Campaign::new(tests) };
+    let p = Rc::new(prepare(&campaign).pop().filter(|p| p.file == file)?);
     PREPARED.with(|c| *c.borrow_mut() = Some((key, p.clone())));
     Some(p)
 }

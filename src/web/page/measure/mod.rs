@@ -210,13 +210,14 @@ fn on_derivatives_changed() {
     dom::set_hidden("measure-cutoff-box", !butterworth);
     match chosen_derivatives() {
         Ok(m) => {
+            dom::set_text("measure-derivatives-error", "");
             with_app(|app| app.scenario.measure.derivatives = m);
             scenario_changed();
             if !with_app(|app| app.measure.tests.is_empty()) {
                 fit();
             }
         }
-        Err(e) => dom::set_text("measure-status", &format!("Not changed: {e}.")),
+        Err(e) => dom::set_text("measure-derivatives-error", &format!("Not changed: {e}.")),
     }
 }
 
