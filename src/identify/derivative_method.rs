@@ -201,14 +201,8 @@ pub fn acceleration_knee(x: &[f64], rate: f64, sigma: f64) -> f64 {
     }
     // |H|² of the second difference: 16·sin⁴(πf/rate).
     let h2 = |f: f64| 16.0 * (std::f64::consts::PI * f / rate).sin().powi(4);
-    let mut top: Vec<f64> =
-        freq.iter().zip(&psd).filter(|(f, _)| **f >= 0.3 * rate && **f <= 0.45 * rate).map(|(f, p)| p / h2(*f)).collect();
-    let top_level = if top.is_empty() {
-        0.0
-    } else {
-        let k = top.len() / 2;
-        *top.select_nth_unstable_by(k, |a, b| a.total_cmp(b)).1
-    };
+    let top: Vec<f64> = freq.iter().zip(&psd).filter(|(f, _)| **f >= 0.3 * rate && **f <= 0.45 * rate).map(|(f, p)| p / h2(*f)).collect();
+    let top_level = if top.is_empty() { 0.0 } else { super::noise::median(top) };
     let white = (2.0 * sigma * sigma / rate).max(top_level);
     let group = 8;
     let mut knee = 0.0;

@@ -40,26 +40,13 @@ pub const BUTTERWORTH: &str = "butterworth";
 pub const AUTO: &str = "auto";
 
 /// How x, ẋ, ẍ are read from a sampled displacement (PySINDy's `differentiation_method`):
-/// the fit takes any ([`crate::identify::fit::prepare_with`]); [`SavitzkyGolay`] is the lab's.
+/// the fit takes any ([`crate::identify::fit::prepare_with`]); the lab's are the
+/// [`crate::identify::DerivativeMethod`]s.
 pub trait Differentiator: Send + Sync {
     fn name(&self) -> &'static str;
     /// x, ẋ, ẍ of a record sampled at `rate` Hz whose main frequency is `freq` Hz, with the
     /// noise gains of ẋ and ẍ (sd per sd of x).
     fn derivatives(&self, x: &[f64], rate: f64, freq: f64) -> Derivatives;
-}
-
-/// Savitzky–Golay with the window of [`choose_half_width`] and the sine gain divided out
-/// ([`derivatives`]).
-#[derive(Clone, Copy, Debug, Default)]
-pub struct SavitzkyGolay;
-
-impl Differentiator for SavitzkyGolay {
-    fn name(&self) -> &'static str {
-        SAVITZKY_GOLAY
-    }
-    fn derivatives(&self, x: &[f64], rate: f64, freq: f64) -> Derivatives {
-        derivatives(x, rate, freq)
-    }
 }
 
 /// Coefficients for derivatives 0, 1, 2 at position `q` of a window of `w` samples, order `p`
@@ -218,24 +205,46 @@ pub fn savitzky_golay(x: &[f64], h: f64, m: usize) -> Derivatives {
     out
 }
 
+/// Least squares x ≈ c + a·cos ωt + b·sin ωt over the samples `(0..n).step_by(stride)` by the
+/// normal equations, given their (count, Σx, Σx²): (residual sum of squares, [c, a, b]); None
+/// when the equations are singular.
+fn sine_fit(
+    t: &[f64],
+    x: &[f64],
+    stride: usize,
+    w: f64,
+    uniform: bool,
+    (count, sx, sxx): (f64, f64, f64),
+) -> Option<(f64, nalgebra::Vector3<f64>)> {
+    let (mut sc, mut ss, mut scc, mut scs, mut sss, mut sxc, mut sxs) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    crate::numerics::phasors(t, stride, w, uniform, |i, c, s| {
+        sc += c;
+        ss += s;
+        scc += c * c;
+        scs += c * s;
+        sss += s * s;
+        sxc += x[i] * c;
+        sxs += x[i] * s;
+    });
+    let m = nalgebra::Matrix3::new(count, sc, ss, sc, scc, scs, ss, scs, sss);
+    let r = nalgebra::Vector3::new(sx, sxc, sxs);
+    let inv = m.try_inverse()?;
+    Some((sxx - (r.transpose() * inv * r)[0], inv * r))
+}
+
 /// (rms of what the least-squares sine at `freq` with a constant leaves of `x`, rms of that
-/// sine) on a uniform grid at `rate`.
+/// sine) on a uniform grid at `rate` ([`sine_fit`] over every sample).
 pub fn sine_residual(x: &[f64], rate: f64, freq: f64) -> (f64, f64) {
     let n = x.len();
     if n < 4 {
         return (0.0, 0.0);
     }
-    let w = 2.0 * std::f64::consts::PI * freq / rate;
-    let a = DMatrix::from_fn(n, 3, |i, k| match k {
-        0 => 1.0,
-        1 => (w * i as f64).cos(),
-        _ => (w * i as f64).sin(),
-    });
-    let b = DVector::from_column_slice(x);
-    let Some(c) = solve_spd(&(a.transpose() * &a), &(a.transpose() * &b)) else { return (0.0, 0.0) };
-    let fitted = &a * &c;
-    let rest = ((&b - &fitted).norm_squared() / n as f64).sqrt();
-    (rest, 0.5f64.sqrt() * c[1].hypot(c[2]))
+    let t: Vec<f64> = (0..n).map(|i| i as f64 / rate).collect();
+    let moments = (n as f64, x.iter().sum(), x.iter().map(|v| v * v).sum());
+    match sine_fit(&t, x, 1, 2.0 * std::f64::consts::PI * freq, true, moments) {
+        Some((rss, c)) => ((rss.max(0.0) / n as f64).sqrt(), 0.5f64.sqrt() * c[1].hypot(c[2])),
+        None => (0.0, 0.0),
+    }
 }
 
 /// Main frequency of a record, Hz: the frequency of the least-squares sine (with a constant)
@@ -257,26 +266,8 @@ pub fn main_frequency(t: &[f64], x: &[f64]) -> f64 {
         sxx += x[i] * x[i];
         count += 1.0;
     }
-    // Residual sum of squares of x ≈ c + a·cos ωt + b·sin ωt (normal equations).
-    let rss = |f: f64| -> f64 {
-        let w = 2.0 * std::f64::consts::PI * f;
-        let (mut sc, mut ss, mut scc, mut scs, mut sss, mut sxc, mut sxs) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-        crate::numerics::phasors(t, stride, w, uniform, |i, c, s| {
-            sc += c;
-            ss += s;
-            scc += c * c;
-            scs += c * s;
-            sss += s * s;
-            sxc += x[i] * c;
-            sxs += x[i] * s;
-        });
-        let m = nalgebra::Matrix3::new(count, sc, ss, sc, scc, scs, ss, scs, sss);
-        let r = nalgebra::Vector3::new(sx, sxc, sxs);
-        match m.try_inverse() {
-            Some(inv) => sxx - (r.transpose() * inv * r)[0],
-            None => f64::INFINITY,
-        }
-    };
+    let moments = (count, sx, sxx);
+    let rss = |f: f64| sine_fit(t, x, stride, 2.0 * std::f64::consts::PI * f, uniform, moments).map_or(f64::INFINITY, |(rss, _)| rss);
     let (lo, hi) = ((0.05 / duration).ln(), (rate / 8.0).ln());
     let grid = 400;
     let mut best = (f64::INFINITY, 0usize);

@@ -509,14 +509,10 @@ pub struct TestRecord {
 // low-pass output ff.
 type State = [f64; 5];
 
-fn actuator(test: &dyn Prescribed, t: f64) -> (f64, f64, f64) {
-    test.at(t)
-}
-
 /// Force through the connection (what the load cell carries before its channel) and the state
 /// derivative.
 fn rhs(laws: &Laws, test: &dyn Prescribed, t: f64, s: &State) -> (f64, State) {
-    let (x, xd, xdd) = actuator(test, t);
+    let (x, xd, xdd) = test.at(t);
     let b = laws.device.b;
     let (f, y, w, dy, dw, dq) = match laws.connection {
         Connection::Rigid => (b * xdd + laws.loss(xd, x, s[2], false) + laws.gas_force(x), x, xd, 0.0, 0.0, 0.0),
@@ -578,7 +574,7 @@ pub fn simulate_test(laws: &Laws, test: &dyn Prescribed, dt0: f64, gain: f64, rn
     let lead_samples = if laws.run_in { (laws.run_in_seconds(test) * rate).ceil() as usize } else { 0 };
     let n = (test.duration() * rate).round() as usize;
     let t0 = -(lead_samples as f64) / rate;
-    let (x0, xd0, _) = actuator(test, t0);
+    let (x0, xd0, _) = test.at(t0);
     let mut s: State = [x0, xd0, dt0, 0.0, 0.0];
     s[4] = rhs(laws, test, t0, &s).0;
     let nf = Normal::new(0.0, laws.force_noise.max(1e-300)).unwrap();
@@ -598,7 +594,7 @@ pub fn simulate_test(laws: &Laws, test: &dyn Prescribed, dt0: f64, gain: f64, rn
             let (f, _) = rhs(laws, test, t, &s);
             let f_ch = if laws.lowpass.is_some() { s[4] } else { f };
             let hum = laws.hum.map_or(0.0, |(a, hz)| a * (2.0 * PI * hz * tk + 0.7).sin());
-            let x = actuator(test, t).0;
+            let x = test.at(t).0;
             let f_clean = gain * f_ch + laws.offset + hum;
             let (ef, ex) = if laws.force_noise > 0.0 { (nf.sample(rng), nx.sample(rng)) } else { (0.0, 0.0) };
             rec.t.push(tk);

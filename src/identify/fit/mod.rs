@@ -15,7 +15,7 @@ pub mod lm;
 pub mod prepare;
 pub mod report;
 
-pub use super::derivatives::{Differentiator, SavitzkyGolay};
+pub use super::derivatives::Differentiator;
 pub use linear::linear_mask;
 pub use lm::{solve, solve_with, trial_values, Jacobian, Solution};
 pub use prepare::{
