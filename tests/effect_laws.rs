@@ -53,7 +53,7 @@ fn smoothing(m: &Model, p: &[f64]) -> f64 {
 /// Compares the two laws at one parameter vector; returns the number of states compared.
 fn compare(m: &Model, p: &[f64], what: &str) -> usize {
     let law = InerterLaw::from_model(m, p).unwrap_or_else(|e| panic!("{what}: {e}"));
-    let off = m.measurement_offset(p);
+    let off = m.measurement_offset(p, 0);
     let vsm = smoothing(m, p);
     // Away from ẋ = 0 the model's tanh(ẋ/v_sm) and the car's sign(ẋ) differ by at most
     // 2·exp(−2|ẋ|/v_sm): beyond 20·v_sm that is 8e-18, below rounding, so the laws must agree
@@ -207,13 +207,13 @@ fn every_effect_s_evidence_reads_its_own_parameters() {
     let r = |f| Reading { freq: f, b_measured: 380.0, b_model: 370.0, c_measured: 4100.0, c_model: 4001.0 };
     let mut spoke = 0;
     for e in REGISTRY.iter().filter(|e| e.info().candidate) {
-        let cm = base.with(e.info().id);
+        let cm = base.for_tests(tests.len()).with(e.info().id);
         let p = cm.prior(&cm.channel().derived);
         let (j, eff) = cm.effects().iter().enumerate().find(|(_, x)| x.info().id == e.info().id).unwrap();
         let o = cm.offsets()[j];
         for trend in [Some((r(1.0), r(6.0))), None] {
             let ev = EvidenceCtx { model: &cm, params: &p, tests: &tests, trend };
-            if let Some(text) = eff.evidence(&p[o..o + eff.info().params.len()], &ev) {
+            if let Some(text) = eff.evidence(&p[o..o + cm.param_count(j)], &ev) {
                 let bad = text.split(|c: char| !(c.is_alphanumeric() || c == '.')).any(|w| w == "NaN" || w == "inf");
                 assert!(!bad, "{}: {text}", e.info().id);
                 spoke += 1;
@@ -221,8 +221,8 @@ fn every_effect_s_evidence_reads_its_own_parameters() {
         }
     }
     // stribeck, friction_transition, series_stiffness, backlash, turbulent, thermal, dean, delay,
-    // asymmetry, spring, with and without a trend.
-    assert_eq!(spoke, 20);
+    // asymmetry, spring, offset_per_test, with and without a trend.
+    assert_eq!(spoke, 22);
 }
 
 #[path = "common/complex.rs"]

@@ -60,6 +60,11 @@ struct Case {
     truth: Vec<(&'static str, f64)>,
 }
 
+/// The zero re-set before each test of the `zero_per_test` case, N (added to the rig's 12 N).
+const ZEROS: [f64; 7] = [3.0, -25.0, 18.0, 40.0, -8.0, 30.0, -36.0];
+/// The library's names of tests 2…7's zeros.
+const ZERO_NAMES: [&str; 6] = ["f_off_t2", "f_off_t3", "f_off_t4", "f_off_t5", "f_off_t6", "f_off_t7"];
+
 fn cases() -> Vec<Case> {
     let p = Laws::paper;
     let with = |seed: u64, f: &dyn Fn(&mut Laws)| {
@@ -195,6 +200,14 @@ fn cases() -> Vec<Case> {
             laws: with(22, &|l| l.friction_position = Some(750.0)),
             expect: Expect::Custom { name: "pf", expr: "pf=k*x^2*sign(v)", signature_follows: None, signature_line: None },
             truth: vec![("pf.k", f0 * 750.0)],
+        },
+        // The rig re-tared before each test: zeros within ±40 N of the first test's (the library's
+        // `offset_per_test` writes test K's as f_off_tK, its zero minus the first test's).
+        Case {
+            name: "zero_per_test",
+            laws: with(25, &|l| l.offset_per_test = Some(ZEROS.to_vec())),
+            expect: Expect::Missing("offset_per_test"),
+            truth: (1..ZEROS.len()).map(|k| (ZERO_NAMES[k - 1], ZEROS[k] - ZEROS[0])).chain([("f_off", 12.0 + ZEROS[0])]).collect(),
         },
         // The load-cell amplifier re-zeroed and re-ranged between tests: gains within ±1.5 %.
         Case {
@@ -412,6 +425,16 @@ fn adequacy_property(case: &str, what: &str, d: &Value, fails: &mut Vec<String>)
     }
 }
 
+/// Fails unless the step to the refitted model lowered the held-out error (issue 23: the loop
+/// lowers in-sample and held-out error at every step).
+fn held_out_falls(what: &str, row: &Row, fail: &mut dyn FnMut(String)) {
+    if let (Some(h0), Some(h1)) = (row.heldout, row.heldout_after) {
+        if !(h1 < h0) {
+            fail(format!("{what}: heldout_nrmse {h1:.5} is not below the paper model's {h0:.5}"));
+        }
+    }
+}
+
 /// `fit --effects EFFECTS`: its NRMSE and held-out into `row`, and a failure unless the NRMSE is
 /// within FLOOR_FACTOR of `floor`. Returns the fit's JSON.
 fn refit_to_floor(files: &[String], effects: &str, floor: f64, row: &mut Row, fail: &mut dyn FnMut(String)) -> Option<Value> {
@@ -424,6 +447,7 @@ fn refit_to_floor(files: &[String], effects: &str, floor: f64, row: &mut Row, fa
                 Some(n) => fail(format!("fit --effects {effects}: nrmse {n:.5} > {FLOOR_FACTOR} × floor {floor:.5}")),
                 None => fail(format!("fit --effects {effects}: field nrmse missing")),
             }
+            held_out_falls(&format!("fit --effects {effects}"), row, fail);
             Some(f)
         }
         Err(e) => {
@@ -606,6 +630,7 @@ fn run_case(case: &Case) -> (Row, Vec<String>, Vec<String>) {
                         Some(n) => fail(&mut fails, format!("with --custom '{expr}': nrmse {n:.5} > {FLOOR_FACTOR} × floor {fl2:.5}")),
                         None => fail(&mut fails, format!("with --custom '{expr}': field nrmse missing")),
                     }
+                    held_out_falls(&format!("diagnose --effects {effects} --custom"), &row, &mut |m| fail(&mut fails, m));
                     params_log = params_match(name, &format!("diagnose --effects {effects} --custom"), &d2, &case.truth, &mut |m| {
                         fail(&mut fails, m)
                     });

@@ -142,7 +142,7 @@ mod tests {
         let p = profile_diagnosis("friction with a breakaway peak", &c, &model, &Ticks(Default::default()));
         let d = crate::identify::diagnose(&c, &model, None, &mut |_, _| {});
         assert_eq!(p.status, d.status.as_str(), "the profile diagnoses as the diagnosis does");
-        let ids = crate::identify::diagnose::candidates_for(&model);
+        let ids = crate::identify::diagnose::candidates_for(&model.for_tests(c.tests.len()));
         assert_eq!(p.candidates.len(), ids.len(), "every candidate is profiled");
         // Five laps per candidate at least (fit, forces, standard errors, noise floor, loops, …).
         for id in &ids {

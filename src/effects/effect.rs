@@ -110,6 +110,9 @@ pub struct Ctx<'a> {
     /// This effect's internal state at this sample; in [`DeviceLaw::state_series`], its state at
     /// the test's first sample (0, or what [`DeviceLaw::carry`] brings from the test before).
     pub state: f64,
+    /// The test's place in the campaign, 0 for the first ([`TestInfo::index`](super::TestInfo::index));
+    /// 0 where no test is known. Per-test laws ([`Effect::per_test`]) read their values by it.
+    pub test: usize,
 }
 
 /// One named physical effect: what every kind has; its law is [`Effect::law`].
@@ -139,6 +142,13 @@ pub trait Effect: Sync + Send {
     /// with no gap is a series spring): the diagnosis reports the two as indistinguishable.
     fn same_law_as(&self, _p: &[f64]) -> Option<(&'static str, &'static str)> {
         None
+    }
+    /// Whether its parameters are one set per test after the first (a load-cell zero per file):
+    /// the model lays `info().params` out once for each of tests 2…n, named `NAMEK` (`f_off_t2`), and the
+    /// law gets them all with [`Ctx::test`] to pick its own. Only `Additive` effects whose
+    /// parameters are all linear may be per test (a held-out test gets its own fitted on it).
+    fn per_test(&self) -> bool {
+        false
     }
     /// Whether the page lists it among the effects a user may add (false: a variant kept for a
     /// demonstration, as eq. 14 printed).

@@ -31,6 +31,13 @@ pub struct TestInfo<'a> {
     pub measured: &'a [f64],
 }
 
+impl TestInfo<'_> {
+    /// The test's place in the campaign, 0 for the first: the number of tests run before it.
+    pub fn index(&self) -> usize {
+        self.before.len()
+    }
+}
+
 /// A test's actuator motion as stateful laws see it: time (s) and velocity ẋ (m/s), with its
 /// speed moments for laws that follow cycle-averaged power.
 #[derive(Clone, Debug, Default, PartialEq)]

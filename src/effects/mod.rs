@@ -14,7 +14,7 @@
 //!   device terminal y then obeys the device law and the model is simulated along the measured
 //!   displacement x (at most one link per model: a new one replaces the old).
 //! - `Lag`: the force channel is late (`delay`), F_meas(t) = F(t − τ).
-//! - `Additive`: what the load cell adds whatever the motion (`offset`).
+//! - `Additive`: what the load cell adds whatever the motion (`offset`, `offset_per_test`).
 //!
 //! A [`Model`] is a list of effects plus the channel geometry some laws need (Re, De, heat
 //! capacity); its parameters are laid out flat, effect by effect, in the order of the list.
@@ -38,6 +38,7 @@ pub mod lag;
 pub mod link;
 pub mod model;
 pub mod offset;
+pub mod offset_per_test;
 pub mod plan;
 pub mod quadratic;
 pub mod quadratic_as_printed;
@@ -63,6 +64,7 @@ pub static REGISTRY: &[&dyn Effect] = &[
     &quadratic::Quadratic,
     &coulomb::Coulomb,
     &offset::Offset,
+    &offset_per_test::OffsetPerTest,
     &stribeck::Stribeck,
     &friction_transition::FrictionTransition,
     &series_stiffness::SeriesStiffness,

@@ -23,6 +23,9 @@ pub struct Model {
     /// the flat indexes of the parameters it reads): filled with `offs`.
     pub(super) slots: Vec<Slot>,
     pub(super) channel: Channel,
+    /// Tests of the campaign it is fitted to ([`Model::for_tests`]): per-test effects have
+    /// `tests − 1` sets of parameters. 1 until sized.
+    pub(super) tests: usize,
 }
 
 /// Most parameters of other effects a law may read ([`DeviceLaw::reads`](super::DeviceLaw::reads)).
@@ -92,13 +95,64 @@ impl Model {
                 ids.push(e.info().id);
             }
         }
-        Ok(Model::build(&ids, known, Channel::default()))
+        Ok(Model::build(&ids, known, Channel::default(), 1))
     }
 
     /// Builds a model from known ids (unknown ids are skipped), applying `replaces`; a second
     /// `Link` effect replaces the first. Table 1 geometry.
     pub fn from_ids(ids: &[&str]) -> Model {
-        Model::build(ids, Vec::new(), Channel::default())
+        Model::build(ids, Vec::new(), Channel::default(), 1)
+    }
+
+    /// The same effects laid out for a campaign of `tests` tests: a per-test effect
+    /// ([`Effect::per_test`]) gets a set of parameters for each test after the first.
+    pub fn for_tests(&self, tests: usize) -> Model {
+        let tests = tests.max(1);
+        if tests == self.tests {
+            return self.clone();
+        }
+        let mut m = Model { tests, ..self.clone() };
+        m.resolve_deps();
+        m
+    }
+
+    /// Tests of the campaign the parameters are laid out for ([`Model::for_tests`]).
+    pub fn tests(&self) -> usize {
+        self.tests
+    }
+
+    /// Parameters of effect number `j` in the flat vector (its spec's count, times tests − 1
+    /// for a per-test effect).
+    pub fn param_count(&self, j: usize) -> usize {
+        self.slots[j].len
+    }
+
+    /// Flat indexes of the parameters that belong to test `k` alone when the model has a
+    /// per-test effect: its set of each per-test effect, and for the first test, whose zero is
+    /// the shared one, the always-fitted additive parameters (`offset`'s f_off). None without
+    /// a per-test effect.
+    pub fn per_test_params(&self, k: usize) -> Vec<usize> {
+        if k >= self.tests || !self.effects.iter().any(|e| e.per_test()) {
+            return Vec::new();
+        }
+        if k == 0 {
+            return self
+                .effects
+                .iter()
+                .zip(&self.slots)
+                .filter(|(e, sl)| e.always_fitted() && sl.law.kind() == LawKind::Additive)
+                .flat_map(|(_, sl)| sl.off..sl.off + sl.len)
+                .collect();
+        }
+        self.effects
+            .iter()
+            .zip(&self.slots)
+            .filter(|(e, _)| e.per_test())
+            .flat_map(|(e, sl)| {
+                let np = e.info().params.len();
+                (0..np).map(move |q| sl.off + (k - 1) * np + q)
+            })
+            .collect()
     }
 
     /// A library effect, or a custom one this model knows, by id.
@@ -106,8 +160,8 @@ impl Model {
         lookup(id).or_else(|| self.known.iter().copied().find(|k| k.info().id == id))
     }
 
-    fn build(ids: &[&str], known: Vec<&'static dyn Effect>, channel: Channel) -> Model {
-        let probe = Model { effects: Vec::new(), known, offs: Vec::new(), slots: Vec::new(), channel };
+    fn build(ids: &[&str], known: Vec<&'static dyn Effect>, channel: Channel, tests: usize) -> Model {
+        let probe = Model { effects: Vec::new(), known, offs: Vec::new(), slots: Vec::new(), channel, tests };
         let mut effects: Vec<&'static dyn Effect> = Vec::new();
         for id in ids {
             let Some(e) = probe.known_effect(id) else { continue };
@@ -131,6 +185,16 @@ impl Model {
         m
     }
 
+    /// Parameters of effect `e` in this model's layout.
+    fn count_of(&self, e: &dyn Effect) -> usize {
+        let np = e.info().params.len();
+        if e.per_test() {
+            np * (self.tests - 1)
+        } else {
+            np
+        }
+    }
+
     fn resolve_deps(&mut self) {
         let names = self.param_names();
         let mut at = 0;
@@ -139,7 +203,7 @@ impl Model {
             .iter()
             .map(|e| {
                 let o = at;
-                at += e.info().params.len();
+                at += self.count_of(*e);
                 o
             })
             .collect();
@@ -155,7 +219,7 @@ impl Model {
                 for (d, r) in deps.iter_mut().zip(reads) {
                     *d = names.iter().position(|n| n == r).unwrap_or(usize::MAX);
                 }
-                Slot { law, off, len: e.info().params.len(), deps, nd: reads.len() }
+                Slot { law, off, len: self.count_of(*e), deps, nd: reads.len() }
             })
             .collect();
     }
@@ -173,7 +237,7 @@ impl Model {
     pub fn with(&self, id: &str) -> Model {
         let mut ids = self.ids();
         ids.push(id);
-        Model::build(&ids, self.known.clone(), self.channel)
+        Model::build(&ids, self.known.clone(), self.channel, self.tests)
     }
 
     /// The model with a custom effect defined by `text` added (and known).
@@ -184,13 +248,13 @@ impl Model {
         known.push(e);
         let mut ids = self.ids();
         ids.push(e.info().id);
-        Ok(Model::build(&ids, known, self.channel))
+        Ok(Model::build(&ids, known, self.channel, self.tests))
     }
 
     /// The model without effect `id` (an effect always fitted, `offset`, stays).
     pub fn without(&self, id: &str) -> Model {
         let ids: Vec<&str> = self.effects.iter().filter(|e| e.info().id != id || e.always_fitted()).map(|e| e.info().id).collect();
-        Model::build(&ids, self.known.clone(), self.channel)
+        Model::build(&ids, self.known.clone(), self.channel, self.tests)
     }
 
     pub fn ids(&self) -> Vec<&'static str> {
@@ -214,7 +278,10 @@ impl Model {
             .filter(|e| e.info().candidate)
             .map(|e| e.info().id)
             .filter(|id| !self.contains(id))
-            .filter(|id| self.with(id).ids() != self.ids())
+            .filter(|id| {
+                let w = self.with(id);
+                w.ids() != self.ids() && w.param_names().len() > self.param_names().len()
+            })
             .collect()
     }
 
@@ -223,8 +290,20 @@ impl Model {
     }
 
     /// Flat parameter layout: (effect id, spec) in order.
+    /// A per-test effect's parameters come once per test after the first, `NAMEK` for test K.
     pub fn param_specs(&self) -> Vec<(&'static str, ParamSpec)> {
-        self.effects.iter().flat_map(|e| e.info().params.iter().map(move |p| (e.info().id, *p))).collect()
+        let mut out = Vec::new();
+        for e in &self.effects {
+            let (id, params) = (e.info().id, e.info().params);
+            if e.per_test() {
+                for k in 2..=self.tests {
+                    out.extend(params.iter().map(|p| (id, ParamSpec { name: per_test_name(p.name, k), ..*p })));
+                }
+            } else {
+                out.extend(params.iter().map(|p| (id, *p)));
+            }
+        }
+        out
     }
 
     pub fn param_names(&self) -> Vec<&'static str> {
@@ -240,7 +319,14 @@ impl Model {
     /// pass their own derived values: b, C1, C2 are taken from it).
     pub fn prior(&self, derived: &Derived) -> Vec<f64> {
         let ch = if *derived == self.channel.derived { self.channel } else { Channel { derived: *derived, ..self.channel } };
-        self.effects.iter().flat_map(|e| e.prior(&ch)).collect()
+        self.effects
+            .iter()
+            .flat_map(|e| {
+                let p = e.prior(&ch);
+                let times = if e.per_test() { self.tests - 1 } else { 1 };
+                std::iter::repeat_n(p, times).flatten()
+            })
+            .collect()
     }
 
     /// Sets `name` in a flat parameter vector.
@@ -280,12 +366,12 @@ impl Model {
         sl.nd
     }
 
-    fn ctx<'a>(&'a self, buf: &'a [f64; MAX_READS], nd: usize, state: f64) -> Ctx<'a> {
-        Ctx { channel: &self.channel, dep: &buf[..nd], state }
+    fn ctx<'a>(&'a self, buf: &'a [f64; MAX_READS], nd: usize, state: f64, test: usize) -> Ctx<'a> {
+        Ctx { channel: &self.channel, dep: &buf[..nd], state, test }
     }
 
-    /// Memoryless force at one sample: the `Device` laws with their state at its initial
-    /// value, plus the `Additive` ones (no link, no lag).
+    /// Memoryless force at one sample of the first test: the `Device` laws with their state at
+    /// its initial value, plus the `Additive` ones (no link, no lag).
     pub fn force(&self, params: &[f64], k: &Kinematics) -> f64 {
         let mut f = 0.0;
         let mut buf = [0.0; MAX_READS];
@@ -293,7 +379,7 @@ impl Model {
             match sl.law {
                 Law::Device(d) | Law::Additive(d) => {
                     let nd = self.dep_values(i, params, &mut buf);
-                    f += d.force(sl.params(params), k, &self.ctx(&buf, nd, 0.0));
+                    f += d.force(sl.params(params), k, &self.ctx(&buf, nd, 0.0, 0));
                 }
                 Law::Link(_) | Law::Lag(_) => {}
             }
@@ -320,19 +406,19 @@ impl Model {
                 let mut start = 0.0;
                 if kappa != 0.0 {
                     for m in test.before {
-                        start = kappa * e.state_after(p, &self.ctx(&buf, nd, start), m);
+                        start = kappa * e.state_after(p, &self.ctx(&buf, nd, start, 0), m);
                     }
                 }
                 let mut out = vec![0.0; t.len()];
-                e.state_series(p, &self.ctx(&buf, nd, start), t, v, &mut out);
+                e.state_series(p, &self.ctx(&buf, nd, start, test.index()), t, v, &mut out);
                 Some(out)
             })
             .collect()
     }
 
-    /// Force of effect number `j` alone at sample `i` of a test whose states are `states` (0
-    /// for a link or a lag: they have no force of their own).
-    pub fn effect_force(&self, j: usize, params: &[f64], k: &Kinematics, states: &[Option<Vec<f64>>], i: usize) -> f64 {
+    /// Force of effect number `j` alone at sample `i` of test number `test` whose states are
+    /// `states` (0 for a link or a lag: they have no force of their own).
+    pub fn effect_force(&self, j: usize, params: &[f64], k: &Kinematics, states: &[Option<Vec<f64>>], i: usize, test: usize) -> f64 {
         let e = match self.slots[j].law {
             Law::Device(d) | Law::Additive(d) => d,
             Law::Link(_) | Law::Lag(_) => return 0.0,
@@ -340,7 +426,7 @@ impl Model {
         let mut buf = [0.0; MAX_READS];
         let nd = self.dep_values(j, params, &mut buf);
         let state = states[j].as_ref().map(|s| s[i]).unwrap_or(0.0);
-        e.force(self.slots[j].params(params), k, &self.ctx(&buf, nd, state))
+        e.force(self.slots[j].params(params), k, &self.ctx(&buf, nd, state, test))
     }
 
     /// The `Device` laws of one test looked up once (parameter slices, dependencies, state
@@ -414,13 +500,13 @@ impl Model {
         }
     }
 
-    /// Additive measurement force (offset), N.
-    pub fn measurement_offset(&self, params: &[f64]) -> f64 {
+    /// Additive measurement force (offset) of test number `test`, N.
+    pub fn measurement_offset(&self, params: &[f64], test: usize) -> f64 {
         let k = Kinematics::default();
         let none: Vec<Option<Vec<f64>>> = vec![None; self.effects.len()];
         (0..self.effects.len())
             .filter(|&j| self.slots[j].law.kind() == LawKind::Additive)
-            .map(|j| self.effect_force(j, params, &k, &none, 0))
+            .map(|j| self.effect_force(j, params, &k, &none, 0, test))
             .sum()
     }
 
@@ -455,7 +541,7 @@ impl Model {
                 self.apply_lag(params, t, out);
             }
         }
-        let off = self.measurement_offset(params);
+        let off = self.measurement_offset(params, test.index());
         if off != 0.0 {
             out.iter_mut().for_each(|f| *f += off);
         }
@@ -477,6 +563,20 @@ impl Model {
         self.force_series(params, test, t, x, v, a, &mut out);
         out.iter().position(|f| !(f.abs() <= MAX_FORCE)).map(|i| (t[i] - t[0], x[i], v[i], a[i]))
     }
+}
+
+/// `NAMEK`, test K's copy of a per-test parameter (`f_off_t` → `f_off_t2`), interned (parameter names are `'static`;
+/// one string per name and test, however often models are built).
+fn per_test_name(base: &'static str, k: usize) -> &'static str {
+    use std::sync::Mutex;
+    static NAMES: Mutex<Vec<(&'static str, usize, &'static str)>> = Mutex::new(Vec::new());
+    let mut names = NAMES.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(&(_, _, n)) = names.iter().find(|(b, kk, _)| *b == base && *kk == k) {
+        return n;
+    }
+    let n: &'static str = Box::leak(format!("{base}{k}").into_boxed_str());
+    names.push((base, k, n));
+    n
 }
 
 /// Largest force a fit can use, N: beyond it the squares of the residuals overflow f64

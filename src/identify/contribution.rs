@@ -77,14 +77,14 @@ pub fn contributions(model: &Model, params: &[f64], test: &Prepared) -> Contribu
                 let mut f: Vec<f64> = (0..g.len())
                     .map(|i| {
                         let k = Kinematics { t: g.t[i] - t0, x: g.x[i], v: g.v[i], a: g.a[i], f: test.freq };
-                        model.effect_force(j, params, &k, &states, i)
+                        model.effect_force(j, params, &k, &states, i, test.index)
                     })
                     .collect();
                 if e.law().kind() == LawKind::Device && !linked {
                     // Through the lag as force_series does: resolved where ẋ reverses.
                     model.apply_lag_resolved(params, &g.t, &g.v, &mut f, &mut |i, s| {
                         let k = crate::effects::kinematics_between(&g.t, &g.x, &g.v, &g.a, i, s, t0, test.freq);
-                        model.effect_force(j, params, &k, &states, i)
+                        model.effect_force(j, params, &k, &states, i, test.index)
                     });
                 }
                 Contribution { effect: id.to_string(), share: Share::Alone, force: interior(f) }

@@ -179,7 +179,7 @@ impl DiagnosisBase {
         geometry: Option<&Geometry>,
         lap: &mut dyn FnMut(&'static str),
     ) -> DiagnosisBase {
-        let model = with_geometry(model, geometry);
+        let model = with_geometry(model, geometry).for_tests(tests.len());
         let sol = solve_from_prior(&model, &tests);
         lap("fit");
         let mut base = fit::report_forces_laps(&model, &tests, &sol, lap).0;
@@ -198,7 +198,7 @@ impl DiagnosisBase {
 
     /// [`DiagnosisBase::from_fit`] on tests already prepared.
     pub fn from_fit_prepared(tests: Vec<Prepared>, model: &Model, geometry: Option<&Geometry>, fit: FitReport) -> DiagnosisBase {
-        DiagnosisBase::with_tests(with_geometry(model, geometry), tests, fit)
+        DiagnosisBase::with_tests(with_geometry(model, geometry).for_tests(tests.len()), tests, fit)
     }
 
     fn with_tests(model: Model, tests: Vec<Prepared>, fit: FitReport) -> DiagnosisBase {

@@ -54,7 +54,7 @@ pub(super) fn evidence(
     let specific = evidence_ctx(tests, base_f, base_eq, cm, p, |ev| {
         let (j, e) = cm.effects().iter().enumerate().find(|(_, e)| e.info().id == id)?;
         let o = cm.offsets()[j];
-        e.evidence(&p[o..o + e.info().params.len()], ev)
+        e.evidence(&p[o..o + cm.param_count(j)], ev)
     })
     .unwrap_or_else(|| {
         // Generic: the fitted values against the geometry's, and the effect's fingerprint.

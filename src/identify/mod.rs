@@ -193,7 +193,8 @@ pub fn fit(campaign: &Campaign, model: &Model, geometry: Option<&Geometry>) -> F
     let model = match geometry {
         Some(g) => model.with_geometry(g),
         None => model.clone(),
-    };
+    }
+    .for_tests(campaign.tests.len());
     let tests = fit::prepare(campaign);
     let sol = solve_from_prior(&model, &tests);
     let mut rep = fit::report(&model, &tests, &sol);
@@ -216,6 +217,7 @@ pub fn check_prepared(tests: &[fit::Prepared], model: &Model) -> Result<(), crat
     if model.customs().is_empty() {
         return Ok(());
     }
+    let model = &model.for_tests(tests.len());
     let p = model.prior(&model.channel().derived);
     for s in tests {
         let g = &s.whole;

@@ -179,6 +179,7 @@ pub fn diagnostics_cycles(s: &Prepared, model_f: &[f64]) -> Vec<Cycle> {
 /// The plots for `model` with the fitted parameters of `report`.
 pub fn diagnostics(campaign: &Campaign, model: &Model, report: &FitReport) -> DiagnosticPlots {
     let tests = fit::prepare(campaign);
+    let model = &model.for_tests(tests.len());
     let p = super::merge_start(model, &report.named());
     let forces = fit::model_force(model, &p, &tests, true);
     plots_for(model, &tests, &forces)

@@ -127,6 +127,8 @@ pub struct Laws {
     pub gain_per_test: Option<Vec<f64>>,
     /// Load-cell zero offset, N.
     pub offset: f64,
+    /// The zero re-set before each test in turn: added to `offset`, N (None: one zero for all).
+    pub offset_per_test: Option<Vec<f64>>,
     /// Sensor noise: force sd N, displacement sd m.
     pub force_noise: f64,
     pub disp_noise: f64,
@@ -156,6 +158,7 @@ impl Laws {
             friction_position: None,
             gain_per_test: None,
             offset: 12.0,
+            offset_per_test: None,
             force_noise: 5.0,
             disp_noise: 1e-6,
             seed: 9,
@@ -226,6 +229,9 @@ impl Laws {
         }
         if let Some(g) = &self.gain_per_test {
             v.push(format!("load-cell gain per test (not a library effect): {g:?}"));
+        }
+        if let Some(o) = &self.offset_per_test {
+            v.push(format!("load-cell zero re-set per test, added to the offset in turn: {o:?} N"));
         }
         v.push(
             if self.run_in {
@@ -641,7 +647,9 @@ pub fn write_campaign<T: Prescribed>(name: &str, laws: &Laws, tests: &[T]) -> Ca
             dt *= (-th.pause / th.tau).exp();
         }
         let gain = laws.gain_per_test.as_ref().map_or(1.0, |g| g[i % g.len()]);
-        let rec = simulate_test(laws, test, dt, gain, &mut rng);
+        let zero = laws.offset_per_test.as_ref().map_or(0.0, |o| o[i % o.len()]);
+        let rezeroed = Laws { offset: laws.offset + zero, ..laws.clone() };
+        let rec = simulate_test(&rezeroed, test, dt, gain, &mut rng);
         dt = rec.dt_end;
         let mut text = String::new();
         let _ = writeln!(

@@ -10,10 +10,13 @@ pub fn linear_mask(model: &Model) -> Vec<bool> {
     let conn = model.connection().is_some();
     let read: Vec<&str> = model.effects().iter().flat_map(|e| e.law().reads().iter().copied()).collect();
     let mut mask = Vec::new();
-    for e in model.effects() {
+    for (j, e) in model.effects().iter().enumerate() {
         let law = e.law();
         let lin = law.linear();
-        for (k, spec) in e.info().params.iter().enumerate() {
+        let params = e.info().params;
+        // A per-test effect repeats its specs once per test ([`Model::param_specs`]).
+        for k in 0..model.param_count(j) {
+            let (k, spec) = (k % params.len(), &params[k % params.len()]);
             let l = lin.get(k).copied().unwrap_or(false)
                 && !read.contains(&spec.name)
                 && match law {
@@ -118,7 +121,7 @@ impl<'a> Projector<'a> {
             .iter()
             .enumerate()
             .map(|(ei, e)| {
-                let np = e.info().params.len();
+                let np = model.param_count(ei);
                 e.law().force_law().is_some_and(|d| !d.has_state() && d.reads().is_empty())
                     && (offs[ei]..offs[ei] + np).all(|j| self.lin[j])
             })
@@ -139,7 +142,7 @@ impl<'a> Projector<'a> {
                             (0..g.len())
                                 .map(|i| {
                                     let k = Kinematics { t: g.t[i] - g.t[0], x: g.x[i], v: g.v[i], a: g.a[i], f: s.freq };
-                                    model.effect_force(ei, &q, &k, &none, i)
+                                    model.effect_force(ei, &q, &k, &none, i, s.index)
                                 })
                                 .collect()
                         })
@@ -210,7 +213,7 @@ impl<'a> Projector<'a> {
             e[j] = 1.0;
             let k = Kinematics::default();
             let (ei, _) = offs.iter().enumerate().rev().find(|(_, &o)| o <= j).unwrap();
-            let val = model.effect_force(ei, &e, &k, &vec![None; model.effects().len()], 0);
+            let val = model.effect_force(ei, &e, &k, &vec![None; model.effects().len()], 0, s.index);
             c[ci].iter_mut().for_each(|v| *v = val);
         }
         (r, c)
@@ -232,7 +235,7 @@ impl<'a> Projector<'a> {
         let mut dr = vec![0.0; n]; // device part without linear parameters (delayed)
         let mut delayed_col = vec![false; lin_idx.len()];
         for (ei, e) in model.effects().iter().enumerate() {
-            let np = e.info().params.len();
+            let np = model.param_count(ei);
             let mine: Vec<(usize, usize)> =
                 lin_idx.iter().enumerate().filter(|(_, &j)| j >= offs[ei] && j < offs[ei] + np).map(|(ci, &j)| (ci, j)).collect();
             let device = e.law().kind() == LawKind::Device;
@@ -248,7 +251,7 @@ impl<'a> Projector<'a> {
             for i in 0..n {
                 let k = Kinematics { t: g.t[i] - g.t[0], x: g.x[i], v: g.v[i], a: g.a[i], f: s.freq };
                 if mine.is_empty() {
-                    let f = model.effect_force(ei, &q, &k, &states, i);
+                    let f = model.effect_force(ei, &q, &k, &states, i, s.index);
                     if device {
                         dr[i] += f;
                     } else {
@@ -257,7 +260,7 @@ impl<'a> Projector<'a> {
                 } else {
                     for &(ci, j) in &mine {
                         q[j] = 1.0;
-                        c[ci][i] = model.effect_force(ei, &q, &k, &states, i);
+                        c[ci][i] = model.effect_force(ei, &q, &k, &states, i, s.index);
                         q[j] = 0.0;
                     }
                 }
@@ -279,12 +282,12 @@ impl<'a> Projector<'a> {
         let s = self.tests[ti];
         let g = &s.fit;
         let kin = |i: usize, u: f64| crate::effects::kinematics_between(&g.t, &g.x, &g.v, &g.a, i, u, g.t[0], s.freq);
-        let own = |ei: usize| lin_idx.iter().any(|&j| j >= offs[ei] && j < offs[ei] + model.effects()[ei].info().params.len());
+        let own = |ei: usize| lin_idx.iter().any(|&j| j >= offs[ei] && j < offs[ei] + model.param_count(ei));
         model.apply_lag_resolved(q, &g.t, &g.v, dr, &mut |i, u| {
             let k = kin(i, u);
             (0..model.effects().len())
                 .filter(|&ei| model.effects()[ei].law().kind() == LawKind::Device && !own(ei))
-                .map(|ei| model.effect_force(ei, q, &k, states, i))
+                .map(|ei| model.effect_force(ei, q, &k, states, i, s.index))
                 .sum()
         });
         for (ci, col) in c.iter_mut().enumerate() {
@@ -293,7 +296,7 @@ impl<'a> Projector<'a> {
                 let (ei, _) = offs.iter().enumerate().rev().find(|(_, &o)| o <= j).unwrap();
                 let mut qj = q.to_vec();
                 qj[j] = 1.0;
-                model.apply_lag_resolved(q, &g.t, &g.v, col, &mut |i, u| model.effect_force(ei, &qj, &kin(i, u), states, i));
+                model.apply_lag_resolved(q, &g.t, &g.v, col, &mut |i, u| model.effect_force(ei, &qj, &kin(i, u), states, i, s.index));
             }
         }
     }

@@ -184,8 +184,8 @@ fn multi_start(model: &Model, proj: &Projector, theta: &[f64], search: &[usize])
     }
     // Joint starts along valleys the scan above cannot cross (each effect names its own).
     if !search.is_empty() {
-        for (e, &o) in model.effects().iter().zip(model.offsets()) {
-            let np = e.info().params.len();
+        for (j, (e, &o)) in model.effects().iter().zip(model.offsets()).enumerate() {
+            let np = model.param_count(j);
             let trials = match e.law() {
                 Law::Lag(l) => l.joint_trials(&best.0[o..o + np]),
                 Law::Device(_) | Law::Link(_) | Law::Additive(_) => Vec::new(),

@@ -86,7 +86,7 @@ pub fn add_heldout_with(model: &Model, tests: &[Prepared], sol: &Solution, rep: 
             Folds::Secant => solve_seeded(model, &others, &sol.params, &[], HELDOUT_SECANT_ITERATIONS, Jacobian::Secant, Some(&seeds)),
         };
         let t = &tests[k];
-        let f = &model_force(model, &s.params, std::slice::from_ref(t), true)[0];
+        let f = &held_out_force(model, s.params, t);
         let g = &t.full;
         let r: f64 = (0..g.len()).map(|i| (g.w[i] * (g.f[i] - f[i])).powi(2)).sum();
         let ff: f64 = (0..g.len()).map(|i| (g.w[i] * g.f[i]).powi(2)).sum();
@@ -103,6 +103,36 @@ pub fn add_heldout_with(model: &Model, tests: &[Prepared], sol: &Solution, rep: 
         t.heldout_nrmse = (r / ff.max(1e-300)).sqrt();
     }
     rep.heldout_nrmse = (held.iter().map(|h| h.0).sum::<f64>() / held.iter().map(|h| h.1).sum::<f64>().max(1e-300)).sqrt();
+}
+
+/// The model force over all samples of held-out test `t` at `params` fitted without it: the
+/// parameters that are the test's own (a per-test load-cell zero, [`Model::per_test_params`])
+/// are fitted on it alone, the rest held, as a tare before the test would give them. They are
+/// linear and additive, so each one's column is the force at 1 minus the force at 0.
+fn held_out_force(model: &Model, mut params: Vec<f64>, t: &Prepared) -> Vec<f64> {
+    let own = model.per_test_params(t.index);
+    let force = |p: &[f64]| model_force(model, p, std::slice::from_ref(t), true).swap_remove(0);
+    if own.is_empty() {
+        return force(&params);
+    }
+    for &j in &own {
+        params[j] = 0.0;
+    }
+    let f0 = force(&params);
+    let g = &t.full;
+    let cols: Vec<Vec<f64>> = own
+        .iter()
+        .map(|&j| {
+            let mut q = params.clone();
+            q[j] = 1.0;
+            force(&q).iter().zip(&f0).map(|(a, b)| a - b).collect()
+        })
+        .collect();
+    let n = g.len();
+    let a = DMatrix::from_fn(n, own.len(), |i, c| g.w[i] * cols[c][i]);
+    let y = DVector::from_iterator(n, (0..n).map(|i| g.w[i] * (g.f[i] - f0[i])));
+    let Ok(c) = a.clone().svd(true, true).solve(&y, 1e-12) else { return f0 };
+    (0..n).map(|i| f0[i] + (0..own.len()).map(|q| c[q] * cols[q][i]).sum::<f64>()).collect()
 }
 
 /// Contiguous blocks of a single record held out in turn ([`add_heldout_blocks`]).

@@ -79,7 +79,7 @@ fn prepared(file: &str) -> Option<Rc<Prepared>> {
 /// Every effect's share on `test` for the model of `report` (seeing the section's geometry).
 fn shares(report: &FitReport, test: &Prepared) -> Option<Contributions> {
     let model = Model::parse_with(&report.effects.join(","), &current_customs()).ok()?;
-    let model = model.with_geometry(&with_app(|app| app.scenario.geometry));
+    let model = model.with_geometry(&with_app(|app| app.scenario.geometry)).for_tests(report.tests.len());
     let params = contribution::params_from(&model, report)?;
     Some(contribution::contributions(&model, &params, test))
 }
