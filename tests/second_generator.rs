@@ -43,7 +43,7 @@ enum Expect {
     /// Structure outside every effect, library or custom: never adequate.
     NotAdequate,
     /// A force outside the library, then explained by a custom effect NAME=EXPR.
-    /// `signature_follows`: the variable ("x", "v" or "a") the signature must name first
+    /// `signature_follows`: the variable ("x", "v", "a" or "travel") the signature must name first
     /// (largest share) and its parity ("odd" or "even"); `signature_line`: the fixed frequency
     /// the signature must name (Hz, within 0.5 Hz).
     Custom { name: &'static str, expr: &'static str, signature_follows: Option<(&'static str, &'static str)>, signature_line: Option<f64> },
@@ -64,6 +64,9 @@ struct Case {
 const ZEROS: [f64; 7] = [3.0, -25.0, 18.0, 40.0, -8.0, 30.0, -36.0];
 /// The library's names of tests 2…7's zeros.
 const ZERO_NAMES: [&str; 6] = ["f_off_t2", "f_off_t3", "f_off_t4", "f_off_t5", "f_off_t6", "f_off_t7"];
+
+/// The lab's stateful template for the Bouc–Wen law, as a user would paste it.
+const BOUC_WEN: &str = inerter_lab::effects::custom::TEMPLATES[0].1;
 
 fn cases() -> Vec<Case> {
     let p = Laws::paper;
@@ -208,6 +211,15 @@ fn cases() -> Vec<Case> {
             laws: with(25, &|l| l.offset_per_test = Some(ZEROS.to_vec())),
             expect: Expect::Missing("offset_per_test"),
             truth: (1..ZEROS.len()).map(|k| (ZERO_NAMES[k - 1], ZEROS[k] - ZEROS[0])).chain([("f_off", 12.0 + ZEROS[0])]).collect(),
+        },
+        // A hysteretic end mount beside the device (Bouc–Wen, n = 1): up to k/(β+γ) = 250 N, reached
+        // within about a millimetre of travel after each reversal. No library effect holds it; the
+        // stateful template `bouc_wen` of custom effects does (its law is the generator's with n = 1).
+        Case {
+            name: "bouc_wen_mount",
+            laws: with(26, &|l| l.bouc_wen = Some(rig::BoucWen { k: 2e5, beta: 600.0, gamma: 200.0, n: 1.0 })),
+            expect: Expect::Custom { name: "bw", expr: BOUC_WEN, signature_follows: Some(("travel", "odd")), signature_line: None },
+            truth: vec![("bw.k", 2e5), ("bw.beta", 600.0), ("bw.gamma", 200.0)],
         },
         // The load-cell amplifier re-zeroed and re-ranged between tests: gains within ±1.5 %.
         Case {

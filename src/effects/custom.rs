@@ -8,6 +8,13 @@
 //! so every refusal names a position. Parameters in which the force is linear (jointly, with no
 //! constant term; checked numerically) are solved by least squares, the others by LM.
 //!
+//! **With internal state** (effects with memory: hysteresis, pre-sliding friction):
+//! `NAME=FORCE; z'=RATE[, p~start]…`. FORCE may read the state `z` besides the inputs; RATE is
+//! dz/dt and reads only `z`, `v` and parameters (the laws of Bouc–Wen, Dahl and LuGre need no
+//! more). z starts at 0 in every test and is integrated along the measured ẋ by RK4
+//! ([`STATE_SUBSTEPS`] steps per sample interval, ẋ linear between samples). Parameters of RATE
+//! are never solved linearly (they move z). [`TEMPLATES`] holds the three classic laws.
+//!
 //! A custom effect is an [`Effect`] like the library's: it is interned (one leaked copy per
 //! distinct text), so a [`Model`](super::Model) can hold it as `&'static dyn Effect`.
 use super::expression::Expression;
@@ -29,6 +36,25 @@ pub const FREE_BOUND: f64 = 1.0e12;
 pub use super::expression::FUNCTIONS;
 /// The inputs an expression may read.
 pub const INPUTS: [&str; 5] = ["x", "v", "a", "t", "f"];
+/// The state of a stateful definition (`…; z'=RATE`), read by FORCE and RATE.
+pub const STATE: &str = "z";
+/// What RATE may read besides parameters.
+pub const STATE_INPUTS: [&str; 2] = ["z", "v"];
+/// RK4 steps per sample interval of the state equation.
+pub const STATE_SUBSTEPS: usize = 2;
+
+/// Stateful laws to start from, `(name, definition)`: each a force of a state z with z' from
+/// z and ẋ, the form written in the references (Bouc 1967, Wen 1976 with n = 1, A = 1; Dahl
+/// 1968; Canudas de Wit et al. 1995, σ2·ẋ left to `viscous`). Start values are for a bench
+/// damper (forces of 10²–10³ N, strokes of mm).
+pub const TEMPLATES: [(&str, &str); 3] = [
+    ("bouc_wen", "bw=k*z; z'=v-beta*abs(v)*z-gamma*v*abs(z), k~1e5, beta~500, gamma~100"),
+    ("dahl", "dahl=fc*z; z'=(v-abs(v)*z)/zc, fc~100, zc~0.001"),
+    (
+        "lugre",
+        "lugre=s0*z+s1*(v-s0*abs(v)*z/(fc+(fs-fc)*exp(-(v/vs)^2))); z'=v-s0*abs(v)*z/(fc+(fs-fc)*exp(-(v/vs)^2)), s0~1e5, s1~100, fc~100, fs~150, vs~0.01",
+    ),
+];
 
 /// Where each of the expression's variables (alphabetical) comes from.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -38,6 +64,7 @@ enum Source {
     A,
     T,
     F,
+    Z,
     Param(usize),
 }
 
@@ -52,6 +79,10 @@ pub struct CustomEffect {
     start: Vec<f64>,
     sources: Vec<Source>,
     expr: Expression,
+    /// RATE of a stateful definition, with where its variables come from.
+    rate: Option<(Expression, Vec<Source>)>,
+    /// Per parameter: RATE reads it (it moves z).
+    in_rate: Vec<bool>,
 }
 
 impl std::fmt::Debug for CustomEffect {
@@ -192,32 +223,66 @@ fn parse(text: &str) -> Result<CustomEffect, InputError> {
     }
     let body = &text[eq + 1..];
     let parts = split_top(body);
-    let (expr_at, expr_text) = (eq + 1 + parts[0].0, parts[0].1);
+    let (expr_at, head) = (eq + 1 + parts[0].0, parts[0].1);
+    // `FORCE; z'=RATE`: a stateful definition.
+    let (expr_text, rate_part) = match head.find(';') {
+        Some(i) => {
+            let rest = &head[i + 1..];
+            let lead = rest.len() - rest.trim_start().len();
+            let r = rest.trim_start();
+            let Some(after) = r.strip_prefix("z'").map(str::trim_start).and_then(|a| a.strip_prefix('=')) else {
+                return Err(err(expr_at + i + 1 + lead, "after ';' write the state equation z'=RATE, e.g. z'=v-beta*abs(v)*z"));
+            };
+            let at = expr_at + i + 1 + lead + (r.len() - after.len());
+            (&head[..i], Some((at, after)))
+        }
+        None => (head, None),
+    };
     if expr_text.trim().is_empty() {
         return Err(err(eq + 1, "the expression is empty"));
     }
-    let toks = tokens(expr_text, expr_at)?;
+    let stateful = rate_part.is_some();
     let mut params: Vec<String> = Vec::new();
-    for tk in &toks {
-        if !tk.ident {
-            continue;
+    let collect = |params: &mut Vec<String>, toks: &[Token], inputs: &[&str], what: &str| -> Result<bool, InputError> {
+        let mut reads_z = false;
+        for tk in toks {
+            if !tk.ident {
+                continue;
+            }
+            let next_paren = text[tk.at + tk.text.len()..].trim_start().starts_with('(');
+            if FUNCTIONS.contains(&tk.text) {
+                if !next_paren {
+                    return Err(err(tk.at, format!("the function {} needs parentheses: {}(…)", tk.text, tk.text)));
+                }
+            } else if next_paren {
+                return Err(err(tk.at, format!("unknown function '{}' (known: {})", tk.text, FUNCTIONS.join(", "))));
+            } else if stateful && tk.text == STATE {
+                reads_z = true;
+            } else if inputs.contains(&tk.text) {
+            } else if INPUTS.contains(&tk.text) {
+                return Err(err(tk.at, format!("{what} may read only z, v and parameters, not '{}'", tk.text)));
+            } else {
+                if !valid_name(tk.text) {
+                    return Err(err(tk.at, format!("parameter '{}' must be lower-case letters, digits and _", tk.text)));
+                }
+                if !params.iter().any(|p| p == tk.text) {
+                    params.push(tk.text.to_string());
+                }
+            }
         }
-        let next_paren = text[tk.at + tk.text.len()..].trim_start().starts_with('(');
-        if FUNCTIONS.contains(&tk.text) {
-            if !next_paren {
-                return Err(err(tk.at, format!("the function {} needs parentheses: {}(…)", tk.text, tk.text)));
-            }
-        } else if next_paren {
-            return Err(err(tk.at, format!("unknown function '{}' (known: {})", tk.text, FUNCTIONS.join(", "))));
-        } else if !INPUTS.contains(&tk.text) {
-            if !valid_name(tk.text) {
-                return Err(err(tk.at, format!("parameter '{}' must be lower-case letters, digits and _", tk.text)));
-            }
-            if !params.iter().any(|p| p == tk.text) {
-                params.push(tk.text.to_string());
-            }
+        Ok(reads_z)
+    };
+    let force_reads_z = collect(&mut params, &tokens(expr_text, expr_at)?, &INPUTS, "the force")?;
+    if let Some((at, rate)) = rate_part {
+        if rate.trim().is_empty() {
+            return Err(err(at, "the state equation is empty"));
+        }
+        collect(&mut params, &tokens(rate, at)?, &STATE_INPUTS, "the state equation z'")?;
+        if !force_reads_z {
+            return Err(err(expr_at, "the force does not read the state z (write it as a function of z)"));
         }
     }
+    let mut in_rate = vec![false; params.len()];
     if params.is_empty() {
         return Err(err(expr_at, "the expression has no parameter to fit (every name other than x, v, a, t, f is a parameter)"));
     }
@@ -238,18 +303,30 @@ fn parse(text: &str) -> Result<CustomEffect, InputError> {
         start[k] = Some(v);
     }
     let expr = Expression::parse(expr_text).map_err(|e| err(expr_at + e.at, format!("cannot read the expression: {}", e.reason)))?;
-    let sources: Vec<Source> = expr
-        .var_names()
-        .iter()
-        .map(|n| match n.as_str() {
-            "x" => Source::X,
-            "v" => Source::V,
-            "a" => Source::A,
-            "t" => Source::T,
-            "f" => Source::F,
-            p => Source::Param(params.iter().position(|q| q == p).unwrap_or(0)),
-        })
-        .collect();
+    let source = |n: &str| match n {
+        "x" => Source::X,
+        "v" => Source::V,
+        "a" => Source::A,
+        "t" => Source::T,
+        "f" => Source::F,
+        "z" if stateful => Source::Z,
+        p => Source::Param(params.iter().position(|q| q == p).unwrap_or(0)),
+    };
+    let sources: Vec<Source> = expr.var_names().iter().map(|n| source(n)).collect();
+    let rate = match rate_part {
+        Some((at, r)) => {
+            let re = Expression::parse(r).map_err(|e| err(at + e.at, format!("cannot read the state equation: {}", e.reason)))?;
+            let src: Vec<Source> = re.var_names().iter().map(|n| source(n)).collect();
+            for s in &src {
+                if let Source::Param(j) = s {
+                    in_rate[*j] = true;
+                }
+            }
+            Some((re, src))
+        }
+        None => None,
+    };
+
     let specs: Vec<ParamSpec> = params
         .iter()
         .zip(&start)
@@ -278,6 +355,8 @@ fn parse(text: &str) -> Result<CustomEffect, InputError> {
         start: Vec::new(),
         sources,
         expr,
+        rate,
+        in_rate,
     };
     e.check_influence(&start)
         .map_err(|p| err(expr_at, format!("the force does not depend on the parameter '{p}' (it cannot be fitted)")))?;
@@ -286,6 +365,51 @@ fn parse(text: &str) -> Result<CustomEffect, InputError> {
     e.start = start.iter().zip(&lin).map(|(s, l)| s.unwrap_or(if *l { 0.0 } else { 1.0 })).collect();
     e.linear = Box::leak(lin.into_boxed_slice());
     Ok(e)
+}
+
+/// `e` at parameters `p`, kinematics `k` and state `z`, its variables read as `src` says;
+/// NaN where it is not finite.
+fn eval(e: &Expression, src: &[Source], p: &[f64], k: &Kinematics, z: f64) -> f64 {
+    let mut vals = [0.0f64; MAX_PARAMS + INPUTS.len() + 1];
+    for (slot, s) in vals.iter_mut().zip(src) {
+        *slot = match s {
+            Source::X => k.x,
+            Source::V => k.v,
+            Source::A => k.a,
+            Source::T => k.t,
+            Source::F => k.f,
+            Source::Z => z,
+            Source::Param(j) => p[*j],
+        };
+    }
+    match e.eval(&vals[..src.len()]) {
+        v if v.is_finite() => v,
+        _ => f64::NAN,
+    }
+}
+
+/// (c, s) of the least-squares sine c·cos(ω(t − t₀)) + s·sin(ω(t − t₀)) at `freq` through v.
+fn sine_of(t: &[f64], v: &[f64], freq: f64) -> (f64, f64) {
+    let w = 2.0 * std::f64::consts::PI * freq;
+    let (mut cc, mut cs, mut ss, mut cv, mut sv) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (ti, vi) in t.iter().zip(v) {
+        let (sn, cn) = (w * (ti - t[0])).sin_cos();
+        cc += cn * cn;
+        cs += cn * sn;
+        ss += sn * sn;
+        cv += cn * vi;
+        sv += sn * vi;
+    }
+    let det = cc * ss - cs * cs;
+    if det.abs() <= 1e-12 * (cc * ss).max(1e-300) {
+        return (v.first().copied().unwrap_or(0.0), 0.0);
+    }
+    ((cv * ss - sv * cs) / det, (sv * cc - cv * cs) / det)
+}
+
+/// A state value for the numerical checks at probe `i` (nonzero: a law of z·|ẋ| must move).
+fn probe_state(i: usize) -> f64 {
+    0.3 + 0.5 * (i as f64 * 0.707_107).fract()
 }
 
 /// Kinematics spread over a bench test's range (x ±10 mm, ẋ ±0.2 m/s, ẍ up to ±33 m/s²),
@@ -301,21 +425,31 @@ fn probes(n: usize) -> Vec<Kinematics> {
 }
 
 impl CustomEffect {
-    fn force_at(&self, p: &[f64], k: &Kinematics) -> f64 {
-        let mut vals = [0.0f64; MAX_PARAMS + INPUTS.len()];
-        for (slot, s) in vals.iter_mut().zip(&self.sources) {
-            *slot = match s {
-                Source::X => k.x,
-                Source::V => k.v,
-                Source::A => k.a,
-                Source::T => k.t,
-                Source::F => k.f,
-                Source::Param(j) => p[*j],
-            };
+    fn force_at(&self, p: &[f64], k: &Kinematics, z: f64) -> f64 {
+        eval(&self.expr, &self.sources, p, k, z)
+    }
+
+    /// z at `t1` from z at `t0`: [`STATE_SUBSTEPS`] RK4 steps, ẋ linear from `v0` to `v1`.
+    fn step(&self, p: &[f64], mut z: f64, t0: f64, t1: f64, v0: f64, v1: f64) -> f64 {
+        let h = (t1 - t0) / STATE_SUBSTEPS as f64;
+        let dv = (v1 - v0) / STATE_SUBSTEPS as f64;
+        for s in 0..STATE_SUBSTEPS {
+            let (va, vb) = (v0 + s as f64 * dv, v0 + (s + 1) as f64 * dv);
+            let vm = 0.5 * (va + vb);
+            let k1 = self.rate_at(p, z, va);
+            let k2 = self.rate_at(p, z + 0.5 * h * k1, vm);
+            let k3 = self.rate_at(p, z + 0.5 * h * k2, vm);
+            let k4 = self.rate_at(p, z + h * k3, vb);
+            z += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
         }
-        match self.expr.eval(&vals[..self.sources.len()]) {
-            v if v.is_finite() => v,
-            _ => f64::NAN,
+        z
+    }
+
+    /// dz/dt of a stateful definition at state z and ẋ = v (0 without one).
+    fn rate_at(&self, p: &[f64], z: f64, v: f64) -> f64 {
+        match &self.rate {
+            Some((e, src)) => eval(e, src, p, &Kinematics { v, ..Kinematics::default() }, z),
+            None => 0.0,
         }
     }
 
@@ -328,14 +462,16 @@ impl CustomEffect {
         let probes = probes(12);
         let base: Vec<f64> = start.iter().map(|s| s.unwrap_or(1.0)).collect();
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()));
-        // Per parameter: affine along its own axis.
+        // Per parameter: affine along its own axis (a parameter of the state equation moves z:
+        // never linear).
         let mut lin: Vec<bool> = (0..n)
             .map(|j| {
-                probes.iter().all(|k| {
+                !self.in_rate[j]
+                    && probes.iter().enumerate().all(|(i, k)| {
                     let at = |s: f64| {
                         let mut q = base.clone();
                         q[j] = s;
-                        self.force_at(&q, k)
+                        self.force_at(&q, k, probe_state(i))
                     };
                     let (f0, f1, f2, f3) = (at(0.0), at(1.3), at(2.6), at(-0.7));
                     f0.is_finite() && f1.is_finite() && close(f2 - f1, f1 - f0) && close(f3 - f0, -0.7 / 1.3 * (f1 - f0))
@@ -343,7 +479,8 @@ impl CustomEffect {
             })
             .collect();
         // Jointly: the linear set at zero gives zero force, and the force is additive over it.
-        let joint = probes.iter().all(|k| {
+        let joint = probes.iter().enumerate().all(|(i, k)| {
+            let z = probe_state(i);
             let mut zero = base.clone();
             let mut one = base.clone();
             let mut two = base.clone();
@@ -354,7 +491,7 @@ impl CustomEffect {
                     two[j] = 2.0 * (0.7 + j as f64);
                 }
             }
-            close(self.force_at(&zero, k), 0.0) && close(self.force_at(&two, k), 2.0 * self.force_at(&one, k))
+            close(self.force_at(&zero, k, z), 0.0) && close(self.force_at(&two, k, z), 2.0 * self.force_at(&one, k, z))
         });
         if !joint {
             lin.iter_mut().for_each(|l| *l = false);
@@ -367,13 +504,15 @@ impl CustomEffect {
         let base: Vec<f64> = start.iter().map(|s| s.unwrap_or(1.0)).collect();
         let probes = probes(16);
         for (j, spec) in self.info.params.iter().enumerate() {
-            let moved = probes.iter().any(|k| {
-                let f0 = self.force_at(&base, k);
+            // A parameter counts if it moves the force or, in a stateful law, the state's rate.
+            let value = |q: &[f64], i: usize, k: &Kinematics| [self.force_at(q, k, probe_state(i)), self.rate_at(q, probe_state(i), k.v)];
+            let moved = probes.iter().enumerate().any(|(i, k)| {
+                let f0 = value(&base, i, k);
                 [2.0, -1.5, 0.3].iter().any(|m| {
                     let mut q = base.clone();
                     q[j] = if q[j] == 0.0 { *m } else { q[j] * m };
-                    let f1 = self.force_at(&q, k);
-                    f0.is_finite() && f1.is_finite() && f1 != f0 || (f0.is_finite() != f1.is_finite())
+                    let f1 = value(&q, i, k);
+                    f0.iter().zip(&f1).any(|(a, b)| a.is_finite() && b.is_finite() && a != b || (a.is_finite() != b.is_finite()))
                 })
             });
             if !moved {
@@ -410,8 +549,40 @@ impl DeviceLaw for CustomEffect {
     fn linear(&self) -> &[bool] {
         self.linear
     }
-    fn force(&self, p: &[f64], k: &Kinematics, _cx: &Ctx) -> f64 {
-        self.force_at(p, k)
+    fn force(&self, p: &[f64], k: &Kinematics, cx: &Ctx) -> f64 {
+        self.force_at(p, k, cx.state)
+    }
+    fn has_state(&self) -> bool {
+        self.rate.is_some()
+    }
+    /// z along the test: RK4 along ẋ, linear between samples. The state is run in over one
+    /// period (`cx.freq`) from `cx.state` (0), as a rig records a running test: over the test's
+    /// first period when it has one, else over a period of the sine at `cx.freq` fitted to its
+    /// ẋ, played before its first sample. Without a frequency it starts at `cx.state`.
+    fn state_series(&self, p: &[f64], cx: &Ctx, t: &[f64], v: &[f64], out: &mut [f64]) {
+        let n = out.len().min(t.len()).min(v.len());
+        let mut z = cx.state;
+        if cx.freq > 0.0 && n > 1 {
+            match (1..n).find(|&i| t[i] - t[0] >= 1.0 / cx.freq) {
+                Some(end) => z = (1..=end).fold(z, |z, i| self.step(p, z, t[i - 1], t[i], v[i - 1], v[i])),
+                None => {
+                    let (w, (c, s)) = (2.0 * std::f64::consts::PI * cx.freq, sine_of(&t[..n], &v[..n], cx.freq));
+                    let sine = |tt: f64| c * (w * (tt - t[0])).cos() + s * (w * (tt - t[0])).sin();
+                    let h = (t[n - 1] - t[0]) / (n - 1) as f64;
+                    let steps = (1.0 / (cx.freq * h)).ceil() as usize;
+                    for k in (1..=steps).rev() {
+                        let (ta, tb) = (t[0] - k as f64 * h, t[0] - (k - 1) as f64 * h);
+                        z = self.step(p, z, ta, tb, sine(ta), sine(tb));
+                    }
+                }
+            }
+        }
+        for i in 0..n {
+            if i > 0 {
+                z = self.step(p, z, t[i - 1], t[i], v[i - 1], v[i]);
+            }
+            out[i] = z;
+        }
     }
 }
 
@@ -430,7 +601,7 @@ mod tests {
         assert_eq!(e.info().params.iter().map(|p| p.name).collect::<Vec<_>>(), vec!["gas.k", "gas.k3"]);
         assert_eq!(e.linear(), &[true, true]);
         assert_eq!(e.prior(&Channel::default()), vec![0.0, 1e7]);
-        let f = e.force_at(&[2000.0, 1e7], &k(0.01, 0.1));
+        let f = e.force_at(&[2000.0, 1e7], &k(0.01, 0.1), 0.0);
         assert!((f - (2000.0 * 0.01 + 1e7 * 1e-6)).abs() < 1e-9, "{f}");
         // Interned: the same text is the same effect.
         assert!(std::ptr::eq(e, define(" gas=k*x+k3*x^3, k3~1e7 ").unwrap()));
@@ -443,10 +614,10 @@ mod tests {
         assert_eq!(e.linear(), &[true, false, true], "c and d by least squares, vs (inside tanh) by LM");
         let g = define("hum=c*sin(2*3.14159265*50*t)+d*cos(2*3.14159265*50*t)").unwrap();
         assert_eq!(g.linear(), &[true, true]);
-        let f = g.force_at(&[3.0, 0.0], &Kinematics { t: 0.005, ..k(0.0, 0.0) });
+        let f = g.force_at(&[3.0, 0.0], &Kinematics { t: 0.005, ..k(0.0, 0.0) }, 0.0);
         assert!((f - 3.0).abs() < 1e-6, "sin(π/2)·3 = {f}");
         let s = define("stick=q*sign(v)+w*min(abs(x),0.001)").unwrap();
-        assert_eq!(s.force_at(&[2.0, 1000.0], &k(-0.5, -1.0)), -2.0 + 1.0);
+        assert_eq!(s.force_at(&[2.0, 1000.0], &k(-0.5, -1.0), 0.0), -2.0 + 1.0);
     }
 
     #[test]
@@ -485,9 +656,56 @@ mod tests {
     }
 
     #[test]
+    fn a_stateful_law_integrates_its_state_as_the_closed_form_does() {
+        let e = define(TEMPLATES[0].1).unwrap();
+        assert_eq!(e.short_params(), vec!["k", "beta", "gamma"]);
+        assert_eq!(e.linear(), &[true, false, false], "k scales z; beta and gamma move it");
+        assert!(e.has_state());
+        // A stroke at constant ẋ > 0 from z = 0: z' = v·(1 − (β+γ)·z), so with x = v·t
+        // z = (1 − exp(−(β+γ)·x))/(β+γ), saturating at 1/(β+γ).
+        let (p, v) = ([2e5, 600.0, 200.0], 0.05);
+        let t: Vec<f64> = (0..200).map(|i| i as f64 * 1e-3).collect();
+        let vs = vec![v; t.len()];
+        let mut z = vec![0.0; t.len()];
+        let cx = Ctx { channel: &Channel::default(), dep: &[], state: 0.0, test: 0, freq: 0.0 };
+        e.state_series(&p, &cx, &t, &vs, &mut z);
+        for (ti, zi) in t.iter().zip(&z) {
+            let want = (1.0 - (-(800.0) * v * ti).exp()) / 800.0;
+            assert!((zi - want).abs() < 1e-9, "t = {ti}: z = {zi}, closed form {want}");
+        }
+        // Just after a reversal (z > 0, ẋ < 0): z' = v·(1 + (β − γ)·z), faster than loading.
+        assert!((e.rate_at(&p, 1e-3, -0.05) - (-0.05 * (1.0 + 400.0 * 1e-3))).abs() < 1e-12);
+        for (name, text) in TEMPLATES {
+            let t = define(text).unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert!(t.has_state(), "{name}");
+        }
+        let dahl = define(TEMPLATES[1].1).unwrap();
+        assert_eq!(dahl.linear(), &[true, false]);
+    }
+
+    #[test]
+    fn bad_stateful_definitions_are_refused_with_a_position() {
+        let cases = [
+            ("g=k*z; y'=v", "state equation z'=RATE", 8),
+            ("g=k*z; z'=x*v-q*z", "may read only z, v and parameters, not 'x'", 11),
+            ("g=k*x; z'=v-q*z", "does not read the state z", 3),
+            ("g=k*z; z'=", "empty", 11),
+            ("g=k*z; z'=v-q*z)", "position 16", 16),
+        ];
+        for (text, want, pos) in cases {
+            let e = define(text).unwrap_err();
+            let msg = format!("{e}");
+            assert!(msg.contains(want), "{text}: {msg}");
+            assert!(e.input.contains(&format!("position {pos}")), "{text}: {msg}");
+        }
+        // Without a state equation, z is a parameter as before.
+        assert_eq!(define("g=z*x").unwrap().short_params(), vec!["z"]);
+    }
+
+    #[test]
     fn division_by_zero_and_domain_errors_give_nan_not_a_panic() {
         let e = define("d=k/x+q*ln(x)").unwrap();
-        assert!(e.force_at(&[1.0, 1.0], &k(0.0, 0.0)).is_nan());
-        assert!(e.force_at(&[1.0, 1.0], &k(-1.0, 0.0)).is_nan());
+        assert!(e.force_at(&[1.0, 1.0], &k(0.0, 0.0), 0.0).is_nan());
+        assert!(e.force_at(&[1.0, 1.0], &k(-1.0, 0.0), 0.0).is_nan());
     }
 }

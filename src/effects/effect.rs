@@ -113,6 +113,9 @@ pub struct Ctx<'a> {
     /// The test's place in the campaign, 0 for the first ([`TestInfo::index`](super::TestInfo::index));
     /// 0 where no test is known. Per-test laws ([`Effect::per_test`]) read their values by it.
     pub test: usize,
+    /// The test's main frequency, Hz, in [`DeviceLaw::state_series`] (0 elsewhere and when
+    /// unknown): a law may run its state in over the first period, as a rig records a running test.
+    pub freq: f64,
 }
 
 /// One named physical effect: what every kind has; its law is [`Effect::law`].

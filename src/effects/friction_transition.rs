@@ -86,7 +86,7 @@ mod tests {
     #[test]
     fn at_the_lab_width_it_is_coulomb_and_its_width_is_the_tanh_width() {
         let ch = Channel::default();
-        let cx = Ctx { channel: &ch, dep: &[], state: 0.0, test: 0 };
+        let cx = Ctx { channel: &ch, dep: &[], state: 0.0, test: 0, freq: 0.0 };
         let prior = FrictionTransition.prior(&ch);
         for i in -400..=400 {
             let v = 1e-6 * i as f64 * (1.0 + (i as f64).abs());

@@ -367,7 +367,7 @@ impl Model {
     }
 
     fn ctx<'a>(&'a self, buf: &'a [f64; MAX_READS], nd: usize, state: f64, test: usize) -> Ctx<'a> {
-        Ctx { channel: &self.channel, dep: &buf[..nd], state, test }
+        Ctx { channel: &self.channel, dep: &buf[..nd], state, test, freq: 0.0 }
     }
 
     /// Memoryless force at one sample of the first test: the `Device` laws with their state at
@@ -410,7 +410,7 @@ impl Model {
                     }
                 }
                 let mut out = vec![0.0; t.len()];
-                e.state_series(p, &self.ctx(&buf, nd, start, test.index()), t, v, &mut out);
+                e.state_series(p, &Ctx { freq: test.freq, ..self.ctx(&buf, nd, start, test.index()) }, t, v, &mut out);
                 Some(out)
             })
             .collect()

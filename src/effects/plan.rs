@@ -49,7 +49,7 @@ pub struct DevicePlan<'a> {
 
 impl DevicePlan<'_> {
     fn ctx<'b>(&'b self, t: &'b DeviceTerm, state: f64) -> Ctx<'b> {
-        Ctx { channel: self.channel, dep: &t.dep[..t.nd], state, test: 0 }
+        Ctx { channel: self.channel, dep: &t.dep[..t.nd], state, test: 0, freq: 0.0 }
     }
 
     /// Force of the `Device` laws at kinematics `k`, their states at sample `i`.

@@ -109,7 +109,7 @@ mod tests {
     fn the_skipped_excess_is_below_its_stated_bound() {
         let (f0, fs, vs) = (400.0, 650.0, 4e-3);
         let ch = Channel::default();
-        let cx = Ctx { channel: &ch, dep: &[], state: 0.0, test: 0 };
+        let cx = Ctx { channel: &ch, dep: &[], state: 0.0, test: 0, freq: 0.0 };
         for delta in [0.5, 0.77, 1.0, 1.5, 2.0, 3.0] {
             let cut = negligible_above(delta);
             assert!((cut.powf(delta) - STRIBECK_NEGLIGIBLE).abs() < 1e-9, "δ = {delta}");

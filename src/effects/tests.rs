@@ -16,7 +16,7 @@ fn every_inline_law_is_its_effects_force_bit_for_bit() {
             for i in 0..500 {
                 let s = (i as f64 * 0.37 + j as f64).sin();
                 let k = Kinematics { t: i as f64 * 1e-3, x: 0.02 * s, v: 3e-3 * s * s.abs().powf(3.0 * s.abs()), a: -9.0 * s, f: 2.5 };
-                let cx = Ctx { channel: &ch, dep: &[], state: 0.0, test: 0 };
+                let cx = Ctx { channel: &ch, dep: &[], state: 0.0, test: 0, freq: 0.0 };
                 assert_eq!(d.force(&p, &k, &cx).to_bits(), law.force(c, &k).to_bits(), "{} at {k:?}", e.info().id);
             }
         }

@@ -120,7 +120,7 @@ mod tests {
         let v_c = ch.speed_at_reynolds(2300.0);
         let k = |v: f64| Kinematics { v, ..Default::default() };
         let c2 = ch.derived.c2;
-        let cx = Ctx { channel: &ch, dep: &[c2], state: 0.0, test: 0 };
+        let cx = Ctx { channel: &ch, dep: &[c2], state: 0.0, test: 0, freq: 0.0 };
         let p = [2300.0, 1.0, 0.01];
         assert!(Turbulent.force(&p, &k(0.5 * v_c), &cx).abs() < 1e-9 * c2);
         // Well above: laminar C2·v + effect = the Blasius loss (the laminar part is replaced).

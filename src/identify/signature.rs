@@ -1,4 +1,4 @@
-//! What the residual follows: which of x, ẋ, ẍ, t, the test, a fixed frequency, the force
+//! What the residual follows: which of x, ẋ, ẍ, the travel since the last reversal, t, the test, a fixed frequency, the force
 //! itself, odd or even, in words with the kind of term that would fit it. The sparse
 //! regression over probe terms ([`super::sparse`]) proposes that term as a custom effect.
 use super::checks::{binned, parity, per_test_share, pooled};
@@ -10,12 +10,12 @@ use serde::{Deserialize, Serialize};
 /// A variable the residual follows.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Follows {
-    /// "x", "v", "a", "t", "test" (a constant per test), "force" (scales with the force per test),
-    /// or "fixed_frequency".
+    /// "x", "v", "a", "travel" (since the last reversal of ẋ, signed by the direction), "t",
+    /// "test" (a constant per test), "force" (scales with the force per test), or "fixed_frequency".
     pub variable: String,
     /// Share of the residual variance it explains (0..1).
     pub share: f64,
-    /// "odd", "even" or "mixed" (x, v, a only).
+    /// "odd", "even" or "mixed" (x, v, a and travel only).
     pub parity: Option<String>,
 }
 
@@ -145,6 +145,34 @@ fn fixed_line(tests: &[Prepared], res: &[Vec<f64>], uniform: &[bool]) -> Option<
     (refined.1 >= 0.2).then_some(refined)
 }
 
+/// Knee of the travel's signed log scale, m: transitions within a tenth of a millimetre of a
+/// reversal (friction, pre-sliding) get bins of their own.
+pub const TRAVEL_KNEE: f64 = 1e-4;
+
+/// The travel since the last reversal of ẋ, signed by the direction of motion, on a signed log
+/// scale ([`TRAVEL_KNEE`]), pooled over the used samples as [`pooled`] pools x, ẋ, ẍ. A force
+/// with memory of the path (hysteresis: a rubber mount, pre-sliding friction) follows it more
+/// than it follows x or ẋ. Before the first reversal the travel counts from the first sample.
+fn travel(tests: &[Prepared], res: &[Vec<f64>]) -> Vec<f64> {
+    let mut out = Vec::new();
+    for (s, r) in tests.iter().zip(res) {
+        let g = &s.full;
+        let (Some(&x0), Some(&v0)) = (g.x.first(), g.v.first()) else { continue };
+        let (mut dir, mut from) = (v0.signum(), x0);
+        for i in 0..r.len().min(g.len()) {
+            let v = g.v[i];
+            if v != 0.0 && v.signum() != dir {
+                dir = v.signum();
+                from = g.x[i];
+            }
+            if g.w[i] != 0.0 {
+                out.push(dir * (1.0 + (g.x[i] - from).abs() / TRAVEL_KNEE).ln());
+            }
+        }
+    }
+    out
+}
+
 /// What the residual follows (see the module doc). `model_force` per test on `full`.
 pub fn signature(tests: &[Prepared], res: &[Vec<f64>], floor: &NoiseFloor, model_force: &[Vec<f64>], n_eff: f64) -> Signature {
     let (u, z) = pooled(tests, res, floor);
@@ -155,6 +183,8 @@ pub fn signature(tests: &[Prepared], res: &[Vec<f64>], floor: &NoiseFloor, model
         let (share, odd, even) = binned(&u[col], &z, ratio);
         follows.push(Follows { variable: name.into(), share, parity: Some(parity(odd, even)) });
     }
+    let (share, odd, even) = binned(&travel(tests, res), &z, ratio);
+    follows.push(Follows { variable: "travel".into(), share, parity: Some(parity(odd, even)) });
     let t_share =
         per_test_share(res, |k, i| tests[k].full.t[i] - 0.5 * (tests[k].full.t[0] + tests[k].full.t[tests[k].full.len() - 1]), tests);
     follows.push(Follows { variable: "t".into(), share: t_share, parity: None });
@@ -224,6 +254,7 @@ fn describe(follows: &[Follows], line: Option<f64>, tf: f64, ts: f64) -> (String
                 "a" => "the acceleration ẍ",
                 "t" => "time within each test",
                 "test" => "a constant that differs from test to test",
+                "travel" => "the travel since the last reversal",
                 "force" => "the force itself, by a different factor in each test",
                 _ => line_words.as_str(),
             };
@@ -244,6 +275,11 @@ fn describe(follows: &[Follows], line: Option<f64>, tf: f64, ts: f64) -> (String
         ("v", Some("odd")) => "consistent with a friction or damping law of another shape in ẋ (a friction that changes with speed near reversals, ẋ³, ẋ·|ẋ|^n, tanh)".to_string(),
         ("v", _) => "consistent with a force even in ẋ (ẋ², |ẋ|), which no passive loss gives: check the sign conventions (eq. 14 as printed)".to_string(),
         ("a", _) => "consistent with an inertia-like term that differs between tests (a mass or compliance effect)".to_string(),
+        ("travel", _) => format!(
+            "consistent with a force with memory of the path since the last reversal (hysteresis: a rubber mount, pre-sliding friction), which no memoryless term holds: try a custom effect with state, e.g. {} (templates: {})",
+            crate::effects::custom::TEMPLATES[0].1,
+            crate::effects::custom::TEMPLATES.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", ")
+        ),
         ("t", _) => "consistent with a drift within each test (heating, a creeping zero)".to_string(),
         ("test", _) => "consistent with a load-cell zero that changes between tests".to_string(),
         ("force", _) => "consistent with a force-channel gain that differs between tests (amplifier range, calibration)".to_string(),

@@ -95,6 +95,25 @@ pub struct Thermal {
     pub pause: f64,
 }
 
+/// A Bouc–Wen hysteretic element ([`Laws::bouc_wen`]).
+#[derive(Clone, Copy, Debug)]
+pub struct BoucWen {
+    /// Force per unit z, N/m.
+    pub k: f64,
+    /// 1/m^n.
+    pub beta: f64,
+    pub gamma: f64,
+    pub n: f64,
+}
+
+impl BoucWen {
+    /// dz/dt at z and terminal velocity v.
+    fn rate(&self, z: f64, v: f64) -> f64 {
+        let az = z.abs();
+        v - self.beta * v.abs() * az.powf(self.n - 1.0) * z - self.gamma * v * az.powf(self.n)
+    }
+}
+
 /// The laws of one simulated rig.
 #[derive(Clone, Debug)]
 pub struct Laws {
@@ -115,6 +134,9 @@ pub struct Laws {
     pub lowpass: Option<f64>,
     /// Gas spring (accumulator) on the piston: (k N/m, k3 N/m³).
     pub gas: Option<(f64, f64)>,
+    /// A hysteretic (Bouc–Wen) mount beside the device, rigid connection only: force k·z with
+    /// ż = ẋ − β·|ẋ|·|z|^(n−1)·z − γ·ẋ·|z|^n (Wen 1976, A = 1); z starts at 0 before the run-in.
+    pub bouc_wen: Option<BoucWen>,
     /// Valving that damps one direction more: viscous c₊ = C2 + dc, c₋ = C2 − dc and quadratic
     /// C1 ± dc1 for ẋ ≷ 0, each written as the mean plus a step at ẋ = 0 (dc N·s/m, dc1 N·s²/m²).
     pub asymmetric: Option<(f64, f64)>,
@@ -153,6 +175,7 @@ impl Laws {
             thermal: None,
             lowpass: None,
             gas: None,
+            bouc_wen: None,
             asymmetric: None,
             hum: None,
             friction_position: None,
@@ -220,6 +243,12 @@ impl Laws {
         }
         if let Some((k, k3)) = self.gas {
             v.push(format!("gas spring (not a library effect): {k:e}*x + {k3:e}*x^3"));
+        }
+        if let Some(bw) = self.bouc_wen {
+            v.push(format!(
+                "hysteretic mount (Bouc-Wen, not a library effect): {:e}*z, dz/dt = v - {}*|v|*|z|^({}-1)*z - {}*v*|z|^{}",
+                bw.k, bw.beta, bw.n, bw.gamma, bw.n
+            ));
         }
         if let Some((a, f)) = self.hum {
             v.push(format!("mains hum (not a library effect): {a} N at {f} Hz on the force channel"));
@@ -512,8 +541,8 @@ pub struct TestRecord {
 }
 
 // State: piston position y, piston velocity w, temperature rise dT, Maxwell spring extension q,
-// low-pass output ff.
-type State = [f64; 5];
+// low-pass output ff, Bouc–Wen z.
+type State = [f64; 6];
 
 /// Force through the connection (what the load cell carries before its channel) and the state
 /// derivative.
@@ -521,7 +550,10 @@ fn rhs(laws: &Laws, test: &dyn Prescribed, t: f64, s: &State) -> (f64, State) {
     let (x, xd, xdd) = test.at(t);
     let b = laws.device.b;
     let (f, y, w, dy, dw, dq) = match laws.connection {
-        Connection::Rigid => (b * xdd + laws.loss(xd, x, s[2], false) + laws.gas_force(x), x, xd, 0.0, 0.0, 0.0),
+        Connection::Rigid => {
+            let hyst = laws.bouc_wen.map_or(0.0, |bw| bw.k * s[5]);
+            (b * xdd + laws.loss(xd, x, s[2], false) + laws.gas_force(x) + hyst, x, xd, 0.0, 0.0, 0.0)
+        }
         Connection::Zener { ks, km, cm } => {
             let f = ks * (x - s[0]) + km * s[3];
             let dq = (xd - s[1]) - km * s[3] / cm;
@@ -548,13 +580,15 @@ fn rhs(laws: &Laws, test: &dyn Prescribed, t: f64, s: &State) -> (f64, State) {
         None => 0.0,
     };
     let dff = laws.lowpass.map_or(0.0, |tau| (f - s[4]) / tau);
-    (f, [dy, dw, ddt, dq, dff])
+    assert!(laws.bouc_wen.is_none() || matches!(laws.connection, Connection::Rigid), "the Bouc–Wen mount needs a rigid connection");
+    let dz = laws.bouc_wen.map_or(0.0, |bw| bw.rate(s[5], w));
+    (f, [dy, dw, ddt, dq, dff, dz])
 }
 
 fn rk4(laws: &Laws, test: &dyn Prescribed, t: f64, s: &State, h: f64) -> State {
     let add = |a: &State, k: &State, c: f64| -> State {
         let mut r = *a;
-        for i in 0..5 {
+        for i in 0..6 {
             r[i] += c * k[i];
         }
         r
@@ -564,7 +598,7 @@ fn rk4(laws: &Laws, test: &dyn Prescribed, t: f64, s: &State, h: f64) -> State {
     let (_, k3) = rhs(laws, test, t + 0.5 * h, &add(s, &k2, 0.5 * h));
     let (_, k4) = rhs(laws, test, t + h, &add(s, &k3, h));
     let mut r = *s;
-    for i in 0..5 {
+    for i in 0..6 {
         r[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     }
     r
@@ -581,7 +615,7 @@ pub fn simulate_test(laws: &Laws, test: &dyn Prescribed, dt0: f64, gain: f64, rn
     let n = (test.duration() * rate).round() as usize;
     let t0 = -(lead_samples as f64) / rate;
     let (x0, xd0, _) = test.at(t0);
-    let mut s: State = [x0, xd0, dt0, 0.0, 0.0];
+    let mut s: State = [x0, xd0, dt0, 0.0, 0.0, 0.0];
     s[4] = rhs(laws, test, t0, &s).0;
     let nf = Normal::new(0.0, laws.force_noise.max(1e-300)).unwrap();
     let nx = Normal::new(0.0, laws.disp_noise.max(1e-300)).unwrap();
