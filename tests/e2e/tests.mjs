@@ -400,6 +400,26 @@ export const tests = [
     },
   },
   {
+    name: 'measurements: a law with state is offered as a template that fills the custom-effect field',
+    async run({ open }) {
+      const page = await open('v=1&section=measure');
+      const options = await page.evaluate(() => [...document.querySelectorAll('[data-testid="custom-effect-template"] option')].map((o) => o.value));
+      assert(JSON.stringify(options) === JSON.stringify(['', 'bouc_wen', 'dahl', 'lugre']), 'templates offered: ' + options);
+      await page.selectOption('[data-testid="custom-effect-template"]', 'bouc_wen');
+      const text = await page.inputValue('[data-testid="custom-effect-input"]');
+      assert(/^bw=k\*z; z'=v-beta\*abs\(v\)\*z-gamma\*v\*abs\(z\)/.test(text), 'the Bouc–Wen law fills the field: ' + text);
+      assert(await page.evaluate(() => document.activeElement?.id === 'custom-effect-input'), 'the field has the focus, to edit the start values');
+      assert((await page.inputValue('[data-testid="custom-effect-template"]')) === '', 'the list goes back to its prompt');
+      // The CLI reads the same text: a stateful custom effect it accepts.
+      const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'inerter-bw-'));
+      execFileSync(cli, ['campaign', 'mystery-b', '--out', dir]);
+      const files = fs.readdirSync(dir).filter((f) => f.endsWith('.csv')).map((f) => path.join(dir, f)).slice(0, 2);
+      const fit = cliJson('fit', ...files, '--effects', 'paper,bw', '--custom', text);
+      assert(Number.isFinite(fit.params['bw.k']) && Number.isFinite(fit.params['bw.beta']), 'the CLI fits it: ' + JSON.stringify(fit.params));
+      fs.rmSync(dir, { recursive: true, force: true });
+    },
+  },
+  {
     name: 'measurements: the derivative method is chosen in the page, kept in the link and gives the CLI\'s fit',
     async run({ open, freshContext }) {
       const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'inerter-deriv-'));

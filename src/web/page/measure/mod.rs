@@ -165,6 +165,24 @@ pub fn bind() {
             Err(e) => dom::set_text("custom-effect-error", &format!("Not added: {e}")),
         }
     };
+    // Stateful templates (effects::custom::TEMPLATES): choosing one fills the field to edit.
+    if let Some(sel) = dom::select("custom-effect-template") {
+        for (name, _) in crate::effects::custom::TEMPLATES {
+            let o = dom::element("option", name);
+            let _ = o.set_attribute("value", name);
+            let _ = sel.append_child(&o);
+        }
+    }
+    dom::on("custom-effect-template", "change", |_| {
+        let name = dom::input_value("custom-effect-template");
+        if let Some((_, text)) = crate::effects::custom::TEMPLATES.iter().find(|(n, _)| *n == name) {
+            dom::set_value("custom-effect-input", text);
+            if let Some(i) = dom::input("custom-effect-input") {
+                let _ = i.focus();
+            }
+        }
+        dom::set_value("custom-effect-template", "");
+    });
     dom::on("custom-effect-add", "click", move |_| add());
     dom::on("custom-effect-input", "keydown", move |ev| {
         if ev.dyn_ref::<web_sys::KeyboardEvent>().is_some_and(|k| k.key() == "Enter") {
