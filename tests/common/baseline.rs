@@ -89,3 +89,43 @@ pub fn baseline(c: &Campaign, fc: f64, physical: bool) -> (f64, Vec<f64>) {
 pub fn measurement_rate(m: &Measurement) -> f64 {
     (m.t.len() - 1) as f64 / (m.t[m.t.len() - 1] - m.t[0])
 }
+
+/// The generic term library a sparse-regression user would fit instead (issue 23's second
+/// yardstick): eq. 14's terms (ẍ, ẋ, ẋ|ẋ|, sign ẋ as the lab smooths it), then x, x², x³, ẋ³,
+/// x·ẋ and |ẋ|·x with x centred on each test's mean, and one constant per test; ẋ and ẍ from x
+/// filtered at `fc` as in [`baseline`], plain least squares over all tests jointly on the same
+/// samples. Pooled NRMSE and the number of columns.
+pub fn generic(c: &Campaign, fc: f64) -> (f64, usize) {
+    const TERMS: usize = 10;
+    let nt = c.tests.len();
+    let mut rows: Vec<f64> = Vec::new();
+    let mut f = Vec::new();
+    let prepared = prepare(c);
+    for (k, (m, s)) in c.tests.iter().zip(&prepared).enumerate() {
+        let rate = measurement_rate(m);
+        let xs = filtfilt(&m.x, fc, rate);
+        let h = 1.0 / rate;
+        let skip = (rate / fc) as usize + 1;
+        let range = s.lo.max(skip)..(s.lo + s.full.len()).min(m.t.len() - skip);
+        let mean = range.clone().map(|i| xs[i]).sum::<f64>() / range.len().max(1) as f64;
+        for i in range {
+            if s.whole.w[i] == 0.0 {
+                continue;
+            }
+            let v = (xs[i + 1] - xs[i - 1]) / (2.0 * h);
+            let a = (xs[i + 1] - 2.0 * xs[i] + xs[i - 1]) / (h * h);
+            let x = xs[i] - mean;
+            rows.extend_from_slice(&[a, v, v * v.abs(), smooth_sign(v), x, x * x, x * x * x, v * v * v, x * v, v.abs() * x]);
+            rows.extend((0..nt).map(|j| if j == k { 1.0 } else { 0.0 }));
+            f.push(m.force[i]);
+        }
+    }
+    let cols = TERMS + nt;
+    let a = DMatrix::from_row_slice(f.len(), cols, &rows);
+    // Columns scaled to unit norm (x³ and ẍ differ by ten decades), then least squares.
+    let scale: Vec<f64> = a.column_iter().map(|c| c.norm().max(1e-300)).collect();
+    let an = DMatrix::from_fn(a.nrows(), cols, |r, j| a[(r, j)] / scale[j]);
+    let b = DVector::from_vec(f);
+    let sol = an.clone().svd(true, true).solve(&b, 1e-13).unwrap();
+    (((&an * &sol - &b).norm_squared() / b.norm_squared()).sqrt(), cols)
+}
