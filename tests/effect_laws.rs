@@ -221,8 +221,8 @@ fn every_effect_s_evidence_reads_its_own_parameters() {
         }
     }
     // stribeck, friction_transition, series_stiffness, backlash, turbulent, thermal, dean, delay,
-    // asymmetry, spring, offset_per_test, with and without a trend.
-    assert_eq!(spoke, 22);
+    // asymmetry, spring, offset_per_test, gain_per_test, with and without a trend.
+    assert_eq!(spoke, 24);
 }
 
 #[path = "common/complex.rs"]

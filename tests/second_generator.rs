@@ -65,6 +65,11 @@ const ZEROS: [f64; 7] = [3.0, -25.0, 18.0, 40.0, -8.0, 30.0, -36.0];
 /// The library's names of tests 2…7's zeros.
 const ZERO_NAMES: [&str; 6] = ["f_off_t2", "f_off_t3", "f_off_t4", "f_off_t5", "f_off_t6", "f_off_t7"];
 
+/// The load-cell gain of each test of the `gain_per_test` case.
+const GAINS: [f64; 7] = [1.0, 0.985, 1.012, 0.99, 1.015, 0.988, 1.01];
+/// The library's names of tests 2…7's gains.
+const GAIN_NAMES: [&str; 6] = ["g_t2", "g_t3", "g_t4", "g_t5", "g_t6", "g_t7"];
+
 /// The lab's stateful template for the Bouc–Wen law, as a user would paste it.
 const BOUC_WEN: &str = inerter_lab::effects::custom::TEMPLATES[0].1;
 
@@ -222,11 +227,12 @@ fn cases() -> Vec<Case> {
             truth: vec![("bw.k", 2e5), ("bw.beta", 600.0), ("bw.gamma", 200.0)],
         },
         // The load-cell amplifier re-zeroed and re-ranged between tests: gains within ±1.5 %.
+        // The library's `gain_per_test` writes test K's gain relative to the first's as 1 + g_tK.
         Case {
             name: "gain_per_test",
-            laws: with(23, &|l| l.gain_per_test = Some(vec![1.0, 0.985, 1.012, 0.99, 1.015, 0.988, 1.01])),
-            expect: Expect::NotAdequate,
-            truth: vec![],
+            laws: with(23, &|l| l.gain_per_test = Some(GAINS.to_vec())),
+            expect: Expect::Missing("gain_per_test"),
+            truth: (1..GAINS.len()).map(|k| (GAIN_NAMES[k - 1], GAINS[k] / GAINS[0] - 1.0)).collect(),
         },
     ]
 }

@@ -148,8 +148,9 @@ pub trait Effect: Sync + Send {
     }
     /// Whether its parameters are one set per test after the first (a load-cell zero per file):
     /// the model lays `info().params` out once for each of tests 2…n, named `NAMEK` (`f_off_t2`), and the
-    /// law gets them all with [`Ctx::test`] to pick its own. Only `Additive` effects whose
-    /// parameters are all linear may be per test (a held-out test gets its own fitted on it).
+    /// law gets them all with [`Ctx::test`] (a `Lag` law: its `test` argument) to pick its own.
+    /// Only an `Additive` effect or a `Lag` gain may be per test: the force is linear in a
+    /// held-out test's own values, which are fitted on it alone.
     fn per_test(&self) -> bool {
         false
     }
@@ -257,6 +258,11 @@ pub trait LagLaw: Sync + Send {
     /// along a valley (e.g. `delay`: the same total lag as a pure delay or as a low-pass).
     fn joint_trials(&self, _p: &[f64]) -> Vec<Vec<f64>> {
         Vec::new()
+    }
+    /// Gain of the force channel in test number `test` (after delay and low-pass, before the
+    /// additive terms); 1 by default (`gain_per_test`: one per test).
+    fn gain(&self, _p: &[f64], _test: usize) -> f64 {
+        1.0
     }
 }
 

@@ -13,7 +13,8 @@
 //! - `Link`: the connection between actuator and device (`series_stiffness`, `backlash`); the
 //!   device terminal y then obeys the device law and the model is simulated along the measured
 //!   displacement x (at most one link per model: a new one replaces the old).
-//! - `Lag`: the force channel is late (`delay`), F_meas(t) = F(t − τ).
+//! - `Lag`: the force channel is late (`delay`), F_meas(t) = F(t − τ), or scaled per test
+//!   (`gain_per_test`).
 //! - `Additive`: what the load cell adds whatever the motion (`offset`, `offset_per_test`).
 //!
 //! A [`Model`] is a list of effects plus the channel geometry some laws need (Re, De, heat
@@ -32,6 +33,7 @@ pub mod effect;
 pub mod evidence;
 pub mod expression;
 pub mod friction_transition;
+pub mod gain_per_test;
 pub mod inertance;
 pub mod kinematics;
 pub mod lag;
@@ -65,6 +67,7 @@ pub static REGISTRY: &[&dyn Effect] = &[
     &coulomb::Coulomb,
     &offset::Offset,
     &offset_per_test::OffsetPerTest,
+    &gain_per_test::GainPerTest,
     &stribeck::Stribeck,
     &friction_transition::FrictionTransition,
     &series_stiffness::SeriesStiffness,

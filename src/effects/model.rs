@@ -468,8 +468,20 @@ impl Model {
             .sum()
     }
 
+    /// Gain of the force channel in test number `test` (the `Lag` laws' product, 1 without).
+    pub fn gain(&self, params: &[f64], test: usize) -> f64 {
+        self.slots
+            .iter()
+            .filter_map(|sl| match sl.law {
+                Law::Lag(l) => Some(l.gain(sl.params(params), test)),
+                Law::Device(_) | Law::Link(_) | Law::Additive(_) => None,
+            })
+            .product()
+    }
+
     /// What the force channel does to a force history: the low-pass, then the delay (the
-    /// `Lag` effects; a linear operation, so it applies to basis columns as well).
+    /// `Lag` effects; a linear operation, so it applies to basis columns as well); the gain
+    /// ([`Model::gain`]) is applied by the callers that know the test.
     pub fn apply_lag(&self, params: &[f64], t: &[f64], f: &mut [f64]) {
         self.apply_lag_resolved(params, t, &[], f, &mut |_, _| 0.0);
     }
@@ -540,6 +552,10 @@ impl Model {
                 simulate_connection(self, params, &states, conn, cp, test, t, x, v, a, out);
                 self.apply_lag(params, t, out);
             }
+        }
+        let gain = self.gain(params, test.index());
+        if gain != 1.0 {
+            out.iter_mut().for_each(|f| *f *= gain);
         }
         let off = self.measurement_offset(params, test.index());
         if off != 0.0 {

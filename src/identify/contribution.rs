@@ -86,6 +86,8 @@ pub fn contributions(model: &Model, params: &[f64], test: &Prepared) -> Contribu
                         let k = crate::effects::kinematics_between(&g.t, &g.x, &g.v, &g.a, i, s, t0, test.freq);
                         model.effect_force(j, params, &k, &states, i, test.index)
                     });
+                    let gain = model.gain(params, test.index);
+                    f.iter_mut().for_each(|v| *v *= gain);
                 }
                 Contribution { effect: id.to_string(), share: Share::Alone, force: interior(f) }
             }

@@ -269,6 +269,13 @@ impl<'a> Projector<'a> {
         if model.delay(&q) != 0.0 || model.lowpass(&q) > 0.0 {
             self.lag_block(ti, &q, &states, &mut dr, &mut c, &delayed_col);
         }
+        let gain = model.gain(&q, s.index);
+        if gain != 1.0 {
+            dr.iter_mut().for_each(|f| *f *= gain);
+            for (col, _) in c.iter_mut().zip(&delayed_col).filter(|(_, d)| **d) {
+                col.iter_mut().for_each(|f| *f *= gain);
+            }
+        }
         r.iter_mut().zip(&dr).for_each(|(a, b)| *a += b);
         (r, c)
     }

@@ -120,7 +120,7 @@ fn held_out_force(model: &Model, mut params: Vec<f64>, t: &Prepared) -> Vec<f64>
     }
     let f0 = force(&params);
     let g = &t.full;
-    let cols: Vec<Vec<f64>> = own
+    let mut cols: Vec<Vec<f64>> = own
         .iter()
         .map(|&j| {
             let mut q = params.clone();
@@ -128,11 +128,16 @@ fn held_out_force(model: &Model, mut params: Vec<f64>, t: &Prepared) -> Vec<f64>
             force(&q).iter().zip(&f0).map(|(a, b)| a - b).collect()
         })
         .collect();
+    // The first test's gain is the one the others' are read against: with per-test gains, a
+    // scale of its force is its own too (its zero is 0 in f0).
+    if t.index == 0 && model.effects().iter().any(|e| e.per_test() && e.law().kind() == crate::effects::LawKind::Lag) {
+        cols.push(f0.clone());
+    }
     let n = g.len();
-    let a = DMatrix::from_fn(n, own.len(), |i, c| g.w[i] * cols[c][i]);
+    let a = DMatrix::from_fn(n, cols.len(), |i, c| g.w[i] * cols[c][i]);
     let y = DVector::from_iterator(n, (0..n).map(|i| g.w[i] * (g.f[i] - f0[i])));
     let Ok(c) = a.clone().svd(true, true).solve(&y, 1e-12) else { return f0 };
-    (0..n).map(|i| f0[i] + (0..own.len()).map(|q| c[q] * cols[q][i]).sum::<f64>()).collect()
+    (0..n).map(|i| f0[i] + (0..cols.len()).map(|q| c[q] * cols[q][i]).sum::<f64>()).collect()
 }
 
 /// Contiguous blocks of a single record held out in turn ([`add_heldout_blocks`]).
