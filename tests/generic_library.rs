@@ -1,11 +1,14 @@
 //! The lab against a generic term library (issue 23, "Done when"): on the real friction
 //! damper and on every synthetic case issue 23 added, the lab's best model, reached as a user
-//! reaches it (diagnose, add the first suggestion, diagnose again; when unexplained, the terms it
-//! proposes, or, when the signature names a law with state, that template), is at or below plain least squares on a generic library
+//! reaches it (diagnose, then fit with the first suggestion; when unexplained, with the terms it
+//! proposes, or, when the signature names a law with state, with that template), is at or below plain least squares on a generic library
 //! computed here (tests/common/baseline.rs `generic`: eq. 14's terms, x, x², x³, ẋ³, x·ẋ, |ẋ|·x
 //! with x centred, a constant per test, on Butterworth derivatives at the best of five
 //! cutoffs). Where the lab is at its noise floor, more columns can only fit noise: there the
-//! lab passes at ≤ 1.02× its floor. There is no hidden truth in the real data; the synthetic
+//! lab passes at ≤ 1.02× its floor. On the same data the paper fit is at or below the classic
+//! baseline (eq. 14's terms by Butterworth + least squares with the lab's bounds, best cutoff),
+//! and every step the lab puts forward as earning (a suggestion, a proposal) lowers the error
+//! in sample and held out. There is no hidden truth in the real data; the synthetic
 //! campaigns are made by the second generator (tests/common/rig.rs; SYNTHETIC).
 use inerter_lab::identify::{parse_measurement, Campaign};
 use serde_json::Value;
@@ -19,8 +22,10 @@ mod baseline;
 
 /// The lab at or below this factor of its own noise floor passes whatever the library gives.
 const AT_FLOOR: f64 = 1.02;
-/// Most diagnosis steps the loop takes.
-const STEPS: usize = 3;
+/// Models the loop looks at: the paper model diagnosed, then the model with what the diagnosis
+/// put forward, fitted (the diagnosis of a model with a link on the measured damper takes
+/// minutes, and the loop stops there).
+const STEPS: usize = 2;
 
 fn lab(args: &[String]) -> Value {
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_inerter-lab")).args(args).output().expect("runs");
@@ -32,14 +37,29 @@ fn num(v: &Value, k: &str) -> f64 {
     v[k].as_f64().unwrap_or_else(|| panic!("no number {k} in {v}"))
 }
 
-/// The lab's best model on `files` as a user reaches it: (NRMSE, floor, the steps in words).
-fn lab_best(files: &[String]) -> (f64, f64, String) {
+/// One step of the loop: the model, its NRMSE and held-out NRMSE, and whether the lab put it
+/// forward as earning (a suggestion, or a proposal, shown only when it lowers the held-out
+/// error) rather than as a hint (a template the signature names).
+struct Step {
+    model: String,
+    nrmse: f64,
+    heldout: f64,
+    earned: bool,
+}
+
+/// The lab's best model on `files` as a user reaches it: (NRMSE, floor, the paper model's
+/// NRMSE, the steps in words), failing in `fails` where a step the lab put forward as earning
+/// did not lower both the in-sample and the held-out error.
+fn lab_best(name: &str, files: &[String], fails: &mut Vec<String>) -> (f64, f64, f64, String) {
     let mut effects = vec!["paper".to_string()];
     let mut custom: Vec<String> = Vec::new();
     let mut path = Vec::new();
+    let mut steps: Vec<Step> = Vec::new();
+    let mut earned = false;
     let (mut best, mut floor) = (f64::INFINITY, f64::NAN);
-    for _ in 0..STEPS {
-        let mut args: Vec<String> = vec!["diagnose".into()];
+    for step in 0..STEPS {
+        let last = step + 1 == STEPS;
+        let mut args: Vec<String> = vec![if last { "fit" } else { "diagnose" }.into()];
         args.extend(files.iter().cloned());
         args.extend(["--effects".to_string(), effects.join(",")]);
         for c in &custom {
@@ -47,29 +67,48 @@ fn lab_best(files: &[String]) -> (f64, f64, String) {
         }
         args.push("--json".into());
         let d = lab(&args);
-        let (n, status) = (num(&d, "nrmse"), d["status"].as_str().unwrap_or("").to_string());
+        let (n, status) = (num(&d, "nrmse"), d["status"].as_str().unwrap_or("fitted").to_string());
         best = best.min(n);
         floor = num(&d, "noise_floor");
         path.push(format!("{} {n:.5} {status}", effects.join(",")));
+        steps.push(Step { model: effects.join(","), nrmse: n, heldout: num(&d, "heldout_nrmse"), earned });
         let proposal = d["signature"]["proposal"]["definition"].as_str().map(str::to_string);
+        if last {
+            break;
+        }
         match status.as_str() {
-            "missing_effect" => effects.push(d["suggestions"][0]["effect"].as_str().unwrap().to_string()),
+            "missing_effect" => {
+                effects.push(d["suggestions"][0]["effect"].as_str().unwrap().to_string());
+                earned = true;
+            }
             // The terms the lab proposes (shown only when they lower the held-out error), added
             // as the custom effect it writes for them.
             "unexplained" if proposal.is_some() && custom.is_empty() => {
                 let definition = proposal.unwrap();
                 effects.push(definition.split('=').next().unwrap().to_string());
                 custom.push(definition);
+                earned = true;
             }
             "unexplained" if custom.is_empty() && d["signature"]["term_kind"].as_str().is_some_and(|k| k.contains("templates:")) => {
                 let template = inerter_lab::effects::custom::TEMPLATES[0].1;
                 effects.push(template.split('=').next().unwrap().to_string());
                 custom.push(template.to_string());
+                earned = false;
             }
             _ => break,
         }
     }
-    (best, floor, path.join(" → "))
+    // Every step the lab put forward lowers the error in sample and held out (issue 23).
+    for w in steps.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        if b.earned && !(b.nrmse < a.nrmse && b.heldout < a.heldout) {
+            fails.push(format!(
+                "{name}: the step {} → {} took NRMSE {:.5} → {:.5}, held out {:.5} → {:.5}",
+                a.model, b.model, a.nrmse, b.nrmse, a.heldout, b.heldout
+            ));
+        }
+    }
+    (best, floor, steps[0].nrmse, path.join(" → "))
 }
 
 fn campaign(files: &[String]) -> Campaign {
@@ -90,13 +129,28 @@ fn generic_best(c: &Campaign) -> (f64, usize, f64) {
     best
 }
 
+/// The classic baseline's best (eq. 14's terms with the lab's bounds) over the same cutoffs.
+fn baseline_best(c: &Campaign) -> f64 {
+    let rate = c.tests.iter().map(baseline::measurement_rate).fold(f64::INFINITY, f64::min);
+    [5.0, 10.0, 20.0, 50.0, 100.0].into_iter().filter(|fc| *fc < 0.4 * rate).map(|fc| baseline::baseline(c, fc, true).0).fold(f64::INFINITY, f64::min)
+}
+
 fn compare(name: &str, files: &[String], rows: &mut Vec<String>, fails: &mut Vec<String>) {
-    let (lab_n, floor, path) = lab_best(files);
-    let (gen_n, cols, fc) = generic_best(&campaign(files));
+    let (lab_n, floor, paper, path) = lab_best(name, files, fails);
+    let c = campaign(files);
+    let (gen_n, cols, fc) = generic_best(&c);
+    let classic = baseline_best(&c);
     let ok = lab_n <= gen_n || lab_n <= AT_FLOOR * floor;
-    rows.push(format!("| {name} | {path} | {lab_n:.5} | {floor:.5} | {gen_n:.5} ({cols} columns, {fc} Hz) | {} |", if ok { "yes" } else { "NO" }));
+    let paper_ok = paper <= classic * (1.0 + 1e-9);
+    rows.push(format!(
+        "| {name} | {path} | {paper:.5} / {classic:.5} | {lab_n:.5} | {floor:.5} | {gen_n:.5} ({cols} columns, {fc} Hz) | {} |",
+        if ok && paper_ok { "yes" } else { "NO" }
+    ));
     if !ok {
         fails.push(format!("{name}: the lab's best {lab_n:.5} is above the generic library's {gen_n:.5} and above {AT_FLOOR}× its floor {floor:.5}"));
+    }
+    if !paper_ok {
+        fails.push(format!("{name}: the paper fit {paper:.5} is above the classic baseline's best {classic:.5}"));
     }
 }
 
@@ -130,14 +184,15 @@ fn the_lab_s_best_model_is_at_or_below_a_generic_library() {
         ("gas_spring", with(20, &|l| l.gas = Some((3e4, 5e7)))),
         ("asymmetric_valving", with(24, &|l| l.asymmetric = Some((600.0, 80.0)))),
         ("zero_per_test", with(25, &|l| l.offset_per_test = Some(vec![3.0, -25.0, 18.0, 40.0, -8.0, 30.0, -36.0]))),
+        ("gain_per_test", with(23, &|l| l.gain_per_test = Some(vec![1.0, 0.985, 1.012, 0.99, 1.015, 0.988, 1.01]))),
         ("bouc_wen_mount", with(26, &|l| l.bouc_wen = Some(rig::BoucWen { k: 2e5, beta: 600.0, gamma: 200.0, n: 1.0 }))),
     ];
     for (name, laws) in sines {
         let camp = rig::write_campaign(&format!("generic-{name}"), &laws, &rig::short_protocol());
         compare(name, &camp.files, &mut rows, &mut fails);
     }
-    println!("| data | the lab's loop (model NRMSE status → …) | lab's best | its floor | generic library | passes |");
-    println!("|---|---|---|---|---|---|");
+    println!("| data | the lab's loop (model NRMSE status → …) | paper fit / classic baseline | lab's best | its floor | generic library | passes |");
+    println!("|---|---|---|---|---|---|---|");
     for r in &rows {
         println!("{r}");
     }

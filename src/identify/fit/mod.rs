@@ -22,7 +22,7 @@ pub use prepare::{
     model_force, prepare, prepare_one, prepare_one_with, prepare_with, Prepared, Series, REVERSAL_BAND, RUN_IN, RUN_IN_HARMONICS,
 };
 pub use report::{
-    add_heldout, add_heldout_with, effective_samples, force_amplitude, report, report_forces, report_forces_laps, Folds,
+    add_heldout, add_heldout_with, effective_samples, force_amplitude, per_test_values, report, report_forces, report_forces_laps, Folds,
     HELDOUT_ITERATIONS, HELDOUT_SECANT_ITERATIONS, HELDOUT_SECANT_TOLERANCE,
 };
 

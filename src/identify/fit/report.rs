@@ -140,6 +140,44 @@ fn held_out_force(model: &Model, mut params: Vec<f64>, t: &Prepared) -> Vec<f64>
     (0..n).map(|i| f0[i] + (0..cols.len()).map(|q| c[q] * cols[q][i]).sum::<f64>()).collect()
 }
 
+/// `params` with each test's own values of the per-test effects ([`Model::per_test_params`],
+/// those of tests 2…n) solved on that test alone, everything else held (each test's force is
+/// linear in its own values: each one's column is the force at 1 minus the force at 0, on the
+/// fit grid), within their bounds. The screen of a per-test candidate: the device as the
+/// current model fitted it, only the nuisance per test fitted.
+pub fn per_test_values(model: &Model, mut params: Vec<f64>, tests: &[Prepared]) -> Vec<f64> {
+    let specs = model.param_specs();
+    for t in tests.iter().filter(|t| t.index > 0) {
+        let own = model.per_test_params(t.index);
+        if own.is_empty() {
+            continue;
+        }
+        let force = |p: &[f64]| model_force(model, p, std::slice::from_ref(t), false).swap_remove(0);
+        for &j in &own {
+            params[j] = 0.0;
+        }
+        let f0 = force(&params);
+        let g = &t.fit;
+        let n = g.len().min(f0.len());
+        let cols: Vec<Vec<f64>> = own
+            .iter()
+            .map(|&j| {
+                let mut q = params.clone();
+                q[j] = 1.0;
+                force(&q).iter().zip(&f0).map(|(a, b)| a - b).collect()
+            })
+            .collect();
+        let a = DMatrix::from_fn(n, cols.len(), |i, c| g.w[i] * cols[c][i]);
+        let y = DVector::from_iterator(n, (0..n).map(|i| g.w[i] * (g.f[i] - f0[i])));
+        if let Ok(c) = a.svd(true, true).solve(&y, 1e-12) {
+            for (q, &j) in own.iter().enumerate() {
+                params[j] = c[q].clamp(specs[j].1.lower, specs[j].1.upper);
+            }
+        }
+    }
+    params
+}
+
 /// Contiguous blocks of a single record held out in turn ([`add_heldout_blocks`]).
 pub const HELDOUT_BLOCKS: usize = 4;
 /// Samples either side of a held-out block left out of its refit too, as a share of the
