@@ -132,7 +132,11 @@ fn generic_best(c: &Campaign) -> (f64, usize, f64) {
 /// The classic baseline's best (eq. 14's terms with the lab's bounds) over the same cutoffs.
 fn baseline_best(c: &Campaign) -> f64 {
     let rate = c.tests.iter().map(baseline::measurement_rate).fold(f64::INFINITY, f64::min);
-    [5.0, 10.0, 20.0, 50.0, 100.0].into_iter().filter(|fc| *fc < 0.4 * rate).map(|fc| baseline::baseline(c, fc, true).0).fold(f64::INFINITY, f64::min)
+    [5.0, 10.0, 20.0, 50.0, 100.0]
+        .into_iter()
+        .filter(|fc| *fc < 0.4 * rate)
+        .map(|fc| baseline::baseline(c, fc, true).0)
+        .fold(f64::INFINITY, f64::min)
 }
 
 fn compare(name: &str, files: &[String], rows: &mut Vec<String>, fails: &mut Vec<String>) {
@@ -147,7 +151,9 @@ fn compare(name: &str, files: &[String], rows: &mut Vec<String>, fails: &mut Vec
         if ok && paper_ok { "yes" } else { "NO" }
     ));
     if !ok {
-        fails.push(format!("{name}: the lab's best {lab_n:.5} is above the generic library's {gen_n:.5} and above {AT_FLOOR}× its floor {floor:.5}"));
+        fails.push(format!(
+            "{name}: the lab's best {lab_n:.5} is above the generic library's {gen_n:.5} and above {AT_FLOOR}× its floor {floor:.5}"
+        ));
     }
     if !paper_ok {
         fails.push(format!("{name}: the paper fit {paper:.5} is above the classic baseline's best {classic:.5}"));

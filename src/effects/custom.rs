@@ -468,14 +468,14 @@ impl CustomEffect {
             .map(|j| {
                 !self.in_rate[j]
                     && probes.iter().enumerate().all(|(i, k)| {
-                    let at = |s: f64| {
-                        let mut q = base.clone();
-                        q[j] = s;
-                        self.force_at(&q, k, probe_state(i))
-                    };
-                    let (f0, f1, f2, f3) = (at(0.0), at(1.3), at(2.6), at(-0.7));
-                    f0.is_finite() && f1.is_finite() && close(f2 - f1, f1 - f0) && close(f3 - f0, -0.7 / 1.3 * (f1 - f0))
-                })
+                        let at = |s: f64| {
+                            let mut q = base.clone();
+                            q[j] = s;
+                            self.force_at(&q, k, probe_state(i))
+                        };
+                        let (f0, f1, f2, f3) = (at(0.0), at(1.3), at(2.6), at(-0.7));
+                        f0.is_finite() && f1.is_finite() && close(f2 - f1, f1 - f0) && close(f3 - f0, -0.7 / 1.3 * (f1 - f0))
+                    })
             })
             .collect();
         // Jointly: the linear set at zero gives zero force, and the force is additive over it.

@@ -105,46 +105,57 @@ pub fn add_heldout_with(model: &Model, tests: &[Prepared], sol: &Solution, rep: 
     rep.heldout_nrmse = (held.iter().map(|h| h.0).sum::<f64>() / held.iter().map(|h| h.1).sum::<f64>().max(1e-300)).sqrt();
 }
 
-/// The model force over all samples of held-out test `t` at `params` fitted without it: the
-/// parameters that are the test's own (a per-test load-cell zero, [`Model::per_test_params`])
-/// are fitted on it alone, the rest held, as a tare before the test would give them. They are
-/// linear and additive, so each one's column is the force at 1 minus the force at 0.
-fn held_out_force(model: &Model, mut params: Vec<f64>, t: &Prepared) -> Vec<f64> {
-    let own = model.per_test_params(t.index);
-    let force = |p: &[f64]| model_force(model, p, std::slice::from_ref(t), true).swap_remove(0);
-    if own.is_empty() {
-        return force(&params);
-    }
-    for &j in &own {
+/// Test `t`'s own values (`own`, flat indexes) set to 0 in `params`; the force there (all samples
+/// with `full`, else the fit grid), and each own value's column: the force at 1 minus the force
+/// at 0 (the force is linear in them: a per-test zero, a per-test gain).
+fn own_columns(model: &Model, params: &mut [f64], t: &Prepared, own: &[usize], full: bool) -> (Vec<f64>, Vec<Vec<f64>>) {
+    let force = |p: &[f64]| model_force(model, p, std::slice::from_ref(t), full).swap_remove(0);
+    for &j in own {
         params[j] = 0.0;
     }
-    let f0 = force(&params);
-    let g = &t.full;
-    let mut cols: Vec<Vec<f64>> = own
+    let f0 = force(params);
+    let cols = own
         .iter()
         .map(|&j| {
-            let mut q = params.clone();
+            let mut q = params.to_vec();
             q[j] = 1.0;
             force(&q).iter().zip(&f0).map(|(a, b)| a - b).collect()
         })
         .collect();
+    (f0, cols)
+}
+
+/// Weighted least squares of `f − f0` on `cols` over the samples of `g`.
+fn solve_columns(g: &super::prepare::Series, f0: &[f64], cols: &[Vec<f64>]) -> Option<DVector<f64>> {
+    let n = g.len().min(f0.len());
+    let a = DMatrix::from_fn(n, cols.len(), |i, c| g.w[i] * cols[c][i]);
+    let y = DVector::from_iterator(n, (0..n).map(|i| g.w[i] * (g.f[i] - f0[i])));
+    a.svd(true, true).solve(&y, 1e-12).ok()
+}
+
+/// The model force over all samples of held-out test `t` at `params` fitted without it: the
+/// parameters that are the test's own (a per-test load-cell zero or gain,
+/// [`Model::per_test_params`]) are fitted on it alone, the rest held, as a tare before the test
+/// would give them.
+fn held_out_force(model: &Model, mut params: Vec<f64>, t: &Prepared) -> Vec<f64> {
+    let own = model.per_test_params(t.index);
+    if own.is_empty() {
+        return model_force(model, &params, std::slice::from_ref(t), true).swap_remove(0);
+    }
+    let (f0, mut cols) = own_columns(model, &mut params, t, &own, true);
     // The first test's gain is the one the others' are read against: with per-test gains, a
     // scale of its force is its own too (its zero is 0 in f0).
     if t.index == 0 && model.effects().iter().any(|e| e.per_test() && e.law().kind() == crate::effects::LawKind::Lag) {
         cols.push(f0.clone());
     }
-    let n = g.len();
-    let a = DMatrix::from_fn(n, cols.len(), |i, c| g.w[i] * cols[c][i]);
-    let y = DVector::from_iterator(n, (0..n).map(|i| g.w[i] * (g.f[i] - f0[i])));
-    let Ok(c) = a.clone().svd(true, true).solve(&y, 1e-12) else { return f0 };
-    (0..n).map(|i| f0[i] + (0..cols.len()).map(|q| c[q] * cols[q][i]).sum::<f64>()).collect()
+    let Some(c) = solve_columns(&t.full, &f0, &cols) else { return f0 };
+    (0..f0.len()).map(|i| f0[i] + (0..cols.len()).map(|q| c[q] * cols[q][i]).sum::<f64>()).collect()
 }
 
 /// `params` with each test's own values of the per-test effects ([`Model::per_test_params`],
-/// those of tests 2…n) solved on that test alone, everything else held (each test's force is
-/// linear in its own values: each one's column is the force at 1 minus the force at 0, on the
-/// fit grid), within their bounds. The screen of a per-test candidate: the device as the
-/// current model fitted it, only the nuisance per test fitted.
+/// those of tests 2…n) solved on that test alone on the fit grid, everything else held, within
+/// their bounds. The screen of a per-test candidate: the device as the current model fitted
+/// it, only the nuisance per test fitted.
 pub fn per_test_values(model: &Model, mut params: Vec<f64>, tests: &[Prepared]) -> Vec<f64> {
     let specs = model.param_specs();
     for t in tests.iter().filter(|t| t.index > 0) {
@@ -152,24 +163,8 @@ pub fn per_test_values(model: &Model, mut params: Vec<f64>, tests: &[Prepared]) 
         if own.is_empty() {
             continue;
         }
-        let force = |p: &[f64]| model_force(model, p, std::slice::from_ref(t), false).swap_remove(0);
-        for &j in &own {
-            params[j] = 0.0;
-        }
-        let f0 = force(&params);
-        let g = &t.fit;
-        let n = g.len().min(f0.len());
-        let cols: Vec<Vec<f64>> = own
-            .iter()
-            .map(|&j| {
-                let mut q = params.clone();
-                q[j] = 1.0;
-                force(&q).iter().zip(&f0).map(|(a, b)| a - b).collect()
-            })
-            .collect();
-        let a = DMatrix::from_fn(n, cols.len(), |i, c| g.w[i] * cols[c][i]);
-        let y = DVector::from_iterator(n, (0..n).map(|i| g.w[i] * (g.f[i] - f0[i])));
-        if let Ok(c) = a.svd(true, true).solve(&y, 1e-12) {
+        let (f0, cols) = own_columns(model, &mut params, t, &own, false);
+        if let Some(c) = solve_columns(&t.fit, &f0, &cols) {
             for (q, &j) in own.iter().enumerate() {
                 params[j] = c[q].clamp(specs[j].1.lower, specs[j].1.upper);
             }
