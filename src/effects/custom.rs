@@ -11,9 +11,10 @@
 //! **With internal state** (effects with memory: hysteresis, pre-sliding friction):
 //! `NAME=FORCE; z'=RATE[, p~start]…`. FORCE may read the state `z` besides the inputs; RATE is
 //! dz/dt and reads only `z`, `v` and parameters (the laws of Bouc–Wen, Dahl and LuGre need no
-//! more). z starts at 0 in every test and is integrated along the measured ẋ by RK4
-//! ([`STATE_SUBSTEPS`] steps per sample interval, ẋ linear between samples). Parameters of RATE
-//! are never solved linearly (they move z). [`TEMPLATES`] holds the three classic laws.
+//! more). z starts at 0, is run in over one period (a rig records a running test) and is
+//! integrated along the measured ẋ by RK4 ([`STATE_SUBSTEPS`] steps per sample interval, ẋ
+//! linear between samples). Parameters of RATE are never solved linearly (they move z).
+//! [`TEMPLATES`] holds the three classic laws.
 //!
 //! A custom effect is an [`Effect`] like the library's: it is interned (one leaked copy per
 //! distinct text), so a [`Model`](super::Model) can hold it as `&'static dyn Effect`.

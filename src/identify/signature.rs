@@ -1,6 +1,7 @@
-//! What the residual follows: which of x, ẋ, ẍ, the travel since the last reversal, t, the test, a fixed frequency, the force
-//! itself, odd or even, in words with the kind of term that would fit it. The sparse
-//! regression over probe terms ([`super::sparse`]) proposes that term as a custom effect.
+//! What the residual follows: which of x, ẋ, ẍ, the travel since the last reversal, t, the
+//! test, a fixed frequency, the force itself, odd or even, in words with the kind of term that
+//! would fit it. The sparse regression over probe terms ([`super::sparse`]) proposes that term
+//! as a custom effect.
 use super::checks::{binned, parity, per_test_share, pooled};
 use super::fit::Prepared;
 use super::noise::{used, NoiseFloor};
