@@ -49,7 +49,7 @@ impl Effect for GainPerTest {
         true
     }
     fn evidence(&self, p: &[f64], _ev: &super::EvidenceCtx) -> Option<String> {
-        let spread = p.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let spread = super::per_test::largest(p);
         Some(format!(
             "The residual follows the force itself by a factor that differs between tests, consistent with a force channel \
              re-ranged between tests: the fit finds {} gains differing from the first test's by up to {:.2} %.",

@@ -41,6 +41,7 @@ pub mod link;
 pub mod model;
 pub mod offset;
 pub mod offset_per_test;
+pub mod per_test;
 pub mod plan;
 pub mod quadratic;
 pub mod quadratic_as_printed;

@@ -297,7 +297,7 @@ impl Model {
             let (id, params) = (e.info().id, e.info().params);
             if e.per_test() {
                 for k in 2..=self.tests {
-                    out.extend(params.iter().map(|p| (id, ParamSpec { name: per_test_name(p.name, k), ..*p })));
+                    out.extend(params.iter().map(|p| (id, ParamSpec { name: super::per_test::name(p.name, k), ..*p })));
                 }
             } else {
                 out.extend(params.iter().map(|p| (id, *p)));
@@ -579,20 +579,6 @@ impl Model {
         self.force_series(params, test, t, x, v, a, &mut out);
         out.iter().position(|f| !(f.abs() <= MAX_FORCE)).map(|i| (t[i] - t[0], x[i], v[i], a[i]))
     }
-}
-
-/// `NAMEK`, test K's copy of a per-test parameter (`f_off_t` → `f_off_t2`), interned (parameter names are `'static`;
-/// one string per name and test, however often models are built).
-fn per_test_name(base: &'static str, k: usize) -> &'static str {
-    use std::sync::Mutex;
-    static NAMES: Mutex<Vec<(&'static str, usize, &'static str)>> = Mutex::new(Vec::new());
-    let mut names = NAMES.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some(&(_, _, n)) = names.iter().find(|(b, kk, _)| *b == base && *kk == k) {
-        return n;
-    }
-    let n: &'static str = Box::leak(format!("{base}{k}").into_boxed_str());
-    names.push((base, k, n));
-    n
 }
 
 /// Largest force a fit can use, N: beyond it the squares of the residuals overflow f64

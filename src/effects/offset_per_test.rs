@@ -49,7 +49,7 @@ impl Effect for OffsetPerTest {
         true
     }
     fn evidence(&self, p: &[f64], _ev: &super::EvidenceCtx) -> Option<String> {
-        let spread = p.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let spread = super::per_test::largest(p);
         Some(format!(
             "The residual's mean steps from test to test and stays within each, consistent with a load-cell zero re-set \
              between tests: the fit finds {} zeros differing from the first test's by up to {spread:.1} N.",

@@ -19,6 +19,7 @@ use super::evidence::evidence;
 use super::fit::{self, model_force, Prepared};
 use super::noise::{noise_floor, residuals};
 use super::plots::{equivalent, Equivalent};
+use super::screen::{judge, screen_per_test};
 use super::signature::{self, Signature};
 use super::sparse::{self, Proposal};
 use super::{check_prepared, merge_start, solve_from_prior, Campaign, FitReport};
@@ -259,31 +260,10 @@ impl DiagnosisBase {
         let lin = fit::linear_mask(&cm);
         let names = cm.param_names();
         let search: Vec<usize> = (0..names.len()).filter(|&j| !lin[j] && !named.iter().any(|(n, _)| n == names[j])).collect();
-        // A per-test nuisance (a zero or a gain per test) is screened first: the device held as
-        // the current model fitted it, each test's own values solved on it alone (linear, one
-        // evaluation per value). Only a screen that passes the in-sample criteria below is
-        // refitted jointly; the joint refit of a gain through a link model is an LM over one
-        // more nonlinear parameter per test, each step a simulation of every test.
+        // A per-test nuisance is screened before any joint refit ([`screen_per_test`]).
         let per_test = cm.effects().iter().any(|e| e.info().id == id && e.per_test());
-        let sol = if per_test {
-            let held = fit::per_test_values(&cm, start.clone(), tests);
-            let forces = model_force(&cm, &held, tests, true);
-            let (rss, ss_f) = tests.iter().zip(&forces).fold((0.0, 0.0), |(r, f), (t, fm)| {
-                let g = &t.full;
-                let r2: f64 = (0..g.len()).map(|i| (g.w[i] * (g.f[i] - fm[i])).powi(2)).sum();
-                let f2: f64 = (0..g.len()).map(|i| (g.w[i] * g.f[i]).powi(2)).sum();
-                (r + r2, f + f2)
-            });
-            let dk = names.len() as f64 - k0;
-            let (_, _, _, passes) = judge(base, rss, (rss / ss_f.max(1e-300)).sqrt(), dk, base.effective_samples);
-            if passes {
-                fit::solve(&cm, tests, &held, &search, 30)
-            } else {
-                fit::Solution { params: held, rss, iterations: 0, converged: true }
-            }
-        } else {
-            fit::solve(&cm, tests, &start, &search, 30)
-        };
+        let sol =
+            if per_test { screen_per_test(&cm, tests, base, start, &search, k0) } else { fit::solve(&cm, tests, &start, &search, 30) };
         lap("fit");
         let (mut rep, forces) = fit::report_forces_laps(&cm, tests, &sol, lap);
         let eq: Vec<Equivalent> = tests.iter().zip(&forces).map(|(s, f)| equivalent(s, f)).collect();
@@ -322,19 +302,6 @@ impl DiagnosisBase {
             fit: rep,
         }
     }
-}
-
-/// The in-sample criteria of a candidate against the current fit `base` (module doc): its RSS
-/// and NRMSE on all samples, `dk` parameters more, `n_eff` effective samples. Returns
-/// (ΔBIC, variance reduction, share of the excess over the floor explained, all three pass).
-fn judge(base: &FitReport, rss: f64, nrmse: f64, dk: f64, n_eff: f64) -> (f64, f64, f64, bool) {
-    let ratio = (rss / base.rss.max(1e-300)).max(1e-300);
-    let delta_bic = n_eff * ratio.ln() + dk * n_eff.ln();
-    let reduction = 1.0 - ratio;
-    let excess = base.nrmse.powi(2) - base.noise_floor.powi(2);
-    let explained_excess = if excess > 0.0 { (base.nrmse.powi(2) - nrmse.powi(2)) / excess } else { 0.0 };
-    let pass = delta_bic < -BIC_STRONG && reduction >= MATERIAL_FRACTION && explained_excess >= EXPLAINED_EXCESS;
-    (delta_bic, reduction, explained_excess, pass)
 }
 
 fn with_geometry(model: &Model, geometry: Option<&Geometry>) -> Model {

@@ -47,6 +47,7 @@ pub mod noise;
 pub mod output;
 pub mod plots;
 pub mod samples;
+mod screen;
 pub mod session;
 pub mod signature;
 pub mod sparse;
