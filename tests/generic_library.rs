@@ -1,7 +1,8 @@
 //! The lab against a generic term library (issue 23, "Done when"): on the real friction
 //! damper and on every synthetic case issue 23 added, the lab's best model, reached as a user
-//! reaches it (diagnose, then fit with the first suggestion; when unexplained, with the terms it
-//! proposes, or, when the signature names a law with state, with that template), is at or below plain least squares on a generic library
+//! reaches it (diagnose, then fit with the first suggestion, a template with its definition;
+//! when unexplained, with the terms it proposes, or, when the signature names a law with state,
+//! with that template), is at or below plain least squares on a generic library
 //! computed here (tests/common/baseline.rs `generic`: eq. 14's terms, x, x², x³, ẋ³, x·ẋ, |ẋ|·x
 //! with x centred, a constant per test, on Butterworth derivatives at the best of five
 //! cutoffs). Where the lab is at its noise floor, more columns can only fit noise: there the
@@ -77,8 +78,12 @@ fn lab_best(name: &str, files: &[String], fails: &mut Vec<String>) -> (f64, f64,
             break;
         }
         match status.as_str() {
+            // A template the diagnosis tried itself comes with its definition.
             "missing_effect" => {
                 effects.push(d["suggestions"][0]["effect"].as_str().unwrap().to_string());
+                if let Some(def) = d["suggestions"][0]["definition"].as_str() {
+                    custom.push(def.to_string());
+                }
                 earned = true;
             }
             // The terms the lab proposes (shown only when they lower the held-out error), added

@@ -40,13 +40,15 @@ enum Expect {
     Missing(&'static str),
     /// Two library effects at once.
     Two(&'static str, &'static str),
-    /// Structure outside every effect, library or custom: never adequate.
-    NotAdequate,
     /// A force outside the library, then explained by a custom effect NAME=EXPR.
     /// `signature_follows`: the variable ("x", "v", "a" or "travel") the signature must name first
     /// (largest share) and its parity ("odd" or "even"); `signature_line`: the fixed frequency
     /// the signature must name (Hz, within 0.5 Hz).
     Custom { name: &'static str, expr: &'static str, signature_follows: Option<(&'static str, &'static str)>, signature_line: Option<f64> },
+    /// A force outside the library that a template of custom effects holds, tried by the
+    /// diagnosis itself when the signature shows memory: `missing_effect`, the template NAME first
+    /// with its definition EXPR, the signature as for `Custom`; then refitted with that definition.
+    Template { name: &'static str, expr: &'static str, signature_follows: (&'static str, &'static str) },
 }
 
 struct Case {
@@ -223,7 +225,7 @@ fn cases() -> Vec<Case> {
         Case {
             name: "bouc_wen_mount",
             laws: with(26, &|l| l.bouc_wen = Some(rig::BoucWen { k: 2e5, beta: 600.0, gamma: 200.0, n: 1.0 })),
-            expect: Expect::Custom { name: "bw", expr: BOUC_WEN, signature_follows: Some(("travel", "odd")), signature_line: None },
+            expect: Expect::Template { name: "bw", expr: BOUC_WEN, signature_follows: ("travel", "odd") },
             truth: vec![("bw.k", 2e5), ("bw.beta", 600.0), ("bw.gamma", 200.0)],
         },
         // The load-cell amplifier re-zeroed and re-ranged between tests: gains within ±1.5 %.
@@ -544,14 +546,6 @@ fn run_case(case: &Case) -> (Row, Vec<String>, Vec<String>) {
                 }
             }
         }
-        Expect::NotAdequate => {
-            if status_is("adequate") && !status.is_empty() {
-                fail(
-                    &mut fails,
-                    format!("status \"adequate\" for a campaign whose per-test gains no effect explains (nrmse {})", fmt(row.nrmse)),
-                );
-            }
-        }
         Expect::Missing(id) => {
             if !status_is("missing_effect") {
                 fail(&mut fails, format!("status {status:?}, expected \"missing_effect\" ({id})"));
@@ -604,8 +598,23 @@ fn run_case(case: &Case) -> (Row, Vec<String>, Vec<String>) {
                 params_log = params_match(name, &format!("fit --effects {effects}"), &f, &case.truth, &mut |m| fail(&mut fails, m));
             }
         }
-        Expect::Custom { name: cname, expr, signature_follows, signature_line } => {
-            if !status_is("unexplained") {
+        Expect::Custom { .. } | Expect::Template { .. } => {
+            let (cname, expr, signature_follows, signature_line) = match &case.expect {
+                Expect::Custom { name, expr, signature_follows, signature_line } => (*name, *expr, *signature_follows, *signature_line),
+                Expect::Template { name, expr, signature_follows } => (*name, *expr, Some(*signature_follows), None),
+                _ => unreachable!(),
+            };
+            if let Expect::Template { .. } = case.expect {
+                if !status_is("missing_effect") {
+                    fail(&mut fails, format!("status {status:?}, expected \"missing_effect\" (the template {cname}, tried on memory)"));
+                }
+                let first = d["suggestions"].get(0);
+                match first.map(|s| (s["effect"].as_str(), s["definition"].as_str())) {
+                    Some((Some(e), Some(def))) if e == cname && def == expr => {}
+                    got => fail(&mut fails, format!("first suggestion (effect, definition) {got:?}, expected ({cname}, {expr})")),
+                }
+                adequate_after(name, &d, cname, "diagnose", &mut |m| fail(&mut fails, m));
+            } else if !status_is("unexplained") {
                 fail(&mut fails, format!("status {status:?}, expected \"unexplained\" (a force outside the library)"));
             }
             match d.get("signature") {
@@ -614,7 +623,7 @@ fn run_case(case: &Case) -> (Row, Vec<String>, Vec<String>) {
                 Some(sig) => {
                     if let Some((var, parity)) = signature_follows {
                         match signature_first(sig) {
-                            Some((v, p)) if v == *var && p.as_deref() == Some(*parity) => {}
+                            Some((v, p)) if v == var && p.as_deref() == Some(parity) => {}
                             got => fail(
                                 &mut fails,
                                 format!(
@@ -624,7 +633,7 @@ fn run_case(case: &Case) -> (Row, Vec<String>, Vec<String>) {
                             ),
                         }
                     }
-                    if let Some(hz) = signature_line {
+                    if let Some(hz) = &signature_line {
                         let got = sig["fixed_frequency"].as_f64();
                         if got.is_none_or(|f| (f - hz).abs() > 0.5) {
                             fail(&mut fails, format!("signature names the line {got:?} Hz, not {hz} Hz: {sig}"));

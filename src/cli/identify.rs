@@ -144,6 +144,13 @@ pub fn run_diagnose(a: DiagnoseArgs, json: bool) -> Result<Report, CliError> {
     }
     for s in &d.suggestions {
         rows.push((format!("why {}", s.effect), String::new(), s.evidence.clone()));
+        if let Some(def) = &s.definition {
+            rows.push((
+                format!("add {}", s.effect),
+                String::new(),
+                format!("--custom \"{def}\" --effects {},{}", d.fit.effects.join(","), s.effect),
+            ));
+        }
     }
     for p in &d.indistinguishable {
         rows.push(("cannot tell apart".into(), format!("{} / {}", p.a, p.b), p.why.clone()));

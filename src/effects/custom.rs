@@ -44,18 +44,7 @@ pub const STATE_INPUTS: [&str; 2] = ["z", "v"];
 /// RK4 steps per sample interval of the state equation.
 pub const STATE_SUBSTEPS: usize = 2;
 
-/// Stateful laws to start from, `(name, definition)`: each a force of a state z with z' from
-/// z and ẋ, the form written in the references (Bouc 1967, Wen 1976 with n = 1, A = 1; Dahl
-/// 1968; Canudas de Wit et al. 1995, σ2·ẋ left to `viscous`). Start values are for a bench
-/// damper (forces of 10²–10³ N, strokes of mm).
-pub const TEMPLATES: [(&str, &str); 3] = [
-    ("bouc_wen", "bw=k*z; z'=v-beta*abs(v)*z-gamma*v*abs(z), k~1e5, beta~500, gamma~100"),
-    ("dahl", "dahl=fc*z; z'=(v-abs(v)*z)/zc, fc~100, zc~0.001"),
-    (
-        "lugre",
-        "lugre=s0*z+s1*(v-s0*abs(v)*z/(fc+(fs-fc)*exp(-(v/vs)^2))); z'=v-s0*abs(v)*z/(fc+(fs-fc)*exp(-(v/vs)^2)), s0~1e5, s1~100, fc~100, fs~150, vs~0.01",
-    ),
-];
+pub use templates::{TEMPLATES, TEMPLATE_PHYSICS};
 
 /// Where each of the expression's variables (alphabetical) comes from.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -339,16 +328,21 @@ fn parse(text: &str) -> Result<CustomEffect, InputError> {
             ParamSpec { name: leak(format!("{name}.{p}")), unit: "", description: "parameter of a custom effect", lower, upper }
         })
         .collect();
+    let template = TEMPLATES.iter().position(|(_, t)| *t == text.trim()).map(|k| TEMPLATE_PHYSICS[k]);
     let mut e = CustomEffect {
         text: text.to_string(),
         expression: expr_text.trim().to_string(),
         info: EffectInfo {
             id: leak(name.to_string()),
-            title: leak(format!("Custom: {}", expr_text.trim())),
+            title: template.map_or_else(|| leak(format!("Custom: {}", expr_text.trim())), |t| t.0),
             params: Box::leak(specs.into_boxed_slice()),
-            explanation: "An effect written by the user; no physics is claimed for it beyond the expression.",
-            fingerprint: "Whatever the expression makes it.",
-            reference: "User-defined (SPEC, Custom effects).",
+            explanation: template.map_or("An effect written by the user; no physics is claimed for it beyond the expression.", |t| t.1),
+            fingerprint: if template.is_some() {
+                "A loop in the force against x whose width follows the travel since each reversal."
+            } else {
+                "Whatever the expression makes it."
+            },
+            reference: template.map_or("User-defined (SPEC, Custom effects).", |t| t.2),
             replaces: None,
             candidate: true,
         },
@@ -587,5 +581,6 @@ impl DeviceLaw for CustomEffect {
     }
 }
 
+mod templates;
 #[cfg(test)]
 mod tests;

@@ -251,6 +251,15 @@ impl Model {
         Ok(Model::build(&ids, known, self.channel, self.tests))
     }
 
+    /// The model knowing one more custom effect, defined by `text`, not using it (a candidate).
+    pub fn knowing(&self, text: &str) -> Result<Model, InputError> {
+        let e = custom::define(text)?;
+        let mut known = self.known.clone();
+        known.retain(|k| k.info().id != e.info().id);
+        known.push(e);
+        Ok(Model::build(&self.ids(), known, self.channel, self.tests))
+    }
+
     /// The model without effect `id` (an effect always fitted, `offset`, stays).
     pub fn without(&self, id: &str) -> Model {
         let ids: Vec<&str> = self.effects.iter().filter(|e| e.info().id != id || e.always_fitted()).map(|e| e.info().id).collect();

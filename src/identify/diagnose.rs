@@ -19,10 +19,12 @@ use super::evidence::evidence;
 use super::fit::{self, model_force, Prepared};
 use super::noise::{noise_floor, residuals};
 use super::plots::{equivalent, Equivalent};
+use super::ranking::{indistinguishable, rank, same_laws, suggestions};
 use super::screen::{judge, screen_per_test};
 use super::signature::{self, Signature};
 use super::sparse::{self, Proposal};
 use super::{check_prepared, merge_start, solve_from_prior, Campaign, FitReport};
+use crate::effects::custom::TEMPLATES;
 use crate::effects::Model;
 use crate::inerter::Geometry;
 use crate::InputError;
@@ -66,6 +68,10 @@ pub struct Suggestion {
     pub delta_bic: f64,
     /// Other candidates that fit as well (not separable on these data).
     pub equally_good_with: Vec<String>,
+    /// The custom effect's definition, for a template the diagnosis tried on its own
+    /// ([`DiagnosisBase::memory_candidates`]): add it with `--custom` to use it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub definition: Option<String>,
 }
 
 /// Every effect tried.
@@ -87,6 +93,9 @@ pub struct Candidate {
     /// Per test b_eq, c_eq the model with this effect predicts (same order as the tests).
     pub equivalent: Vec<Equivalent>,
     pub fit: FitReport,
+    /// As [`Suggestion::definition`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub definition: Option<String>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -252,7 +261,42 @@ impl DiagnosisBase {
     /// [`DiagnosisBase::evaluate`], calling `lap(stage)` as each stage ends (`fit`, then
     /// [`fit::report_forces_laps`]'s, `loops`, `held-out`, `checks`, `evidence`).
     pub fn evaluate_laps(&self, id: &str, lap: &mut dyn FnMut(&'static str)) -> Candidate {
-        let (model, tests, base) = (&self.model, &self.tests[..], &self.fit);
+        self.evaluate_in(&self.model, id, lap)
+    }
+
+    /// Stage 3's extra candidates: when the residual's signature is led by the travel since the
+    /// last reversal (a force with memory of its path, which no memoryless candidate holds),
+    /// each custom effect with state of [`TEMPLATES`] the model does not know yet, fitted and
+    /// judged like any candidate (its definition kept for the suggestion). None otherwise.
+    pub fn memory_candidates(&self, signature: &Signature, progress: &mut dyn FnMut(f64, &str)) -> Vec<Candidate> {
+        if !signature::shows_memory(signature) {
+            return Vec::new();
+        }
+        let mut out = Vec::new();
+        for (k, (name, text)) in TEMPLATES.iter().enumerate() {
+            progress(
+                0.9 + 0.02 * k as f64,
+                &format!("trying the {name} template: the residual follows the travel since the last reversal"),
+            );
+            let Ok(knowing) = self.model.knowing(text) else { continue };
+            let Some(e) = knowing.customs().last().filter(|e| !self.model.customs().iter().any(|k| k.info().id == e.info().id)) else {
+                continue;
+            };
+            let mut c = self.evaluate_in(&knowing, e.info().id, &mut |_| {});
+            c.evidence = format!(
+                "Tried because the residual follows the travel since the last reversal (a force with memory of its path): the {name} template, {text}. {}",
+                c.evidence
+            );
+            c.definition = Some(text.to_string());
+            out.push(c);
+        }
+        out
+    }
+
+    /// `model` (this base's, or one that knows more custom effects) plus `id`, fitted and
+    /// judged against the base.
+    fn evaluate_in(&self, model: &Model, id: &str, lap: &mut dyn FnMut(&'static str)) -> Candidate {
+        let (tests, base) = (&self.tests[..], &self.fit);
         let named = base.named();
         let k0 = base.params.len() as f64;
         let cm = model.with(id);
@@ -300,6 +344,7 @@ impl DiagnosisBase {
             evidence,
             equivalent: eq,
             fit: rep,
+            definition: None,
         }
     }
 }
@@ -320,6 +365,11 @@ pub fn assemble(
     signature: Option<Signature>,
     progress: &mut dyn FnMut(f64, &str),
 ) -> Diagnosis {
+    if !base.checks.iter().all(|c| c.pass) {
+        if let Some(sig) = &signature {
+            cands.extend(base.memory_candidates(sig, progress));
+        }
+    }
     let DiagnosisBase { model, tests, fit: base, forces: base_f, checks: base_checks, equivalent: base_eq } = base;
     let base_adequate = base_checks.iter().all(|c| c.pass);
     let same_law = same_laws(&model, &cands);
@@ -357,110 +407,6 @@ pub fn assemble(
         verdict,
         equivalent: base_eq,
     }
-}
-
-/// An effect whose fitted law is another's (backlash with no gap is a series spring): the
-/// two cannot be told apart. (candidate, the other, why)
-fn same_laws(model: &Model, cands: &[Candidate]) -> Vec<(String, String, &'static str)> {
-    cands
-        .iter()
-        .filter_map(|c| {
-            let e = model.known_effect(&c.effect)?;
-            let own: Vec<f64> = c.fit.params.iter().filter(|p| p.effect == c.effect).map(|p| p.value).collect();
-            e.same_law_as(&own).map(|(o, why)| (c.effect.clone(), o.to_string(), why))
-        })
-        .collect()
-}
-
-/// Best (lowest ΔBIC) first, each earning candidate with those it cannot be told from: the
-/// same law, or earning within [`EQUAL_NRMSE`] of it.
-fn rank(cands: &mut [Candidate], same_law: &[(String, String, &'static str)]) {
-    for c in cands.iter_mut() {
-        for (a, o, _) in same_law {
-            if *a == c.effect && c.earns {
-                c.equally_good_with.push(o.clone());
-            }
-        }
-    }
-    crate::sorting::sort_by_f64(cands, |c| c.delta_bic);
-    // Equally good: earning candidates within EQUAL_NRMSE of each other.
-    let snapshot: Vec<(String, f64, bool)> = cands.iter().map(|c| (c.effect.clone(), c.nrmse, c.earns)).collect();
-    for c in cands.iter_mut() {
-        if !c.earns {
-            continue;
-        }
-        for (id, n, e) in &snapshot {
-            if *e && *id != c.effect && (n / c.nrmse - 1.0).abs() <= EQUAL_NRMSE && !c.equally_good_with.contains(id) {
-                c.equally_good_with.push(id.clone());
-            }
-        }
-        for (a, o, _) in same_law {
-            if *o == c.effect && snapshot.iter().any(|(id, _, e)| id == a && *e) && !c.equally_good_with.contains(a) {
-                c.equally_good_with.push(a.clone());
-            }
-        }
-    }
-}
-
-/// Pairs the data cannot separate: effects of the model confounded by nature, a candidate's
-/// parameter correlated with another's, and candidates that fit equally well.
-fn indistinguishable(model: &Model, cands: &[Candidate], same_law: &[(String, String, &'static str)]) -> Vec<Indistinguishable> {
-    let mut indist = Vec::new();
-    for e in model.effects() {
-        if let Some((other, why)) = e.confounded_with() {
-            indist.push(Indistinguishable { a: e.info().id.into(), b: other.into(), why: why.into() });
-        }
-    }
-    for c in cands {
-        let new: Vec<String> = c.fit.params.iter().filter(|p| p.effect == c.effect).map(|p| p.name.clone()).collect();
-        for corr in &c.fit.correlations {
-            let (mine, other) = if new.contains(&corr.a) && !new.contains(&corr.b) {
-                (&corr.a, &corr.b)
-            } else if new.contains(&corr.b) && !new.contains(&corr.a) {
-                (&corr.b, &corr.a)
-            } else {
-                continue;
-            };
-            let other_eff = c.fit.params.iter().find(|p| &p.name == other).map(|p| p.effect.clone()).unwrap_or_default();
-            indist.push(Indistinguishable {
-                a: c.effect.clone(),
-                b: other_eff.clone(),
-                why: format!("with {} added, {mine} and {other} ({other_eff}) are correlated at {:+.2} on these tests", c.effect, corr.r),
-            });
-        }
-        for o in &c.equally_good_with {
-            if c.effect < *o {
-                let law = same_law.iter().find(|(a, b, _)| (a == &c.effect && b == o) || (a == o && b == &c.effect));
-                let why = if let Some((_, _, why)) = law {
-                    why.to_string()
-                } else {
-                    format!(
-                        "both bring the NRMSE to within {:.0} % of each other; a test that separates them is needed",
-                        EQUAL_NRMSE * 100.0
-                    )
-                };
-                indist.push(Indistinguishable { a: c.effect.clone(), b: o.clone(), why });
-            }
-        }
-    }
-    indist
-}
-
-/// The earning candidates, best first, when one is the missing effect.
-fn suggestions(cands: &[Candidate], status: Status) -> Vec<Suggestion> {
-    cands
-        .iter()
-        .filter(|c| c.earns && status == Status::MissingEffect)
-        .map(|c| Suggestion {
-            effect: c.effect.clone(),
-            nrmse: c.nrmse,
-            heldout_nrmse: c.heldout_nrmse,
-            adequate_after: c.adequate_after,
-            evidence: c.evidence.clone(),
-            delta_bic: c.delta_bic,
-            equally_good_with: c.equally_good_with.clone(),
-        })
-        .collect()
 }
 
 /// The probe regression's custom effect for the current model's residual, with the NRMSE of

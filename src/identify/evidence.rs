@@ -57,12 +57,14 @@ pub(super) fn evidence(
         e.evidence(&p[o..o + cm.param_count(j)], ev)
     })
     .unwrap_or_else(|| {
-        // Generic: the fitted values against the geometry's, and the effect's fingerprint.
+        // Generic: the fitted values against the geometry's (a custom effect's: its start), and
+        // the effect's fingerprint.
+        let from = if cm.customs().iter().any(|e| e.info().id == id) { "start" } else { "geometry" };
         let parts: Vec<String> = cand
             .params
             .iter()
             .filter(|q| q.effect == id)
-            .map(|q| format!("{} = {:.4} {} (geometry: {:.4})", q.name, q.value, q.unit, q.prior))
+            .map(|q| format!("{} = {:.4} {} ({from}: {:.4})", q.name, q.value, q.unit, q.prior))
             .collect();
         let fingerprint = cm.effects().iter().find(|e| e.info().id == id).map(|e| e.info().fingerprint).unwrap_or("");
         format!("The fit finds {}. {fingerprint}", parts.join(", "))

@@ -47,6 +47,7 @@ pub mod noise;
 pub mod output;
 pub mod plots;
 pub mod samples;
+mod ranking;
 mod screen;
 pub mod session;
 pub mod signature;

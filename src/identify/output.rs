@@ -99,6 +99,10 @@ pub struct SuggestionOutput {
     pub delta_bic: f64,
     pub adequate_after: bool,
     pub equally_good_with: Vec<String>,
+    /// A template's definition (a custom effect to add with `--custom`), for the templates the
+    /// diagnosis tries when the residual shows memory; absent for the library's effects.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub definition: Option<String>,
 }
 
 /// One candidate tried.
@@ -147,6 +151,7 @@ impl From<&Diagnosis> for DiagnoseOutput {
                     delta_bic: s.delta_bic,
                     adequate_after: s.adequate_after,
                     equally_good_with: s.equally_good_with.clone(),
+                    definition: s.definition.clone(),
                 })
                 .collect(),
             candidates: d

@@ -234,8 +234,18 @@ pub fn signature(tests: &[Prepared], res: &[Vec<f64>], floor: &NoiseFloor, model
     }
 }
 
+/// Whether the residual shows memory of its path: the travel since the last reversal leads
+/// what it follows (the share [`describe`] needs to name anything). Then the diagnosis tries
+/// the custom effects with state of [`crate::effects::custom::TEMPLATES`].
+pub fn shows_memory(s: &Signature) -> bool {
+    s.follows.first().is_some_and(|f| f.variable == "travel" && f.share >= LEADS)
+}
+
+/// Least share of the residual variance the leading variable must explain to be named.
+const LEADS: f64 = 0.05;
+
 fn describe(follows: &[Follows], line: Option<f64>, tf: f64, ts: f64) -> (String, String) {
-    let Some(top) = follows.first().filter(|f| f.share >= 0.05) else {
+    let Some(top) = follows.first().filter(|f| f.share >= LEADS) else {
         return (
             "the residual follows none of x, ẋ, ẍ, t, the test or a fixed frequency clearly".into(),
             "a term with memory (history-dependent), or noise that is not stationary".into(),

@@ -420,6 +420,37 @@ export const tests = [
     },
   },
   {
+    // Synthetic (SYNTHETIC): the CLI's bench simulator with the Bouc–Wen template at k = 2e5,
+    // β = 600, γ = 200 beside the paper's device, 5 N noise; four tests.
+    name: 'measurements: a residual with memory gets the templates tried; adding the one suggested adds its custom effect and refits',
+    async run({ open }) {
+      const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'inerter-memory-'));
+      const bw = "bw=k*z; z'=v-beta*abs(v)*z-gamma*v*abs(z), k~1e5, beta~500, gamma~100";
+      const files = [['0.5', '0.02'], ['3', '0.01'], ['8', '0.005'], ['12', '0.005']].map(([f, a], i) => {
+        const out = path.join(dir, `bw-${f}hz.csv`);
+        execFileSync(cli, ['bench', '--freq', f, '--amp', a, '--effects', 'paper,bw', '--custom', bw, '--set', 'bw.k=2e5', '--set', 'bw.beta=600',
+          '--set', 'bw.gamma=200', '--noise', '5', '--seed', String(i + 1), '--out', out]);
+        return out;
+      });
+      const cli_d = cliJson('diagnose', ...files);
+      assert(cli_d.status === 'missing_effect' && cli_d.suggestions[0].effect === 'bw', 'the CLI suggests the template: ' + JSON.stringify(cli_d.suggestions.map((s) => s.effect)));
+      const page = await open('v=1&section=measure');
+      await page.getByTestId('measurements-input').setInputFiles(files);
+      const before = await waitNum(page, 'fit-nrmse', (v) => v > 0, 'a first fit', 60000);
+      await page.getByTestId('diagnose-run').click();
+      await page.waitForSelector('[data-testid="diagnose-suggestion"]', { timeout: 120000 });
+      const first = page.locator('[data-testid="diagnose-suggestion"]').first();
+      assert((await first.getAttribute('data-effect')) === 'bw', 'the page suggests bw first, as the CLI');
+      assert((await first.textContent()).includes('template'), 'said to be a template: ' + (await first.textContent()));
+      await first.getByTestId('diagnose-add').click();
+      const after = await waitNum(page, 'fit-nrmse', (v) => v < 0.2 * before, `NRMSE below a fifth of ${before}`, 120000);
+      assert(close(after, cli_d.suggestions[0].nrmse, 2e-3), `the page's refit ${after} is the CLI's ${cli_d.suggestions[0].nrmse}`);
+      assert((await page.textContent('#custom-effects')).includes('bw='), 'the template joined the custom effects');
+      assert(await page.evaluate(() => document.getElementById('measure-eff-bw')?.checked === true), 'and is in the model');
+      fs.rmSync(dir, { recursive: true, force: true });
+    },
+  },
+  {
     name: 'measurements: the derivative method is chosen in the page, kept in the link and gives the CLI\'s fit',
     async run({ open, freshContext }) {
       const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'inerter-deriv-'));

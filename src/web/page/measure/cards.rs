@@ -76,9 +76,11 @@ fn prepared(file: &str) -> Option<Rc<Prepared>> {
     Some(p)
 }
 
-/// Every effect's share on `test` for the model of `report` (seeing the section's geometry).
-fn shares(report: &FitReport, test: &Prepared) -> Option<Contributions> {
-    let model = Model::parse_with(&report.effects.join(","), &current_customs()).ok()?;
+/// Every effect's share on `test` for the model of `report` (seeing the section's geometry),
+/// knowing the custom effect `extra` too (a template the diagnosis tried on its own).
+fn shares(report: &FitReport, test: &Prepared, extra: Option<&str>) -> Option<Contributions> {
+    let customs: Vec<String> = current_customs().into_iter().chain(extra.map(str::to_string)).collect();
+    let model = Model::parse_with(&report.effects.join(","), &customs).ok()?;
     let model = model.with_geometry(&with_app(|app| app.scenario.geometry)).for_tests(report.tests.len());
     let params = contribution::params_from(&model, report)?;
     Some(contribution::contributions(&model, &params, test))
@@ -183,7 +185,7 @@ pub(super) fn draw_cards() {
     let Some(report) = with_app(|app| app.measure.report.clone()) else { return };
     let Some(file) = shown_file(&report) else { return };
     let Some(test) = prepared(&file) else { return };
-    let now = shares(&report, &test);
+    let now = shares(&report, &test, None);
     let in_model: Vec<String> = report.effects.clone();
     for id in addable() {
         let Some(card) = dom::by_id(&format!("card-{id}")) else { continue };
@@ -196,7 +198,7 @@ pub(super) fn draw_cards() {
         let Some(li) = items.item(i).and_then(|n| n.dyn_into::<web_sys::Element>().ok()) else { continue };
         let Some(effect) = li.get_attribute("data-effect") else { continue };
         let Ok(Some(card)) = li.query_selector("details.card") else { continue };
-        let with_it = candidates.iter().find(|c| c.effect == effect).and_then(|c| shares(&c.fit, &test));
+        let with_it = candidates.iter().find(|c| c.effect == effect).and_then(|c| shares(&c.fit, &test, c.definition.as_deref()));
         draw_card(&card, &format!("card-plot-suggestion-{effect}"), &effect, with_it.as_ref(), now.as_ref());
     }
 }

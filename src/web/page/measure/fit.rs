@@ -140,7 +140,9 @@ pub fn show_diagnosis(diagnosis: Diagnosis, plots: DiagnosticPlots) {
             let li = dom::element("li", "");
             let _ = li.set_attribute("data-testid", "diagnose-suggestion");
             let _ = li.set_attribute("data-effect", &s.effect);
-            let title = crate::effects::lookup(&s.effect).map(|e| e.info().title).unwrap_or("your own effect");
+            let template = s.definition.as_deref().and_then(|d| crate::effects::custom::define(d).ok()).map(|e| e.info());
+            let title =
+                crate::effects::lookup(&s.effect).map(|e| e.info().title).or(template.map(|t| t.title)).unwrap_or("your own effect");
             let _ = li.append_child(&dom::element("strong", &format!("{title} ({})", s.effect)));
             let after = if s.adequate_after { "; reaches the noise floor" } else { "; structure still left with it" };
             let _ = li.append_child(&dom::element(
@@ -154,14 +156,24 @@ pub fn show_diagnosis(diagnosis: Diagnosis, plots: DiagnosticPlots) {
                 ));
             }
             let _ = li.append_child(&dom::element("p", &s.evidence));
-            if let Some(info) = crate::effects::lookup(&s.effect).map(|e| e.info()) {
+            // A template's card from its definition (its physics, its share once fitted).
+            let info = crate::effects::lookup(&s.effect).map(|e| e.info()).or(template);
+            if let Some(info) = info {
                 let _ = li.append_child(&effect_card(&info, true));
             }
             let b = dom::element("button", &format!("Add {} and refit", s.effect));
             let _ = b.set_attribute("type", "button");
             let _ = b.set_attribute("data-testid", "diagnose-add");
-            let (effect, dbic) = (s.effect.clone(), s.delta_bic);
-            dom::on_element(&b, "click", move |_| add_effect(&effect, Some(dbic)));
+            let (effect, dbic, definition) = (s.effect.clone(), s.delta_bic, s.definition.clone());
+            // A template the diagnosis tried on its own joins the custom effects first.
+            dom::on_element(&b, "click", move |_| match &definition {
+                Some(def) => {
+                    if let Err(e) = add_custom(def) {
+                        dom::set_text("custom-effect-error", &e.to_string());
+                    }
+                }
+                None => add_effect(&effect, Some(dbic)),
+            });
             let _ = li.append_child(&b);
             let _ = ol.append_child(&li);
         }
