@@ -197,6 +197,13 @@ fn the_lab_s_best_model_is_at_or_below_a_generic_library() {
         ("zero_per_test", with(25, &|l| l.offset_per_test = Some(vec![3.0, -25.0, 18.0, 40.0, -8.0, 30.0, -36.0]))),
         ("gain_per_test", with(23, &|l| l.gain_per_test = Some(vec![1.0, 0.985, 1.012, 0.99, 1.015, 0.988, 1.01]))),
         ("bouc_wen_mount", with(26, &|l| l.bouc_wen = Some(rig::BoucWen { k: 2e5, beta: 600.0, gamma: 200.0, n: 1.0 }))),
+        (
+            "spring_and_asymmetry",
+            with(27, &|l| {
+                l.gas = Some((5e3, 8e6));
+                l.asymmetric = Some((600.0, 80.0));
+            }),
+        ),
     ];
     for (name, laws) in sines {
         let camp = rig::write_campaign(&format!("generic-{name}"), &laws, &rig::short_protocol());

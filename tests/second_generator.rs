@@ -40,6 +40,9 @@ enum Expect {
     Missing(&'static str),
     /// Two library effects at once.
     Two(&'static str, &'static str),
+    /// Two library effects of like size at once, neither earning alone: the pair `A,B` (either
+    /// order) is the first suggestion, from the diagnosis's forward step over pairs.
+    Pair(&'static str, &'static str),
     /// A force outside the library, then explained by a custom effect NAME=EXPR.
     /// `signature_follows`: the variable ("x", "v", "a" or "travel") the signature must name first
     /// (largest share) and its parity ("odd" or "even"); `signature_line`: the fixed frequency
@@ -218,6 +221,17 @@ fn cases() -> Vec<Case> {
             laws: with(25, &|l| l.offset_per_test = Some(ZEROS.to_vec())),
             expect: Expect::Missing("offset_per_test"),
             truth: (1..ZEROS.len()).map(|k| (ZERO_NAMES[k - 1], ZEROS[k] - ZEROS[0])).chain([("f_off", 12.0 + ZEROS[0])]).collect(),
+        },
+        // A weaker gas spring (k = 5 kN/m, k3 = 8e6 N/m³) and the valving asymmetry of
+        // `asymmetric_valving` at once, each about half of the misfit: neither earns alone.
+        Case {
+            name: "spring_and_asymmetry",
+            laws: with(27, &|l| {
+                l.gas = Some((5e3, 8e6));
+                l.asymmetric = Some((600.0, 80.0));
+            }),
+            expect: Expect::Pair("spring", "asymmetry"),
+            truth: vec![("k_sp", 5e3), ("k2_sp", 0.0), ("k3_sp", 8e6), ("d_c", 600.0), ("d_c1", 80.0)],
         },
         // A hysteretic end mount beside the device (Bouc–Wen, n = 1): up to k/(β+γ) = 250 N, reached
         // within about a millimetre of travel after each reversal. No library effect holds it; the
@@ -558,6 +572,25 @@ fn run_case(case: &Case) -> (Row, Vec<String>, Vec<String>) {
             // The one missing effect found: with it the model passes every check.
             adequate_after(name, &d, id, "diagnose", &mut |m| fail(&mut fails, m));
             let effects = format!("paper,{id}");
+            if let Some(f) = refit_to_floor(files, &effects, floor, &mut row, &mut |m| fail(&mut fails, m)) {
+                params_log = params_match(name, &format!("fit --effects {effects}"), &f, &case.truth, &mut |m| fail(&mut fails, m));
+            }
+        }
+        Expect::Pair(a, b) => {
+            if !status_is("missing_effect") {
+                fail(&mut fails, format!("status {status:?}, expected \"missing_effect\" (the pair {a},{b})"));
+            }
+            let pair = [format!("{a},{b}"), format!("{b},{a}")];
+            let single = |id: &str| suggestion(&d, id).is_some();
+            match top_suggestion(&d) {
+                Ok((eff, _)) if pair.contains(&eff) => adequate_after(name, &d, &eff, "diagnose", &mut |m| fail(&mut fails, m)),
+                Ok((eff, _)) => fail(&mut fails, format!("first suggestion {eff}, expected the pair {a},{b}")),
+                Err(e) => fail(&mut fails, format!("diagnose: {e}")),
+            }
+            if single(a) || single(b) {
+                fail(&mut fails, format!("{a} or {b} earns alone: the case no longer tests the forward step over pairs"));
+            }
+            let effects = format!("paper,{a},{b}");
             if let Some(f) = refit_to_floor(files, &effects, floor, &mut row, &mut |m| fail(&mut fails, m)) {
                 params_log = params_match(name, &format!("fit --effects {effects}"), &f, &case.truth, &mut |m| fail(&mut fails, m));
             }

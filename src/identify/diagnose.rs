@@ -24,7 +24,6 @@ use super::screen::{judge, screen_per_test};
 use super::signature::{self, Signature};
 use super::sparse::{self, Proposal};
 use super::{check_prepared, merge_start, solve_from_prior, Campaign, FitReport};
-use crate::effects::custom::TEMPLATES;
 use crate::effects::Model;
 use crate::inerter::Geometry;
 use crate::InputError;
@@ -261,43 +260,15 @@ impl DiagnosisBase {
     /// [`DiagnosisBase::evaluate`], calling `lap(stage)` as each stage ends (`fit`, then
     /// [`fit::report_forces_laps`]'s, `loops`, `held-out`, `checks`, `evidence`).
     pub fn evaluate_laps(&self, id: &str, lap: &mut dyn FnMut(&'static str)) -> Candidate {
-        self.evaluate_in(&self.model, id, lap)
+        self.evaluate_in(&self.model, id, &[], lap)
     }
 
-    /// Stage 3's extra candidates: when the residual's signature is led by the travel since the
-    /// last reversal (a force with memory of its path, which no memoryless candidate holds),
-    /// each custom effect with state of [`TEMPLATES`] the model does not know yet, fitted and
-    /// judged like any candidate (its definition kept for the suggestion). None otherwise.
-    pub fn memory_candidates(&self, signature: &Signature, progress: &mut dyn FnMut(f64, &str)) -> Vec<Candidate> {
-        if !signature::shows_memory(signature) {
-            return Vec::new();
-        }
-        let mut out = Vec::new();
-        for (k, (name, text)) in TEMPLATES.iter().enumerate() {
-            progress(
-                0.9 + 0.02 * k as f64,
-                &format!("trying the {name} template: the residual follows the travel since the last reversal"),
-            );
-            let Ok(knowing) = self.model.knowing(text) else { continue };
-            let Some(e) = knowing.customs().last().filter(|e| !self.model.customs().iter().any(|k| k.info().id == e.info().id)) else {
-                continue;
-            };
-            let mut c = self.evaluate_in(&knowing, e.info().id, &mut |_| {});
-            c.evidence = format!(
-                "Tried because the residual follows the travel since the last reversal (a force with memory of its path): the {name} template, {text}. {}",
-                c.evidence
-            );
-            c.definition = Some(text.to_string());
-            out.push(c);
-        }
-        out
-    }
-
-    /// `model` (this base's, or one that knows more custom effects) plus `id`, fitted and
-    /// judged against the base.
-    fn evaluate_in(&self, model: &Model, id: &str, lap: &mut dyn FnMut(&'static str)) -> Candidate {
+    /// `model` (this base's, or one that knows more custom effects, or holds one more effect)
+    /// plus `id`, fitted and judged against the base; the parameters in `warm` (not the base's)
+    /// start at their values there instead of a multi-start.
+    pub(super) fn evaluate_in(&self, model: &Model, id: &str, warm: &[(String, f64)], lap: &mut dyn FnMut(&'static str)) -> Candidate {
         let (tests, base) = (&self.tests[..], &self.fit);
-        let named = base.named();
+        let named: Vec<(String, f64)> = base.named().into_iter().chain(warm.iter().cloned()).collect();
         let k0 = base.params.len() as f64;
         let cm = model.with(id);
         let start = merge_start(&cm, &named);
@@ -365,9 +336,15 @@ pub fn assemble(
     signature: Option<Signature>,
     progress: &mut dyn FnMut(f64, &str),
 ) -> Diagnosis {
+    // Stage 3's forward steps ([`super::forward`]): templates with state on a residual with
+    // memory, then pairs when no single candidate earns.
     if !base.checks.iter().all(|c| c.pass) {
         if let Some(sig) = &signature {
             cands.extend(base.memory_candidates(sig, progress));
+        }
+        if !cands.iter().any(|c| c.earns) {
+            let pairs = base.pair_candidates(&cands, progress);
+            cands.extend(pairs);
         }
     }
     let DiagnosisBase { model, tests, fit: base, forces: base_f, checks: base_checks, equivalent: base_eq } = base;

@@ -41,6 +41,7 @@ pub mod derivative_method;
 pub mod derivatives;
 pub mod diagnose;
 mod evidence;
+mod forward;
 pub mod fit;
 pub mod measurement;
 pub mod noise;

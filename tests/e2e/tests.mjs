@@ -432,8 +432,8 @@ export const tests = [
           '--set', 'bw.gamma=200', '--noise', '5', '--seed', String(i + 1), '--out', out]);
         return out;
       });
-      const cli_d = cliJson('diagnose', ...files);
-      assert(cli_d.status === 'missing_effect' && cli_d.suggestions[0].effect === 'bw', 'the CLI suggests the template: ' + JSON.stringify(cli_d.suggestions.map((s) => s.effect)));
+      const cliD = cliJson('diagnose', ...files);
+      assert(cliD.status === 'missing_effect' && cliD.suggestions[0].effect === 'bw', 'the CLI suggests the template: ' + JSON.stringify(cliD.suggestions.map((s) => s.effect)));
       const page = await open('v=1&section=measure');
       await page.getByTestId('measurements-input').setInputFiles(files);
       const before = await waitNum(page, 'fit-nrmse', (v) => v > 0, 'a first fit', 60000);
@@ -444,9 +444,43 @@ export const tests = [
       assert((await first.textContent()).includes('template'), 'said to be a template: ' + (await first.textContent()));
       await first.getByTestId('diagnose-add').click();
       const after = await waitNum(page, 'fit-nrmse', (v) => v < 0.2 * before, `NRMSE below a fifth of ${before}`, 120000);
-      assert(close(after, cli_d.suggestions[0].nrmse, 2e-3), `the page's refit ${after} is the CLI's ${cli_d.suggestions[0].nrmse}`);
+      // The page shows 5 decimals: within half of the last.
+      assert(Math.abs(after - cliD.suggestions[0].nrmse) <= 5e-6, `the page's refit ${after} is the CLI's ${cliD.suggestions[0].nrmse}`);
       assert((await page.textContent('#custom-effects')).includes('bw='), 'the template joined the custom effects');
       assert(await page.evaluate(() => document.getElementById('measure-eff-bw')?.checked === true), 'and is in the model');
+      fs.rmSync(dir, { recursive: true, force: true });
+    },
+  },
+  {
+    // Synthetic (SYNTHETIC): the CLI's bench simulator with a gas spring (k_sp = 3e3, k3_sp =
+    // 4e6) and valving asymmetry (d_c = 600, d_c1 = 80) beside the paper's device, 5 N noise;
+    // each explains about 60 % of the misfit alone, so neither earns and the pair is suggested.
+    name: 'measurements: when no single effect earns, the pair that does is suggested, and adding it adds both',
+    async run({ open }) {
+      const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'inerter-pair-'));
+      const files = [['0.5', '0.02'], ['1', '0.02'], ['3', '0.01'], ['5', '0.01'], ['8', '0.005'], ['12', '0.005']].map(([f, a], i) => {
+        const out = path.join(dir, `p-${f}hz.csv`);
+        execFileSync(cli, ['bench', '--freq', f, '--amp', a, '--effects', 'paper,spring,asymmetry', '--set', 'k_sp=3e3', '--set', 'k3_sp=4e6',
+          '--set', 'd_c=600', '--set', 'd_c1=80', '--noise', '5', '--seed', String(i + 1), '--out', out]);
+        return out;
+      });
+      const cliD = cliJson('diagnose', ...files);
+      assert(cliD.status === 'missing_effect' && cliD.suggestions[0].effect === 'spring,asymmetry', 'the CLI suggests the pair: ' + JSON.stringify(cliD.suggestions.map((s) => s.effect)));
+      assert(!cliD.candidates.find((c) => c.effect === 'spring').earns && !cliD.candidates.find((c) => c.effect === 'asymmetry').earns, 'neither earns alone');
+      const page = await open('v=1&section=measure');
+      await page.getByTestId('measurements-input').setInputFiles(files);
+      const before = await waitNum(page, 'fit-nrmse', (v) => v > 0, 'a first fit', 60000);
+      await page.getByTestId('diagnose-run').click();
+      await page.waitForSelector('[data-testid="diagnose-suggestion"]', { timeout: 120000 });
+      const first = page.locator('[data-testid="diagnose-suggestion"]').first();
+      assert((await first.getAttribute('data-effect')) === 'spring,asymmetry', 'the page suggests the pair first, as the CLI');
+      await first.getByTestId('diagnose-add').click();
+      const after = await waitNum(page, 'fit-nrmse', (v) => v < 0.2 * before, `NRMSE below a fifth of ${before}`, 120000);
+      // The page shows 5 decimals: within half of the last.
+      assert(Math.abs(after - cliD.suggestions[0].nrmse) <= 5e-6, `the page's refit ${after} is the CLI's ${cliD.suggestions[0].nrmse}`);
+      for (const id of ['spring', 'asymmetry']) {
+        assert(await page.evaluate((id) => document.getElementById(`measure-eff-${id}`)?.checked === true, id), `${id} is in the model`);
+      }
       fs.rmSync(dir, { recursive: true, force: true });
     },
   },

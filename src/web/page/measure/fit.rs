@@ -141,8 +141,15 @@ pub fn show_diagnosis(diagnosis: Diagnosis, plots: DiagnosticPlots) {
             let _ = li.set_attribute("data-testid", "diagnose-suggestion");
             let _ = li.set_attribute("data-effect", &s.effect);
             let template = s.definition.as_deref().and_then(|d| crate::effects::custom::define(d).ok()).map(|e| e.info());
-            let title =
-                crate::effects::lookup(&s.effect).map(|e| e.info().title).or(template.map(|t| t.title)).unwrap_or("your own effect");
+            // A pair from the forward step (`A,B`) is named by its two effects' titles.
+            let pair: Option<String> = s.effect.contains(',').then(|| {
+                s.effect.split(',').map(|id| crate::effects::lookup(id).map_or(id, |e| e.info().title)).collect::<Vec<_>>().join(" and ")
+            });
+            let title = crate::effects::lookup(&s.effect)
+                .map(|e| e.info().title.to_string())
+                .or(template.map(|t| t.title.to_string()))
+                .or(pair)
+                .unwrap_or_else(|| "your own effect".into());
             let _ = li.append_child(&dom::element("strong", &format!("{title} ({})", s.effect)));
             let after = if s.adequate_after { "; reaches the noise floor" } else { "; structure still left with it" };
             let _ = li.append_child(&dom::element(
@@ -161,7 +168,7 @@ pub fn show_diagnosis(diagnosis: Diagnosis, plots: DiagnosticPlots) {
             if let Some(info) = info {
                 let _ = li.append_child(&effect_card(&info, true));
             }
-            let b = dom::element("button", &format!("Add {} and refit", s.effect));
+            let b = dom::element("button", &format!("Add {} and refit", s.effect.replace(',', " + ")));
             let _ = b.set_attribute("type", "button");
             let _ = b.set_attribute("data-testid", "diagnose-add");
             let (effect, dbic, definition) = (s.effect.clone(), s.delta_bic, s.definition.clone());
@@ -232,9 +239,11 @@ pub(super) fn effect_card(info: &crate::effects::EffectInfo, open: bool) -> web_
     d
 }
 
+/// Adds `effect` (or each of a pair `A,B` the diagnosis suggests) to the model and refits.
 pub(super) fn add_effect(effect: &str, delta_bic: Option<f64>) {
     let Ok(model) = Model::parse_with(&current_effects(), &current_customs()) else { return };
-    set_model(normalise(&model.with(effect).ids()), delta_bic);
+    let model = effect.split(',').fold(model, |m, id| m.with(id.trim()));
+    set_model(normalise(&model.ids()), delta_bic);
 }
 
 /// Adds (or replaces, by name) a user-written effect and refits with it. A bad definition is
