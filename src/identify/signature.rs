@@ -234,11 +234,13 @@ pub fn signature(tests: &[Prepared], res: &[Vec<f64>], floor: &NoiseFloor, model
     }
 }
 
-/// Whether the residual shows memory of its path: the travel since the last reversal leads
-/// what it follows (the share [`describe`] needs to name anything). Then the diagnosis tries
-/// the custom effects with state of [`crate::effects::custom::TEMPLATES`].
+/// Whether the residual shows signed memory of its path: the travel since the last reversal
+/// leads what it follows (with the share [`describe`] needs to name anything), and not only
+/// evenly (the same either way after a reversal, which no hysteresis loop is). Then the
+/// diagnosis tries the custom effects with state of [`crate::effects::custom::TEMPLATES`],
+/// each odd in the travel.
 pub fn shows_memory(s: &Signature) -> bool {
-    s.follows.first().is_some_and(|f| f.variable == "travel" && f.share >= LEADS)
+    s.follows.first().is_some_and(|f| f.variable == "travel" && f.share >= LEADS && f.parity.as_deref() != Some("even"))
 }
 
 /// Least share of the residual variance the leading variable must explain to be named.
@@ -286,6 +288,7 @@ fn describe(follows: &[Follows], line: Option<f64>, tf: f64, ts: f64) -> (String
         ("v", Some("odd")) => "consistent with a friction or damping law of another shape in ẋ (a friction that changes with speed near reversals, ẋ³, ẋ·|ẋ|^n, tanh)".to_string(),
         ("v", _) => "consistent with a force even in ẋ (ẋ², |ẋ|), which no passive loss gives: check the sign conventions (eq. 14 as printed)".to_string(),
         ("a", _) => "consistent with an inertia-like term that differs between tests (a mass or compliance effect)".to_string(),
+        ("travel", Some("even")) => "consistent with a force that follows the travel since the last reversal but not its direction (the same after a reversal either way: a contact re-made or a free play taken up at each reversal), which no memoryless term holds; the hysteresis templates, odd in the travel, do not hold it either".to_string(),
         ("travel", _) => format!(
             "consistent with a force with memory of the path since the last reversal (hysteresis: a rubber mount, pre-sliding friction), which no memoryless term holds: try a custom effect with state, e.g. {} (templates: {})",
             crate::effects::custom::TEMPLATES[0].1,
@@ -452,6 +455,20 @@ mod tests {
             assert!(s.follows.windows(2).all(|w| w[0].share >= w[1].share));
             assert!(s.follows[0].share > 0.3 && s.follows[0].share <= 1.0, "{:?}", s.follows);
         }
+    }
+
+    #[test]
+    fn only_signed_memory_calls_for_the_templates() {
+        let f = |p: &str| Follows { variable: "travel".into(), share: 0.5, parity: Some(p.into()) };
+        let with = |top: Follows| Signature { follows: vec![top], ..Default::default() };
+        assert!(shows_memory(&with(f("odd"))) && shows_memory(&with(f("mixed"))));
+        assert!(!shows_memory(&with(f("even"))), "an even dependence on the travel is no hysteresis loop");
+        assert!(!shows_memory(&with(Follows { share: 0.04, ..f("odd") })), "below the share that names anything");
+        assert!(!shows_memory(&with(Follows { variable: "x".into(), ..f("odd") })));
+        let (_, even) = describe(&[f("even")], None, 0.0, 0.0);
+        assert!(!even.contains("templates:") && even.contains("direction"), "{even}");
+        let (_, odd) = describe(&[f("odd")], None, 0.0, 0.0);
+        assert!(odd.contains("templates: bouc_wen, dahl, lugre"), "{odd}");
     }
 
     #[test]
