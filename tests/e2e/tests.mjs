@@ -35,6 +35,22 @@ async function waitNum(page, testid, pred, what, timeout = 15000) {
   throw new Error(`${testid} = ${v}: expected ${what}`);
 }
 const close = (a, b, rel) => Math.abs(a - b) <= rel * Math.abs(b);
+// One bench test per [freq, amp] by the CLI's simulator (SYNTHETIC), with `args` and 5 N noise.
+function benchFiles(dir, prefix, tests, args) {
+  return tests.map(([f, a], i) => {
+    const out = path.join(dir, `${prefix}-${f}hz.csv`);
+    execFileSync(cli, ['bench', '--freq', f, '--amp', a, ...args, '--noise', '5', '--seed', String(i + 1), '--out', out]);
+    return out;
+  });
+}
+// Loads `files` into the measurements section, diagnoses; the first fit's NRMSE and the first suggestion.
+async function diagnoseFiles(page, files) {
+  await page.getByTestId('measurements-input').setInputFiles(files);
+  const before = await waitNum(page, 'fit-nrmse', (v) => v > 0, 'a first fit', 60000);
+  await page.getByTestId('diagnose-run').click();
+  await page.waitForSelector('[data-testid="diagnose-suggestion"]', { timeout: 120000 });
+  return { before, first: page.locator('[data-testid="diagnose-suggestion"]').first() };
+}
 // Opens `url` in a fresh profile (a shared link), waits for the app, runs `check(page)`.
 async function reopen(freshContext, url, check) {
   const { ctx } = await freshContext();
@@ -426,20 +442,12 @@ export const tests = [
     async run({ open }) {
       const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'inerter-memory-'));
       const bw = "bw=k*z; z'=v-beta*abs(v)*z-gamma*v*abs(z), k~1e5, beta~500, gamma~100";
-      const files = [['0.5', '0.02'], ['3', '0.01'], ['8', '0.005'], ['12', '0.005']].map(([f, a], i) => {
-        const out = path.join(dir, `bw-${f}hz.csv`);
-        execFileSync(cli, ['bench', '--freq', f, '--amp', a, '--effects', 'paper,bw', '--custom', bw, '--set', 'bw.k=2e5', '--set', 'bw.beta=600',
-          '--set', 'bw.gamma=200', '--noise', '5', '--seed', String(i + 1), '--out', out]);
-        return out;
-      });
+      const files = benchFiles(dir, 'bw', [['0.5', '0.02'], ['3', '0.01'], ['8', '0.005'], ['12', '0.005']],
+        ['--effects', 'paper,bw', '--custom', bw, '--set', 'bw.k=2e5', '--set', 'bw.beta=600', '--set', 'bw.gamma=200']);
       const cliD = cliJson('diagnose', ...files);
       assert(cliD.status === 'missing_effect' && cliD.suggestions[0].effect === 'bw', 'the CLI suggests the template: ' + JSON.stringify(cliD.suggestions.map((s) => s.effect)));
       const page = await open('v=1&section=measure');
-      await page.getByTestId('measurements-input').setInputFiles(files);
-      const before = await waitNum(page, 'fit-nrmse', (v) => v > 0, 'a first fit', 60000);
-      await page.getByTestId('diagnose-run').click();
-      await page.waitForSelector('[data-testid="diagnose-suggestion"]', { timeout: 120000 });
-      const first = page.locator('[data-testid="diagnose-suggestion"]').first();
+      const { before, first } = await diagnoseFiles(page, files);
       assert((await first.getAttribute('data-effect')) === 'bw', 'the page suggests bw first, as the CLI');
       assert((await first.textContent()).includes('template'), 'said to be a template: ' + (await first.textContent()));
       await first.getByTestId('diagnose-add').click();
@@ -458,21 +466,13 @@ export const tests = [
     name: 'measurements: when no single effect earns, the pair that does is suggested, and adding it adds both',
     async run({ open }) {
       const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'inerter-pair-'));
-      const files = [['0.5', '0.02'], ['1', '0.02'], ['3', '0.01'], ['5', '0.01'], ['8', '0.005'], ['12', '0.005']].map(([f, a], i) => {
-        const out = path.join(dir, `p-${f}hz.csv`);
-        execFileSync(cli, ['bench', '--freq', f, '--amp', a, '--effects', 'paper,spring,asymmetry', '--set', 'k_sp=3e3', '--set', 'k3_sp=4e6',
-          '--set', 'd_c=600', '--set', 'd_c1=80', '--noise', '5', '--seed', String(i + 1), '--out', out]);
-        return out;
-      });
+      const files = benchFiles(dir, 'p', [['0.5', '0.02'], ['1', '0.02'], ['3', '0.01'], ['5', '0.01'], ['8', '0.005'], ['12', '0.005']],
+        ['--effects', 'paper,spring,asymmetry', '--set', 'k_sp=3e3', '--set', 'k3_sp=4e6', '--set', 'd_c=600', '--set', 'd_c1=80']);
       const cliD = cliJson('diagnose', ...files);
       assert(cliD.status === 'missing_effect' && cliD.suggestions[0].effect === 'spring,asymmetry', 'the CLI suggests the pair: ' + JSON.stringify(cliD.suggestions.map((s) => s.effect)));
       assert(!cliD.candidates.find((c) => c.effect === 'spring').earns && !cliD.candidates.find((c) => c.effect === 'asymmetry').earns, 'neither earns alone');
       const page = await open('v=1&section=measure');
-      await page.getByTestId('measurements-input').setInputFiles(files);
-      const before = await waitNum(page, 'fit-nrmse', (v) => v > 0, 'a first fit', 60000);
-      await page.getByTestId('diagnose-run').click();
-      await page.waitForSelector('[data-testid="diagnose-suggestion"]', { timeout: 120000 });
-      const first = page.locator('[data-testid="diagnose-suggestion"]').first();
+      const { before, first } = await diagnoseFiles(page, files);
       assert((await first.getAttribute('data-effect')) === 'spring,asymmetry', 'the page suggests the pair first, as the CLI');
       await first.getByTestId('diagnose-add').click();
       const after = await waitNum(page, 'fit-nrmse', (v) => v < 0.2 * before, `NRMSE below a fifth of ${before}`, 120000);
