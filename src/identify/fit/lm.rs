@@ -170,16 +170,26 @@ fn multi_start(model: &Model, proj: &Projector, theta: &[f64], search: &[usize])
             *best = (t2, r2, c2);
         }
     };
-    // Scan each nonlinear parameter over its trial values, the others held.
+    // Scan each nonlinear parameter over its trial values, the others held. The trials of one
+    // parameter differ only in it (the linear entries are re-solved), so they are projected
+    // together (in parallel natively) and kept in order: the same start as one at a time.
     for &j in search {
         if lin[j] {
             continue;
         }
-        let prior = theta[j];
-        for v in trial_values(specs[j].1.lower, specs[j].1.upper, prior) {
-            let mut trial = best.0.clone();
-            trial[j] = v;
-            try_start(&trial, &mut best);
+        let trials: Vec<Vec<f64>> = trial_values(specs[j].1.lower, specs[j].1.upper, theta[j])
+            .into_iter()
+            .map(|v| {
+                let mut trial = best.0.clone();
+                trial[j] = v;
+                trial
+            })
+            .collect();
+        for (t2, r2) in project_all(proj, &trials) {
+            let c2 = sq(&r2);
+            if c2 < best.2 {
+                best = (t2, r2, c2);
+            }
         }
     }
     // Joint starts along valleys the scan above cannot cross (each effect names its own).
@@ -200,6 +210,19 @@ fn multi_start(model: &Model, proj: &Projector, theta: &[f64], search: &[usize])
         }
     }
     best
+}
+
+/// [`Projector::project`] of each point (in parallel natively), in order.
+fn project_all(proj: &Projector, points: &[Vec<f64>]) -> Vec<(Vec<f64>, Vec<f64>)> {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        use rayon::prelude::*;
+        points.par_iter().map(|p| proj.project(p)).collect()
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        points.iter().map(|p| proj.project(p)).collect()
+    }
 }
 
 /// The nonlinear parameters (indexes into θ) and their internal coordinates.

@@ -210,6 +210,12 @@ fn add_heldout_blocks(model: &Model, t: &Prepared, sol: &Solution, rep: &mut Fit
         let ff: f64 = (0..g.len()).filter(|&i| inside(i)).map(|i| (g.w[i] * g.f[i]).powi(2)).sum();
         (if r.is_finite() { r } else { f64::INFINITY }, ff)
     };
+    #[cfg(not(target_arch = "wasm32"))]
+    let held: Vec<(f64, f64)> = {
+        use rayon::prelude::*;
+        (0..HELDOUT_BLOCKS).into_par_iter().map(fold).collect()
+    };
+    #[cfg(target_arch = "wasm32")]
     let held: Vec<(f64, f64)> = (0..HELDOUT_BLOCKS).map(fold).collect();
     let (r, ff) = held.iter().fold((0.0, 0.0), |acc, h| (acc.0 + h.0, acc.1 + h.1));
     rep.heldout_nrmse = (r / ff.max(1e-300)).sqrt();
