@@ -242,16 +242,12 @@ impl Model {
 
     /// The model with a custom effect defined by `text` added (and known).
     pub fn with_custom(&self, text: &str) -> Result<Model, InputError> {
-        let e = custom::define(text)?;
-        let mut known = self.known.clone();
-        known.retain(|k| k.info().id != e.info().id);
-        known.push(e);
-        let mut ids = self.ids();
-        ids.push(e.info().id);
-        Ok(Model::build(&ids, known, self.channel, self.tests))
+        let id = custom::define(text)?.info().id;
+        Ok(self.knowing(text)?.with(id))
     }
 
-    /// The model knowing one more custom effect, defined by `text`, not using it (a candidate).
+    /// The model knowing one more custom effect, defined by `text` (replacing one of its name),
+    /// not using it (a candidate).
     pub fn knowing(&self, text: &str) -> Result<Model, InputError> {
         let e = custom::define(text)?;
         let mut known = self.known.clone();

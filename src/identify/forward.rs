@@ -3,7 +3,8 @@
 //! residual shows memory of its path, and pairs of candidates when no single one earns.
 use super::diagnose::{Candidate, DiagnosisBase};
 use super::signature::{self, Signature};
-use crate::effects::custom::TEMPLATES;
+use crate::effects::custom::{self, TEMPLATES};
+use crate::effects::Effect;
 
 /// Least share of the excess over the floor (variance) a candidate must explain alone to be
 /// paired: a part of the misfit, not noise.
@@ -26,11 +27,13 @@ impl DiagnosisBase {
                 0.9 + 0.02 * k as f64,
                 &format!("trying the {name} template: the residual follows the travel since the last reversal"),
             );
-            let Ok(knowing) = self.model.knowing(text) else { continue };
-            let Some(e) = knowing.customs().last().filter(|e| !self.model.customs().iter().any(|k| k.info().id == e.info().id)) else {
+            // One the user defined under the template's name is left to the user's.
+            let Ok(id) = custom::define(text).map(|e| e.info().id) else { continue };
+            if self.model.customs().iter().any(|k| k.info().id == id) {
                 continue;
-            };
-            let mut c = self.evaluate_in(&knowing, e.info().id, &[], &mut |_| {});
+            }
+            let Ok(knowing) = self.model.knowing(text) else { continue };
+            let mut c = self.evaluate_in(&knowing, id, &[], &mut |_| {});
             c.evidence = format!(
                 "Tried because the residual follows the travel since the last reversal (a force with memory of its path): the {name} template, {text}. {}",
                 c.evidence
