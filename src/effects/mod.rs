@@ -56,6 +56,7 @@ pub use channel::{Channel, OIL_BULK_MODULUS, OIL_SPECIFIC_HEAT};
 pub use effect::{CarTerm, Ctx, DeviceLaw, Effect, EffectInfo, LagLaw, Law, LawKind, LinkLaw, ParamSpec};
 pub use kinematics::{kinematics_between, speed_moments, Kinematics, Motion, TestInfo};
 pub use lag::{lowpass_in_time, lowpass_in_time_resolved, shift_in_time, LAG_SUBSTEPS};
+pub use link::{parameter_step, TangentRole};
 pub use link::{fine_intervals, FINE_FORCE_BAND, FINE_RING, LINK_OMEGA_STEP, LINK_SUBSTEP, LINK_SUBSTEP_SIMULATED};
 pub use model::{Model, MAX_READS};
 pub use plan::{smooth_sign, DevicePlan, InlineLaw, FRICTION_SMOOTHING_SPEED};

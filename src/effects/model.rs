@@ -1,10 +1,13 @@
 //! A device model: an ordered list of effects with their parameters laid out flat (eq. 14 and
 //! beyond), and the measured force it gives along a displacement history.
-use super::link::simulate_connection;
+use super::link::{simulate_connection, TangentRole};
+
+mod channel;
+mod tangents;
 use super::plan::DeviceTerm;
 use super::{
-    custom, kinematics_between, lookup, lowpass_in_time_resolved, shift_in_time, Channel, Ctx, DevicePlan, Effect, Kinematics, Law,
-    LawKind, LinkLaw, ParamSpec, TestInfo, PAPER, REGISTRY,
+    custom, kinematics_between, lookup, Channel, Ctx, DevicePlan, Effect, Kinematics, Law, LawKind, LinkLaw, ParamSpec, TestInfo, PAPER,
+    REGISTRY,
 };
 use crate::inerter::{Derived, Geometry};
 use crate::InputError;
@@ -451,72 +454,6 @@ impl Model {
         DevicePlan { terms, channel: &self.channel }
     }
 
-    /// Total lag of the force channel, s.
-    pub fn delay(&self, params: &[f64]) -> f64 {
-        self.slots
-            .iter()
-            .filter_map(|sl| match sl.law {
-                Law::Lag(l) => Some(l.delay(sl.params(params))),
-                Law::Device(_) | Law::Link(_) | Law::Additive(_) => None,
-            })
-            .sum()
-    }
-
-    /// Total first-order low-pass time constant of the force channel, s.
-    pub fn lowpass(&self, params: &[f64]) -> f64 {
-        self.slots
-            .iter()
-            .filter_map(|sl| match sl.law {
-                Law::Lag(l) => Some(l.lowpass(sl.params(params))),
-                Law::Device(_) | Law::Link(_) | Law::Additive(_) => None,
-            })
-            .sum()
-    }
-
-    /// Gain of the force channel in test number `test` (the `Lag` laws' product, 1 without).
-    pub fn gain(&self, params: &[f64], test: usize) -> f64 {
-        self.slots
-            .iter()
-            .filter_map(|sl| match sl.law {
-                Law::Lag(l) => Some(l.gain(sl.params(params), test)),
-                Law::Device(_) | Law::Link(_) | Law::Additive(_) => None,
-            })
-            .product()
-    }
-
-    /// What the force channel does to a force history: the low-pass, then the delay (the
-    /// `Lag` effects; a linear operation, so it applies to basis columns as well); the gain
-    /// ([`Model::gain`]) is applied by the callers that know the test.
-    pub fn apply_lag(&self, params: &[f64], t: &[f64], f: &mut [f64]) {
-        self.apply_lag_resolved(params, t, &[], f, &mut |_, _| 0.0);
-    }
-
-    /// [`Model::apply_lag`] with the force between samples where the velocity `v` reverses:
-    /// `at(i, s)` is the force at fraction s ∈ (0, 1) of the interval (t[i−1], t[i]). A friction
-    /// step falls between samples; the first-order hold would filter it as a ramp over the whole
-    /// interval, wrong when τ_f is shorter than the sample step ([`lowpass_in_time_resolved`]).
-    /// Empty `v`: no interval is resolved.
-    pub fn apply_lag_resolved(&self, params: &[f64], t: &[f64], v: &[f64], f: &mut [f64], at: &mut dyn FnMut(usize, f64) -> f64) {
-        let tf = self.lowpass(params);
-        if tf > 0.0 {
-            let n = f.len();
-            lowpass_in_time_resolved(t, f, tf, &mut |i, buf| {
-                if v.len() != n || v[i - 1] * v[i] > 0.0 {
-                    return false;
-                }
-                let k = buf.len() - 1;
-                for (j, b) in buf.iter_mut().enumerate().take(k).skip(1) {
-                    *b = at(i, j as f64 / k as f64);
-                }
-                true
-            });
-        }
-        let tau = self.delay(params);
-        if tau != 0.0 {
-            shift_in_time(t, f, tau);
-        }
-    }
-
     /// Additive measurement force (offset) of test number `test`, N.
     pub fn measurement_offset(&self, params: &[f64], test: usize) -> f64 {
         let k = Kinematics::default();
@@ -534,11 +471,37 @@ impl Model {
     /// see time from the first sample.
     #[allow(clippy::too_many_arguments)]
     pub fn force_series(&self, params: &[f64], test: &TestInfo, t: &[f64], x: &[f64], v: &[f64], a: &[f64], out: &mut [f64]) {
+        self.force_series_with(params, test, [t, x, v, a], out, None);
+    }
+
+    fn force_series_with(
+        &self,
+        params: &[f64],
+        test: &TestInfo,
+        [t, x, v, a]: [&[f64]; 4],
+        out: &mut [f64],
+        tangents: Option<(&[(TangentRole, f64)], &mut [Vec<f64>])>,
+    ) {
         let n = t.len();
         if n == 0 {
             return;
         }
         let states = self.states(params, test, t, v);
+        let gain = self.gain(params, test.index());
+        if let (Some((conn, r)), Some((roles, sens))) = (self.connection(), tangents) {
+            simulate_connection(self, params, &states, conn, &params[r], test, t, x, v, a, out, Some((roles, &mut *sens)));
+            for f in std::iter::once(&mut *out).chain(sens.iter_mut().map(|c| &mut c[..])) {
+                self.apply_lag(params, t, f);
+                if gain != 1.0 {
+                    f.iter_mut().for_each(|f| *f *= gain);
+                }
+            }
+            let off = self.measurement_offset(params, test.index());
+            if off != 0.0 {
+                out.iter_mut().for_each(|f| *f += off);
+            }
+            return;
+        }
         match self.connection() {
             None => {
                 // Effect by effect over the whole test (per sample the sum of DevicePlan::force,
@@ -554,11 +517,10 @@ impl Model {
             }
             Some((conn, r)) => {
                 let cp = &params[r];
-                simulate_connection(self, params, &states, conn, cp, test, t, x, v, a, out);
+                simulate_connection(self, params, &states, conn, cp, test, t, x, v, a, out, None);
                 self.apply_lag(params, t, out);
             }
         }
-        let gain = self.gain(params, test.index());
         if gain != 1.0 {
             out.iter_mut().for_each(|f| *f *= gain);
         }

@@ -65,6 +65,26 @@ impl DevicePlan<'_> {
         f
     }
 
+    /// ∂G/∂θ at kinematics `k` (states at sample `i`) for each `(term, parameter, step)` of
+    /// `which`, written to `out`: an inline law's shape φ (F = c·φ), the others by a forward
+    /// difference of their own law alone (the link integrator's sensitivities).
+    pub fn force_gradient(&self, k: &Kinematics, i: usize, which: &[(usize, usize, f64)], out: &mut [f64]) {
+        let mut buf = [0.0; 32];
+        for (o, &(ti, local, h)) in out.iter_mut().zip(which) {
+            let t = &self.terms[ti];
+            *o = match t.inline {
+                Some((law, _)) => law.force(1.0, k),
+                None => {
+                    let cx = self.ctx(t, t.state.map_or(0.0, |s| s[i]));
+                    let n = t.params.len();
+                    buf[..n].copy_from_slice(t.params);
+                    buf[local] += h;
+                    (t.law.force(&buf[..n], k, &cx) - t.law.force(t.params, k, &cx)) / h
+                }
+            };
+        }
+    }
+
     /// Adds the `Device` laws' force along a whole test to `out` ([`DeviceLaw::add_force_series`]),
     /// effect by effect; per sample the same sum, in the same order, as [`DevicePlan::force`].
     #[allow(clippy::too_many_arguments)]

@@ -1,6 +1,7 @@
 //! The link integrator: the device terminal behind a `Link` effect (series stiffness, backlash),
 //! simulated along the measured displacement.
 use super::super::{kinematics_between, DevicePlan, Kinematics, LinkLaw, Model, TestInfo, FRICTION_SMOOTHING_SPEED};
+use super::tangent::{device_kinematics, SolvePartials, TangentRole, Tangents};
 use crate::numerics::{max, min};
 
 /// ω·h below which one BDF2 step resolves the link's resonance; backward Euler above.
@@ -57,6 +58,7 @@ pub(in crate::effects) fn simulate_connection(
     v: &[f64],
     a: &[f64],
     out: &mut [f64],
+    tangents: Option<(&[(TangentRole, f64)], &mut [Vec<f64>])>,
 ) {
     let n = t.len();
     let li = LinkIntegrator::new(m.device_plan(params, states), conn, cp, test.freq, [t, x, v, a]);
@@ -66,6 +68,15 @@ pub(in crate::effects) fn simulate_connection(
     let mut cur = LinkState { e: e0, ..Default::default() };
     let (mut prev, mut hp) = (cur, 0.0);
     out[0] = li.force(&cur);
+    let (mut tg, sens) = match tangents {
+        Some((roles, sens)) => {
+            let mut tg = Tangents::new(roles);
+            li.start_tangents(&mut tg, &cur);
+            li.force_tangent(&mut tg, &cur, sens, 0);
+            (Some(tg), sens)
+        }
+        None => (None, &mut [][..]),
+    };
     // Sub-steps: in every interval when simulating (nothing measured: the truth, resolved);
     // when fitting, in the intervals the measured force marks ([`fine_intervals`]), the same
     // for every parameter vector. None where one step already resolves the link.
@@ -84,10 +95,16 @@ pub(in crate::effects) fn simulate_connection(
         let hs = h / k as f64;
         for j in 1..=k {
             let s1 = if j == k { 1.0 } else { j as f64 / k as f64 };
-            let next = li.step(omega, &cur, &prev, hp, hs, i, (j - 1) as f64 / k as f64, s1, k > 1);
+            let next = li.step(omega, &cur, &prev, hp, hs, i, (j - 1) as f64 / k as f64, s1, k > 1, tg.as_mut());
             (prev, cur, hp) = (cur, next, hs);
+            if let Some(tg) = tg.as_mut() {
+                tg.advance();
+            }
         }
         out[i] = li.force(&cur);
+        if let Some(tg) = tg.as_mut() {
+            li.force_tangent(tg, &cur, sens, i);
+        }
     }
 }
 
@@ -167,7 +184,18 @@ impl<'a> LinkIntegrator<'a> {
     /// One implicit solve y⁺ = Y0 + β·ẏ⁺ (for e, ė and q, Y0 = (e0, u0, q0)) at the actuator
     /// kinematics `ak` of sample i, Newton from `guess`.
     #[allow(clippy::too_many_arguments)]
-    fn solve(&self, e0: f64, u0: f64, q0: f64, beta: f64, guess: f64, span_u: f64, i: usize, ak: Actuator) -> LinkState {
+    fn solve(
+        &self,
+        e0: f64,
+        u0: f64,
+        q0: f64,
+        beta: f64,
+        guess: f64,
+        span_u: f64,
+        i: usize,
+        ak: Actuator,
+        tg: Option<&mut Tangents>,
+    ) -> LinkState {
         let (tr, xa, va, aa) = ak;
         let (conn, cp, mass, km) = (self.conn, self.cp, self.mass, self.km);
         // q⁺ = q0 + β·(u⁺ − q⁺/τ), linear in u⁺.
@@ -188,7 +216,132 @@ impl<'a> LinkIntegrator<'a> {
             (mass * (un - u0) - beta * (mass * aa + gw - fc - km * qn), mass + beta * (gd + fu))
         };
         let un = solve_monotone(resid, guess, (va.abs() + span_u.abs()) * 2.0 + 1e-3);
-        LinkState { e: e0 + beta * un, u: un, q: (q0 + beta * un) * relax, ud: (un - u0) / beta }
+        let out = LinkState { e: e0 + beta * un, u: un, q: (q0 + beta * un) * relax, ud: (un - u0) / beta };
+        if let Some(tg) = tg {
+            self.solve_tangent(tg, &out, (e0, u0, q0), beta, relax, i, ak);
+        }
+        out
+    }
+
+    /// ∂F_c/∂θ of the link's law at (e, ė) for a link role (parameter `local`, step h), F_c
+    /// being `fc` there.
+    fn link_partial(&self, local: usize, h: f64, e: f64, u: f64, fc: f64) -> f64 {
+        let mut buf = [0.0; 16];
+        let n = self.cp.len();
+        buf[..n].copy_from_slice(self.cp);
+        buf[local] += h;
+        (self.conn.connection(&buf[..n], e, u, self.mass).0 - fc) / h
+    }
+
+    /// ∂F_c/∂b of the link's law at (e, ė) (the contact's damping scales with the inertance).
+    fn mass_partial(&self, e: f64, u: f64, fc: f64) -> f64 {
+        let dm = 1e-7 * self.mass.max(1e-3);
+        (self.conn.connection(self.cp, e, u, self.mass + dm).0 - fc) / dm
+    }
+
+    /// What the tangents need that does not change along the test (∂b/∂θ, ∂km/∂θ, ∂τ/∂θ), and
+    /// the start state's: the quasi-static deflection F_c(e0) = b·ẍ0 + G0 differentiated.
+    fn start_tangents(&self, tg: &mut Tangents, start: &LinkState) {
+        let [_, x, v, a] = self.txva;
+        let unit = Kinematics { t: 0.0, x: x[0], v: v[0], a: 1.0, f: self.freq };
+        let rest = Kinematics { a: 0.0, ..unit };
+        let mut g1 = vec![0.0; tg.device.len()];
+        self.plan.force_gradient(&unit, 0, &tg.device, &mut g1);
+        self.plan.force_gradient(&rest, 0, &tg.device, &mut tg.grad);
+        let arm = |cp: &[f64]| self.conn.maxwell_arm(cp).unwrap_or((0.0, f64::INFINITY));
+        let (fc, fe, _) = self.conn.connection(self.cp, start.e, 0.0, self.mass);
+        let fm = self.mass_partial(start.e, 0.0, fc);
+        for r in 0..tg.roles.len() {
+            let df0 = match (tg.roles[r].0, tg.device_at[r]) {
+                (TangentRole::Device { .. }, Some(d)) => {
+                    tg.dmass[r] = if self.mass > 0.0 { g1[d] - tg.grad[d] } else { 0.0 };
+                    tg.dmass[r] * a[0] + tg.grad[d] - fm * tg.dmass[r]
+                }
+                (TangentRole::Link { local }, _) => {
+                    let h = tg.roles[r].1;
+                    let mut buf = [0.0; 16];
+                    let n = self.cp.len();
+                    buf[..n].copy_from_slice(self.cp);
+                    buf[local] += h;
+                    let (km1, tau1) = arm(&buf[..n]);
+                    let (km0, tau0) = arm(self.cp);
+                    tg.dkm[r] = (km1 - km0) / h;
+                    tg.dtau[r] = if tau0.is_finite() && tau1.is_finite() { (tau1 - tau0) / h } else { 0.0 };
+                    -self.link_partial(local, h, start.e, 0.0, fc)
+                }
+                (TangentRole::Device { .. }, None) => unreachable!("device roles are indexed"),
+            };
+            let de = if fe > 0.0 { df0 / fe } else { 0.0 };
+            tg.cur[r] = [de, 0.0, 0.0, 0.0];
+            tg.prev[r] = tg.cur[r];
+        }
+    }
+
+    /// ∂F/∂θ of the force through the link at state `s` (sample i) into `sens[·][i]`:
+    /// F = F_c(e, ė; b) + km·q.
+    fn force_tangent(&self, tg: &mut Tangents, s: &LinkState, sens: &mut [Vec<f64>], i: usize) {
+        let (fc, fe, fed) = self.conn.connection(self.cp, s.e, s.u, self.mass);
+        let fm = self.mass_partial(s.e, s.u, fc);
+        for (r, col) in sens.iter_mut().enumerate() {
+            let c = tg.cur[r];
+            let own = match tg.roles[r].0 {
+                TangentRole::Device { .. } => fm * tg.dmass[r],
+                TangentRole::Link { local } => self.link_partial(local, tg.roles[r].1, s.e, s.u, fc) + tg.dkm[r] * s.q,
+            };
+            col[i] = fe * c[0] + fed * c[1] + self.km * c[2] + own;
+        }
+    }
+
+    /// The tangent of a converged solve `out` (from Y0 = (e0, u0, q0), whose tangent is
+    /// `tg.y0`) into `tg.next`: R(u⁺) = b·(u⁺ − u0) − β·(b·ẍ + G(x − e⁺, ẋ − u⁺) − F_c(e⁺, u⁺) − km·q⁺)
+    /// with e⁺ = e0 + β·u⁺ and q⁺ = (q0 + β·u⁺)·relax, so du⁺ = −(R_e0·de0 + R_u0·du0 + R_q0·dq0 + R_θ)/R_u.
+    #[allow(clippy::too_many_arguments)]
+    fn solve_tangent(
+        &self,
+        tg: &mut Tangents,
+        out: &LinkState,
+        (_e0, u0, q0): (f64, f64, f64),
+        beta: f64,
+        relax: f64,
+        i: usize,
+        ak: Actuator,
+    ) {
+        let (tr, xa, va, aa) = ak;
+        let (en, un, qn, mass, km) = (out.e, out.u, out.q, self.mass, self.km);
+        let (fc, fe, fed) = self.conn.connection(self.cp, en, un, mass);
+        let gw = self.g(i, tr, xa, va, en, un);
+        let de = 1e-9;
+        let du = 1e-7 * (1.0 + va.abs() + un.abs());
+        let g_e = (self.g(i, tr, xa, va, en + de, un) - gw) / de;
+        let g_u = (self.g(i, tr, xa, va, en, un + du) - gw) / du;
+        let p = SolvePartials {
+            r_u: mass - beta * (beta * g_e + g_u - beta * fe - fed - km * beta * relax),
+            r_e0: -beta * (g_e - fe),
+            r_u0: -mass,
+            r_q0: beta * km * relax,
+        };
+        if !tg.device.is_empty() {
+            self.plan.force_gradient(&device_kinematics(tr, xa, va, en, un, self.freq), i, &tg.device, &mut tg.grad);
+        }
+        let fm = if tg.device.is_empty() { 0.0 } else { self.mass_partial(en, un, fc) };
+        let held = q0 + beta * un;
+        for r in 0..tg.roles.len() {
+            let y = tg.y0[r];
+            let (r_th, relax_th) = match (tg.roles[r].0, tg.device_at[r]) {
+                (TangentRole::Device { .. }, Some(d)) => {
+                    let dm = tg.dmass[r];
+                    (dm * (un - u0) - beta * (dm * aa + tg.grad[d] - fm * dm), 0.0)
+                }
+                (TangentRole::Link { local }, _) => {
+                    let relax_th = if self.tau.is_finite() { relax * relax * beta / (self.tau * self.tau) * tg.dtau[r] } else { 0.0 };
+                    let fth = self.link_partial(local, tg.roles[r].1, en, un, fc);
+                    (beta * (fth + tg.dkm[r] * qn + km * held * relax_th), relax_th)
+                }
+                (TangentRole::Device { .. }, None) => unreachable!("device roles are indexed"),
+            };
+            let dun = -(p.r_e0 * y[0] + p.r_u0 * y[1] + p.r_q0 * y[2] + r_th) / p.r_u;
+            tg.next[r] = [y[0] + beta * dun, dun, (y[2] + beta * dun) * relax + held * relax_th, (dun - y[1]) / beta];
+        }
     }
 
     /// The kinematics at fraction s of interval i (s = 1: the sample itself).
@@ -205,10 +358,22 @@ impl<'a> LinkIntegrator<'a> {
     /// One step of length h from `cur` (the step before it from `prev`, of length hp; hp = 0:
     /// none) over fractions (s0, s1] of interval i; `sub`: a sub-step of a cut interval.
     #[allow(clippy::too_many_arguments)]
-    fn step(&self, omega: f64, cur: &LinkState, prev: &LinkState, hp: f64, h: f64, i: usize, s0: f64, s1: f64, sub: bool) -> LinkState {
+    fn step(
+        &self,
+        omega: f64,
+        cur: &LinkState,
+        prev: &LinkState,
+        hp: f64,
+        h: f64,
+        i: usize,
+        s0: f64,
+        s1: f64,
+        sub: bool,
+        mut tg: Option<&mut Tangents>,
+    ) -> LinkState {
         let resolved = omega * h < LINK_RESOLVED;
         if sub && resolved {
-            return self.tr_bdf2(cur, h, i, s0, s1);
+            return self.tr_bdf2(cur, h, i, s0, s1, tg);
         }
         // BDF2 (variable step, ratio w = h/hp) where the step resolves the link's resonance,
         // backward Euler elsewhere (first step, large step changes, stiff links: it damps what
@@ -224,7 +389,10 @@ impl<'a> LinkIntegrator<'a> {
         // Newton from the linear extrapolation of ė (within a step's change of it).
         let guess = if hp > 0.0 { cur.u + (cur.u - prev.u) * min(h / hp, 1.0) } else { cur.u };
         let (e0, u0, q0) = (c0 * cur.e - c1 * prev.e, c0 * cur.u - c1 * prev.u, c0 * cur.q - c1 * prev.q);
-        self.solve(e0, u0, q0, beta, guess, cur.u, i, self.kin_at(i, s1))
+        if let Some(tg) = tg.as_mut() {
+            tg.y0_multistep(c0, c1);
+        }
+        self.solve(e0, u0, q0, beta, guess, cur.u, i, self.kin_at(i, s1), tg)
     }
 
     /// A sub-step (impacts, the ringing after them): TR-BDF2 (Bank et al. 1985, γ = 2 − √2), a
@@ -234,20 +402,34 @@ impl<'a> LinkIntegrator<'a> {
     /// at 100 Hz through 60 ms of contact kept BDF2's phase error (backlash_hertz at the rig's
     /// own law: 287 N rms at 5 Hz with 0.25 ms BDF2 sub-steps, 78 N at 0.125 ms, 40 N with
     /// TR-BDF2 at 0.25 ms; measured 2026-12-20).
-    fn tr_bdf2(&self, cur: &LinkState, h: f64, i: usize, s0: f64, s1: f64) -> LinkState {
+    fn tr_bdf2(&self, cur: &LinkState, h: f64, i: usize, s0: f64, s1: f64, mut tg: Option<&mut Tangents>) -> LinkState {
         const G: f64 = 2.0 - std::f64::consts::SQRT_2;
         let end = self.kin_at(i, s1);
         let b1 = 0.5 * G * h;
         let stage = self.kin_at(i, s0 + G * (s1 - s0));
         let qd = cur.u - cur.q / self.tau;
         let guess = cur.u + b1 * cur.ud;
-        let mid = self.solve(cur.e + b1 * cur.u, cur.u + b1 * cur.ud, cur.q + b1 * qd, b1, guess, cur.u, i, stage);
+        if let Some(tg) = tg.as_mut() {
+            // Y0 = (e + b1·ė, ė + b1·ë, q + b1·(ė − q/τ)), τ itself a link parameter.
+            for r in 0..tg.y0.len() {
+                let c = tg.cur[r];
+                let dqd = c[1] - c[2] / self.tau + cur.q / (self.tau * self.tau) * tg.dtau[r];
+                tg.y0[r] = [c[0] + b1 * c[1], c[1] + b1 * c[3], c[2] + b1 * dqd];
+            }
+        }
+        let mid = self.solve(cur.e + b1 * cur.u, cur.u + b1 * cur.ud, cur.q + b1 * qd, b1, guess, cur.u, i, stage, tg.as_deref_mut());
         let ca = 1.0 / (G * (2.0 - G));
         let cb = (1.0 - G) * (1.0 - G) * ca;
         let b2 = (1.0 - G) / (2.0 - G) * h;
         let guess = cur.u + (mid.u - cur.u) / G;
-        let mut out = self.solve(ca * mid.e - cb * cur.e, ca * mid.u - cb * cur.u, ca * mid.q - cb * cur.q, b2, guess, cur.u, i, end);
-        // ud from the stage's own relation (exact at convergence).
+        if let Some(tg) = tg.as_mut() {
+            std::mem::swap(&mut tg.mid, &mut tg.next);
+            for ((y, m), c) in tg.y0.iter_mut().zip(&tg.mid).zip(&tg.cur) {
+                *y = [ca * m[0] - cb * c[0], ca * m[1] - cb * c[1], ca * m[2] - cb * c[2]];
+            }
+        }
+        let mut out = self.solve(ca * mid.e - cb * cur.e, ca * mid.u - cb * cur.u, ca * mid.q - cb * cur.q, b2, guess, cur.u, i, end, tg);
+        // ud from the stage's own relation (exact at convergence; its tangent likewise).
         out.ud = (out.u - (ca * mid.u - cb * cur.u)) / b2;
         out
     }

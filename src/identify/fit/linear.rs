@@ -5,6 +5,8 @@ use crate::effects::{Kinematics, Law, LawKind, Model};
 use nalgebra::{DMatrix, DVector};
 use std::collections::HashMap;
 
+mod tangents;
+
 /// Which parameters are solved linearly (see module doc).
 pub fn linear_mask(model: &Model) -> Vec<bool> {
     let conn = model.connection().is_some();
@@ -55,6 +57,8 @@ pub(super) struct Projector<'a> {
 pub(super) struct Seeds {
     blocks: HashMap<(usize, Vec<u64>), (Vec<f64>, Vec<Vec<f64>>)>,
     fixed: HashMap<usize, Vec<Option<Vec<f64>>>>,
+    /// Per test and point: the simulated force and its sensitivities ([`Projector::tangent_block`]).
+    tangents: HashMap<(usize, Vec<u64>), (Vec<f64>, Vec<Vec<f64>>)>,
 }
 
 fn key(q: &[f64]) -> Vec<u64> {
@@ -84,7 +88,26 @@ impl Seeds {
         #[cfg(target_arch = "wasm32")]
         let blocks = work.iter().map(part).collect();
         let fixed = tests.iter().zip(&proj.fixed_cols).map(|(s, f)| (s.index, f.clone())).collect();
-        Seeds { blocks, fixed }
+        // The sensitivities at the first point (the start), where the model has them.
+        let mut tangents = HashMap::new();
+        if let Some(p) = points.first() {
+            let nl: Vec<usize> = (0..p.len()).filter(|&j| !proj.lin[j]).collect();
+            let (_, roles) = proj.tangent_plan(p, &nl);
+            if !roles.is_empty() {
+                let q = proj.zero_linear(p);
+                let part = |ti: usize| ((tests[ti].index, key(&q)), proj.tangent_block(ti, &q, &roles));
+                #[cfg(not(target_arch = "wasm32"))]
+                {
+                    use rayon::prelude::*;
+                    tangents = (0..tests.len()).into_par_iter().map(part).collect();
+                }
+                #[cfg(target_arch = "wasm32")]
+                {
+                    tangents = (0..tests.len()).map(part).collect();
+                }
+            }
+        }
+        Seeds { blocks, fixed, tangents }
     }
 }
 
@@ -201,13 +224,18 @@ impl<'a> Projector<'a> {
     /// [`Projector::block`] of a model with a link: the simulated force, and constant columns
     /// (only additive measurement parameters are linear here).
     fn link_block(&self, ti: usize, q: &[f64]) -> (Vec<f64>, Vec<Vec<f64>>) {
+        let mut r = vec![0.0; self.tests[ti].fit.len()];
+        simulate(self.model, q, self.tests[ti], false, &mut r);
+        (r, self.link_columns(ti, q))
+    }
+
+    /// The constant columns of [`Projector::link_block`].
+    fn link_columns(&self, ti: usize, q: &[f64]) -> Vec<Vec<f64>> {
         let (model, lin_idx) = (self.model, &self.lin_idx);
         let offs = model.offsets();
         let s = self.tests[ti];
         let n = s.fit.len();
-        let mut r = vec![0.0; n];
         let mut c = vec![vec![0.0; n]; lin_idx.len()];
-        simulate(model, q, s, false, &mut r);
         for (ci, &j) in lin_idx.iter().enumerate() {
             let mut e = q.to_vec();
             e[j] = 1.0;
@@ -216,7 +244,16 @@ impl<'a> Projector<'a> {
             let val = model.effect_force(ei, &e, &k, &vec![None; model.effects().len()], 0, s.index);
             c[ci].iter_mut().for_each(|v| *v = val);
         }
-        (r, c)
+        c
+    }
+
+    /// `theta` with its linear entries 0 (what [`Projector::block`] is evaluated at).
+    fn zero_linear(&self, theta: &[f64]) -> Vec<f64> {
+        let mut q = theta.to_vec();
+        for &j in &self.lin_idx {
+            q[j] = 0.0;
+        }
+        q
     }
 
     /// [`Projector::block`] of a model without a link: effect by effect, each linear

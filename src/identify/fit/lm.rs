@@ -109,7 +109,8 @@ pub(super) fn first_points(model: &Model, start: &[f64]) -> Vec<Vec<f64>> {
     let coords: Vec<Coord> = nl.iter().map(|&j| Coord::new(specs[j].1.lower, specs[j].1.upper)).collect();
     let z: Vec<f64> = nl.iter().zip(&coords).map(|(&j, c)| c.to_z(theta[j])).collect();
     let mut points = vec![theta.clone()];
-    for k in 0..nl.len() {
+    let roles = model.tangent_roles();
+    for k in (0..nl.len()).filter(|&k| roles[nl[k]].is_none()) {
         let mut zt = z.clone();
         zt[k] += difference_step(coords[k], z[k]);
         let mut t2 = theta.clone();
@@ -291,10 +292,18 @@ fn levenberg_marquardt(proj: &Projector, nlc: &Nonlinear, mut p: Point, max_iter
     Solution { params: p.theta, rss: p.cost, iterations, converged }
 }
 
-/// Forward-difference Jacobian of the projected residual at `p`.
+/// Jacobian of the projected residual at `p` in the internal coordinates: the columns the
+/// link integrator's sensitivities cover from one simulation ([`Projector::tangent_columns`],
+/// times dθ/dz), the others by forward differences.
 fn differences(proj: &Projector, nlc: &Nonlinear, p: &Point) -> DMatrix<f64> {
     let m = nlc.nl.len();
+    let tangents = proj.tangent_columns(&p.theta, &nlc.nl);
     let column = |k: usize| -> Vec<f64> {
+        if let Some(Some(col)) = tangents.as_ref().map(|t| &t[k]) {
+            let c = nlc.coords[k];
+            let dtheta_dz = if c.log { c.value(p.z[k]) } else { c.scale };
+            return col.iter().map(|v| v * dtheta_dz).collect();
+        }
         let step = difference_step(nlc.coords[k], p.z[k]);
         let mut zt = p.z.clone();
         zt[k] += step;

@@ -2,7 +2,7 @@
 //! [`crate::identify::DerivativeMethod`], `auto` by default), noise measured, a thinned copy
 //! for the fit, and the run-in for models with a link.
 use super::{FIT_MAX_SAMPLES, FIT_MIN_PER_PERIOD};
-use crate::effects::{Model, Motion, TestInfo};
+use crate::effects::{Model, Motion, TangentRole, TestInfo};
 use crate::identify::derivatives::{self, Differentiator};
 use crate::identify::measurement::Measurement;
 use crate::identify::Campaign;
@@ -199,6 +199,27 @@ pub(super) fn simulate(model: &Model, p: &[f64], s: &Prepared, full: bool, out: 
         out.resize(g.len(), 0.0);
         model.force_series(p, &TestInfo { measured: &g.f, ..s.info() }, &g.t, &g.x, &g.v, &g.a, out);
     }
+}
+
+/// [`simulate`] on the fit grid of a model with a link, with the force's derivative with
+/// respect to each parameter of `roles` ([`Model::force_series_tangents`]) in `sens`.
+pub(super) fn simulate_tangents(
+    model: &Model,
+    p: &[f64],
+    s: &Prepared,
+    roles: &[(TangentRole, f64)],
+    out: &mut Vec<f64>,
+    sens: &mut Vec<Vec<f64>>,
+) {
+    let ext = concat(&s.pre_fit, &s.fit);
+    let (n, skip) = (ext.len(), s.pre_fit.len());
+    let mut f = vec![0.0; n];
+    let mut d = vec![vec![0.0; n]; roles.len()];
+    model.force_series_tangents(p, roles, &TestInfo { measured: &ext.f, ..s.info() }, [&ext.t, &ext.x, &ext.v, &ext.a], &mut f, &mut d);
+    out.clear();
+    out.extend_from_slice(&f[skip..]);
+    sens.clear();
+    sens.extend(d.into_iter().map(|c| c[skip..].to_vec()));
 }
 
 impl Prepared {
