@@ -74,7 +74,13 @@ fn fit_rows(r: &FitReport) -> Vec<(String, String, String)> {
         rows.push((
             format!("  {}", t.file),
             format!("{:.5}", t.nrmse),
-            format!("NRMSE, amplitude error {:.2} %, {:.2} Hz; {}", 100.0 * t.amplitude_error, t.freq, t.derivatives_note),
+            format!(
+                "NRMSE, amplitude error {:.2} %, {:.2} Hz; {}; {}",
+                100.0 * t.amplitude_error,
+                t.freq,
+                t.derivatives_note,
+                t.period_note()
+            ),
         ));
     }
     for w in &r.warnings {

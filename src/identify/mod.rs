@@ -46,6 +46,7 @@ pub mod fit;
 pub mod measurement;
 pub mod noise;
 pub mod output;
+pub mod period;
 pub mod plots;
 pub mod samples;
 mod ranking;
@@ -141,6 +142,24 @@ pub struct TestFit {
     /// The method's settings and why it was chosen, in a sentence.
     #[serde(default)]
     pub derivatives_note: String,
+    /// The test's kind and period from its autocorrelation ([`period::periodicity`]); absent
+    /// for a sine checked to repeat at `freq` (its period 1/freq).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub repeats: Option<period::Periodicity>,
+}
+
+impl TestFit {
+    pub fn kind(&self) -> period::TestKind {
+        self.repeats.as_ref().map_or(period::TestKind::Sine, |p| p.kind)
+    }
+    /// The period the test repeats at, s (None: non-periodic).
+    pub fn period(&self) -> Option<f64> {
+        self.repeats.as_ref().map_or(Some(1.0 / self.freq), |p| p.period)
+    }
+    /// Kind and period in words.
+    pub fn period_note(&self) -> String {
+        self.repeats.as_ref().map_or_else(|| period::sine_note(self.freq), |p| p.note(self.freq))
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -1,18 +1,20 @@
 //! The noise floor by cycles (Pintelon & Schoukens, *System Identification*, 2012, ch. 2):
-//! the tests are periodic, so whatever the model misses repeats from cycle to cycle while the
-//! noise does not. The difference of the residual with itself k periods later (k chosen so
-//! k·period falls on a sample, else interpolated) holds noise only; its robust variance
-//! gives σ per test. The high-pass estimate (4th differences of the force, displacement
+//! on a periodic test whatever the model misses repeats from cycle to cycle while the noise
+//! does not. The difference of the residual with itself k periods later (the record's own
+//! period, [`super::period`]; k chosen so k·period falls on a sample, else interpolated) holds
+//! noise only; its robust variance gives σ per test. A non-periodic test has no cycles. The high-pass estimate (4th differences of the force, displacement
 //! noise carried through b·ẍ and C2·ẋ) stays as a cross-check; their disagreement is a
 //! finding (drift or heating makes cycles differ; impacts fool the high-pass).
 use super::fit::Prepared;
+use super::period::TestKind;
 use serde::{Deserialize, Serialize};
 
 /// Noise of one test.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TestNoise {
     pub file: String,
-    /// σ of the residual's cycle-to-cycle variation, N (None: fewer than two cycles).
+    /// σ of the residual's cycle-to-cycle variation, N (None: fewer than two cycles, or a
+    /// non-periodic record).
     pub sigma_cycles: Option<f64>,
     /// σ from the high-pass estimate, N.
     pub sigma_highpass: f64,
@@ -67,7 +69,8 @@ pub(crate) fn lagrange4(u: f64) -> [f64; 4] {
     ]
 }
 
-/// Cycle differences of residual `r` (on `s.full`): d_i = r_i − r(t_i + k·T), the later value
+/// Cycle differences of residual `r` (on `s.full`): d_i = r_i − r(t_i + k·T), T the record's
+/// period ([`Prepared::cycle_frequency`]; None for a non-periodic record), the later value
 /// by cubic interpolation when k·T is not a whole number of samples (error ~ h⁴·r'''' even for
 /// a large smooth residual), normalised to the noise σ (white-noise variance factor 1 + Σw²).
 /// Returns (σ, the differences for the whiteness check, periods k, fractional offset). The
@@ -75,7 +78,7 @@ pub(crate) fn lagrange4(u: f64) -> [f64; 4] {
 /// would correlate neighbouring differences (Σ w_k·w_{k+1}) and look like colour.
 pub fn cycle_differences(s: &Prepared, r: &[f64]) -> Option<(f64, Vec<f64>, usize, f64)> {
     let n = r.len();
-    let per = s.rate / s.freq;
+    let per = s.rate / s.cycle_frequency()?;
     let cycles = (n as f64 / per).floor() as usize;
     if cycles < 2 || per < 4.0 {
         return None;
@@ -168,7 +171,10 @@ pub fn noise_floor(tests: &[Prepared], res: &[Vec<f64>], highpass: &[f64]) -> (N
         }
     }
     let ratio = if b > 0.0 { (a / b).sqrt() } else { f64::NAN };
-    let note = if !ratio.is_finite() {
+    let non_periodic = tests.iter().filter(|s| s.periodicity.kind == TestKind::NonPeriodic).count();
+    let note = if !ratio.is_finite() && non_periodic > 0 {
+        "non-periodic record(s): the floor is the high-pass estimate only".to_string()
+    } else if !ratio.is_finite() {
         "no test has two whole cycles: the floor is the high-pass estimate only".to_string()
     } else if ratio > 1.3 {
         format!(
@@ -182,12 +188,18 @@ pub fn noise_floor(tests: &[Prepared], res: &[Vec<f64>], highpass: &[f64]) -> (N
     } else {
         format!("the cycle-to-cycle and high-pass estimates agree ({ratio:.2}×)")
     };
+    let note = if ratio.is_finite() && non_periodic > 0 {
+        format!("{note}; {non_periodic} non-periodic record(s) take the high-pass estimate")
+    } else {
+        note
+    };
     (NoiseFloor { nrmse, cycles, highpass, tests: per_test, note }, diffs)
 }
 
 #[cfg(test)]
 mod tests {
-    use super::super::test_support::{gauss, residual, sine_tests};
+    use super::super::period::Periodicity;
+    use super::super::test_support::{fundamental_under_its_third_harmonic, gauss, residual, sine_tests};
     use super::*;
     use std::f64::consts::PI;
 
@@ -238,6 +250,7 @@ mod tests {
         let mut fast = sine_tests(&[("a.csv", 3.0, 3.0)]).remove(0);
         let r = periodic_plus_noise(&fast, 4);
         fast.freq = 300.0; // 3.3 samples a period
+        fast.periodicity = super::super::period::Periodicity::sine(300.0);
         assert!(cycle_differences(&fast, &r).is_none());
         let mut sparse = sine_tests(&[("a.csv", 3.0, 3.0)]).remove(0);
         let r = periodic_plus_noise(&sparse, 5);
@@ -293,5 +306,43 @@ mod tests {
         let (f, diffs) = noise_floor(&short, &residual(&short, |_, _| 1.0), &[0.3]);
         assert!(f.cycles.is_nan() && diffs[0].is_none() && f.tests[0].periods == 0 && f.tests[0].offset == 0.0);
         assert!(f.note.contains("no test has two whole cycles") && (f.nrmse - f.highpass).abs() < 1e-15);
+    }
+
+    #[test]
+    fn cycles_of_the_records_own_period_hold_the_noise_only() {
+        // sin 2πt + 2·sin 6πt (its best sine the 3-Hz harmonic): force = 1e4·x + 50·ẋ + noise
+        // of σ = 0.5 N, the model misses a periodic 20·(x/30 mm)³ N (period 1 s, not 1/3 s).
+        let sigma = 0.5;
+        let (t, x) = fundamental_under_its_third_harmonic(1e-4, 21);
+        let e = gauss(t.len(), sigma, 22);
+        let w = 2.0 * PI;
+        let v = |t: f64| 0.01 * w * ((w * t).cos() + 6.0 * (3.0 * w * t).cos());
+        let xt = |t: f64| 0.01 * ((w * t).sin() + 2.0 * (3.0 * w * t).sin());
+        let force = (0..t.len()).map(|i| 1e4 * xt(t[i]) + 50.0 * v(t[i]) + e[i]).collect();
+        let m = super::super::Measurement::from_arrays("harmonic.csv", t, x, force).unwrap();
+        let s = super::super::fit::prepare_one(&m);
+        assert!((s.freq - 3.0).abs() < 0.01 && s.periodicity.kind == TestKind::Periodic, "{} {:?}", s.freq, s.periodicity);
+        let g = &s.full;
+        let model = |i: usize| 1e4 * xt(g.t[i]) + 50.0 * v(g.t[i]) - 20.0 * (xt(g.t[i]) / 0.03).powi(3);
+        let r = residual(std::slice::from_ref(&s), |_, i| g.f[i] - model(i)).remove(0);
+        let (now, _, k, _) = cycle_differences(&s, &r).unwrap();
+        // The old way: the main sine's period, 1/3 s.
+        let old_way = Prepared { periodicity: Periodicity::sine(s.freq), ..s.clone() };
+        let (old, _, k_old, _) = cycle_differences(&old_way, &r).unwrap();
+        println!("period {:?}: σ {now:.4} N over {k} periods; at 1/freq σ {old:.4} N over {k_old}", s.periodicity.period);
+        assert!((now / sigma - 1.0).abs() < 0.15, "{now}");
+        assert!(old > 2.0 * sigma, "{old}");
+        // Random motion has no cycles: the floor is the high-pass, and the note says why.
+        let t: Vec<f64> = (0..8000).map(|i| i as f64 * 1e-3).collect();
+        let x = super::super::butterworth::filtfilt(&gauss(t.len(), 0.01, 23), 1000.0, 5.0).unwrap();
+        let force = x.iter().map(|x| 1e4 * x).collect();
+        let random = super::super::fit::prepare_one(&super::super::Measurement::from_arrays("random.csv", t, x, force).unwrap());
+        assert_eq!(random.periodicity.kind, TestKind::NonPeriodic);
+        let noise = gauss(random.full.len(), 0.3, 24);
+        let res = residual(std::slice::from_ref(&random), |_, i| noise[i]);
+        assert!(cycle_differences(&random, &res[0]).is_none());
+        let (f, _) = noise_floor(std::slice::from_ref(&random), &res, &[0.3]);
+        assert_eq!(f.note, "non-periodic record(s): the floor is the high-pass estimate only");
+        assert!(f.tests[0].sigma_cycles.is_none() && (f.nrmse - f.highpass).abs() < 1e-15);
     }
 }

@@ -28,6 +28,11 @@ pub struct TestOutput {
     /// How ẋ, ẍ were read (`savitzky-golay` or `butterworth`), and with what and why.
     pub derivatives: String,
     pub derivatives_note: String,
+    /// What the motion is (`sine`, `periodic`, `non_periodic`), the period it repeats at (s;
+    /// null when non-periodic) and both in words ([`super::period`]).
+    pub kind: super::period::TestKind,
+    pub period: Option<f64>,
+    pub period_note: String,
 }
 
 /// `fit --json`.
@@ -75,6 +80,9 @@ impl From<&FitReport> for FitOutput {
                     samples: t.samples,
                     derivatives: t.derivatives.clone(),
                     derivatives_note: t.derivatives_note.clone(),
+                    kind: t.kind(),
+                    period: t.period(),
+                    period_note: t.period_note(),
                 })
                 .collect(),
             warnings: r.warnings.clone(),

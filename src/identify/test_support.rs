@@ -38,3 +38,12 @@ pub fn floor_of(tests: &[Prepared], sigma: f64) -> NoiseFloor {
     let t = |s: &Prepared| TestNoise { file: s.file.clone(), sigma_cycles: Some(sigma), sigma_highpass: sigma, periods: 1, offset: 0.0 };
     NoiseFloor { nrmse: 0.01, cycles: 0.01, highpass: 0.01, tests: tests.iter().map(t).collect(), note: String::new() }
 }
+
+/// x = 10 mm·(sin 2πt + 2·sin 6πt + noise of sd `noise`) at 1 kHz for 6 s: a 1-s period whose
+/// best sine is its 3-Hz harmonic.
+pub fn fundamental_under_its_third_harmonic(noise: f64, seed: u64) -> (Vec<f64>, Vec<f64>) {
+    let t: Vec<f64> = (0..6000).map(|i| i as f64 * 1e-3).collect();
+    let e = gauss(t.len(), noise, seed);
+    let x = t.iter().zip(&e).map(|(t, e)| 0.01 * ((2.0 * PI * t).sin() + 2.0 * (6.0 * PI * t).sin() + e)).collect();
+    (t, x)
+}

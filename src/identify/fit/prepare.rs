@@ -5,6 +5,7 @@ use super::{FIT_MAX_SAMPLES, FIT_MIN_PER_PERIOD};
 use crate::effects::{Model, Motion, TestInfo};
 use crate::identify::derivatives::{self, Differentiator};
 use crate::identify::measurement::Measurement;
+use crate::identify::period::{self, Periodicity};
 use crate::identify::Campaign;
 use nalgebra::{DMatrix, DVector};
 use std::sync::Arc;
@@ -74,8 +75,12 @@ pub struct Prepared {
     pub lo: usize,
     pub fit: Series,
     pub rate: f64,
-    /// Main frequency of the displacement, Hz.
+    /// Main frequency of the displacement, Hz (the best sine's: derivative windows, thinning,
+    /// the laws' `f`).
     pub freq: f64,
+    /// The test's kind and the period it repeats at, from the displacement's autocorrelation
+    /// ([`period::periodicity`]): the period of the cycle differences and the run-in.
+    pub periodicity: Periodicity,
     pub half_width: usize,
     /// How ẋ, ẍ were read ([`derivatives::SAVITZKY_GOLAY`] or [`derivatives::BUTTERWORTH`]) and
     /// why, in a sentence.
@@ -148,8 +153,9 @@ fn harmonic_continuation(t: &[f64], x: &[f64], freq: f64, rate: f64, times: &[f6
     s
 }
 
-/// The record itself continued backwards by whole periods (cubic interpolation between its
-/// samples), on `times` before its start; None when it holds no whole period.
+/// The record itself continued backwards by whole periods of 1/`freq` (the record's own period,
+/// [`Prepared::cycle_frequency`]; cubic interpolation between its samples), on `times` before
+/// its start; None when it holds no whole period.
 fn periodic_continuation(g: &Series, freq: f64, times: &[f64]) -> Option<Series> {
     let n = g.len();
     if n < 8 {
@@ -202,6 +208,11 @@ pub(super) fn simulate(model: &Model, p: &[f64], s: &Prepared, full: bool, out: 
 }
 
 impl Prepared {
+    /// Repeats per second of the record's period: exactly [`Prepared::freq`] for a record
+    /// repeating at its main sine's period, None for a non-periodic one.
+    pub fn cycle_frequency(&self) -> Option<f64> {
+        self.periodicity.frequency(self.freq)
+    }
     /// What the force laws see of this test.
     pub fn info(&self) -> TestInfo<'_> {
         TestInfo { freq: self.freq, before: &self.campaign[..self.index.min(self.campaign.len())], measured: &[] }
@@ -250,18 +261,24 @@ pub fn prepare_one_with(m: &Measurement, diff: &dyn Differentiator) -> Prepared 
     let per_period = m.rate / freq;
     let stride = ((n as f64 / FIT_MAX_SAMPLES as f64).ceil() as usize).min((per_period / FIT_MIN_PER_PERIOD).floor() as usize).max(1);
     let fit = whole.thin(stride);
-    let periods = (RUN_IN * freq).ceil().max(1.0);
-    let lead = periods / freq;
+    let periodicity = period::periodicity(&m.t, &m.x, freq);
+    let cycles = periodicity.frequency(freq);
+    // Whole periods of the record's own period (of the main sine's for a non-periodic record).
+    let per_second = cycles.unwrap_or(freq);
+    let periods = (RUN_IN * per_second).ceil().max(1.0);
+    let lead = periods / per_second;
     let t0 = m.t[0];
     let times = |step: f64| -> Vec<f64> {
         let k = (lead / step).round().max(1.0) as usize;
         (0..k).map(|i| t0 - k as f64 * step + i as f64 * step).collect()
     };
     // The record's own periods where it has one whole period (exact for any periodic motion),
-    // else the harmonic series of x.
+    // else (a non-periodic record) the harmonic series of x.
     let pre = |step: f64| {
         let ts = times(step);
-        periodic_continuation(&whole, freq, &ts).unwrap_or_else(|| harmonic_continuation(&whole.t, &whole.x, freq, m.rate, &ts))
+        cycles
+            .and_then(|c| periodic_continuation(&whole, c, &ts))
+            .unwrap_or_else(|| harmonic_continuation(&whole.t, &whole.x, freq, m.rate, &ts))
     };
     // The fit grid's run-in is thinned like the fit grid (dense through reversals), so the link
     // reaches the record's start in the same state on both grids.
@@ -275,6 +292,7 @@ pub fn prepare_one_with(m: &Measurement, diff: &dyn Differentiator) -> Prepared 
         fit,
         rate: m.rate,
         freq,
+        periodicity,
         half_width: hw,
         derivative_method,
         derivative_note,

@@ -6,6 +6,7 @@ use super::lm::{first_points, solve_seeded, Jacobian, Solution};
 use super::prepare::{model_force, Prepared};
 use super::CORRELATION_WARNING;
 use crate::effects::Model;
+use crate::identify::period::TestKind;
 use crate::identify::{noise, Correlation, FitReport, ParamFit, TestFit};
 use nalgebra::{DMatrix, DVector};
 
@@ -326,6 +327,7 @@ fn test_fits(model: &Model, tests: &[Prepared], p: &[f64], full: &[Vec<f64>]) ->
             window: 2 * s.half_width + 1,
             derivatives: s.derivative_method.clone(),
             derivatives_note: s.derivative_note.clone(),
+            repeats: (s.periodicity.kind != TestKind::Sine || !s.periodicity.acf_peak.is_finite()).then(|| s.periodicity.clone()),
         });
     }
     (test_fits, ss_res, ss_f)
