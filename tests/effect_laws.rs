@@ -283,7 +283,8 @@ fn series_stiffness_with_a_maxwell_arm_has_the_standard_linear_solids_modulus() 
 }
 
 /// At its prior (km = 0) `series_stiffness` is SPEC's Kelvin–Voigt link bit for bit:
-/// F = ks·e + cs·ė with ∂F/∂e = ks, ∂F/∂ė = cs, and no internal state.
+/// F = ks·e + cs·ė with ∂F/∂e = ks, ∂F/∂ė = cs, and a Maxwell arm of no stiffness (its
+/// deflection is integrated for the force's derivative in km, and adds 0·q).
 #[test]
 fn series_stiffness_prior_is_the_kelvin_link() {
     let Law::Link(e) = inerter_lab::effects::lookup("series_stiffness").unwrap().law() else { panic!("series_stiffness is a link") };
@@ -293,7 +294,8 @@ fn series_stiffness_prior_is_the_kelvin_link() {
     let prior = m.prior(&m.channel().derived);
     let p = &prior[o..o + 4];
     assert_eq!(p[2], 0.0);
-    assert!(e.maxwell_arm(p).is_none() && e.maxwell_arm(&p[..2]).is_none());
+    assert_eq!(e.maxwell_arm(p), Some((0.0, p[3])));
+    assert!(e.maxwell_arm(&p[..2]).is_none());
     for (ks, cs) in [(p[0], p[1]), (3e7, 2e4)] {
         for (de, ded) in [(1e-4, 0.3), (-2e-5, -0.01), (0.0, 0.0), (3e-3, 1e-3)] {
             assert_eq!(e.connection(&[ks, cs, 0.0, p[3]], de, ded, 370.0), (ks * de + cs * ded, ks, cs));
@@ -301,4 +303,19 @@ fn series_stiffness_prior_is_the_kelvin_link() {
         }
     }
     assert_eq!(e.maxwell_arm(&[2e7, 0.0, 6e6, 3e-3]), Some((6e6, 3e-3)));
+    // With km = 0 the arm's τ_m changes no bit of the force along a test.
+    let t: Vec<f64> = (0..2000).map(|i| i as f64 * 1e-3).collect();
+    let w = 2.0 * std::f64::consts::PI * 3.0;
+    let x: Vec<f64> = t.iter().map(|t| 0.01 * (w * t).sin()).collect();
+    let v: Vec<f64> = t.iter().map(|t| 0.01 * w * (w * t).cos()).collect();
+    let a: Vec<f64> = t.iter().map(|t| -0.01 * w * w * (w * t).sin()).collect();
+    let force = |tau: f64| {
+        let mut q = prior.clone();
+        q[o + 3] = tau;
+        let mut out = vec![0.0; t.len()];
+        m.force_series(&q, &inerter_lab::effects::TestInfo { freq: 3.0, before: &[], measured: &[] }, &t, &x, &v, &a, &mut out);
+        out
+    };
+    let (f1, f2) = (force(1e-3), force(0.5));
+    assert!(f1.iter().zip(&f2).all(|(a, b)| a.to_bits() == b.to_bits()), "τ_m moved the force at km = 0");
 }

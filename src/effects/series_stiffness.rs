@@ -89,11 +89,13 @@ impl LinkLaw for SeriesStiffness {
     fn connection(&self, p: &[f64], e: f64, ed: f64, _mass: f64) -> (f64, f64, f64) {
         (p[0] * e + p[1] * ed, p[0], p[1])
     }
-    /// The Maxwell arm (km, τ_m); none at km = 0 (the Kelvin–Voigt link, integrated as before
-    /// the arm was added). Older parameter lists [ks, cs] have none.
+    /// The Maxwell arm (km, τ_m), also at km = 0: its deflection is then integrated but adds
+    /// no force (0·q: the Kelvin–Voigt link's force, bit for bit), and the force's derivative
+    /// in km there is the arm's own q (relaxing over τ_m), as the one-sided limit km → 0⁺ is.
+    /// Older parameter lists [ks, cs] have none.
     fn maxwell_arm(&self, p: &[f64]) -> Option<(f64, f64)> {
         match p {
-            [_, _, km, tau, ..] if *km > 0.0 => Some((*km, *tau)),
+            [_, _, km, tau, ..] => Some((*km, *tau)),
             _ => None,
         }
     }
@@ -101,7 +103,7 @@ impl LinkLaw for SeriesStiffness {
 
 /// The evidence's words for a fitted Maxwell arm (empty without one).
 fn arm(p: &[f64]) -> String {
-    match SeriesStiffness.maxwell_arm(p) {
+    match SeriesStiffness.maxwell_arm(p).filter(|(km, _)| *km > 0.0) {
         Some((km, tau)) => format!(
             " With it a Maxwell arm km = {km:.3e} N/m relaxing over τ_m = {:.2} ms (a standard linear solid: the link is stiffer by up to km and most lossy near {:.0} Hz).",
             1e3 * tau,

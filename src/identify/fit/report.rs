@@ -3,9 +3,9 @@
 use super::linear::sq;
 use super::linear::Seeds;
 use super::lm::{first_points, solve_seeded, Jacobian, Solution};
-use super::prepare::{model_force, Prepared};
+use super::prepare::{model_force, simulate_tangents, Prepared};
 use super::CORRELATION_WARNING;
-use crate::effects::Model;
+use crate::effects::{parameter_step, Kinematics, LawKind, Model, TangentRole};
 use crate::identify::period::TestKind;
 use crate::identify::{noise, Correlation, FitReport, ParamFit, TestFit};
 use nalgebra::{DMatrix, DVector};
@@ -345,7 +345,11 @@ fn normal_matrix(model: &Model, tests: &[Prepared], p: &[f64]) -> (DMatrix<f64>,
             .collect()
     };
     let base = weighted(&model_force(model, p, tests, false));
+    let tangents = tangent_columns(model, tests, p);
     let column = |j: usize| -> Vec<f64> {
+        if let Some(col) = tangents.as_ref().and_then(|t| t[j].clone()) {
+            return col;
+        }
         let (lo, hi) = (specs[j].1.lower, specs[j].1.upper);
         let mut h = 1e-6 * p[j].abs().max(1e-6 * (hi - lo).abs()).max(1e-12);
         if p[j] + h > hi {
@@ -365,6 +369,67 @@ fn normal_matrix(model: &Model, tests: &[Prepared], p: &[f64]) -> (DMatrix<f64>,
     let cols: Vec<Vec<f64>> = (0..np).map(column).collect();
     let jac = DMatrix::from_fn(base.len(), np, |i, j| cols[j][i]);
     (jac.tr_mul(&jac), sq(&base))
+}
+
+/// Per parameter, the weighted force's derivative w·∂F/∂θ on the fit grid of every test
+/// (concatenated) where the link integrator's sensitivities cover it (None for the others;
+/// None altogether without a link).
+fn tangent_columns(model: &Model, tests: &[Prepared], p: &[f64]) -> Option<Vec<Option<Vec<f64>>>> {
+    let specs = model.param_specs();
+    let (at, roles): (Vec<usize>, Vec<(TangentRole, f64)>) = model
+        .tangent_roles()
+        .iter()
+        .enumerate()
+        .filter_map(|(j, r)| r.map(|r| (j, (r, parameter_step(p[j], specs[j].1.upper - specs[j].1.lower)))))
+        .unzip();
+    if roles.is_empty() {
+        return None;
+    }
+    let one = |s: &Prepared| {
+        let (mut f, mut d) = (Vec::new(), Vec::new());
+        simulate_tangents(model, p, s, &roles, &mut f, &mut d);
+        d
+    };
+    #[cfg(not(target_arch = "wasm32"))]
+    let blocks: Vec<Vec<Vec<f64>>> = {
+        use rayon::prelude::*;
+        tests.par_iter().map(one).collect()
+    };
+    #[cfg(target_arch = "wasm32")]
+    let blocks: Vec<Vec<Vec<f64>>> = tests.iter().map(one).collect();
+    let mut out = vec![None; p.len()];
+    for (k, &j) in at.iter().enumerate() {
+        out[j] = Some(blocks.iter().zip(tests).flat_map(|(d, s)| d[k].iter().zip(&s.fit.w).map(|(a, w)| a * w)).collect());
+    }
+    // The additive terms' linear parameters (load-cell zeros): their law at a unit value, the
+    // effect's other linear parameters at 0.
+    let lin = super::linear::linear_mask(model);
+    let offs = model.offsets();
+    let none = vec![None; model.effects().len()];
+    for (ei, e) in model.effects().iter().enumerate() {
+        if e.law().kind() != LawKind::Additive {
+            continue;
+        }
+        for j in offs[ei]..offs[ei] + model.param_count(ei) {
+            if !lin[j] {
+                continue;
+            }
+            let mut q = p.to_vec();
+            (offs[ei]..offs[ei] + model.param_count(ei)).filter(|&i| lin[i]).for_each(|i| q[i] = 0.0);
+            q[j] = 1.0;
+            let col = tests.iter().flat_map(|s| {
+                let g = &s.fit;
+                let q = &q;
+                let none = &none;
+                (0..g.len()).map(move |i| {
+                    let k = Kinematics { t: g.t[i] - g.t[0], x: g.x[i], v: g.v[i], a: g.a[i], f: s.freq };
+                    g.w[i] * model.effect_force(ei, q, &k, none, i, s.index)
+                })
+            });
+            out[j] = Some(col.collect());
+        }
+    }
+    Some(out)
 }
 
 /// Standard errors from JᵀJ (residual variance `s2_per_sample`), and the parameter pairs
