@@ -379,7 +379,26 @@ fn derivatives_line(tests: &[crate::identify::TestFit]) -> String {
     if parts.is_empty() {
         return String::new();
     }
-    format!("Velocity and acceleration from the displacement — {}.", parts.join("; "))
+    format!("Velocity and acceleration from the displacement — {}.{}", parts.join("; "), kinds_line(tests))
+}
+
+/// What repeats in the tests (the CLI's per-test `period_note`): how many are sines, and each
+/// other one by name, at most three.
+fn kinds_line(tests: &[crate::identify::TestFit]) -> String {
+    use crate::identify::period::TestKind;
+    let sines = tests.iter().filter(|t| t.kind() == TestKind::Sine).count();
+    let others: Vec<String> =
+        tests.iter().filter(|t| t.kind() != TestKind::Sine).map(|t| format!("{}: {}", t.file, t.period_note())).collect();
+    if others.is_empty() {
+        return String::new();
+    }
+    let more = if others.len() > 3 { format!("; and {} more", others.len() - 3) } else { String::new() };
+    let sines = match sines {
+        0 => String::new(),
+        1 => "1 sine; ".to_string(),
+        n => format!("{n} sines; "),
+    };
+    format!(" What repeats: {sines}{}{more}.", others[..others.len().min(3)].join("; "))
 }
 
 /// The proposed terms, each with its coefficient ± standard error, its share of the measured
