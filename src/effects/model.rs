@@ -487,21 +487,11 @@ impl Model {
             return;
         }
         let states = self.states(params, test, t, v);
-        let gain = self.gain(params, test.index());
-        if let (Some((conn, r)), Some((roles, sens))) = (self.connection(), tangents) {
-            simulate_connection(self, params, &states, conn, &params[r], test, t, x, v, a, out, Some((roles, &mut *sens)));
-            for f in std::iter::once(&mut *out).chain(sens.iter_mut().map(|c| &mut c[..])) {
-                self.apply_lag(params, t, f);
-                if gain != 1.0 {
-                    f.iter_mut().for_each(|f| *f *= gain);
-                }
-            }
-            let off = self.measurement_offset(params, test.index());
-            if off != 0.0 {
-                out.iter_mut().for_each(|f| *f += off);
-            }
-            return;
-        }
+        // The sensitivities (a link's only) take the force channel's lag and gain as the force does.
+        let (roles, sens): (Option<&[(TangentRole, f64)]>, &mut [Vec<f64>]) = match tangents {
+            Some((roles, sens)) => (Some(roles), sens),
+            None => (None, &mut []),
+        };
         match self.connection() {
             None => {
                 // Effect by effect over the whole test (per sample the sum of DevicePlan::force,
@@ -517,12 +507,17 @@ impl Model {
             }
             Some((conn, r)) => {
                 let cp = &params[r];
-                simulate_connection(self, params, &states, conn, cp, test, t, x, v, a, out, None);
-                self.apply_lag(params, t, out);
+                simulate_connection(self, params, &states, conn, cp, test, t, x, v, a, out, roles.map(|ro| (ro, &mut *sens)));
+                for f in std::iter::once(&mut *out).chain(sens.iter_mut().map(|c| &mut c[..])) {
+                    self.apply_lag(params, t, f);
+                }
             }
         }
+        let gain = self.gain(params, test.index());
         if gain != 1.0 {
-            out.iter_mut().for_each(|f| *f *= gain);
+            for f in std::iter::once(&mut *out).chain(sens.iter_mut().map(|c| &mut c[..])) {
+                f.iter_mut().for_each(|f| *f *= gain);
+            }
         }
         let off = self.measurement_offset(params, test.index());
         if off != 0.0 {

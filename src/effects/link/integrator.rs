@@ -251,10 +251,13 @@ impl<'a> LinkIntegrator<'a> {
         let arm = |cp: &[f64]| self.conn.maxwell_arm(cp).unwrap_or((0.0, f64::INFINITY));
         let (fc, fe, _) = self.conn.connection(self.cp, start.e, 0.0, self.mass);
         let fm = self.mass_partial(start.e, 0.0, fc);
+        // The inertance as the law gives it (b is clamped at 0 from below, not above: at b = 0
+        // its derivative is the one-sided one, b → 0⁺, or an LM would never leave b = 0).
+        let raw_mass = self.plan.force(&unit, 0) - self.gs(0, 0.0, 0.0);
         for r in 0..tg.roles.len() {
             let df0 = match (tg.roles[r].0, tg.device_at[r]) {
                 (TangentRole::Device { .. }, Some(d)) => {
-                    tg.dmass[r] = if self.mass > 0.0 { g1[d] - tg.grad[d] } else { 0.0 };
+                    tg.dmass[r] = if raw_mass >= 0.0 { g1[d] - tg.grad[d] } else { 0.0 };
                     tg.dmass[r] * a[0] + tg.grad[d] - fm * tg.dmass[r]
                 }
                 (TangentRole::Link { local }, _) => {

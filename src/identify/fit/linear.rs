@@ -200,8 +200,7 @@ impl<'a> Projector<'a> {
             let n = g.len();
             rest.extend(r.iter().zip(&g.w).map(|(a, w)| a * w));
             for (ci, col) in c.iter().enumerate() {
-                let mut dst = cols.view_mut((row0, ci), (n, 1));
-                dst.iter_mut().zip(col.iter().zip(&g.w)).for_each(|(d, (a, w))| *d = a * w);
+                put_weighted(&mut cols, (row0, ci), col, &g.w);
             }
             row0 += n;
         }
@@ -430,6 +429,11 @@ fn bounded_lls(cols: &DMatrix<f64>, y: &DVector<f64>, lower: &[f64], upper: &[f6
         }
     }
     (0..k).map(|i| fixed[i].unwrap_or(0.0)).collect()
+}
+
+/// Column `col` times the weights `w`, into `m` from (row, column) `at` down.
+fn put_weighted(m: &mut DMatrix<f64>, at: (usize, usize), col: &[f64], w: &[f64]) {
+    m.view_mut(at, (col.len(), 1)).iter_mut().zip(col.iter().zip(w)).for_each(|(d, (a, w))| *d = a * w);
 }
 
 pub(super) fn sq(r: &[f64]) -> f64 {

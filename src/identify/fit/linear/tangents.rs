@@ -1,6 +1,6 @@
 //! The projected residual's Jacobian from the link integrator's forward sensitivities
 //! ([`Model::force_series_tangents`](crate::effects::Model::force_series_tangents)): one simulation per test for every parameter it covers.
-use super::{bounded_lls, key, Projector};
+use super::{bounded_lls, key, put_weighted, Projector};
 use crate::effects::{parameter_step, TangentRole};
 use crate::identify::fit::prepare::simulate_tangents;
 use nalgebra::{DMatrix, DVector};
@@ -59,10 +59,10 @@ impl Projector<'_> {
             let n = g.len();
             rest.extend(f.iter().zip(&g.w).map(|(a, w)| a * w));
             for (k, col) in d.iter().enumerate() {
-                sens.view_mut((row0, k), (n, 1)).iter_mut().zip(col.iter().zip(&g.w)).for_each(|(s, (a, w))| *s = a * w);
+                put_weighted(&mut sens, (row0, k), col, &g.w);
             }
             for (ci, col) in self.link_columns(ti, &q).iter().enumerate() {
-                cols.view_mut((row0, ci), (n, 1)).iter_mut().zip(col.iter().zip(&g.w)).for_each(|(s, (a, w))| *s = a * w);
+                put_weighted(&mut cols, (row0, ci), col, &g.w);
             }
             row0 += n;
         }
@@ -128,6 +128,9 @@ mod tests {
         for (ids, set) in [
             ("paper,backlash", vec![("delta", 2e-4), ("k_bl", 2e8), ("zeta_bl", 0.15), ("n_bl", 1.3), ("alpha_bl", 2.0)]),
             ("paper,series_stiffness", vec![("ks", 3e7), ("cs", 2e3), ("km", 1e7), ("tau_m", 0.02)]),
+            // A massless device behind the gap (b at its bound 0, as fits of tests/data/brfd-ds3
+            // reach): b's column is the one-sided derivative b → 0⁺.
+            ("paper,backlash", vec![("b", 0.0), ("delta", 2e-4), ("k_bl", 2e8), ("zeta_bl", 0.15)]),
         ] {
             let model = Model::parse(ids).unwrap();
             let mut p = model.prior(&derived);
@@ -161,11 +164,13 @@ mod tests {
                     t2[j] += d;
                     proj.project(&t2).1
                 };
+                // At a lower bound, forward differences (the law is clamped below it).
+                let at_bound = theta[j] == specs[j].1.lower;
                 let (mut err, mut norm) = (f64::INFINITY, 0.0);
                 for rel in [1e-3, 1e-4, 1e-5] {
                     let h = rel * scale;
-                    let (rp, rm) = (at(h), at(-h));
-                    let fd: Vec<f64> = rp.iter().zip(&rm).map(|(a, b)| (a - b) / (2.0 * h)).collect();
+                    let (rp, rm, span) = if at_bound { (at(h), at(0.0), h) } else { (at(h), at(-h), 2.0 * h) };
+                    let fd: Vec<f64> = rp.iter().zip(&rm).map(|(a, b)| (a - b) / span).collect();
                     norm = fd.iter().map(|v| v * v).sum::<f64>().sqrt();
                     err = err.min(col.iter().zip(&fd).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt());
                 }
