@@ -226,11 +226,17 @@ impl<'a> LinkIntegrator<'a> {
     /// ∂F_c/∂θ of the link's law at (e, ė) for a link role (parameter `local`, step h), F_c
     /// being `fc` there.
     fn link_partial(&self, local: usize, h: f64, e: f64, u: f64, fc: f64) -> f64 {
+        let (buf, n) = self.bumped(local, h);
+        (self.conn.connection(&buf[..n], e, u, self.mass).0 - fc) / h
+    }
+
+    /// The link's parameters with parameter `local` moved by h (in a buffer, and their count).
+    fn bumped(&self, local: usize, h: f64) -> ([f64; 16], usize) {
         let mut buf = [0.0; 16];
         let n = self.cp.len();
         buf[..n].copy_from_slice(self.cp);
         buf[local] += h;
-        (self.conn.connection(&buf[..n], e, u, self.mass).0 - fc) / h
+        (buf, n)
     }
 
     /// ∂F_c/∂b of the link's law at (e, ė) (the contact's damping scales with the inertance).
@@ -262,10 +268,7 @@ impl<'a> LinkIntegrator<'a> {
                 }
                 (TangentRole::Link { local }, _) => {
                     let h = tg.roles[r].1;
-                    let mut buf = [0.0; 16];
-                    let n = self.cp.len();
-                    buf[..n].copy_from_slice(self.cp);
-                    buf[local] += h;
+                    let (buf, n) = self.bumped(local, h);
                     let (km1, tau1) = arm(&buf[..n]);
                     let (km0, tau0) = arm(self.cp);
                     tg.dkm[r] = (km1 - km0) / h;
@@ -284,7 +287,7 @@ impl<'a> LinkIntegrator<'a> {
     /// F = F_c(e, ė; b) + km·q.
     fn force_tangent(&self, tg: &mut Tangents, s: &LinkState, sens: &mut [Vec<f64>], i: usize) {
         let (fc, fe, fed) = self.conn.connection(self.cp, s.e, s.u, self.mass);
-        let fm = self.mass_partial(s.e, s.u, fc);
+        let fm = if tg.device.is_empty() { 0.0 } else { self.mass_partial(s.e, s.u, fc) };
         for (r, col) in sens.iter_mut().enumerate() {
             let c = tg.cur[r];
             let own = match tg.roles[r].0 {
